@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.25)
+project(curv VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Robust statistical curvature estimation on discretized surfaces")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CURV_WERROR "Treat warnings as errors" ON)
+option(CURV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CURV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Dependencies, found as ../shared/reference/stack.md records for Debian 12.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED CONFIG)   # no version file: never ask for a version
+find_package(nanoflann REQUIRED CONFIG)  # reports 1.4.2 for Debian's 1.4.3
+find_package(OpenMP REQUIRED)
+find_package(Qhull REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+
+# OpenMesh exports un-namespaced targets; wrap them once, as system includes so its
+# -Wmaybe-uninitialized noise at -O3 cannot break -Werror.
+add_library(curv_openmesh INTERFACE)
+get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(curv_openmesh SYSTEM INTERFACE ${_om_inc})
+target_link_libraries(curv_openmesh INTERFACE OpenMeshCore)
+target_compile_definitions(curv_openmesh INTERFACE _USE_MATH_DEFINES)
+
+# Warnings for the project's own targets.
+add_library(curv_warnings INTERFACE)
+target_compile_options(curv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion
+                       # g++ 12 at -O3 reports false -Wrestrict on std::string concatenation
+                       # (GCC bug 105651): keep it from failing -Werror builds.
+                       -Wno-restrict)
+if(CURV_WERROR)
+  target_compile_options(curv_warnings INTERFACE -Werror)
+endif()
+if(CURV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+add_subdirectory(libcurv)
+add_subdirectory(apps)
+
+if(CURV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# find_package(curv) support for other CMake projects.
+include(CMakePackageConfigHelpers)
+install(EXPORT curvTargets NAMESPACE curv:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curv)
+configure_package_config_file(cmake/curvConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/curvConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curv)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/curvConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/curvConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/curvConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curv)

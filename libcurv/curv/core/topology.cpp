@@ -1,0 +1,172 @@
+#include "curv/core/topology.h"
+
+#include "curv/core/error.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace curv {
+
+namespace {
+// Union-find over the faces around one vertex, to tell one fan from several.
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+}  // namespace
+
+MeshTopology::MeshTopology(const Surface& mesh) {
+  if (!mesh.is_mesh()) throw UsageError("mesh connectivity requested for a point cloud");
+  const int nv = mesh.num_vertices();
+  const int nf = mesh.num_faces();
+
+  // vertex -> faces (CSR)
+  vf_offset_.assign(nv + 1, 0);
+  for (const auto& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) ++vf_offset_[f[i] + 1];
+  std::partial_sum(vf_offset_.begin(), vf_offset_.end(), vf_offset_.begin());
+  vf_.resize(vf_offset_.back());
+  {
+    std::vector<int> fill(vf_offset_.begin(), vf_offset_.end() - 1);
+    for (int fi = 0; fi < nf; ++fi) {
+      const auto& f = mesh.faces[fi];
+      for (int i = 0; i < 3; ++i) {
+        // A degenerate face lists a vertex twice; record it once.
+        if (i > 0 && f[i] == f[0]) continue;
+        if (i > 1 && f[i] == f[1]) continue;
+        vf_[fill[f[i]]++] = fi;
+      }
+    }
+    // Compact away the slots left by degenerate faces.
+    std::vector<int> compact_offset(nv + 1, 0);
+    int w = 0;
+    for (int v = 0; v < nv; ++v) {
+      compact_offset[v] = w;
+      for (int k = vf_offset_[v]; k < fill[v]; ++k) vf_[w++] = vf_[k];
+    }
+    compact_offset[nv] = w;
+    vf_.resize(w);
+    vf_offset_ = std::move(compact_offset);
+  }
+
+  // Unique edges: sort the half-edge keys.
+  struct HalfEdge {
+    int a, b, face, corner;
+  };
+  std::vector<HalfEdge> half;
+  half.reserve(static_cast<size_t>(nf) * 3);
+  for (int fi = 0; fi < nf; ++fi) {
+    const auto& f = mesh.faces[fi];
+    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) ++degenerate_faces_;
+    for (int i = 0; i < 3; ++i) {
+      int a = f[(i + 1) % 3], b = f[(i + 2) % 3];  // edge opposite corner i
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      half.push_back({a, b, fi, i});
+    }
+  }
+  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
+  });
+  fe_.assign(nf, {-1, -1, -1});
+  for (size_t i = 0; i < half.size();) {
+    size_t j = i;
+    Edge e;
+    e.v0 = half[i].a;
+    e.v1 = half[i].b;
+    while (j < half.size() && half[j].a == e.v0 && half[j].b == e.v1) {
+      if (e.face_count == 0) e.f0 = half[j].face;
+      else if (e.face_count == 1) e.f1 = half[j].face;
+      ++e.face_count;
+      fe_[half[j].face][half[j].corner] = static_cast<int>(edges_.size());
+      ++j;
+    }
+    edges_.push_back(e);
+    i = j;
+  }
+
+  // vertex -> neighbours and edges (CSR, neighbours sorted because edges are sorted by (a, b)).
+  vv_offset_.assign(nv + 1, 0);
+  for (const auto& e : edges_) {
+    ++vv_offset_[e.v0 + 1];
+    ++vv_offset_[e.v1 + 1];
+  }
+  std::partial_sum(vv_offset_.begin(), vv_offset_.end(), vv_offset_.begin());
+  vv_.resize(vv_offset_.back());
+  ve_.resize(vv_offset_.back());
+  {
+    std::vector<int> fill(vv_offset_.begin(), vv_offset_.end() - 1);
+    for (int ei = 0; ei < num_edges(); ++ei) {
+      const auto& e = edges_[ei];
+      vv_[fill[e.v0]] = e.v1;
+      ve_[fill[e.v0]++] = ei;
+      vv_[fill[e.v1]] = e.v0;
+      ve_[fill[e.v1]++] = ei;
+    }
+    for (int v = 0; v < nv; ++v) {
+      // Sort (neighbour, edge) pairs by neighbour.
+      const int lo = vv_offset_[v], hi = vv_offset_[v + 1];
+      std::vector<std::pair<int, int>> tmp;
+      tmp.reserve(hi - lo);
+      for (int k = lo; k < hi; ++k) tmp.emplace_back(vv_[k], ve_[k]);
+      std::sort(tmp.begin(), tmp.end());
+      for (int k = lo; k < hi; ++k) {
+        vv_[k] = tmp[k - lo].first;
+        ve_[k] = tmp[k - lo].second;
+      }
+    }
+  }
+
+  boundary_vertex_.assign(nv, 0);
+  nonmanifold_vertex_.assign(nv, 0);
+  for (const auto& e : edges_) {
+    if (e.face_count == 1) {
+      ++boundary_edges_;
+      boundary_vertex_[e.v0] = boundary_vertex_[e.v1] = 1;
+    } else if (e.face_count > 2) {
+      ++nonmanifold_edges_;
+      nonmanifold_vertex_[e.v0] = nonmanifold_vertex_[e.v1] = 1;
+    }
+  }
+
+  // A vertex is non-manifold when its faces form more than one fan (connected through shared
+  // edges incident to the vertex).
+  std::vector<int> parent;
+  for (int v = 0; v < nv; ++v) {
+    auto faces = vertex_faces(v);
+    if (faces.empty()) {
+      ++unreferenced_;
+      continue;
+    }
+    if (nonmanifold_vertex_[v]) continue;
+    parent.resize(faces.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto local = [&](int f) {
+      return static_cast<int>(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin());
+    };
+    for (int ei : vertex_edges(v)) {
+      const auto& e = edges_[ei];
+      if (e.face_count == 2) {
+        int a = find_root(parent, local(e.f0)), b = find_root(parent, local(e.f1));
+        if (a != b) parent[a] = b;
+      }
+    }
+    int roots = 0;
+    for (size_t i = 0; i < faces.size(); ++i)
+      if (find_root(parent, static_cast<int>(i)) == static_cast<int>(i)) ++roots;
+    if (roots > 1) nonmanifold_vertex_[v] = 1;
+  }
+  for (int v = 0; v < nv; ++v) nonmanifold_vertices_ += nonmanifold_vertex_[v];
+}
+
+int MeshTopology::find_edge(int a, int b) const {
+  auto nb = vertex_neighbors(a);
+  auto it = std::lower_bound(nb.begin(), nb.end(), b);
+  if (it == nb.end() || *it != b) return -1;
+  return vertex_edges(a)[it - nb.begin()];
+}
+
+}  // namespace curv

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared helpers for all test executables (paths to data and to the curv binary).
+add_library(curv_test_support STATIC support/test_support.cpp)
+target_include_directories(curv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(curv_test_support PUBLIC curv::curv GTest::gtest curv_warnings)
+target_compile_definitions(curv_test_support PUBLIC
+  CURV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  CURV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  CURV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CURV_EXE="$<TARGET_FILE:curv_app>")
+
+# One test executable per folder of tests/ (core, io, surfaces, estimators, cli, ...).
+file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${_test_dirs})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "data" OR dir STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT _srcs)
+    continue()
+  endif()
+  set(exe curv_${dir}_tests)
+  add_executable(${exe} ${_srcs})
+  target_link_libraries(${exe} PRIVATE curv_test_support GTest::gtest_main curv_warnings
+                        ${CURV_TEST_EXTRA_LIBS_${dir}})
+  if(dir STREQUAL "cli")
+    add_dependencies(${exe} curv_app)
+  endif()
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,31 @@
+#pragma once
+// Paths and small helpers shared by the test executables.
+#include <filesystem>
+#include <string>
+
+namespace curv::test {
+
+//! tests/data inside the repository.
+std::filesystem::path test_data_dir();
+//! ../shared/data beside the repository, or "" when absent (a user's clone).
+std::filesystem::path shared_data_dir();
+//! The built `curv` executable.
+std::filesystem::path curv_exe();
+//! A fresh empty temporary directory, removed at process exit.
+std::filesystem::path temp_dir();
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+//! Runs `curv` with the given argument string (shell-quoted by the caller), capturing output.
+CommandResult run_curv(const std::string& args);
+
+}  // namespace curv::test
+
+//! Skips the current test with a clear message when ../shared/data is missing.
+#define CURV_REQUIRE_SHARED_DATA()                                                      \
+  do {                                                                                  \
+    if (::curv::test::shared_data_dir().empty())                                        \
+      GTEST_SKIP() << "../shared/data is absent (a user's clone): test needs real data"; \
+  } while (0)

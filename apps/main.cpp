@@ -1,1 +1,78 @@
-int main() { return 0; }
+// curv: robust curvature estimation on discretized surfaces (Kalogerakis et al. 2007) and the
+// tools built on it. One executable, one subcommand per job.
+#include "app.h"
+
+#include "curv/core/error.h"
+#include "curv/io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <new>
+
+namespace {
+
+// Ctrl-C or SIGTERM: remove temporary output files, so no partial file is ever left behind.
+extern "C" void on_signal(int sig) {
+  const char* paths[64];
+  const int n = curv::pending_temp_files(paths, 64);
+  for (int i = 0; i < n; ++i) ::unlink(paths[i]);
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
+
+  using namespace curv::app;
+  CLI::App app{"curv: robust statistical curvature estimation on meshes and point clouds\n"
+               "(Kalogerakis, Simari, Nowrouzezahrai & Singh, SGP 2007) and its baselines.\n"
+               "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 internal failure.",
+               "curv"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Show help for all subcommands");
+  Globals globals;
+  Runner runner;
+  auto add = [&](const char* name, const char* desc, Runner (*reg)(CLI::App&, Globals&)) {
+    CLI::App* sub = app.add_subcommand(name, desc);
+    sub->add_flag("-q,--quiet", globals.quiet, "No progress or summary on stderr");
+    Runner r = reg(*sub, globals);
+    sub->callback([&runner, r] { runner = r; });
+  };
+  add("estimate", "Estimate curvature of a mesh or point cloud; write PLY and/or CSV",
+      register_estimate);
+  add("generate", "Tessellate an analytic surface; write the mesh and its exact curvature",
+      register_generate);
+  add("eval", "Measure estimators against analytic ground truth (the paper's Fig. 10)",
+      register_eval);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+  try {
+    return runner ? runner() : kUsage;
+  } catch (const curv::UsageError& e) {
+    std::cerr << "curv: error: " << e.what() << "\n";
+    return kUsage;
+  } catch (const curv::InputError& e) {
+    std::cerr << "curv: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const curv::OutputError& e) {
+    std::cerr << "curv: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "curv: error: out of memory (the input is too large for this machine)\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "curv: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+}

@@ -1,0 +1,51 @@
+#include "app.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace curv::app {
+
+void info(const Globals& g, const std::string& line) {
+  if (!g.quiet) std::cerr << line << "\n";
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Progress::Progress(const Globals& g, std::string label)
+    : quiet_(g.quiet), label_(std::move(label)), tty_(::isatty(2) != 0),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+Progress::~Progress() {
+  if (printed_ && tty_) std::fprintf(stderr, "\r%s: done      \n", label_.c_str());
+}
+
+void Progress::operator()(double fraction) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500)) return;
+  last_ = now;
+  printed_ = true;
+  std::fprintf(stderr, tty_ ? "\r%s: %3.0f%%" : "%s: %3.0f%%\n", label_.c_str(), 100.0 * fraction);
+  std::fflush(stderr);
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',') {
+      if (cur.empty()) throw CLI::ValidationError("empty item in list '" + s + "'");
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != ' ') {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace curv::app

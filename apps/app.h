@@ -1,0 +1,53 @@
+#pragma once
+// Shared pieces of the `curv` command: subcommand registration, progress, messages.
+// Exit codes: 0 ok, 1 usage, 2 bad input or I/O, 3 internal failure.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+namespace curv::app {
+
+enum Exit : int { kOk = 0, kUsage = 1, kBadInput = 2, kInternal = 3 };
+
+struct Globals {
+  bool quiet = false;
+};
+
+//! A subcommand: registers its options on `sub` and returns the function that runs it.
+using Runner = std::function<int()>;
+Runner register_estimate(CLI::App& sub, Globals& g);
+Runner register_generate(CLI::App& sub, Globals& g);
+Runner register_eval(CLI::App& sub, Globals& g);
+
+//! Prints to stderr unless quiet.
+void info(const Globals& g, const std::string& line);
+
+//! Progress on stderr for work that may take more than a few seconds: silent for the first
+//! second, then a percentage at most every half second (carriage-return updates on a terminal,
+//! whole lines otherwise). Thread-safe enough for ProgressFn (called one at a time).
+class Progress {
+ public:
+  Progress(const Globals& g, std::string label);
+  ~Progress();
+  void operator()(double fraction);
+  std::function<void(double)> fn() {
+    return [this](double f) { (*this)(f); };
+  }
+
+ private:
+  bool quiet_;
+  std::string label_;
+  bool tty_;
+  bool printed_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+//! Seconds since `t0`.
+double seconds_since(std::chrono::steady_clock::time_point t0);
+
+//! Splits "a,b,c" into its parts (empty parts rejected with CLI::ValidationError).
+std::vector<std::string> split_list(const std::string& s);
+
+}  // namespace curv::app

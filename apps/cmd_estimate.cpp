@@ -1,0 +1,88 @@
+// curv estimate: curvature of a mesh or point cloud, written as PLY (MeshLab-ready) and/or CSV.
+#include "app.h"
+
+#include "curv/core/error.h"
+#include "curv/estimators/estimate.h"
+#include "curv/io/read.h"
+#include "curv/io/write.h"
+
+#include <sstream>
+
+namespace curv::app {
+
+namespace {
+struct EstimateArgs {
+  std::string input, output, csv, method = "rusinkiewicz", normals = "auto";
+  bool derivatives = false, ascii = false;
+  int threads = 0;
+};
+
+std::string method_list() {
+  std::string s;
+  for (const auto& m : available_methods()) s += "  " + std::string(m.name) + ": " + std::string(m.summary) + "\n";
+  return s;
+}
+
+int run_estimate(const EstimateArgs& a, const Globals& g) {
+  if (a.output.empty() && a.csv.empty()) throw UsageError("nothing to write: give -o OUT.ply and/or --csv OUT.csv");
+  const auto t0 = std::chrono::steady_clock::now();
+  ReadReport report;
+  const Surface surface = read_surface(a.input, {}, &report);
+  const double t_read = seconds_since(t0);
+  {
+    std::ostringstream s;
+    s << a.input << ": " << (surface.is_mesh() ? "mesh" : "point cloud") << ", "
+      << surface.num_vertices() << " vertices";
+    if (surface.is_mesh()) s << ", " << surface.num_faces() << " triangles";
+    s << " (" << report.format << ", read in " << t_read << " s)";
+    info(g, s.str());
+    if (report.unreferenced_vertices) info(g, "  note: " + std::to_string(report.unreferenced_vertices) + " unreferenced vertices (status 'unreferenced')");
+    if (report.nonmanifold_edges || report.nonmanifold_vertices)
+      info(g, "  note: non-manifold input: " + std::to_string(report.nonmanifold_edges) + " edges, " +
+                  std::to_string(report.nonmanifold_vertices) + " vertices (kept as they are)");
+    if (report.degenerate_faces) info(g, "  note: " + std::to_string(report.degenerate_faces) + " degenerate faces (skipped by estimators)");
+  }
+  EstimateOptions opt;
+  opt.method = a.method;
+  opt.normals.method = parse_normal_method(a.normals);
+  opt.derivatives = a.derivatives;
+  opt.threads = a.threads;
+  Progress progress(g, "estimate " + a.method);
+  opt.progress = progress.fn();
+  const auto t1 = std::chrono::steady_clock::now();
+  const CurvatureField field = estimate_curvature(surface, opt);
+  const double t_est = seconds_since(t1);
+
+  if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
+  if (!a.csv.empty()) write_curvature_csv(a.csv, field);
+
+  std::ostringstream s;
+  s << a.method << ": " << t_est << " s (" << 1e6 * t_est / std::max(1, surface.num_vertices())
+    << " us/vertex); status:";
+  const auto counts = field.status_counts();
+  for (int k = 0; k < kVertexStatusCount; ++k)
+    if (counts[k]) s << " " << status_name(static_cast<VertexStatus>(k)) << "=" << counts[k];
+  info(g, s.str());
+  return kOk;
+}
+}  // namespace
+
+Runner register_estimate(CLI::App& sub, Globals& g) {
+  auto a = std::make_shared<EstimateArgs>();
+  sub.footer("Methods:\n" + method_list() +
+             "PLY vertex properties: x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z [a b c d] quality red green blue\n"
+             "CSV columns: k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status (input vertex order)\n"
+             "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.");
+  sub.add_option("input", a->input, "Mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ)")->required();
+  sub.add_option("-o,--output", a->output, "Output PLY with curvature per vertex");
+  sub.add_option("--csv", a->csv, "Output CSV with curvature per vertex");
+  sub.add_option("-m,--method", a->method, "Estimator (see below)")->capture_default_str();
+  sub.add_flag("--derivatives", a->derivatives, "Also estimate the curvature derivative tensor (a, b, c, d)");
+  sub.add_option("--normals", a->normals, "Input normals: auto, input, max, area, angle, pca")->capture_default_str();
+  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_flag("--ascii", a->ascii, "Write ascii PLY instead of binary");
+  return [a, &g] { return run_estimate(*a, g); };
+}
+
+}  // namespace curv::app

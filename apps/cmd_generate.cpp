@@ -1,0 +1,51 @@
+// curv generate: an analytic surface, tessellated, with its exact differential geometry.
+#include "app.h"
+
+#include "curv/io/write.h"
+#include "curv/surfaces/ground_truth.h"
+
+namespace curv::app {
+
+namespace {
+struct GenerateArgs {
+  std::string surface = "torus", tessellation = "regular", output, truth;
+  int vertices = 10000;
+  double noise = 0.0;
+  std::uint64_t seed = 1;
+};
+
+int run_generate(const GenerateArgs& a, const Globals& g) {
+  GenerateOptions opt;
+  opt.surface = parse_analytic_surface(a.surface);
+  opt.tessellation = parse_tessellation(a.tessellation);
+  opt.vertices = a.vertices;
+  opt.noise = a.noise;
+  opt.seed = a.seed;
+  const auto t0 = std::chrono::steady_clock::now();
+  const GeneratedSurface gen = generate_surface(opt);
+  write_off(a.output, gen.mesh);
+  if (!a.truth.empty()) write_truth_csv(a.truth, gen.truth);
+  info(g, a.surface + " (" + a.tessellation + "): " + std::to_string(gen.mesh.num_vertices()) +
+              " vertices, " + std::to_string(gen.mesh.num_faces()) + " triangles in " +
+              std::to_string(seconds_since(t0)) + " s");
+  return kOk;
+}
+}  // namespace
+
+Runner register_generate(CLI::App& sub, Globals& g) {
+  auto a = std::make_shared<GenerateArgs>();
+  sub.footer("Surfaces: sphere, ellipsoid, torus (R=4, r=1), cylinder, helicoid, monkey-saddle,\n"
+             "cylinder-cone, gaussian-bump. Tessellations: regular, irregular, mixed.\n"
+             "Noise: each vertex moved by P x median edge length in a uniform random direction.\n"
+             "Truth CSV: k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid");
+  sub.add_option("-s,--surface", a->surface, "Analytic surface")->capture_default_str();
+  sub.add_option("-t,--tessellation", a->tessellation, "regular, irregular or mixed")->capture_default_str();
+  sub.add_option("-n,--vertices", a->vertices, "Target vertex count")->capture_default_str()->check(CLI::Range(16, 50000000));
+  sub.add_option("--noise", a->noise, "Noise as a fraction of the median edge length")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sub.add_option("--seed", a->seed, "Random seed (tessellation and noise)")->capture_default_str();
+  sub.add_option("-o,--output", a->output, "Output mesh (OFF)")->required();
+  sub.add_option("--truth", a->truth, "Output ground truth CSV, one row per vertex");
+  return [a, &g] { return run_generate(*a, g); };
+}
+
+}  // namespace curv::app

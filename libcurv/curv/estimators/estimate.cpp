@@ -1,0 +1,52 @@
+#include "curv/estimators/estimate.h"
+
+#include "curv/core/error.h"
+#include "curv/core/topology.h"
+#include "curv/estimators/rusinkiewicz.h"
+
+#include <optional>
+
+namespace curv {
+
+const std::vector<MethodInfo>& available_methods() {
+  static const std::vector<MethodInfo> methods = {
+      {"rusinkiewicz", true, false, true,
+       "Rusinkiewicz 2004: per-face tensor fit, area-weighted average (meshes)"},
+  };
+  return methods;
+}
+
+const MethodInfo& method_info(std::string_view name) {
+  for (const auto& m : available_methods())
+    if (m.name == name) return m;
+  std::string known;
+  for (const auto& m : available_methods()) known += (known.empty() ? "" : ", ") + std::string(m.name);
+  throw UsageError("unknown method '" + std::string(name) + "' (known: " + known + ")");
+}
+
+CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options) {
+  const MethodInfo& info = method_info(options.method);
+  if (surface.is_mesh() && !info.meshes)
+    throw UsageError("method '" + options.method + "' does not handle triangle meshes");
+  if (!surface.is_mesh() && !info.point_clouds)
+    throw UsageError("method '" + options.method +
+                     "' needs a triangle mesh; the input is a point cloud");
+  if (options.derivatives && !info.derivatives)
+    throw UsageError("method '" + options.method + "' does not estimate curvature derivatives");
+
+  std::optional<MeshTopology> topology;
+  if (surface.is_mesh()) topology.emplace(surface);
+  const std::vector<Vec3> normals =
+      vertex_normals(surface, topology ? &*topology : nullptr, options.normals);
+
+  if (options.method == "rusinkiewicz") {
+    RusinkiewiczOptions ro;
+    ro.derivatives = options.derivatives;
+    ro.threads = options.threads;
+    ro.progress = options.progress;
+    return rusinkiewicz_curvature(surface, *topology, normals, ro);
+  }
+  throw UsageError("method '" + options.method + "' is not implemented");
+}
+
+}  // namespace curv

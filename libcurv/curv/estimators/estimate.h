@@ -1,0 +1,44 @@
+#pragma once
+//! \file One entry point for every curvature estimator of the suite, by name, so the apps and the
+//! comparisons treat them alike. Method names (a contract of the `curv` command):
+//! `rusinkiewicz` (meshes). Later: `robust`, `robust-edge`, `normal-cycle`, `normal-cycle-ball`,
+//! `cubic`.
+#include "curv/core/curvature.h"
+#include "curv/core/parallel.h"
+#include "curv/normals/normals.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace curv {
+
+struct EstimateOptions {
+  std::string method = "rusinkiewicz";
+  NormalOptions normals;     //!< how the input normals of the estimator are obtained
+  bool derivatives = false;  //!< also estimate the curvature derivative tensor
+  int threads = 0;           //!< 0: all cores; results never depend on it
+  ProgressFn progress;       //!< optional, fraction of work done
+};
+
+struct MethodInfo {
+  std::string_view name;
+  bool meshes = false;          //!< handles triangle meshes
+  bool point_clouds = false;    //!< handles point clouds
+  bool derivatives = false;     //!< can estimate the derivative tensor
+  std::string_view summary;     //!< one line for --help
+};
+
+//! All methods, in a fixed order.
+const std::vector<MethodInfo>& available_methods();
+//! \throw UsageError for an unknown name.
+const MethodInfo& method_info(std::string_view name);
+
+//! Estimates curvature at every vertex/point of `surface` with the named method.
+//! The normals are computed by `options.normals` first (they are returned in each vertex's
+//! `normal` unless the method re-estimates them).
+//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface, or
+//! `--normals input` on a surface without normals.
+CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options = {});
+
+}  // namespace curv

@@ -1,0 +1,305 @@
+#include "curv/io/write.h"
+
+#include "curv/core/error.h"
+#include "curv/io/atomic_file.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace curv {
+
+void append_number(std::string& out, double x) {
+  char buf[32];
+  if (x == 0.0) x = 0.0;  // no "-0"
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, res.ptr);
+}
+
+namespace {
+
+void append_int(std::string& out, long long x) {
+  char buf[24];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, res.ptr);
+}
+
+template <typename T>
+void append_binary(std::string& out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));  // the suite runs on little-endian machines only (checked below)
+}
+
+static_assert(std::endian::native == std::endian::little, "binary PLY writer assumes little-endian");
+
+// Values written for a vertex without an estimate: finite zeros, never NaN.
+double finite_or_zero(double x) { return std::isfinite(x) ? x : 0.0; }
+
+}  // namespace
+
+double robust_curvature_limit(const CurvatureField& field) {
+  std::vector<double> h;
+  h.reserve(field.vertices.size());
+  for (const auto& v : field.vertices)
+    if (status_has_estimate(v.status) && std::isfinite(v.mean())) h.push_back(std::abs(v.mean()));
+  if (h.empty()) return 1.0;
+  auto it = h.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(h.size() - 1));
+  std::nth_element(h.begin(), it, h.end());
+  return *it > 0.0 ? *it : 1.0;
+}
+
+std::array<unsigned char, 3> diverging_color(double h, double limit) {
+  // Blue (concave) - white - red (convex), linear in each half.
+  double t = std::clamp(h / limit, -1.0, 1.0);
+  const double blue[3] = {0.23, 0.30, 0.75}, red[3] = {0.71, 0.02, 0.15}, white[3] = {0.97, 0.97, 0.97};
+  const double* end = t < 0 ? blue : red;
+  t = std::abs(t);
+  std::array<unsigned char, 3> rgb{};
+  for (int i = 0; i < 3; ++i)
+    rgb[i] = static_cast<unsigned char>(std::lround(255.0 * ((1 - t) * white[i] + t * end[i])));
+  return rgb;
+}
+
+void write_off(const std::string& path, const Surface& mesh) {
+  std::string s = "OFF\n";
+  append_int(s, mesh.num_vertices());
+  s += ' ';
+  append_int(s, mesh.num_faces());
+  s += " 0\n";
+  for (const auto& p : mesh.positions) {
+    for (int k = 0; k < 3; ++k) {
+      append_number(s, p[k]);
+      s += k < 2 ? ' ' : '\n';
+    }
+  }
+  for (const auto& f : mesh.faces) {
+    s += "3 ";
+    for (int k = 0; k < 3; ++k) {
+      append_int(s, f[k]);
+      s += k < 2 ? ' ' : '\n';
+    }
+  }
+  write_file_atomically(path, s);
+}
+
+void write_curvature_ply(const std::string& path, const Surface& surface,
+                         const CurvatureField& field, const CurvaturePlyOptions& options) {
+  if (field.size() != surface.num_vertices())
+    throw UsageError("write_curvature_ply: curvature field and surface sizes differ");
+  const bool deriv = options.derivatives && field.has_derivatives;
+  static const char* kNames[] = {"x",   "y",   "z",   "nx",  "ny",  "nz",  "k1",  "k2",
+                                 "d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
+  std::string s = "ply\nformat ";
+  s += options.ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
+  s += "comment curv curvature: k1 >= k2 signed, outward normals, quality = mean curvature\n";
+  s += "element vertex ";
+  append_int(s, surface.num_vertices());
+  s += '\n';
+  for (const char* n : kNames) s += std::string("property double ") + n + "\n";
+  if (deriv) s += "property double a\nproperty double b\nproperty double c\nproperty double d\n";
+  s += "property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (surface.is_mesh()) {
+    s += "element face ";
+    append_int(s, surface.num_faces());
+    s += "\nproperty list uchar int vertex_indices\n";
+  }
+  s += "end_header\n";
+
+  const double limit = robust_curvature_limit(field);
+  std::vector<double> row;
+  row.reserve(19);
+  for (int i = 0; i < surface.num_vertices(); ++i) {
+    const auto& v = field.vertices[i];
+    const bool has = status_has_estimate(v.status);
+    const Vec3& p = surface.positions[i];
+    row.assign({p.x(), p.y(), p.z(), v.normal.x(), v.normal.y(), v.normal.z()});
+    if (has) {
+      row.insert(row.end(), {v.k1, v.k2, v.d1.x(), v.d1.y(), v.d1.z(), v.d2.x(), v.d2.y(), v.d2.z()});
+    } else {
+      row.insert(row.end(), 8, 0.0);
+    }
+    if (deriv) row.insert(row.end(), v.dcurv.begin(), v.dcurv.end());
+    row.push_back(has ? v.mean() : 0.0);
+    std::array<unsigned char, 3> rgb = has ? diverging_color(v.mean(), limit)
+                                           : std::array<unsigned char, 3>{128, 128, 128};
+    for (auto& x : row) x = finite_or_zero(x);
+    if (options.ascii) {
+      for (double x : row) {
+        append_number(s, x);
+        s += ' ';
+      }
+      append_int(s, rgb[0]);
+      s += ' ';
+      append_int(s, rgb[1]);
+      s += ' ';
+      append_int(s, rgb[2]);
+      s += '\n';
+    } else {
+      for (double x : row) append_binary(s, x);
+      s.append(reinterpret_cast<const char*>(rgb.data()), 3);
+    }
+  }
+  for (const auto& f : surface.faces) {
+    if (options.ascii) {
+      s += "3 ";
+      for (int k = 0; k < 3; ++k) {
+        append_int(s, f[k]);
+        s += k < 2 ? ' ' : '\n';
+      }
+    } else {
+      s += static_cast<char>(3);
+      for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
+    }
+  }
+  write_file_atomically(path, s);
+}
+
+void write_curvature_csv(const std::string& path, const CurvatureField& field) {
+  const bool deriv = field.has_derivatives;
+  std::string s = "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz";
+  s += deriv ? ",a,b,c,d,status\n" : ",status\n";
+  for (const auto& v : field.vertices) {
+    const bool has = status_has_estimate(v.status);
+    const double vals[11] = {v.k1,       v.k2,       v.d1.x(),   v.d1.y(),   v.d1.z(),  v.d2.x(),
+                             v.d2.y(),   v.d2.z(),   v.normal.x(), v.normal.y(), v.normal.z()};
+    for (int k = 0; k < 11; ++k) {
+      append_number(s, (has || k >= 8) ? finite_or_zero(vals[k]) : 0.0);
+      s += ',';
+    }
+    if (deriv)
+      for (double c : v.dcurv) {
+        append_number(s, has ? finite_or_zero(c) : 0.0);
+        s += ',';
+      }
+    s += status_name(v.status);
+    s += '\n';
+  }
+  write_file_atomically(path, s);
+}
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+double parse_double(const std::string& tok, const std::string& path, int line) {
+  double x = 0;
+  const auto res = std::from_chars(tok.data(), tok.data() + tok.size(), x);
+  if (res.ec != std::errc() || res.ptr != tok.data() + tok.size() || !std::isfinite(x))
+    throw InputError(path + ":" + std::to_string(line) + ": not a finite number: '" + tok + "'");
+  return x;
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path, const std::string& header,
+                                               std::vector<std::string>& columns) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path + ": empty file");
+  columns = split_csv_line(line);
+  if (line.rfind(header, 0) != 0)
+    throw InputError(path + ":1: unexpected header (expected it to start with '" + header + "')");
+  std::vector<std::vector<std::string>> rows;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line == "\r") continue;
+    auto row = split_csv_line(line);
+    if (row.size() != columns.size())
+      throw InputError(path + ":" + std::to_string(n) + ": expected " +
+                       std::to_string(columns.size()) + " columns, found " +
+                       std::to_string(row.size()));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace
+
+CurvatureField read_curvature_csv(const std::string& path) {
+  std::vector<std::string> cols;
+  const auto rows = read_csv(path, "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz", cols);
+  CurvatureField field;
+  field.has_derivatives = cols.size() == 16;
+  if (cols.size() != 12 && cols.size() != 16) throw InputError(path + ":1: unexpected column count");
+  field.vertices.resize(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const int line = static_cast<int>(i) + 2;
+    std::vector<double> x;
+    for (size_t k = 0; k + 1 < cols.size(); ++k) x.push_back(parse_double(rows[i][k], path, line));
+    auto& v = field.vertices[i];
+    v.k1 = x[0];
+    v.k2 = x[1];
+    v.d1 = Vec3(x[2], x[3], x[4]);
+    v.d2 = Vec3(x[5], x[6], x[7]);
+    v.normal = Vec3(x[8], x[9], x[10]);
+    if (field.has_derivatives) v.dcurv = {x[11], x[12], x[13], x[14]};
+    bool known = false;
+    for (int s = 0; s < kVertexStatusCount; ++s)
+      if (status_name(static_cast<VertexStatus>(s)) == rows[i].back()) {
+        v.status = static_cast<VertexStatus>(s);
+        known = true;
+      }
+    if (!known) throw InputError(path + ":" + std::to_string(line) + ": unknown status '" + rows[i].back() + "'");
+  }
+  return field;
+}
+
+void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth) {
+  std::string s = "k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n";
+  for (const auto& t : truth) {
+    const double vals[11] = {t.k1,       t.k2,       t.normal.x(), t.normal.y(), t.normal.z(), t.d1.x(),
+                             t.d1.y(),   t.d1.z(),   t.d2.x(),     t.d2.y(),     t.d2.z()};
+    for (double x : vals) {
+      append_number(s, finite_or_zero(x));
+      s += ',';
+    }
+    s += t.interior ? "1," : "0,";
+    for (double c : t.dcurv) {
+      append_number(s, t.has_dcurv ? finite_or_zero(c) : 0.0);
+      s += ',';
+    }
+    s += t.has_dcurv ? "1\n" : "0\n";
+  }
+  write_file_atomically(path, s);
+}
+
+std::vector<TruthVertex> read_truth_csv(const std::string& path) {
+  std::vector<std::string> cols;
+  const auto rows = read_csv(path, "k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior", cols);
+  if (cols.size() != 17) throw InputError(path + ":1: unexpected column count");
+  std::vector<TruthVertex> truth(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const int line = static_cast<int>(i) + 2;
+    std::vector<double> x;
+    for (const auto& tok : rows[i]) x.push_back(parse_double(tok, path, line));
+    auto& t = truth[i];
+    t.k1 = x[0];
+    t.k2 = x[1];
+    t.normal = Vec3(x[2], x[3], x[4]);
+    t.d1 = Vec3(x[5], x[6], x[7]);
+    t.d2 = Vec3(x[8], x[9], x[10]);
+    t.interior = x[11] != 0.0;
+    t.dcurv = {x[12], x[13], x[14], x[15]};
+    t.has_dcurv = x[16] != 0.0;
+  }
+  return truth;
+}
+
+}  // namespace curv

@@ -1,0 +1,55 @@
+#pragma once
+//! \file Writers of the suite's file formats (a contract other tools rely on). All outputs are
+//! written atomically (temporary file + rename, see atomic_file.h); numbers in text formats use the
+//! shortest representation that reads back to the same double.
+#include "curv/core/curvature.h"
+#include "curv/core/surface.h"
+#include "curv/surfaces/ground_truth.h"
+
+#include <string>
+#include <vector>
+
+namespace curv {
+
+//! Triangle mesh as OFF (ascii). \throw OutputError.
+void write_off(const std::string& path, const Surface& mesh);
+
+struct CurvaturePlyOptions {
+  bool ascii = false;        //!< ascii instead of binary little-endian
+  bool derivatives = false;  //!< add vertex properties a b c d
+};
+
+//! Curvature as a PLY a person can open in MeshLab. Vertex properties (double):
+//! `x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z` (+ `a b c d`), `quality` = mean curvature, and
+//! `red green blue` (uchar) colouring mean curvature with a diverging map (blue concave, white
+//! flat, red convex) clamped symmetrically at the 95th percentile of |H|. Faces of meshes follow
+//! as `vertex_indices` in the input order (triangulated). Vertices without an estimate are written
+//! with zero curvature, grey colour. \throw OutputError.
+void write_curvature_ply(const std::string& path, const Surface& surface,
+                         const CurvatureField& field, const CurvaturePlyOptions& options = {});
+
+//! CSV, header `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status`, one row per vertex in
+//! input order; status is status_name(). \throw OutputError.
+void write_curvature_csv(const std::string& path, const CurvatureField& field);
+
+//! Reads a file written by write_curvature_csv. \throw InputError.
+CurvatureField read_curvature_csv(const std::string& path);
+
+//! Ground truth CSV, header `k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid`
+//! (interior and dcurv_valid are 0/1). \throw OutputError.
+void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth);
+
+//! Reads a file written by write_truth_csv. \throw InputError.
+std::vector<TruthVertex> read_truth_csv(const std::string& path);
+
+//! Shortest round-trip text of a double ("nan"/"inf" never occur in the suite's outputs: callers
+//! must not pass them). Appends to `out`.
+void append_number(std::string& out, double x);
+
+//! The RGB colour the PLY writer gives a mean curvature h, with the clamp value `limit` > 0.
+std::array<unsigned char, 3> diverging_color(double h, double limit);
+
+//! 95th percentile of |mean curvature| over vertices with an estimate (the PLY colour clamp).
+double robust_curvature_limit(const CurvatureField& field);
+
+}  // namespace curv

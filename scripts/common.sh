@@ -1,0 +1,10 @@
+# Sourced by the scripts: paths and the configure/build step they share.
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${CURV_BUILD_DIR:-$root/build}"
+jobs="${CURV_JOBS:-$(nproc)}"
+
+configure_and_build() {
+  local type="$1"; shift
+  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$type" "$@" >/dev/null
+  cmake --build "$build_dir" -j "$jobs"
+}

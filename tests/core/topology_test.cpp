@@ -1,0 +1,117 @@
+#include "curv/core/areas.h"
+#include "curv/core/error.h"
+#include "curv/core/topology.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace curv {
+namespace {
+
+Surface make_mesh(std::vector<Vec3> positions, std::vector<Face> faces) {
+  Surface s;
+  s.positions = std::move(positions);
+  s.faces = std::move(faces);
+  set_identity_face_source(s);
+  return s;
+}
+
+Surface tetrahedron() {
+  return make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+                   {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+}
+
+TEST(Topology, ClosedTetrahedron) {
+  const Surface s = tetrahedron();
+  const MeshTopology t(s);
+  EXPECT_EQ(t.num_edges(), 6);
+  EXPECT_EQ(t.num_boundary_edges(), 0);
+  EXPECT_EQ(t.num_nonmanifold_edges(), 0);
+  EXPECT_EQ(t.num_nonmanifold_vertices(), 0);
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_EQ(t.vertex_faces(v).size(), 3u);
+    EXPECT_EQ(t.vertex_neighbors(v).size(), 3u);
+    EXPECT_FALSE(t.is_boundary_vertex(v));
+  }
+  for (const auto& e : t.edges()) EXPECT_EQ(e.face_count, 2);
+  EXPECT_EQ(t.find_edge(2, 0), t.find_edge(0, 2));
+  EXPECT_GE(t.find_edge(0, 3), 0);
+  // Face edges: edge i of a face is opposite corner i.
+  for (int f = 0; f < 4; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const Edge& e = t.edges()[t.face_edges(f)[i]];
+      const int a = s.faces[f][(i + 1) % 3], b = s.faces[f][(i + 2) % 3];
+      EXPECT_EQ(std::min(a, b), e.v0);
+      EXPECT_EQ(std::max(a, b), e.v1);
+    }
+}
+
+TEST(Topology, UnreferencedBoundaryAndDegenerate) {
+  Surface s = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}}, {{0, 1, 2}, {0, 1, 1}});
+  const MeshTopology t(s);
+  EXPECT_FALSE(t.is_referenced(3));
+  EXPECT_TRUE(t.is_referenced(0));
+  EXPECT_EQ(t.num_unreferenced_vertices(), 1);
+  EXPECT_EQ(t.num_degenerate_faces(), 1);
+  EXPECT_EQ(t.num_boundary_edges(), 2);  // (0,2) and (1,2); (0,1) is shared with the degenerate face
+  EXPECT_TRUE(t.is_boundary_vertex(2));
+}
+
+TEST(Topology, NonManifoldEdgeAndBowtie) {
+  // Three triangles on edge (0, 1): a non-manifold edge.
+  const Surface fin = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}},
+                                {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
+  const MeshTopology t(fin);
+  EXPECT_EQ(t.num_nonmanifold_edges(), 1);
+  EXPECT_TRUE(t.is_nonmanifold_vertex(0));
+  EXPECT_TRUE(t.is_nonmanifold_vertex(1));
+  EXPECT_FALSE(t.is_nonmanifold_vertex(2));
+  // Two triangles sharing only vertex 0: a bowtie.
+  const Surface bowtie = make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
+                                   {{0, 1, 2}, {0, 3, 4}});
+  const MeshTopology b(bowtie);
+  EXPECT_EQ(b.num_nonmanifold_edges(), 0);
+  EXPECT_EQ(b.num_nonmanifold_vertices(), 1);
+  EXPECT_TRUE(b.is_nonmanifold_vertex(0));
+}
+
+TEST(Topology, PointCloudIsRejected) {
+  Surface s;
+  s.kind = SurfaceKind::point_cloud;
+  s.positions = {{0, 0, 0}};
+  EXPECT_THROW(MeshTopology{s}, UsageError);
+}
+
+TEST(Areas, CornersSumToFaceAreaAndSplitAsMeyer) {
+  // Equilateral: a third each.
+  const double h = std::sqrt(3.0) / 2.0;
+  Surface eq = make_mesh({{0, 0, 0}, {1, 0, 0}, {0.5, h, 0}}, {{0, 1, 2}});
+  auto c = corner_areas(eq);
+  const double area = 0.5 * h;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[0][i], area / 3.0, 1e-15);
+  // Right triangle (not obtuse): Voronoi areas; the right-angle corner gets half... check sum and
+  // the known values: legs 1, 1 -> corners at the acute angles get 1/8 each, the right angle 1/4.
+  Surface right = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+  c = corner_areas(right);
+  EXPECT_NEAR(c[0][0], 0.25, 1e-15);
+  EXPECT_NEAR(c[0][1], 0.125, 1e-15);
+  EXPECT_NEAR(c[0][2], 0.125, 1e-15);
+  // Obtuse at corner 2: half to it, a quarter to the others.
+  Surface obtuse = make_mesh({{0, 0, 0}, {4, 0, 0}, {2, 0.5, 0}}, {{0, 1, 2}});
+  c = corner_areas(obtuse);
+  EXPECT_NEAR(c[0][2], 0.5, 1e-15);
+  EXPECT_NEAR(c[0][0], 0.25, 1e-15);
+  EXPECT_NEAR(c[0][1], 0.25, 1e-15);
+  // Degenerate face: zero.
+  Surface flat = make_mesh({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1, 2}});
+  c = corner_areas(flat);
+  EXPECT_EQ(c[0][0] + c[0][1] + c[0][2], 0.0);
+  const auto va = vertex_areas(tetrahedron(), corner_areas(tetrahedron()));
+  double total = 0;
+  for (double a : va) total += a;
+  EXPECT_NEAR(total, 1.5 + std::sqrt(3.0) / 2.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace curv

@@ -1,0 +1,190 @@
+// End-to-end tests of the real `curv` binary: exit codes, outputs, formats, the malformed corpus.
+#include "support/test_support.h"
+
+#include "curv/io/read.h"
+#include "curv/io/write.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace curv::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A small generated torus with its truth, shared by the tests below.
+struct Torus {
+  fs::path dir, mesh, truth;
+  Torus() {
+    dir = temp_dir();
+    mesh = dir / "torus.off";
+    truth = dir / "torus_truth.csv";
+    const auto r = run_curv("generate --surface torus --tessellation regular --vertices 2000 -o " +
+                            q(mesh) + " --truth " + q(truth) + " --quiet");
+    if (r.exit_code != 0) throw std::runtime_error("generate failed: " + r.err);
+  }
+};
+const Torus& torus() {
+  static Torus t;
+  return t;
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "estimate", "generate", "eval"}) {
+    const auto r = run_curv(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, UsageErrorsExitOne) {
+  EXPECT_EQ(run_curv("").exit_code, 1);
+  EXPECT_EQ(run_curv("no-such-command").exit_code, 1);
+  EXPECT_EQ(run_curv("estimate").exit_code, 1);  // missing input
+  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " -o x.ply --method no-such").exit_code, 1);
+  EXPECT_EQ(run_curv("estimate " + q(torus().mesh)).exit_code, 1);  // nothing to write
+  EXPECT_EQ(run_curv("generate --surface klein-bottle -o x.off").exit_code, 1);
+}
+
+TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
+  const fs::path dir = temp_dir();
+  const fs::path ply = dir / "t.ply", csv = dir / "t.csv";
+  const auto r = run_curv("estimate " + q(torus().mesh) + " -o " + q(ply) + " --csv " + q(csv) +
+                          " --method rusinkiewicz --derivatives --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "--quiet must silence stderr: " << r.err;
+  const std::string header = read_text(ply).substr(0, 1200);
+  for (const char* prop : {"x", "y", "z", "nx", "ny", "nz", "k1", "k2", "d1x", "d1y", "d1z", "d2x",
+                           "d2y", "d2z", "a", "b", "c", "d", "quality"})
+    EXPECT_NE(header.find(std::string("property double ") + prop + "\n"), std::string::npos) << prop;
+  EXPECT_NE(header.find("property uchar red"), std::string::npos);
+  EXPECT_NE(header.find("element face"), std::string::npos);
+  // The PLY reads back through the front door with the same vertices and faces.
+  const Surface back = read_surface(ply.string());
+  const Surface orig = read_surface(torus().mesh.string());
+  ASSERT_EQ(back.num_vertices(), orig.num_vertices());
+  ASSERT_EQ(back.num_faces(), orig.num_faces());
+  for (int i = 0; i < orig.num_vertices(); ++i) ASSERT_EQ(back.positions[i], orig.positions[i]);
+  // The CSV: header contract, one row per vertex, plausible torus values.
+  const std::string text = read_text(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz,a,b,c,d,status");
+  EXPECT_EQ(count_lines(text), orig.num_vertices() + 1);
+  const CurvatureField field = read_curvature_csv(csv.string());
+  const auto truth = read_truth_csv(torus().truth.string());
+  ASSERT_EQ(field.size(), static_cast<int>(truth.size()));
+  for (int i = 0; i < field.size(); ++i) {
+    EXPECT_EQ(field.vertices[i].status, VertexStatus::ok);
+    EXPECT_NEAR(field.vertices[i].k1, truth[i].k1, 0.05) << i;
+    EXPECT_NEAR(field.vertices[i].k2, truth[i].k2, 0.05) << i;
+  }
+}
+
+TEST(Cli, AsciiPlyAndThreadsGiveIdenticalResults) {
+  const fs::path dir = temp_dir();
+  const auto a = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "1.csv") + " -j 1 -q");
+  const auto b = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "2.csv") + " -j 2 -q");
+  ASSERT_EQ(a.exit_code, 0);
+  ASSERT_EQ(b.exit_code, 0);
+  EXPECT_EQ(read_text(dir / "1.csv"), read_text(dir / "2.csv"));
+  const auto c = run_curv("estimate " + q(torus().mesh) + " -o " + q(dir / "a.ply") + " --ascii -q");
+  ASSERT_EQ(c.exit_code, 0);
+  EXPECT_NE(read_text(dir / "a.ply").find("format ascii 1.0"), std::string::npos);
+  EXPECT_EQ(read_surface((dir / "a.ply").string()).num_vertices(),
+            read_surface(torus().mesh.string()).num_vertices());
+}
+
+TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
+  const fs::path dir = temp_dir();
+  for (const char* name : {"a", "b"}) {
+    const auto r = run_curv("generate --surface helicoid --tessellation irregular --vertices 1500 "
+                            "--noise 0.02 --seed 5 -q -o " + q(dir / (std::string(name) + ".off")) +
+                            " --truth " + q(dir / (std::string(name) + ".csv")));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(read_text(dir / "a.off"), read_text(dir / "b.off"));
+  EXPECT_EQ(read_text(dir / "a.csv"), read_text(dir / "b.csv"));
+  EXPECT_EQ(read_text(dir / "a.csv").substr(0, 60),
+            std::string("k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n").substr(0, 60));
+
+  const auto e = run_curv("eval --surface torus --tessellation regular --vertices 2000 --noise 0,0.1 "
+                          "--methods rusinkiewicz -q --csv " + q(dir / "eval.csv"));
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("rms_k1"), std::string::npos);
+  const std::string csv = read_text(dir / "eval.csv");
+  EXPECT_EQ(count_lines(csv), 3);  // header + 2 cases
+  EXPECT_NE(csv.find("torus,regular,2000"), std::string::npos);
+}
+
+TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
+  const fs::path dir = temp_dir();
+  const fs::path xyz = dir / "c.xyz";
+  {
+    std::ofstream out(xyz);
+    for (int i = 0; i < 50; ++i) out << i * 0.1 << " " << (i % 7) * 0.1 << " 0\n";
+  }
+  const auto r = run_curv("estimate " + q(xyz) + " -o " + q(dir / "c.ply") + " --method rusinkiewicz");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("point cloud"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "c.ply"));
+}
+
+// Every file of the malformed corpus: exit code 2, one line on stderr naming the file, fast,
+// and no output file left behind.
+TEST(Cli, MalformedCorpusFailsFastWithExitTwo) {
+  const fs::path corpus = test_data_dir() / "malformed";
+  std::ifstream manifest(corpus / "expected.tsv");
+  ASSERT_TRUE(manifest) << "missing " << (corpus / "expected.tsv");
+  std::string line;
+  int n = 0;
+  while (std::getline(manifest, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string name = line.substr(0, line.find('\t'));
+    const fs::path out = temp_dir() / "out.ply";
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = run_curv("estimate " + q(corpus / name) + " -o " + q(out) + " -q");
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << "message must name the file: " << r.err;
+    EXPECT_LT(secs, 5.0) << name;
+    EXPECT_FALSE(fs::exists(out)) << name;
+    EXPECT_TRUE(fs::is_empty(out.parent_path())) << name << ": temporary file left behind";
+    ++n;
+  }
+  EXPECT_GE(n, 20);
+}
+
+TEST(Cli, EveryMeshInSharedDataEstimatesOrFailsCleanly) {
+  CURV_REQUIRE_SHARED_DATA();
+  for (const auto& entry : fs::directory_iterator(shared_data_dir() / "meshes")) {
+    const fs::path out = temp_dir() / "o.csv";
+    const auto r = run_curv("estimate " + q(entry.path()) + " --csv " + q(out) + " -q");
+    // Either a result or a clear error: never a crash (exit >= 3 or a signal).
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << entry.path() << ": " << r.exit_code << " " << r.err;
+    if (r.exit_code == 0) {
+      EXPECT_EQ(count_lines(read_text(out)), read_surface(entry.path().string()).num_vertices() + 1);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace curv::test

@@ -56,6 +56,8 @@ endif()
 
 include(GNUInstallDirs)
 add_subdirectory(libcurv)
+add_subdirectory(segment)
+add_subdirectory(render)
 add_subdirectory(apps)
 
 if(CURV_BUILD_TESTS)

@@ -1,0 +1,26 @@
+# render/: headless OSMesa line-drawing renderer (suggestive contours, DeCarlo et al. 2003).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+find_package(glm 0.9.9 REQUIRED CONFIG)
+
+file(GLOB_RECURSE CURV_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.cpp)
+file(GLOB_RECURSE CURV_RENDER_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.h)
+if(NOT CURV_RENDER_SOURCES)
+  return()  # the library has no sources yet
+endif()
+add_library(curv_render SHARED ${CURV_RENDER_SOURCES})
+add_library(curv::render ALIAS curv_render)
+set_target_properties(curv_render PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                             EXPORT_NAME render)
+target_include_directories(curv_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(curv_render PRIVATE GL_GLEXT_PROTOTYPES)
+target_link_libraries(curv_render PUBLIC curv::curv
+  PRIVATE curv_warnings PkgConfig::OSMESA PkgConfig::OIIO glm::glm OpenMP::OpenMP_CXX)
+install(TARGETS curv_render EXPORT curvTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(h ${CURV_RENDER_HEADERS})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
+  get_filename_component(dir ${rel} DIRECTORY)
+  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
+endforeach()

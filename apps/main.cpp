@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
       register_generate);
   add("eval", "Measure estimators against analytic ground truth (the paper's Fig. 10)",
       register_eval);
+  add("compare", "Run several estimators on one input and compare their outputs",
+      register_compare);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,156 @@
+// OFF reader: [C][N]OFF header (counts on the same line or the next), `#` comments anywhere,
+// blank lines, one vertex per line, one face per line with optional colour components.
+#include "curv/io/detail_read.h"
+
+#include <climits>
+#include <cmath>
+#include <string>
+
+namespace curv::io_detail {
+
+void parse_off(const Context& ctx, Parsed& out) {
+  LineReader lines(ctx.data, bom_length(ctx.data));
+  std::string_view line, rest, tok;
+  if (!lines.next_content(line)) ctx.fail("no OFF header (the file holds only comments or blanks)");
+
+  // Header keyword: [C][N]OFF.
+  rest = line;
+  next_token(rest, tok);
+  std::string_view kw = tok;
+  bool colours = false, normals = false;
+  if (!kw.empty() && kw[0] == 'C') {
+    colours = true;
+    kw.remove_prefix(1);
+  }
+  if (!kw.empty() && kw[0] == 'N') {
+    normals = true;
+    kw.remove_prefix(1);
+  }
+  if (kw != "OFF") {
+    if (tok.size() >= 3 && tok.substr(tok.size() - 3) == "OFF")
+      ctx.fail_line(lines.line(), "unsupported OFF variant " + quote(tok) +
+                                      " (OFF, COFF, NOFF and CNOFF are read)");
+    ctx.fail_line(lines.line(), "not an OFF file (expected 'OFF', found " + quote(tok) + ")");
+  }
+  std::string_view after_kw = rest;
+  if (next_token(after_kw, tok) && tok == "BINARY")
+    ctx.fail_line(lines.line(), "binary OFF is not supported");
+  out.format = "off";
+
+  // Counts: "nv nf [ne]", on the header line or the next content line.
+  if (only_blanks(rest)) {
+    if (!lines.next_content(rest)) ctx.fail_line(lines.line(), "file ends before the OFF counts");
+  }
+  const long counts_line = lines.line();
+  std::string_view ct[4];
+  const std::size_t nct = split_tokens(rest, ct, 3);
+  if (nct < 2 || nct > 3)
+    ctx.fail_line(counts_line, "expected the counts 'vertices faces [edges]'");
+  long long nv = 0, nf = 0, ne = 0;
+  if (!parse_int(ct[0], nv) || nv < 0)
+    ctx.fail_line(counts_line, "bad vertex count " + quote(ct[0]));
+  if (!parse_int(ct[1], nf) || nf < 0)
+    ctx.fail_line(counts_line, "bad face count " + quote(ct[1]));
+  if (nct == 3 && (!parse_int(ct[2], ne) || ne < 0))
+    ctx.fail_line(counts_line, "bad edge count " + quote(ct[2]));
+
+  // Every vertex needs at least 3 numbers, every face at least 4, each number 2 bytes
+  // (a digit and a separator): refuse counts the rest of the file cannot hold.
+  const long double need = 6.0L * static_cast<long double>(nv) + 8.0L * static_cast<long double>(nf);
+  if (need > static_cast<long double>(lines.remaining()) + 1.0L)
+    ctx.fail_line(counts_line, "declares " + counted(nv, "vertex", "vertices") + " and " +
+                                   counted(nf, "face", "faces") + ", more than the remaining " +
+                                   std::to_string(lines.remaining()) + " bytes can hold");
+  if (nv > INT_MAX) ctx.fail_line(counts_line, "too many vertices (" + std::to_string(nv) + ")");
+  if (nf > INT_MAX) ctx.fail_line(counts_line, "too many faces (" + std::to_string(nf) + ")");
+  if (nv == 0) ctx.fail("no vertices");
+  ctx.require_memory(counts_line,
+                     static_cast<long double>(nv) * (kBytesPerVertex + (normals ? kBytesPerNormal : 0)) +
+                         static_cast<long double>(nf) * kBytesPerTriangle,
+                     "declared " + counted(nv, "vertex", "vertices") + " and " + counted(nf, "face", "faces"));
+
+  Surface& s = out.surface;
+  s.positions.reserve(static_cast<std::size_t>(nv));
+  if (normals) s.normals.reserve(static_cast<std::size_t>(nv));
+  s.faces.reserve(static_cast<std::size_t>(nf));
+  s.face_source.reserve(static_cast<std::size_t>(nf));
+
+  // Vertices.
+  const std::size_t want = 3 + (normals ? 3 : 0);
+  const std::string expected = colours ? std::to_string(want + 3) + " or " + std::to_string(want + 4)
+                                       : std::to_string(want);
+  std::string_view vt[12];
+  for (long long i = 0; i < nv; ++i) {
+    if (!lines.next_content(line))
+      ctx.fail_line(lines.line(), "file ends after " + std::to_string(i) + " of " +
+                                      counted(nv, "vertex", "vertices"));
+    const std::size_t n = split_tokens(line, vt, 11);
+    const bool count_ok = colours ? (n == want + 3 || n == want + 4) : n == want;
+    if (!count_ok)
+      ctx.fail_line(lines.line(), "expected " + expected + " numbers for vertex " +
+                                      std::to_string(i) + ", found " +
+                                      (n > 11 ? std::string("more") : std::to_string(n)));
+    double v[11];
+    for (std::size_t k = 0; k < n; ++k)
+      if (!parse_double(vt[k], v[k]))
+        ctx.fail_line(lines.line(), "expected a number, found " + quote(vt[k]));
+    for (std::size_t k = 0; k < 3; ++k)
+      if (!std::isfinite(v[k]))
+        ctx.fail_line(lines.line(), "non-finite coordinate " + quote(vt[k]));
+    s.positions.emplace_back(v[0], v[1], v[2]);
+    if (normals) {
+      for (std::size_t k = 3; k < 6; ++k)
+        if (!std::isfinite(v[k])) ctx.fail_line(lines.line(), "non-finite normal " + quote(vt[k]));
+      s.normals.emplace_back(v[3], v[4], v[5]);
+    }
+  }
+
+  // Faces.
+  std::vector<int> corners;
+  for (long long f = 0; f < nf; ++f) {
+    if (!lines.next_content(line))
+      ctx.fail_line(lines.line(), "file ends after " + std::to_string(f) + " of " +
+                                      counted(nf, "face", "faces"));
+    rest = line;
+    next_token(rest, tok);
+    long long n = 0;
+    if (!parse_int(tok, n))
+      ctx.fail_line(lines.line(), "expected the number of vertices of face " + std::to_string(f) +
+                                      ", found " + quote(tok));
+    if (n < 3)
+      ctx.fail_line(lines.line(), "face with " + counted(n, "vertex", "vertices") + " (at least 3 needed)");
+    corners.clear();
+    for (long long k = 0; k < n; ++k) {
+      if (!next_token(rest, tok))
+        ctx.fail_line(lines.line(), "face declares " + counted(n, "vertex", "vertices") +
+                                        " but lists " + std::to_string(k));
+      long long idx = 0;
+      if (!parse_int(tok, idx))
+        ctx.fail_line(lines.line(), "expected a vertex index, found " + quote(tok));
+      if (idx < 0) ctx.fail_line(lines.line(), "negative vertex index " + std::to_string(idx));
+      if (idx >= nv)
+        ctx.fail_line(lines.line(), "vertex index " + std::to_string(idx) + " out of range (" +
+                                        counted(nv, "vertex", "vertices") + ")");
+      corners.push_back(static_cast<int>(idx));
+    }
+    // Optional colour: at most 4 numbers.
+    int extra = 0;
+    while (next_token(rest, tok)) {
+      double c = 0;
+      if (!parse_double(tok, c))
+        ctx.fail_line(lines.line(), "unexpected " + quote(tok) + " after the face's indices");
+      if (++extra > 4)
+        ctx.fail_line(lines.line(), "more than 4 colour components after the face's indices");
+    }
+    if (s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
+      ctx.fail_line(lines.line(), "too many triangles");
+    add_polygon(s, corners.data(), corners.size(), static_cast<int>(f));
+    ++out.polygons;
+    if (n > 3) ++out.triangulated_polygons;
+  }
+  if (lines.next_content(line))
+    ctx.fail_line(lines.line(), "unexpected data after the last of " + counted(nf, "face", "faces"));
+  s.input_face_count = out.polygons;
+}
+
+}  // namespace curv::io_detail

@@ -142,30 +142,22 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 // selected set independent of the tree's traversal order.
 class TieAwareKnnSet {
  public:
-  TieAwareKnnSet(size_t capacity, std::uint32_t exclude, std::vector<std::uint32_t>& idx,
-                 std::vector<double>& d2)
-      : capacity_(capacity), exclude_(exclude), idx_(idx), d2_(d2) {
-    idx_.clear();
-    d2_.clear();
-  }
-  size_t size() const { return idx_.size(); }
-  bool full() const { return idx_.size() == capacity_; }
-  double worstDist() const {
-    if (!full()) return kInf;
-    return std::nextafter(d2_.back(), kInf);
-  }
+  TieAwareKnnSet(size_t capacity, std::uint32_t exclude, std::uint32_t* idx, double* d2)
+      : capacity_(capacity), exclude_(exclude), idx_(idx), d2_(d2) {}
+  size_t size() const { return count_; }
+  bool full() const { return count_ == capacity_; }
+  double worstDist() const { return worst_; }
   bool addPoint(double dist, std::uint32_t index) {
     if (index == exclude_) return true;
+    size_t i = count_;
     if (full()) {
-      const double wd = d2_.back();
-      if (dist > wd || (dist == wd && index > idx_.back())) return true;
-      idx_.pop_back();
-      d2_.pop_back();
+      const double wd = d2_[count_ - 1];
+      if (dist > wd || (dist == wd && index > idx_[count_ - 1])) return true;
+      --i;  // the current worst drops out
+    } else {
+      ++count_;
     }
     // Insertion by (dist, index) from the back.
-    size_t i = idx_.size();
-    idx_.push_back(index);
-    d2_.push_back(dist);
     while (i > 0 && (d2_[i - 1] > dist || (d2_[i - 1] == dist && idx_[i - 1] > index))) {
       idx_[i] = idx_[i - 1];
       d2_[i] = d2_[i - 1];
@@ -173,14 +165,17 @@ class TieAwareKnnSet {
     }
     idx_[i] = index;
     d2_[i] = dist;
+    if (full()) worst_ = std::nextafter(d2_[count_ - 1], kInf);
     return true;
   }
 
  private:
   size_t capacity_;
+  size_t count_ = 0;
   std::uint32_t exclude_;
-  std::vector<std::uint32_t>& idx_;
-  std::vector<double>& d2_;
+  std::uint32_t* idx_;
+  double* d2_;
+  double worst_ = kInf;
 };
 
 // Every point with squared distance <= r2 (inclusive, unlike nanoflann's RadiusResultSet).
@@ -218,13 +213,18 @@ struct PointIndex::Impl {
   void knn(const double* q, int k, std::uint32_t exclude, std::vector<Neighbor>& out) const {
     out.clear();
     if (k <= 0 || points.empty()) return;
+    k = static_cast<int>(std::min<size_t>(static_cast<size_t>(k), points.size()));
     // Thread-local scratch: queries run concurrently from OpenMP loops.
     thread_local std::vector<std::uint32_t> idx;
     thread_local std::vector<double> d2;
-    TieAwareKnnSet set(static_cast<size_t>(k), exclude, idx, d2);
+    if (idx.size() < static_cast<size_t>(k)) {
+      idx.resize(static_cast<size_t>(k));
+      d2.resize(static_cast<size_t>(k));
+    }
+    TieAwareKnnSet set(static_cast<size_t>(k), exclude, idx.data(), d2.data());
     tree.findNeighbors(set, q, nanoflann::SearchParams());
-    out.reserve(idx.size());
-    for (size_t i = 0; i < idx.size(); ++i)
+    out.reserve(set.size());
+    for (size_t i = 0; i < set.size(); ++i)
       out.push_back({static_cast<int>(idx[i]), std::sqrt(d2[i])});
   }
 };

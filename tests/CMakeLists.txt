@@ -1,6 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+set(CURV_TEST_EXTRA_LIBS_io curv_openmesh)  # io: OpenMesh as an oracle for the readers
+
 # Shared helpers for all test executables (paths to data and to the curv binary).
 add_library(curv_test_support STATIC support/test_support.cpp)
 target_include_directories(curv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -525,3 +525,55 @@ TEST(ReadPerformance, MillionVertexAsciiOffLoadsQuickly) {
   constexpr double kBudgetSeconds = 5.0;  // shared 2-core machine; measured well below
   EXPECT_LT(seconds, kBudgetSeconds);
 }
+
+TEST(ReadFiles, CommittedValidFilesLoadWithTheirKnownContent) {
+  struct Expect {
+    const char* name;
+    const char* format;
+    int vertices, polygons, triangles, unreferenced;
+    bool normals;
+  };
+  // polygons < 0: a point cloud.
+  const Expect table[] = {
+      {"off_with_comments.off", "off", 5, 5, 6, 0, false},
+      {"tetra.off", "off", 4, 4, 4, 0, false},
+      {"cube_quads.obj", "obj", 8, 6, 12, 0, false},
+      {"tetra_extra_props.ply", "ply-ascii", 5, 4, 4, 1, false},
+      {"scan_range_grid.ply", "ply-ascii", 4, -1, 0, 0, false},
+      {"tetra_binary_le.ply", "ply-binary-le", 4, 4, 4, 0, false},
+      {"cube_quads_binary_be.ply", "ply-binary-be", 8, 6, 12, 0, false},
+      {"cube_quads_binary_be_extra_props.ply", "ply-binary-be", 8, 6, 12, 0, false},
+      {"cube_binary.stl", "stl-binary", 8, 12, 12, 0, false},
+      {"kitten_normals.xyz", "xyz", 3, -1, 0, 0, true},
+  };
+  const auto dir = curv::test::test_data_dir() / "valid";
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    const std::string name = entry.path().filename().string();
+    const Expect* e = nullptr;
+    for (const auto& t : table)
+      if (name == t.name) e = &t;
+    ASSERT_NE(e, nullptr) << name << " has no expectation here";
+    SCOPED_TRACE(name);
+    ReadReport r;
+    const Surface s = curv::read_surface(entry.path().string(), {}, &r);
+    EXPECT_EQ(r.format, e->format);
+    EXPECT_EQ(s.num_vertices(), e->vertices);
+    EXPECT_EQ(s.is_mesh(), e->polygons >= 0);
+    if (e->polygons >= 0) {
+      EXPECT_EQ(s.input_face_count, e->polygons);
+      EXPECT_EQ(s.num_faces(), e->triangles);
+      EXPECT_EQ(r.boundary_edges, 0);
+    }
+    EXPECT_EQ(r.unreferenced_vertices, e->unreferenced);
+    EXPECT_EQ(r.normals_read, e->normals);
+  }
+  EXPECT_EQ(files, std::size(table));
+  // The big-endian cube: positions (0.5, 1.25, 2) x the unit cube's, range_grid skipped.
+  const Surface be = curv::read_surface((dir / "cube_quads_binary_be.ply").string());
+  const Surface obj = curv::read_surface((dir / "cube_quads.obj").string());
+  EXPECT_EQ(be.positions, obj.positions);
+  EXPECT_EQ(be.faces, obj.faces);
+  EXPECT_EQ(be.positions[6], Vec3(0.5, 1.25, 2.0));
+}

@@ -6,6 +6,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace curv::io_detail {
@@ -14,11 +15,25 @@ namespace {
 
 struct Counts {
   std::size_t v = 0, vn = 0, f = 0;
+  long binary_line = 0;    // first line holding a control byte (not text), or 0
+  unsigned binary_byte = 0;
 };
 
-// Counts the lines starting with "v ", "vn " and "f " (for reservation and the memory budget).
+// Counts the lines starting with "v ", "vn " and "f " (for reservation and the memory budget)
+// and finds the first control byte: OBJ ignores unknown statements, so binary data would
+// otherwise pass as an empty file.
 Counts prescan(std::string_view data) {
   Counts c;
+  long line = 1;
+  for (char ch : data) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (u == '\n') ++line;
+    else if ((u < 0x20 && u != '\t' && u != '\r' && u != '\v' && u != '\f') || u == 0x7f) {
+      c.binary_line = line;
+      c.binary_byte = u;
+      return c;
+    }
+  }
   std::size_t pos = 0;
   while (pos < data.size()) {
     std::size_t i = pos;
@@ -58,6 +73,11 @@ int resolve(const Context& ctx, long line, std::string_view token, std::size_t d
 void parse_obj(const Context& ctx, Parsed& out) {
   out.format = "obj";
   const Counts pre = prescan(ctx.data);
+  if (pre.binary_line > 0) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02x", pre.binary_byte);
+    ctx.fail_line(pre.binary_line, std::string("not a text file (control byte ") + hex + ")");
+  }
   if (pre.v > static_cast<std::size_t>(INT_MAX)) ctx.fail("too many vertices");
   ctx.require_memory(0,
                      static_cast<long double>(pre.v) * kBytesPerVertex +

@@ -2,6 +2,7 @@
 // blank lines, one vertex per line, one face per line with optional colour components.
 #include "curv/io/detail_read.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <string>
@@ -54,26 +55,24 @@ void parse_off(const Context& ctx, Parsed& out) {
   if (nct == 3 && (!parse_int(ct[2], ne) || ne < 0))
     ctx.fail_line(counts_line, "bad edge count " + quote(ct[2]));
 
-  // Every vertex needs at least 3 numbers, every face at least 4, each number 2 bytes
-  // (a digit and a separator): refuse counts the rest of the file cannot hold.
-  const long double need = 6.0L * static_cast<long double>(nv) + 8.0L * static_cast<long double>(nf);
-  if (need > static_cast<long double>(lines.remaining()) + 1.0L)
-    ctx.fail_line(counts_line, "declares " + counted(nv, "vertex", "vertices") + " and " +
-                                   counted(nf, "face", "faces") + ", more than the remaining " +
-                                   std::to_string(lines.remaining()) + " bytes can hold");
   if (nv > INT_MAX) ctx.fail_line(counts_line, "too many vertices (" + std::to_string(nv) + ")");
   if (nf > INT_MAX) ctx.fail_line(counts_line, "too many faces (" + std::to_string(nf) + ")");
   if (nv == 0) ctx.fail("no vertices");
+  // The counts are only trusted as far as the rest of the file can hold them (a vertex needs at
+  // least 6 bytes, "0 0 0\n", a face 8): reservations and the memory budget use the smaller
+  // number, and a file that is too short then fails where it ends, with its line.
+  const long long room = static_cast<long long>(lines.remaining()) + 1;
+  const long long cap_v = std::min(nv, room / 6), cap_f = std::min(nf, room / 8);
   ctx.require_memory(counts_line,
-                     static_cast<long double>(nv) * (kBytesPerVertex + (normals ? kBytesPerNormal : 0)) +
-                         static_cast<long double>(nf) * kBytesPerTriangle,
+                     static_cast<long double>(cap_v) * (kBytesPerVertex + (normals ? kBytesPerNormal : 0)) +
+                         static_cast<long double>(cap_f) * kBytesPerTriangle,
                      "declared " + counted(nv, "vertex", "vertices") + " and " + counted(nf, "face", "faces"));
 
   Surface& s = out.surface;
-  s.positions.reserve(static_cast<std::size_t>(nv));
-  if (normals) s.normals.reserve(static_cast<std::size_t>(nv));
-  s.faces.reserve(static_cast<std::size_t>(nf));
-  s.face_source.reserve(static_cast<std::size_t>(nf));
+  s.positions.reserve(static_cast<std::size_t>(cap_v));
+  if (normals) s.normals.reserve(static_cast<std::size_t>(cap_v));
+  s.faces.reserve(static_cast<std::size_t>(cap_f));
+  s.face_source.reserve(static_cast<std::size_t>(cap_f));
 
   // Vertices.
   const std::size_t want = 3 + (normals ? 3 : 0);

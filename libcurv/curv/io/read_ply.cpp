@@ -3,6 +3,7 @@
 // list gives the polygons; every other property and element is skipped, lists included.
 #include "curv/io/detail_read.h"
 
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -50,6 +51,7 @@ struct Property {
 struct Element {
   std::string name;
   std::uint64_t count = 0;
+  std::uint64_t cap = 0;          // count as far as the file can hold it (see parse_header)
   long line = 0;                  // header line declaring it
   std::vector<Property> props;
 };
@@ -241,23 +243,29 @@ Header parse_header(const Context& ctx) {
     if (idx < 0 && fe.count > 0) ctx.fail_line(fe.line, "face element has no 'vertex_indices' list");
   }
 
-  // Declared counts against the bytes that follow the header: every entry needs at least its
-  // scalars and list counts (binary: their sizes; ascii: 2 bytes per number).
-  const long double available = static_cast<long double>(d.size() - h.data_start);
+  // Declared counts against the bytes that follow the header. Binary: every entry needs at least
+  // its scalars and list counts, exactly; a file too short for them is refused here. Ascii: an
+  // entry needs at least 2 bytes per value; the counts are trusted only that far (`cap`, for
+  // reservations and the memory budget), and a file too short then fails where it ends.
+  const std::size_t available = d.size() - h.data_start;
   long double need = 0;
-  for (const Element& e : h.elements) {
+  for (Element& e : h.elements) {
     if (e.props.empty() && e.count > 0)
       ctx.fail_line(e.line, "element '" + e.name + "' has entries but no properties");
     std::size_t per = 0;
     for (const Property& p : e.props)
       per += h.encoding == Encoding::ascii ? 2 : (p.list ? type_size(p.count_type) : type_size(p.type));
+    if (h.encoding == Encoding::ascii) {
+      e.cap = std::min<std::uint64_t>(e.count, (available + 1) / std::max<std::size_t>(per, 1));
+      continue;
+    }
+    e.cap = e.count;
     need += static_cast<long double>(e.count) * static_cast<long double>(per);
-    const long double slack = h.encoding == Encoding::ascii ? 1 : 0;
-    if (need > available + slack)
+    if (need > static_cast<long double>(available))
       ctx.fail_line(e.line, "element '" + e.name + "' declares " + std::to_string(e.count) +
                                 " entries: the elements need at least " +
                                 std::to_string(static_cast<unsigned long long>(need)) +
-                                " bytes but only " + std::to_string(d.size() - h.data_start) +
+                                " bytes but only " + std::to_string(available) +
                                 " follow the header (truncated file or wrong count)");
   }
   if (ve.count > static_cast<std::uint64_t>(INT_MAX))
@@ -449,20 +457,22 @@ void parse_ply(const Context& ctx, Parsed& out) {
   out.format = h.encoding == Encoding::ascii  ? "ply-ascii"
                : h.encoding == Encoding::little ? "ply-binary-le"
                                                 : "ply-binary-be";
-  const long long nv = static_cast<long long>(h.elements[h.vertex].count);
-  const long long nf = h.face >= 0 ? static_cast<long long>(h.elements[h.face].count) : 0;
-  if (nv == 0) ctx.fail("no vertices");
-  ctx.require_memory(h.elements[h.vertex].line,
-                     static_cast<long double>(nv) * (kBytesPerVertex + (h.normals ? kBytesPerNormal : 0)) +
-                         static_cast<long double>(nf) * kBytesPerTriangle,
-                     "declared " + counted(nv, "vertex", "vertices") + " and " +
-                         counted(nf, "face", "faces"));
+  const Element& ve = h.elements[h.vertex];
+  if (ve.count == 0) ctx.fail("no vertices");
+  const bool has_faces = h.face >= 0 && h.elements[h.face].count > 0;
+  const long long cap_v = static_cast<long long>(ve.cap);
+  const long long cap_f = h.face >= 0 ? static_cast<long long>(h.elements[h.face].cap) : 0;
+  ctx.require_memory(ve.line,
+                     static_cast<long double>(cap_v) * (kBytesPerVertex + (h.normals ? kBytesPerNormal : 0)) +
+                         static_cast<long double>(cap_f) * kBytesPerTriangle,
+                     "declared " + counted(static_cast<long long>(ve.count), "vertex", "vertices") +
+                         " and " + counted(h.face >= 0 ? static_cast<long long>(h.elements[h.face].count) : 0, "face", "faces"));
   Surface& s = out.surface;
-  s.kind = nf > 0 ? SurfaceKind::mesh : SurfaceKind::point_cloud;
-  s.positions.reserve(static_cast<std::size_t>(nv));
-  if (h.normals) s.normals.reserve(static_cast<std::size_t>(nv));
-  s.faces.reserve(static_cast<std::size_t>(nf));
-  s.face_source.reserve(static_cast<std::size_t>(nf));
+  s.kind = has_faces ? SurfaceKind::mesh : SurfaceKind::point_cloud;
+  s.positions.reserve(static_cast<std::size_t>(cap_v));
+  if (h.normals) s.normals.reserve(static_cast<std::size_t>(cap_v));
+  s.faces.reserve(static_cast<std::size_t>(cap_f));
+  s.face_source.reserve(static_cast<std::size_t>(cap_f));
   if (h.encoding == Encoding::ascii) read_ascii(ctx, h, out);
   else read_binary(ctx, h, out);
   s.input_face_count = out.polygons;

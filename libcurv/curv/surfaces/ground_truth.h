@@ -12,23 +12,57 @@
 
 namespace curv {
 
+//! The surfaces. "Outward" for the open ones: the cylinders' normals point away from the axis,
+//! the graphs' (monkey saddle, bump) to +z, the helicoid's along X_u x X_v =
+//! (c sin v, -c cos v, u). Exact values come from the surface's fundamental forms (implicit for
+//! sphere and ellipsoid); the derivative tensor from 5-point central differences of k1 and k2
+//! along d1 and d2 (step 2e-4, error ~1e-10).
 enum class AnalyticSurface : std::uint8_t {
   sphere,         //!< radius 1
-  ellipsoid,      //!< semi-axes (1.5, 1.0, 0.75)
-  torus,          //!< R = 4, r = 1; outer equator (k1, k2) = (1.0, 0.2)
-  cylinder,       //!< radius 1, height 4, open
-  helicoid,       //!< (u cos v, u sin v, c v), u in [-1, 1], v in [-pi, pi], c = 0.5 ... see .cpp
-  monkey_saddle,  //!< z = x^3 - 3 x y^2 on the unit disc
-  cylinder_cone,  //!< cylinder of radius 1 joined to a cone: a crease circle (paper Fig. 7)
-  gaussian_bump,  //!< z = exp(-rho^2 / (2 s^2)), s = 0.25, on the square [-1, 1]^2
+  ellipsoid,      //!< semi-axes (1.5, 1.0, 0.75) along x, y, z; 4 umbilics in the xz plane
+  torus,          //!< ((R + r cos t) cos p, (R + r cos t) sin p, r sin t), R = 4, r = 1; outer
+                  //!< equator (k1, k2) = (1.0, 0.2), d1 along the tube; inner equator k2 = -1/3
+  cylinder,       //!< radius 1, axis z, z in [-2, 2], open (both rings are boundary)
+  helicoid,       //!< (u cos v, u sin v, c v), u in [-1, 1], v in [-pi, pi], c = 0.5:
+                  //!< k1 = -k2 = c / (u^2 + c^2), from 2 on the axis to 0.4 at the rim
+  monkey_saddle,  //!< z = x^3 - 3 x y^2 on the unit disc; the origin is a flat umbilic
+  cylinder_cone,  //!< cylinder of radius 1, z in [-2, 0], joined at the crease circle z = 0 to a
+                  //!< 45-degree cone (apex would be at z = 1) cut open at radius 0.2 (z = 0.8)
+                  //!< (paper Fig. 7); crease vertices take the cylinder's values
+  gaussian_bump,  //!< z = exp(-rho^2 / (2 s^2)), s = 0.25, on the square [-1, 1]^2 (k = 16 on top)
 };
 
+//! Tessellations. Regular and mixed ones ignore the seed.
+//! - regular: torus, cylinder, helicoid, bump: a parameter grid, each cell split along the same
+//!   diagonal (the torus periodic in both directions: the vertices t = 0 and t = pi lie on the
+//!   equators); sphere and ellipsoid: single pole vertices and latitude rings equally spaced in
+//!   polar angle, with vertex counts proportional to the circumference (no polar slivers; the
+//!   ellipsoid is the sphere's lattice scaled by the axes); monkey saddle: a centre vertex and
+//!   rings equally spaced in radius, ~6 i vertices on ring i; cylinder-cone: rings equally spaced
+//!   along the profile (one on the crease), counts proportional to the radius.
+//! - irregular: points uniformly random by surface area; sphere and ellipsoid: their convex hull;
+//!   the others: a Delaunay triangulation (qhull) in a conformal or near-conformal chart (torus
+//!   (p, w(t)) doubly periodic, cylinder (theta, z) and cone (theta, w(s)) periodic, helicoid
+//!   (asinh(u / c), v), graphs (x, y)); boundaries and the crease carry evenly spaced points and
+//!   random points keep 0.3 spacings away from them; cylinder and cone are triangulated apart.
+//! - mixed: monkey saddle (paper Fig. 4b): rings graded in radius, the inner ones (rho <= 0.6)
+//!   with one fixed count, aligned (polar slivers, aspect ~ count / 2 pi at the centre), the outer
+//!   ones with 1.5 x as many, unevenly spaced vertices; sphere and ellipsoid: the UV grid (fixed
+//!   longitude count ~ 2 x the latitude count, polar slivers). Other surfaces: UsageError.
 enum class Tessellation : std::uint8_t {
-  regular,    //!< parameter grid, split into triangles
+  regular,    //!< parameter grid / rings of evenly spaced vertices
   irregular,  //!< random parameter points, Delaunay in the parameter domain (periodic where the
               //!< surface is), by qhull
   mixed,      //!< polar grid with bad-aspect and polar-distorted triangles (the saddle of Fig. 4b)
 };
+
+//! Vertices closer than this many mean edge lengths (of the noise-free mesh) to an open boundary
+//! are not `interior` (the distance is a lower bound of the distance along the surface: exact on
+//! the cylinders and the helicoid's helices, the planar distance on the graphs).
+inline constexpr double kBoundaryMarginEdges = 3.0;
+//! Vertices closer than this many mean edge lengths to the crease of cylinder-cone are neither
+//! `interior` nor have a derivative tensor.
+inline constexpr double kCreaseMarginEdges = 2.0;
 
 //! Parse/print names: "sphere", "ellipsoid", "torus", "cylinder", "helicoid", "monkey-saddle",
 //! "cylinder-cone", "gaussian-bump"; "regular", "irregular", "mixed".
@@ -44,7 +78,11 @@ struct TruthVertex {
   double k1 = 0, k2 = 0;
   Vec3 normal = Vec3::Zero(), d1 = Vec3::Zero(), d2 = Vec3::Zero();
   std::array<double, 4> dcurv{0, 0, 0, 0};  //!< (a, b, c, d); valid when has_dcurv
-  bool has_dcurv = false;                   //!< false on creases and umbilics (sphere)
+  //! False near the crease of cylinder-cone and within 0.05 of an isolated umbilic (the
+  //! ellipsoid's four, the monkey saddle's origin), where k1 and k2 are not differentiable. On the
+  //! sphere it is true with C = 0: the second fundamental form is parallel, so C vanishes in any
+  //! frame even though d1, d2 are arbitrary there.
+  bool has_dcurv = false;
   bool interior = true;  //!< away from open boundaries (and from the crease of cylinder-cone)
 };
 
@@ -62,12 +100,18 @@ struct GeneratedSurface {
 };
 
 //! Tessellates an analytic surface. Deterministic for the same options (any platform with IEEE
-//! doubles: the random generator and its distributions are the project's own).
-//! \throw UsageError for combinations that do not exist (e.g. vertices < 16).
+//! doubles: the random generator and its distributions are the project's own). The vertex count
+//! is within a few percent of `vertices` (exact for irregular). Applies add_noise(mesh, noise,
+//! seed) when noise > 0. `mesh.normals` stays empty.
+//! \throw UsageError for combinations that do not exist (vertices < 16, negative or non-finite
+//! noise, mixed on a surface without it), or when the count is too small for a valid mesh of the
+//! surface's topology (checked: oriented 2-manifold, no degenerate triangle, Euler characteristic).
 GeneratedSurface generate_surface(const GenerateOptions& options);
 
 //! Moves every vertex by `noise x median edge length` along a uniform random unit direction
-//! (the project's noise model). Deterministic for the seed.
+//! (the project's noise model; the median is taken before any vertex moves). Deterministic for
+//! the seed (a random stream of its own: the same seed as the tessellation is fine).
+//! \throw UsageError if `mesh` has no faces or noise is negative or non-finite.
 void add_noise(Surface& mesh, double noise, std::uint64_t seed);
 
 }  // namespace curv

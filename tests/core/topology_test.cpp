@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace curv {
@@ -113,5 +114,40 @@ TEST(Areas, CornersSumToFaceAreaAndSplitAsMeyer) {
   EXPECT_NEAR(total, 1.5 + std::sqrt(3.0) / 2.0, 1e-12);
 }
 
+}  // namespace
+}  // namespace curv
+
+namespace curv {
+namespace {
+TEST(Topology, NeighboursSortedAndEdgesConsistentOnAGrid) {
+  // A 30 x 30 grid of quads split into triangles, faces listed in a scrambled order.
+  const int n = 30;
+  Surface s;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) s.positions.emplace_back(i, j, 0);
+  std::vector<Face> faces;
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      faces.push_back({a, b, d});
+      faces.push_back({a, d, c});
+    }
+  for (size_t k = 0; k < faces.size(); ++k) s.faces.push_back(faces[(k * 7919) % faces.size()]);
+  set_identity_face_source(s);
+  const MeshTopology t(s);
+  EXPECT_EQ(t.num_edges(), 2 * n * (n - 1) + (n - 1) * (n - 1));
+  EXPECT_EQ(t.num_boundary_edges(), 4 * (n - 1));
+  for (int v = 0; v < t.num_vertices(); ++v) {
+    const auto nb = t.vertex_neighbors(v);
+    EXPECT_TRUE(std::is_sorted(nb.begin(), nb.end())) << v;
+    for (size_t k = 0; k < nb.size(); ++k) {
+      const Edge& e = t.edges()[t.vertex_edges(v)[k]];
+      EXPECT_EQ(std::min(v, nb[k]), e.v0);
+      EXPECT_EQ(std::max(v, nb[k]), e.v1);
+      EXPECT_EQ(t.find_edge(v, nb[k]), t.vertex_edges(v)[k]);
+    }
+  }
+  for (const auto& e : t.edges()) EXPECT_LT(e.f0, e.f1 < 0 ? s.num_faces() : e.f1);
+}
 }  // namespace
 }  // namespace curv

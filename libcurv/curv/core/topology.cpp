@@ -52,43 +52,55 @@ MeshTopology::MeshTopology(const Surface& mesh) {
     vf_offset_ = std::move(compact_offset);
   }
 
-  // Unique edges: sort the half-edge keys.
+  // Unique edges: bucket the half-edges by their smaller vertex (counting sort), then sort each
+  // small bucket by (other vertex, face). Edges come out ordered by (v0, v1).
   struct HalfEdge {
-    int a, b, face, corner;
+    int b, face, corner;
   };
-  std::vector<HalfEdge> half;
-  half.reserve(static_cast<size_t>(nf) * 3);
+  std::vector<int> he_offset(nv + 1, 0);
   for (int fi = 0; fi < nf; ++fi) {
     const auto& f = mesh.faces[fi];
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) ++degenerate_faces_;
     for (int i = 0; i < 3; ++i) {
-      int a = f[(i + 1) % 3], b = f[(i + 2) % 3];  // edge opposite corner i
-      if (a == b) continue;
-      if (a > b) std::swap(a, b);
-      half.push_back({a, b, fi, i});
+      const int a = f[(i + 1) % 3], b = f[(i + 2) % 3];  // edge opposite corner i
+      if (a != b) ++he_offset[std::min(a, b) + 1];
     }
   }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-  });
-  fe_.assign(nf, {-1, -1, -1});
-  for (size_t i = 0; i < half.size();) {
-    size_t j = i;
-    Edge e;
-    e.v0 = half[i].a;
-    e.v1 = half[i].b;
-    while (j < half.size() && half[j].a == e.v0 && half[j].b == e.v1) {
-      if (e.face_count == 0) e.f0 = half[j].face;
-      else if (e.face_count == 1) e.f1 = half[j].face;
-      ++e.face_count;
-      fe_[half[j].face][half[j].corner] = static_cast<int>(edges_.size());
-      ++j;
+  std::partial_sum(he_offset.begin(), he_offset.end(), he_offset.begin());
+  std::vector<HalfEdge> half(he_offset.back());
+  {
+    std::vector<int> fill(he_offset.begin(), he_offset.end() - 1);
+    for (int fi = 0; fi < nf; ++fi) {
+      const auto& f = mesh.faces[fi];
+      for (int i = 0; i < 3; ++i) {
+        const int a = f[(i + 1) % 3], b = f[(i + 2) % 3];
+        if (a != b) half[fill[std::min(a, b)]++] = {std::max(a, b), fi, i};
+      }
     }
-    edges_.push_back(e);
-    i = j;
+  }
+  fe_.assign(nf, {-1, -1, -1});
+  edges_.reserve(half.size() / 2 + 1);
+  for (int a = 0; a < nv; ++a) {
+    const auto first = half.begin() + he_offset[a], last = half.begin() + he_offset[a + 1];
+    std::sort(first, last, [](const HalfEdge& x, const HalfEdge& y) {
+      return x.b != y.b ? x.b < y.b : x.face < y.face;
+    });
+    for (auto it = first; it != last;) {
+      Edge e;
+      e.v0 = a;
+      e.v1 = it->b;
+      for (; it != last && it->b == e.v1; ++it) {
+        if (e.face_count == 0) e.f0 = it->face;
+        else if (e.face_count == 1) e.f1 = it->face;
+        ++e.face_count;
+        fe_[it->face][it->corner] = static_cast<int>(edges_.size());
+      }
+      edges_.push_back(e);
+    }
   }
 
-  // vertex -> neighbours and edges (CSR, neighbours sorted because edges are sorted by (a, b)).
+  // vertex -> neighbours and edges (CSR). Filling in edge order (sorted by (v0, v1)) lists for
+  // each v first its smaller neighbours ascending, then its larger ones ascending: sorted.
   vv_offset_.assign(nv + 1, 0);
   for (const auto& e : edges_) {
     ++vv_offset_[e.v0 + 1];
@@ -105,18 +117,6 @@ MeshTopology::MeshTopology(const Surface& mesh) {
       ve_[fill[e.v0]++] = ei;
       vv_[fill[e.v1]] = e.v0;
       ve_[fill[e.v1]++] = ei;
-    }
-    for (int v = 0; v < nv; ++v) {
-      // Sort (neighbour, edge) pairs by neighbour.
-      const int lo = vv_offset_[v], hi = vv_offset_[v + 1];
-      std::vector<std::pair<int, int>> tmp;
-      tmp.reserve(hi - lo);
-      for (int k = lo; k < hi; ++k) tmp.emplace_back(vv_[k], ve_[k]);
-      std::sort(tmp.begin(), tmp.end());
-      for (int k = lo; k < hi; ++k) {
-        vv_[k] = tmp[k - lo].first;
-        ve_[k] = tmp[k - lo].second;
-      }
     }
   }
 

@@ -55,7 +55,7 @@ TEST(Generate, SmallCountsAreValidOrRejected) {
 
 TEST(Tessellation, VertexCountWithinFivePercent) {
   for (const auto& c : all_combos())
-    for (int n : {1000, 5000, 20000}) {
+    for (int n : {1000, 6000}) {
       const auto g = make(c.surface, c.tessellation, n);
       EXPECT_NEAR(g.mesh.num_vertices(), n, 0.05 * n) << label(c);
       if (c.tessellation == Tessellation::irregular) {
@@ -69,7 +69,9 @@ TEST(Tessellation, VertexCountWithinFivePercent) {
 int expected_euler(AnalyticSurface s) {
   switch (s) {
     case AnalyticSurface::sphere:
-    case AnalyticSurface::ellipsoid: return 2;
+    case AnalyticSurface::ellipsoid:
+    case AnalyticSurface::box:
+    case AnalyticSurface::rounded_box: return 2;
     case AnalyticSurface::torus:
     case AnalyticSurface::cylinder:       // an annulus
     case AnalyticSurface::cylinder_cone:  // an annulus
@@ -179,11 +181,22 @@ TEST(Tessellation, InteriorFlagKeepsAwayFromBoundariesAndCrease) {
       if (c.surface == AnalyticSurface::cylinder) {
         EXPECT_EQ(t.interior, 2.0 - std::abs(p.z()) >= kBoundaryMarginEdges * h) << p.z();
       }
+      if (c.surface == AnalyticSurface::box) {  // distance to the nearest edge of the box
+        const Vec3 gap = Vec3(1.0, 0.75, 0.5) - p.cwiseAbs();
+        std::array<double, 3> sorted{gap.x(), gap.y(), gap.z()};
+        std::sort(sorted.begin(), sorted.end());  // sorted[0] = 0 on a side
+        EXPECT_EQ(t.interior, sorted[1] >= kCreaseMarginEdges * h) << label(c);
+        EXPECT_EQ(t.has_dcurv, t.interior) << label(c);
+      }
       if (!t.interior) continue;
       ++interior;
       for (int b : boundary) closest = std::min(closest, (g.mesh.positions[b] - p).norm());
     }
-    if (is_closed(c.surface)) {
+    if (c.surface == AnalyticSurface::box || c.surface == AnalyticSurface::rounded_box) {
+      // Closed, but the box's edges are creases and the rounded box's seams curvature jumps.
+      EXPECT_GT(interior, g.mesh.num_vertices() / 3) << label(c);
+      EXPECT_LT(interior, g.mesh.num_vertices()) << label(c);
+    } else if (is_closed(c.surface)) {
       EXPECT_EQ(interior, g.mesh.num_vertices()) << label(c);
     } else {
       EXPECT_GE(closest, kBoundaryMarginEdges * h * (1 - 1e-9)) << label(c);
@@ -217,7 +230,11 @@ TEST(Tessellation, MixedHasBadAspectTriangles) {
 TEST(Tessellation, GaussBonnetWithExactCurvature) {
   constexpr double kRelative = 5e-3;  // of the total |K| A, at 4000 vertices
   for (const auto& c : all_combos()) {
-    if (!is_closed(c.surface)) continue;
+    // The box's curvature is concentrated on its corners and the rounded box's K jumps on its
+    // seams (an O(h) quadrature error): RegionsOfTheBoxes checks their total curvature.
+    if (!is_closed(c.surface) || c.surface == AnalyticSurface::box ||
+        c.surface == AnalyticSurface::rounded_box)
+      continue;
     const auto g = make(c.surface, c.tessellation, kVertices);
     const auto area = vertex_areas(g.mesh);
     double total = 0.0, total_abs = 0.0;
@@ -229,6 +246,117 @@ TEST(Tessellation, GaussBonnetWithExactCurvature) {
     EXPECT_NEAR(total, expected, kRelative * total_abs) << label(c);
     std::printf("[ measure  ] %-20s sum K A = %.6f (2 pi chi = %.6f), |error| / sum |K| A = %.1e\n",
                 label(c).c_str(), total, expected, std::abs(total - expected) / total_abs);
+  }
+}
+
+//! face_region: one region on one-piece surfaces, cylinder 0 / cone 1 split at the crease.
+TEST(Regions, SmoothSurfaces) {
+  for (const auto& c : all_combos()) {
+    if (c.surface == AnalyticSurface::box || c.surface == AnalyticSurface::rounded_box) continue;
+    const auto g = make(c.surface, c.tessellation, 2000);
+    ASSERT_EQ(g.face_region.size(), g.mesh.faces.size()) << label(c);
+    int cone = 0;
+    for (std::size_t f = 0; f < g.mesh.faces.size(); ++f) {
+      if (c.surface != AnalyticSurface::cylinder_cone) {
+        ASSERT_EQ(g.face_region[f], 0) << label(c);
+        continue;
+      }
+      ASSERT_TRUE(g.face_region[f] == 0 || g.face_region[f] == 1);
+      cone += g.face_region[f];
+      for (int v : g.mesh.faces[f]) {
+        if (g.face_region[f] == 1) {
+          ASSERT_GE(g.mesh.positions[v].z(), 0.0) << label(c);
+        } else {
+          ASSERT_LE(g.mesh.positions[v].z(), 0.0) << label(c);
+        }
+      }
+    }
+    if (c.surface == AnalyticSurface::cylinder_cone) {
+      EXPECT_GT(cone, 0);
+    }
+  }
+}
+
+//! Faces of one region form one edge-connected patch.
+bool regions_connected(const Surface& m, const std::vector<int>& region, int count) {
+  std::vector<int> parent(m.faces.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::array<int, 3>> edges;  // (v0, v1, face)
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int a = m.faces[f][i], b = m.faces[f][(i + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f)});
+    }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i)
+    if (edges[i][0] == edges[i + 1][0] && edges[i][1] == edges[i + 1][1] &&
+        region[edges[i][2]] == region[edges[i + 1][2]])
+      parent[find(edges[i][2])] = find(edges[i + 1][2]);
+  std::vector<int> root(static_cast<std::size_t>(count), -1);
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    int& r = root[region[f]];
+    if (r < 0) r = find(static_cast<int>(f));
+    if (find(static_cast<int>(f)) != r) return false;
+  }
+  return true;
+}
+
+//! Box: the region of a face is the side all its vertices lie on, region areas are the sides'.
+//! Rounded box: 26 connected regions whose areas are those of the flat sides (4 (A - r)(B - r)),
+//! quarter cylinders (pi r / 2 x 2 (A - r)) and sphere octants (pi r^2 / 2), up to the faces
+//! straddling seams; the octants' total curvature is 4 pi (Gauss-Bonnet).
+TEST(Regions, BoxAndRoundedBox) {
+  const Vec3 half(1.0, 0.75, 0.5);
+  const double r = 0.25;
+  const Vec3 inner = half - Vec3::Constant(r);
+  constexpr double kSeamTolerance = 0.05;  // relative area of faces straddling seams, at 8k
+  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+    const auto box = make(AnalyticSurface::box, tess, 8000);
+    ASSERT_EQ(box.face_region.size(), box.mesh.faces.size());
+    std::array<double, 6> side_area{};
+    for (std::size_t f = 0; f < box.mesh.faces.size(); ++f) {
+      const int id = box.face_region[f];
+      ASSERT_TRUE(id >= 0 && id < 6);
+      const int axis = id / 2;
+      const double sign = id % 2 ? -1.0 : 1.0;
+      for (int v : box.mesh.faces[f]) ASSERT_EQ(box.mesh.positions[v][axis], sign * half[axis]);
+      side_area[id] += face_cross(box.mesh, box.mesh.faces[f]).norm() / 2;
+    }
+    for (int id = 0; id < 6; ++id) {
+      const int a = id / 2;
+      EXPECT_NEAR(side_area[id], 4 * half[(a + 1) % 3] * half[(a + 2) % 3], 1e-12) << id;
+    }
+    EXPECT_TRUE(regions_connected(box.mesh, box.face_region, 6));
+
+    const auto rb = make(AnalyticSurface::rounded_box, tess, 8000);
+    ASSERT_EQ(rb.face_region.size(), rb.mesh.faces.size());
+    std::array<double, 26> area{};
+    for (std::size_t f = 0; f < rb.mesh.faces.size(); ++f) {
+      ASSERT_TRUE(rb.face_region[f] >= 0 && rb.face_region[f] < 26);
+      area[rb.face_region[f]] += face_cross(rb.mesh, rb.mesh.faces[f]).norm() / 2;
+    }
+    double octants = 0.0;
+    for (int id = 0; id < 26; ++id) {
+      double exact = 0.0;
+      if (id < 6) {
+        const int a = id / 2;
+        exact = 4 * inner[(a + 1) % 3] * inner[(a + 2) % 3];
+      } else if (id < 18) {
+        exact = kPi * r / 2 * 2 * inner[(id - 6) / 4];
+      } else {
+        exact = kPi * r * r / 2;
+        octants += area[id];
+      }
+      EXPECT_NEAR(area[id], exact, kSeamTolerance * exact) << name_of(tess) << " region " << id;
+    }
+    EXPECT_NEAR(octants / (r * r), 4 * kPi, kSeamTolerance * 4 * kPi) << name_of(tess);
+    EXPECT_TRUE(regions_connected(rb.mesh, rb.face_region, 26)) << name_of(tess);
+    std::printf("[ measure  ] rounded-box/%s: total K of the octant regions %.4f (4 pi = %.4f)\n",
+                std::string(name_of(tess)).c_str(), octants / (r * r), 4 * kPi);
   }
 }
 

@@ -22,7 +22,7 @@ struct Combo {
 //! Every surface x tessellation that exists.
 inline std::vector<Combo> all_combos() {
   std::vector<Combo> out;
-  for (int s = 0; s <= static_cast<int>(AnalyticSurface::gaussian_bump); ++s) {
+  for (int s = 0; s <= static_cast<int>(AnalyticSurface::rounded_box); ++s) {
     const auto surface = static_cast<AnalyticSurface>(s);
     out.push_back({surface, Tessellation::regular});
     out.push_back({surface, Tessellation::irregular});
@@ -35,7 +35,8 @@ inline std::vector<Combo> all_combos() {
 
 inline bool is_closed(AnalyticSurface s) {
   return s == AnalyticSurface::sphere || s == AnalyticSurface::ellipsoid ||
-         s == AnalyticSurface::torus;
+         s == AnalyticSurface::torus || s == AnalyticSurface::box ||
+         s == AnalyticSurface::rounded_box;
 }
 
 inline std::string label(const Combo& c) {

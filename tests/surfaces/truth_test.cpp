@@ -255,6 +255,72 @@ TEST(Truth, EllipsoidUmbilicNeighbourhoods) {
   EXPECT_LT(gap_at_umbilic, 0.05) << "the excluded points are close to umbilic";
 }
 
+//! Box: flat (k = 0, C = 0); a vertex on a side has that side's normal, on an edge or a corner
+//! the normalised sum of the sides' normals.
+TEST(Truth, BoxClosedForm) {
+  const Vec3 half(1.0, 0.75, 0.5);
+  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+    const auto g = make(AnalyticSurface::box, tess, kVertices);
+    int edges = 0;
+    for (int v = 0; v < g.mesh.num_vertices(); ++v) {
+      const Vec3& p = g.mesh.positions[v];
+      const auto& t = g.truth[v];
+      Vec3 n = Vec3::Zero();
+      for (int i = 0; i < 3; ++i)
+        if (std::abs(p[i]) == half[i]) n[i] = p[i] > 0 ? 1 : -1;
+      ASSERT_GT(n.norm(), 0.0) << "vertex off the box";
+      edges += n.squaredNorm() > 1.5;
+      ASSERT_LT((t.normal - n.normalized()).norm(), kExact);
+      ASSERT_EQ(t.k1, 0.0);
+      ASSERT_EQ(t.k2, 0.0);
+      for (double x : t.dcurv) ASSERT_EQ(x, 0.0);
+      if (n.squaredNorm() > 1.5) {
+        ASSERT_FALSE(t.has_dcurv);
+      }
+    }
+    EXPECT_GT(edges, 12 * 10) << name_of(tess);
+  }
+}
+
+//! Rounded box: with c the nearest point of the inner box, |p - c| = 0.25 and n = (p - c) / 0.25;
+//! flat where one coordinate is outside the inner box, a cylinder about the remaining axis
+//! (k1 = 4 across, k2 = 0 along the axis) where two are, a sphere (k = 4) where three are.
+TEST(Truth, RoundedBoxClosedForm) {
+  const double r = 0.25;
+  const Vec3 inner = Vec3(1.0, 0.75, 0.5) - Vec3::Constant(r);
+  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+    const auto g = make(AnalyticSurface::rounded_box, tess, kVertices);
+    std::array<int, 4> pieces{};
+    for (int v = 0; v < g.mesh.num_vertices(); ++v) {
+      const Vec3& p = g.mesh.positions[v];
+      const auto& t = g.truth[v];
+      const Vec3 c = p.cwiseMax(-inner).cwiseMin(inner);
+      ASSERT_NEAR((p - c).norm(), r, kExact);
+      ASSERT_LT((t.normal - (p - c) / r).norm(), kExact);
+      int outside = 0, axis = 0;
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(p[i]) > inner[i]) {
+          ++outside;
+        } else {
+          axis = i;
+        }
+      }
+      ++pieces[outside];
+      const double k1 = outside >= 2 ? 1 / r : 0.0, k2 = outside == 3 ? 1 / r : 0.0;
+      ASSERT_NEAR(t.k1, k1, kExact);
+      ASSERT_NEAR(t.k2, k2, kExact);
+      if (outside == 2) {
+        ASSERT_NEAR(std::abs(t.d2[axis]), 1.0, kExact);
+      }
+      for (double x : t.dcurv) ASSERT_EQ(x, 0.0);
+    }
+    EXPECT_EQ(pieces[0], 0);
+    EXPECT_GT(pieces[1], 0);
+    EXPECT_GT(pieces[2], 0);
+    EXPECT_GT(pieces[3], 0);
+  }
+}
+
 struct Height {
   double f, fx, fy, fxx, fxy, fyy;
 };

@@ -16,7 +16,7 @@ namespace curv {
 
 namespace {
 
-constexpr std::array<std::pair<AnalyticSurface, std::string_view>, 8> kSurfaceNames{{
+constexpr std::array<std::pair<AnalyticSurface, std::string_view>, 10> kSurfaceNames{{
     {AnalyticSurface::sphere, "sphere"},
     {AnalyticSurface::ellipsoid, "ellipsoid"},
     {AnalyticSurface::torus, "torus"},
@@ -25,6 +25,8 @@ constexpr std::array<std::pair<AnalyticSurface, std::string_view>, 8> kSurfaceNa
     {AnalyticSurface::monkey_saddle, "monkey-saddle"},
     {AnalyticSurface::cylinder_cone, "cylinder-cone"},
     {AnalyticSurface::gaussian_bump, "gaussian-bump"},
+    {AnalyticSurface::box, "box"},
+    {AnalyticSurface::rounded_box, "rounded-box"},
 }};
 
 constexpr std::array<std::pair<Tessellation, std::string_view>, 3> kTessellationNames{{
@@ -45,7 +47,9 @@ std::string joined_names(const Table& table) {
 int expected_euler(AnalyticSurface s) {
   switch (s) {
     case AnalyticSurface::sphere:
-    case AnalyticSurface::ellipsoid: return 2;
+    case AnalyticSurface::ellipsoid:
+    case AnalyticSurface::box:
+    case AnalyticSurface::rounded_box: return 2;
     case AnalyticSurface::torus:
     case AnalyticSurface::cylinder:
     case AnalyticSurface::cylinder_cone: return 0;
@@ -55,7 +59,28 @@ int expected_euler(AnalyticSurface s) {
 
 bool is_closed(AnalyticSurface s) {
   return s == AnalyticSurface::sphere || s == AnalyticSurface::ellipsoid ||
-         s == AnalyticSurface::torus;
+         s == AnalyticSurface::torus || s == AnalyticSurface::box ||
+         s == AnalyticSurface::rounded_box;
+}
+
+//! Segmentation truth per face (GeneratedSurface::face_region).
+std::vector<int> face_regions(AnalyticSurface s, const detail::ParamMesh& pm, const Surface& mesh) {
+  std::vector<int> region(mesh.faces.size(), 0);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Face& t = mesh.faces[f];
+    if (s == AnalyticSurface::box) {
+      region[f] = pm.face_region[f];
+    } else if (s == AnalyticSurface::rounded_box) {
+      const Vec3 centroid =
+          (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+      region[f] = detail::rounded_box_piece(centroid);
+    } else if (s == AnalyticSurface::cylinder_cone) {
+      // No triangle crosses the crease: a vertex above it puts the face on the cone.
+      for (int v : t)
+        if (pm.params[v][1] > 0.0) region[f] = 1;
+    }
+  }
+  return region;
 }
 
 //! Drops vertices no face uses (a hull may leave out a nearly coplanar point).
@@ -74,10 +99,10 @@ void compact(detail::ParamMesh& pm) {
     for (int& v : f) v = remap[v];
 }
 
+
 //! The tessellation must be an oriented 2-manifold of the surface's topology without degenerate
 //! triangles. Too few vertices for the domain can break that: reported as a usage error.
-void check_mesh(const Surface& mesh, AnalyticSurface s, Tessellation t, int requested) {
-  const double h = mean_edge_length(mesh);
+void check_mesh(const Surface& mesh, AnalyticSurface s, Tessellation t, int requested, double h) {
   std::string problem;
   for (const auto& f : mesh.faces) {
     const Vec3& a = mesh.positions[f[0]];
@@ -158,11 +183,12 @@ GeneratedSurface generate_surface(const GenerateOptions& options) {
   out.mesh.kind = SurfaceKind::mesh;
   out.mesh.positions.reserve(pm.params.size());
   for (const auto& q : pm.params) out.mesh.positions.push_back(model->position(q));
-  out.mesh.faces = std::move(pm.faces);
+  out.mesh.faces = pm.faces;
   set_identity_face_source(out.mesh);
-  check_mesh(out.mesh, options.surface, options.tessellation, options.vertices);
-
   const double h = mean_edge_length(out.mesh);
+  check_mesh(out.mesh, options.surface, options.tessellation, options.vertices, h);
+  out.face_region = face_regions(options.surface, pm, out.mesh);
+
   out.truth.reserve(pm.params.size());
   for (const auto& q : pm.params) {
     const bool near_crease = model->crease_distance(q) < kCreaseMarginEdges * h;

@@ -30,6 +30,11 @@ enum class AnalyticSurface : std::uint8_t {
                   //!< 45-degree cone (apex would be at z = 1) cut open at radius 0.2 (z = 0.8)
                   //!< (paper Fig. 7); crease vertices take the cylinder's values
   gaussian_bump,  //!< z = exp(-rho^2 / (2 s^2)), s = 0.25, on the square [-1, 1]^2 (k = 16 on top)
+  box,            //!< axis-aligned box [-1, 1] x [-0.75, 0.75] x [-0.5, 0.5]: flat faces, sharp
+                  //!< edges (creases); edge and corner vertices take the mean of the face normals
+  rounded_box,    //!< the same box with its edges rounded to radius 0.25: flat faces, quarter
+                  //!< cylinders (k1 = 4 across the edge, k2 = 0) and sphere octants (k = 4) at
+                  //!< the corners; the curvature jumps on the seams between these pieces
 };
 
 //! Tessellations. Regular and mixed ones ignore the seed.
@@ -49,6 +54,10 @@ enum class AnalyticSurface : std::uint8_t {
 //!   with one fixed count, aligned (polar slivers, aspect ~ count / 2 pi at the centre), the outer
 //!   ones with 1.5 x as many, unevenly spaced vertices; sphere and ellipsoid: the UV grid (fixed
 //!   longitude count ~ 2 x the latitude count, polar slivers). Other surfaces: UsageError.
+//! - box and rounded box: regular is a lattice on each face (shared edge vertices), irregular a
+//!   Delaunay triangulation of random points on each face with evenly spaced points on the edges;
+//!   the rounded box is the box's tessellation moved to the nearest point of the rounded surface
+//!   (faces unchanged, the strips of width 0.25 beside each edge bent onto the cylinders).
 enum class Tessellation : std::uint8_t {
   regular,    //!< parameter grid / rings of evenly spaced vertices
   irregular,  //!< random parameter points, Delaunay in the parameter domain (periodic where the
@@ -60,12 +69,13 @@ enum class Tessellation : std::uint8_t {
 //! are not `interior` (the distance is a lower bound of the distance along the surface: exact on
 //! the cylinders and the helicoid's helices, the planar distance on the graphs).
 inline constexpr double kBoundaryMarginEdges = 3.0;
-//! Vertices closer than this many mean edge lengths to the crease of cylinder-cone are neither
-//! `interior` nor have a derivative tensor.
+//! Vertices closer than this many mean edge lengths to a crease (cylinder-cone's circle, the box's
+//! edges) or to a seam where the curvature jumps (the rounded box's) are neither `interior` nor
+//! have a derivative tensor.
 inline constexpr double kCreaseMarginEdges = 2.0;
 
 //! Parse/print names: "sphere", "ellipsoid", "torus", "cylinder", "helicoid", "monkey-saddle",
-//! "cylinder-cone", "gaussian-bump"; "regular", "irregular", "mixed".
+//! "cylinder-cone", "gaussian-bump", "box", "rounded-box"; "regular", "irregular", "mixed".
 //! \throw UsageError on an unknown name.
 AnalyticSurface parse_analytic_surface(std::string_view name);
 Tessellation parse_tessellation(std::string_view name);
@@ -78,12 +88,12 @@ struct TruthVertex {
   double k1 = 0, k2 = 0;
   Vec3 normal = Vec3::Zero(), d1 = Vec3::Zero(), d2 = Vec3::Zero();
   std::array<double, 4> dcurv{0, 0, 0, 0};  //!< (a, b, c, d); valid when has_dcurv
-  //! False near the crease of cylinder-cone and within 0.05 of an isolated umbilic (the
+  //! False near creases and seams (kCreaseMarginEdges) and within 0.05 of an isolated umbilic (the
   //! ellipsoid's four, the monkey saddle's origin), where k1 and k2 are not differentiable. On the
   //! sphere it is true with C = 0: the second fundamental form is parallel, so C vanishes in any
   //! frame even though d1, d2 are arbitrary there.
   bool has_dcurv = false;
-  bool interior = true;  //!< away from open boundaries (and from the crease of cylinder-cone)
+  bool interior = true;  //!< away from open boundaries, creases and curvature seams
 };
 
 struct GenerateOptions {
@@ -97,6 +107,13 @@ struct GenerateOptions {
 struct GeneratedSurface {
   Surface mesh;                    //!< outward-oriented triangle mesh (positions after noise)
   std::vector<TruthVertex> truth;  //!< exact values at each vertex's point before noise
+  //! Per-face id of the surface piece the triangle lies on (segmentation truth), size == faces:
+  //! 0 for one-piece surfaces; cylinder-cone 0 cylinder, 1 cone; box: the side, 2 a + (normal
+  //! negative) for the normal axis a (x 0, y 1, z 2), so +x 0, -x 1, +y 2, -y 3, +z 4, -z 5;
+  //! rounded box: sides 0-5 as the box, edge cylinders 6 + 4 a + 2 [first other coordinate > 0]
+  //! + [second > 0] for the edge's axis a (6-17), corners 18 + 4 [x > 0] + 2 [y > 0] + [z > 0]
+  //! (18-25). A triangle straddling a seam of the rounded box takes its centroid's piece.
+  std::vector<int> face_region;
 };
 
 //! Tessellates an analytic surface. Deterministic for the same options (any platform with IEEE

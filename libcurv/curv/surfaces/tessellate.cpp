@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -366,6 +367,9 @@ ParamMesh grid_mesh(int na, int nb, bool pa, bool pb, const std::function<Param(
   return pm;
 }
 
+ParamMesh box_regular(int n, bool rounded);
+ParamMesh box_irregular(const AnalyticModel& model, int n, bool rounded, Rng& rng);
+
 ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
   switch (s) {
     case AnalyticSurface::sphere:
@@ -399,6 +403,8 @@ ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
     }
     case AnalyticSurface::monkey_saddle: return disc_regular(n);
     case AnalyticSurface::cylinder_cone: return cylinder_cone_regular(n);
+    case AnalyticSurface::box:
+    case AnalyticSurface::rounded_box: return box_regular(n, s == AnalyticSurface::rounded_box);
     case AnalyticSurface::gaussian_bump: {
       const auto [na, nb] = grid_shape(n, 1.0, 2, 2, false);
       return grid_mesh(na, nb, false, false, [&](int i, int j) {
@@ -444,6 +450,9 @@ ParamMesh irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& r
   ParamMesh pm;
   auto everywhere = [](double, double) { return true; };
   switch (s) {
+    case AnalyticSurface::box:
+    case AnalyticSurface::rounded_box:
+      return box_irregular(model, n, s == AnalyticSurface::rounded_box, rng);
     case AnalyticSurface::sphere:
     case AnalyticSurface::ellipsoid: {
       // Uniform by area: uniform directions, mapped by the axes with rejection against the area
@@ -583,6 +592,201 @@ ParamMesh irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& r
                     [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{}, pm.faces);
       return pm;
     }
+  }
+  return pm;
+}
+
+
+// ---- box and rounded box ------------------------------------------------------------------
+
+//! Sides of the box: normal axis a and sign s, in-plane axes (u, v) with e_u x e_v = s e_a, so
+//! counter-clockwise in (u, v) is counter-clockwise seen from outside. Index = region id.
+struct Side {
+  int a;
+  double s;
+  int u, v;
+};
+constexpr Side kSides[6] = {{0, 1, 1, 2}, {0, -1, 2, 1}, {1, 1, 2, 0},
+                            {1, -1, 0, 2}, {2, 1, 0, 1}, {2, -1, 1, 0}};
+
+double box_area() {
+  return 8.0 * (kBoxHalf.x() * kBoxHalf.y() + kBoxHalf.y() * kBoxHalf.z() +
+                kBoxHalf.x() * kBoxHalf.z());
+}
+
+//! Area of the rounded box: flat sides, 12 quarter cylinders, 8 sphere octants.
+double rounded_box_area() {
+  const Vec3 in = kBoxHalf - Vec3::Constant(kRoundRadius);
+  const double r = kRoundRadius;
+  return 8.0 * (in.x() * in.y() + in.y() * in.z() + in.x() * in.z()) +
+         2.0 * kPi * r * 2.0 * (in.x() + in.y() + in.z()) + 4.0 * kPi * r * r;
+}
+
+//! Node coordinates along one axis of half extent e: uniform with `flat` cells on the box; on the
+//! rounded box `flat` cells over the inner part and `strip` cells over each strip of width r,
+//! placed at equal angles of the rounded edge (q = inner + r tan(theta)), so the seams are node
+//! lines and the cylinders are evenly divided. Ends exact.
+std::vector<double> axis_nodes(double e, bool rounded, int flat, int strip) {
+  std::vector<double> nodes;
+  if (!rounded) {
+    for (int k = 0; k <= flat; ++k) nodes.push_back(k == 0 ? -e : k == flat ? e : -e + 2.0 * e * k / flat);
+    return nodes;
+  }
+  const double inner = e - kRoundRadius;
+  for (int k = strip; k > 0; --k)
+    nodes.push_back(k == strip ? -e : -inner - kRoundRadius * std::tan(0.25 * kPi * k / strip));
+  for (int k = 0; k <= flat; ++k) nodes.push_back(-inner + 2.0 * inner * k / flat);
+  for (int k = 1; k <= strip; ++k)
+    nodes.push_back(k == strip ? e : inner + kRoundRadius * std::tan(0.25 * kPi * k / strip));
+  return nodes;
+}
+
+//! A lattice on every side (nodes shared along the edges), spacing about equal everywhere on the
+//! surface. On the rounded box every triangle lies within one piece.
+ParamMesh box_regular(int n, bool rounded) {
+  auto layout = [&](double h) {
+    std::array<std::vector<double>, 3> nodes;
+    const int strip = std::max(1, round_int(0.5 * kPi * kRoundRadius / 2.0 / h));
+    for (int i = 0; i < 3; ++i) {
+      const double flat_length = 2.0 * (rounded ? kBoxHalf[i] - kRoundRadius : kBoxHalf[i]);
+      nodes[i] = axis_nodes(kBoxHalf[i], rounded, std::max(1, round_int(flat_length / h)), strip);
+    }
+    return nodes;
+  };
+  auto count = [](const std::array<std::vector<double>, 3>& nodes) {
+    long all = 1, inside = 1;
+    for (const auto& a : nodes) {
+      all *= static_cast<long>(a.size());
+      inside *= static_cast<long>(a.size()) - 2;
+    }
+    return all - inside;
+  };
+  const double h0 = std::sqrt((rounded ? rounded_box_area() : box_area()) / n);
+  auto best = layout(h0);
+  for (int k = -150; k <= 150; ++k) {
+    const auto nodes = layout(h0 * (1.0 + 0.002 * k));
+    if (std::labs(count(nodes) - n) < std::labs(count(best) - n)) best = nodes;
+  }
+  ParamMesh pm;
+  std::map<std::array<int, 3>, int> index;
+  auto node = [&](const std::array<int, 3>& key) {
+    const auto [it, inserted] = index.emplace(key, static_cast<int>(pm.params.size()));
+    if (inserted) pm.params.emplace_back(best[0][key[0]], best[1][key[1]], best[2][key[2]]);
+    return it->second;
+  };
+  for (int side = 0; side < 6; ++side) {
+    const Side& sd = kSides[side];
+    const int nu = static_cast<int>(best[sd.u].size()), nv = static_cast<int>(best[sd.v].size());
+    auto at = [&](int iu, int iv) {
+      std::array<int, 3> key{};
+      key[sd.a] = sd.s > 0 ? static_cast<int>(best[sd.a].size()) - 1 : 0;
+      key[sd.u] = iu;
+      key[sd.v] = iv;
+      return node(key);
+    };
+    for (int iv = 0; iv + 1 < nv; ++iv)
+      for (int iu = 0; iu + 1 < nu; ++iu) {
+        const int v00 = at(iu, iv), v10 = at(iu + 1, iv), v11 = at(iu + 1, iv + 1), v01 = at(iu, iv + 1);
+        pm.faces.push_back({v00, v10, v11});
+        pm.faces.push_back({v00, v11, v01});
+        pm.face_region.push_back(side);
+        pm.face_region.push_back(side);
+      }
+  }
+  return pm;
+}
+
+//! Random points uniform by surface area, Delaunay per cell: the sides of the box, and on the
+//! rounded box each side cut along the seams into 9 cells (flat centre, strips, corner squares),
+//! so no triangle crosses a crease or a seam. The edges and seams carry points evenly spaced in
+//! arc length; random points keep 0.3 spacings away from them.
+ParamMesh box_irregular(const AnalyticModel& model, int n, bool rounded, Rng& rng) {
+  const double spacing = std::sqrt((rounded ? rounded_box_area() : box_area()) / n);
+  std::array<std::vector<double>, 3> breaks;
+  for (int i = 0; i < 3; ++i) {
+    const double e = kBoxHalf[i], in = e - kRoundRadius;
+    breaks[i] = rounded ? std::vector<double>{-e, -in, in, e} : std::vector<double>{-e, e};
+  }
+  ParamMesh pm;
+  std::map<std::array<double, 3>, int> index;
+  auto add = [&](const Param& q) {
+    const auto [it, inserted] = index.emplace(std::array<double, 3>{q[0], q[1], q[2]},
+                                              static_cast<int>(pm.params.size()));
+    if (inserted) pm.params.push_back(q);
+  };
+  // Lines of constant (u or v) break on each side, between consecutive breaks of the other axis.
+  for (const Side& sd : kSides)
+    for (int dir = 0; dir < 2; ++dir) {
+      const int along = dir == 0 ? sd.u : sd.v, across = dir == 0 ? sd.v : sd.u;
+      for (double b : breaks[across])
+        for (std::size_t k = 0; k + 1 < breaks[along].size(); ++k) {
+          Param from, to;
+          from[sd.a] = to[sd.a] = sd.s * kBoxHalf[sd.a];
+          from[across] = to[across] = b;
+          from[along] = breaks[along][k];
+          to[along] = breaks[along][k + 1];
+          // The fixed coordinates stay exact: (to - from) is 0 there.
+          const auto segment = [from, to](double tau) -> Param { return from + (to - from) * tau; };
+          const int count = std::max(1, round_int(curve_length(model, segment) / spacing));
+          for (const Param& q : curve_points(model, segment, count)) add(q);
+          add(to);
+        }
+    }
+  const int fixed = static_cast<int>(pm.params.size());
+  // Interior points: a side by its parameter area, a point on it uniform, accepted with the area
+  // element of the rounded surface (numerical Jacobian of round_box_point; 1 on the box).
+  const double clearance = kBorderClearance * spacing;
+  std::array<double, 6> cumulative{};
+  double total = 0.0;
+  for (int side = 0; side < 6; ++side) {
+    total += 4.0 * kBoxHalf[kSides[side].u] * kBoxHalf[kSides[side].v];
+    cumulative[side] = total;
+  }
+  std::vector<int> side_of(static_cast<std::size_t>(fixed), -1);
+  while (static_cast<int>(pm.params.size()) < n) {
+    const double pick = rng.uniform() * total;
+    int side = 0;
+    while (side < 5 && pick >= cumulative[side]) ++side;
+    const Side& sd = kSides[side];
+    Param q;
+    q[sd.a] = sd.s * kBoxHalf[sd.a];
+    q[sd.u] = rng.uniform(-kBoxHalf[sd.u], kBoxHalf[sd.u]);
+    q[sd.v] = rng.uniform(-kBoxHalf[sd.v], kBoxHalf[sd.v]);
+    const double accept = rng.uniform();
+    bool near = false;
+    for (int axis : {sd.u, sd.v})
+      for (double b : breaks[axis]) near = near || std::abs(q[axis] - b) < clearance;
+    if (near) continue;
+    if (rounded) {
+      constexpr double eps = 1e-6;
+      Param du = Param::Zero(), dv = Param::Zero();
+      du[sd.u] = eps;
+      dv[sd.v] = eps;
+      const Vec3 pu = (model.position(q + du) - model.position(q - du)) / (2 * eps);
+      const Vec3 pv = (model.position(q + dv) - model.position(q - dv)) / (2 * eps);
+      if (accept >= pu.cross(pv).norm()) continue;
+    }
+    pm.params.push_back(q);
+    side_of.push_back(side);
+  }
+  // Delaunay per cell of each side, with the boundary points on the cell's closed rectangle.
+  for (int side = 0; side < 6; ++side) {
+    const Side& sd = kSides[side];
+    const double plane = sd.s * kBoxHalf[sd.a];
+    for (std::size_t i = 0; i + 1 < breaks[sd.u].size(); ++i)
+      for (std::size_t j = 0; j + 1 < breaks[sd.v].size(); ++j) {
+        const double u0 = breaks[sd.u][i], u1 = breaks[sd.u][i + 1];
+        const double v0 = breaks[sd.v][j], v1 = breaks[sd.v][j + 1];
+        std::vector<int> ids;
+        for (int id = 0; id < static_cast<int>(pm.params.size()); ++id) {
+          const Param& q = pm.params[id];
+          if (id >= fixed ? side_of[id] != side : q[sd.a] != plane) continue;
+          if (q[sd.u] >= u0 && q[sd.u] <= u1 && q[sd.v] >= v0 && q[sd.v] <= v1) ids.push_back(id);
+        }
+        delaunay_part(pm.params, ids, [&](const Param& q) { return Vec2(q[sd.u], q[sd.v]); },
+                      PlaneDomain{}, pm.faces);
+        pm.face_region.resize(pm.faces.size(), side);
+      }
   }
   return pm;
 }

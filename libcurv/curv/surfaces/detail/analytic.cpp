@@ -275,7 +275,118 @@ class Ellipsoid final : public AnalyticModel {
   bool sphere_ = true;
 };
 
+//! Axis-aligned box; the parameter is the point. Flat everywhere (C = 0); the edges are creases.
+class Box final : public AnalyticModel {
+ public:
+  Vec3 position(const Param& q) const override { return q; }
+  SurfacePoint evaluate(const Param& q) const override {
+    Vec3 n = Vec3::Zero();  // mean of the normals of the sides the point lies on
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(q[i]) >= kBoxHalf[i] * (1 - 1e-12)) n[i] = q[i] > 0 ? 1.0 : -1.0;
+    n.normalize();
+    SurfacePoint sp;
+    sp.position = q;
+    sp.normal = n;
+    tangent_frame(n, sp.d1, sp.d2);
+    return sp;
+  }
+  Param step(const Param& q, const Vec3& tangent, double t) const override { return q + t * tangent; }
+  double crease_distance(const Param& q) const override {
+    int on = 0;
+    double d = kInfinity;
+    for (int i = 0; i < 3; ++i) {
+      const double gap = kBoxHalf[i] - std::abs(q[i]);
+      if (gap <= kBoxHalf[i] * 1e-12)
+        ++on;
+      else
+        d = std::min(d, gap);
+    }
+    return on >= 2 ? 0.0 : d;
+  }
+  bool zero_derivative() const override { return true; }
+};
+
+//! The box with rounded edges; the parameter is a point of the sharp box, moved onto the rounded
+//! surface by round_box_point. Each piece has a parallel second fundamental form (C = 0).
+class RoundedBox final : public AnalyticModel {
+ public:
+  Vec3 position(const Param& q) const override { return round_box_point(q); }
+  SurfacePoint evaluate(const Param& q) const override {
+    const Vec3 p = round_box_point(q);
+    const Vec3 inner = kBoxHalf - Vec3::Constant(kRoundRadius);
+    const Vec3 c = p.cwiseMax(-inner).cwiseMin(inner);
+    const Vec3 n = (p - c).normalized();
+    int clamped = 0, axis = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(p[i]) > inner[i])
+        ++clamped;
+      else
+        axis = i;
+    }
+    SurfacePoint sp;
+    sp.position = p;
+    sp.normal = n;
+    if (clamped == 2) {  // quarter cylinder along `axis`: k1 = 1/radius across it
+      sp.k1 = 1.0 / kRoundRadius;
+      sp.d2 = Vec3::Unit(axis);
+      sp.d1 = sp.d2.cross(n);
+    } else {
+      if (clamped == 3) sp.k1 = sp.k2 = 1.0 / kRoundRadius;
+      tangent_frame(n, sp.d1, sp.d2);
+    }
+    return sp;
+  }
+  Param step(const Param& q, const Vec3& tangent, double t) const override { return q + t * tangent; }
+  //! Distance along the surface to the nearest seam: across a cylinder or sphere piece
+  //! radius x asin(|n_i|) to where n_i vanishes; along a flat side or a cylinder's axis the gap
+  //! to the inner box.
+  double crease_distance(const Param& q) const override {
+    const Vec3 p = round_box_point(q);
+    const Vec3 inner = kBoxHalf - Vec3::Constant(kRoundRadius);
+    const Vec3 c = p.cwiseMax(-inner).cwiseMin(inner);
+    const Vec3 n = (p - c).normalized();
+    int clamped = 0;
+    for (int i = 0; i < 3; ++i) clamped += std::abs(p[i]) > inner[i];
+    double d = kInfinity;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(p[i]) > inner[i]) {
+        if (clamped >= 2) d = std::min(d, kRoundRadius * std::asin(std::min(1.0, std::abs(n[i]))));
+      } else {
+        d = std::min(d, inner[i] - std::abs(p[i]));
+      }
+    }
+    return d;
+  }
+  bool zero_derivative() const override { return true; }
+};
+
 }  // namespace
+
+Vec3 round_box_point(const Vec3& q) {
+  const Vec3 inner = kBoxHalf - Vec3::Constant(kRoundRadius);
+  const Vec3 c = q.cwiseMax(-inner).cwiseMin(inner);
+  return c + kRoundRadius * (q - c).normalized();
+}
+
+int rounded_box_piece(const Vec3& p) {
+  const Vec3 inner = kBoxHalf - Vec3::Constant(kRoundRadius);
+  int clamped = 0, free_axis = 0, side_axis = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(p[i]) > inner[i]) {
+      ++clamped;
+      side_axis = i;
+    } else {
+      free_axis = i;
+    }
+  }
+  if (clamped <= 1) return 2 * side_axis + (p[side_axis] < 0 ? 1 : 0);  // (0: a point inside)
+  if (clamped == 2) {
+    const int a = free_axis, b = (a + 1) % 3, c = (a + 2) % 3;
+    const int first = std::min(b, c), second = std::max(b, c);
+    return 6 + 4 * a + 2 * (p[first] > 0 ? 1 : 0) + (p[second] > 0 ? 1 : 0);
+  }
+  return 18 + 4 * (p.x() > 0 ? 1 : 0) + 2 * (p.y() > 0 ? 1 : 0) + (p.z() > 0 ? 1 : 0);
+}
 
 double torus_conformal(double t) {
   const double R = kTorusR, r = kTorusr;
@@ -304,6 +415,8 @@ std::unique_ptr<AnalyticModel> make_model(AnalyticSurface surface) {
     case AnalyticSurface::monkey_saddle: return std::make_unique<MonkeySaddle>();
     case AnalyticSurface::cylinder_cone: return std::make_unique<CylinderCone>();
     case AnalyticSurface::gaussian_bump: return std::make_unique<GaussianBump>();
+    case AnalyticSurface::box: return std::make_unique<Box>();
+    case AnalyticSurface::rounded_box: return std::make_unique<RoundedBox>();
   }
   return nullptr;
 }

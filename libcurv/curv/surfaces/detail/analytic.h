@@ -27,6 +27,10 @@ inline constexpr double kConeTopRadius = 0.2;
 inline constexpr double kConeSMax = (1.0 - kConeTopRadius) / kConeSinAlpha;
 inline constexpr double kConeSMin = -2.0;
 
+//! box: half extents; rounded box: the same outer box, edges rounded to this radius.
+inline const Vec3 kBoxHalf{1.0, 0.75, 0.5};
+inline constexpr double kRoundRadius = 0.25;
+
 //! Radius of the neighbourhood of an isolated umbilic in which has_dcurv is false.
 inline constexpr double kUmbilicRadius = 0.05;
 //! Step (surface length) of the 5-point central differences of the principal curvatures.
@@ -53,7 +57,7 @@ class AnalyticModel {
   //! Lower bound of the distance along the surface to the open boundary (infinity when closed).
   //! It is also a lower bound of the Euclidean distance to every boundary point.
   virtual double boundary_distance(const Param&) const { return kInfinity; }
-  //! Distance to a crease (infinity when there is none).
+  //! Distance to a crease or to a seam where the curvature jumps (infinity when there is none).
   virtual double crease_distance(const Param&) const { return kInfinity; }
   //! False within kUmbilicRadius of an isolated umbilic, where the principal curvatures are not
   //! differentiable.
@@ -64,6 +68,11 @@ class AnalyticModel {
 };
 
 std::unique_ptr<AnalyticModel> make_model(AnalyticSurface surface);
+
+//! The rounded box's point nearest to a point of the sharp box (the rounded box's parameter).
+Vec3 round_box_point(const Vec3& box_point);
+//! Piece of the rounded box a point of it lies on (the ids of GeneratedSurface::face_region).
+int rounded_box_piece(const Vec3& p);
 
 //! Truth at q: curvatures, frame, and the derivative tensor by 5-point central differences of
 //! k1 and k2 along d1 and d2 when `want_derivative` and the model allows it. `interior` is left

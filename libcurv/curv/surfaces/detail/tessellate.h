@@ -12,6 +12,7 @@ namespace curv::detail {
 struct ParamMesh {
   std::vector<Param> params;
   std::vector<Face> faces;
+  std::vector<int> face_region;  //!< per face (box sides), or empty
 };
 
 //! \throw UsageError for a tessellation the surface does not have (mixed: monkey-saddle, sphere

@@ -305,6 +305,17 @@ bool regions_connected(const Surface& m, const std::vector<int>& region, int cou
   return true;
 }
 
+//! Piece of the rounded box (half extents (1, 0.75, 0.5), radius 0.25) a point near it lies on,
+//! by the documented layout of GeneratedSurface::face_region.
+int rounded_piece(const Vec3& p) {
+  const Vec3 inner = Vec3(1.0, 0.75, 0.5) - Vec3::Constant(0.25);
+  std::vector<int> out, in;
+  for (int i = 0; i < 3; ++i) (std::abs(p[i]) > inner[i] ? out : in).push_back(i);
+  if (out.size() == 1) return 2 * out[0] + (p[out[0]] < 0 ? 1 : 0);
+  if (out.size() == 2) return 6 + 4 * in[0] + 2 * (p[out[0]] > 0) + (p[out[1]] > 0);
+  return 18 + 4 * (p.x() > 0) + 2 * (p.y() > 0) + (p.z() > 0);
+}
+
 //! Box: the region of a face is the side all its vertices lie on, region areas are the sides'.
 //! Rounded box: 26 connected regions whose areas are those of the flat sides (4 (A - r)(B - r)),
 //! quarter cylinders (pi r / 2 x 2 (A - r)) and sphere octants (pi r^2 / 2), up to the faces
@@ -337,6 +348,14 @@ TEST(Regions, BoxAndRoundedBox) {
     std::array<double, 26> area{};
     for (std::size_t f = 0; f < rb.mesh.faces.size(); ++f) {
       ASSERT_TRUE(rb.face_region[f] >= 0 && rb.face_region[f] < 26);
+      // No triangle crosses a seam: each vertex, nudged into the triangle, is on its piece.
+      const Face& t = rb.mesh.faces[f];
+      const Vec3 centroid = (rb.mesh.positions[t[0]] + rb.mesh.positions[t[1]] + rb.mesh.positions[t[2]]) / 3;
+      ASSERT_EQ(rounded_piece(centroid), rb.face_region[f]) << name_of(tess);
+      for (int v : t)
+        ASSERT_EQ(rounded_piece(rb.mesh.positions[v] + 1e-6 * (centroid - rb.mesh.positions[v])),
+                  rb.face_region[f])
+            << name_of(tess) << " face " << f;
       area[rb.face_region[f]] += face_cross(rb.mesh, rb.mesh.faces[f]).norm() / 2;
     }
     double octants = 0.0;

@@ -54,10 +54,12 @@ enum class AnalyticSurface : std::uint8_t {
 //!   with one fixed count, aligned (polar slivers, aspect ~ count / 2 pi at the centre), the outer
 //!   ones with 1.5 x as many, unevenly spaced vertices; sphere and ellipsoid: the UV grid (fixed
 //!   longitude count ~ 2 x the latitude count, polar slivers). Other surfaces: UsageError.
-//! - box and rounded box: regular is a lattice on each face (shared edge vertices), irregular a
-//!   Delaunay triangulation of random points on each face with evenly spaced points on the edges;
-//!   the rounded box is the box's tessellation moved to the nearest point of the rounded surface
-//!   (faces unchanged, the strips of width 0.25 beside each edge bent onto the cylinders).
+//! - box and rounded box: regular is a lattice on each side (shared edge vertices), irregular a
+//!   Delaunay triangulation of random points on each side with evenly spaced points on the edges.
+//!   The rounded box is tessellated on the sharp box and moved to the nearest point of the rounded
+//!   surface (the strips of width 0.25 beside each edge bend onto the cylinders); its seams are
+//!   lattice lines (strip nodes at equal angles of the rounded edge) or borders of separately
+//!   triangulated cells, so no triangle crosses a seam or a crease.
 enum class Tessellation : std::uint8_t {
   regular,    //!< parameter grid / rings of evenly spaced vertices
   irregular,  //!< random parameter points, Delaunay in the parameter domain (periodic where the
@@ -112,7 +114,7 @@ struct GeneratedSurface {
   //! negative) for the normal axis a (x 0, y 1, z 2), so +x 0, -x 1, +y 2, -y 3, +z 4, -z 5;
   //! rounded box: sides 0-5 as the box, edge cylinders 6 + 4 a + 2 [first other coordinate > 0]
   //! + [second > 0] for the edge's axis a (6-17), corners 18 + 4 [x > 0] + 2 [y > 0] + [z > 0]
-  //! (18-25). A triangle straddling a seam of the rounded box takes its centroid's piece.
+  //! (18-25). No triangle crosses a piece border; the id is the piece of the triangle's centroid.
   std::vector<int> face_region;
 };
 

@@ -77,17 +77,29 @@ TEST(Rusinkiewicz, TorusConventionSignedOrderedRightHanded) {
   EXPECT_GT(inner, 10);
 }
 
-TEST(Rusinkiewicz, SphereAndCylinderPerVertexAndConvergence) {
+TEST(Rusinkiewicz, SphereIsExactAndTorusConvergesUnderRefinement) {
+  // With Max (1999) normals, exact on a sphere, every normal difference equals dp / R: the fit
+  // is exact on any tessellation of the sphere.
+  const auto sphere = make(AnalyticSurface::sphere, Tessellation::irregular, 4000);
+  const auto fs = rusinkiewicz(sphere.mesh);
+  for (const auto& v : fs.vertices) {
+    ASSERT_EQ(v.status, VertexStatus::ok);
+    EXPECT_NEAR(v.k1, 1.0, 1e-9);
+    EXPECT_NEAR(v.k2, 1.0, 1e-9);
+  }
+  // Regular torus: second-order convergence, so each 4x refinement must at least halve the error.
   double previous = 1e9;
-  for (int n : {2000, 8000, 32000}) {
-    const auto g = make(AnalyticSurface::sphere, Tessellation::irregular, n);
+  for (int n : {2500, 10000, 40000}) {
+    const auto g = make(AnalyticSurface::torus, Tessellation::regular, n);
     const auto st = measure_accuracy(rusinkiewicz(g.mesh), g.truth);
     EXPECT_EQ(st.failed, 0) << n;
     const double rms = std::max(st.rms_k1, st.rms_k2);
-    EXPECT_LT(rms, 0.05) << n;
-    EXPECT_LT(rms, previous) << "error must fall under refinement, n = " << n;
+    EXPECT_LT(rms, 0.5 * previous) << "error must fall under refinement, n = " << n;
     previous = rms;
   }
+}
+
+TEST(Rusinkiewicz, CylinderDirectionsRunAroundTheCircle) {
   const auto c = make(AnalyticSurface::cylinder, Tessellation::regular, 8000);
   const auto field = rusinkiewicz(c.mesh);
   const auto st = measure_accuracy(field, c.truth);
@@ -115,7 +127,9 @@ TEST(Rusinkiewicz, RotationAndScaleCovariance) {
       const double scale = std::max(1.0, std::abs(a.k1));
       EXPECT_NEAR(b.k1 * s, a.k1, 1e-8 * scale) << "s = " << s << " vertex " << i;
       EXPECT_NEAR(b.k2 * s, a.k2, 1e-8 * scale) << "s = " << s << " vertex " << i;
-      if (a.k1 - a.k2 > 1e-3) EXPECT_GT(std::abs(b.d1.dot(R * a.d1)), 1 - 1e-6);
+      if (a.k1 - a.k2 > 1e-3) {
+        EXPECT_GT(std::abs(b.d1.dot(R * a.d1)), 1 - 1e-6);
+      }
     }
   }
 }

@@ -1,6 +1,7 @@
 // curv generate: an analytic surface, tessellated, with its exact differential geometry.
 #include "app.h"
 
+#include "curv/io/atomic_file.h"
 #include "curv/io/write.h"
 #include "curv/surfaces/ground_truth.h"
 
@@ -8,7 +9,7 @@ namespace curv::app {
 
 namespace {
 struct GenerateArgs {
-  std::string surface = "torus", tessellation = "regular", output, truth;
+  std::string surface = "torus", tessellation = "regular", output, truth, regions;
   int vertices = 10000;
   double noise = 0.0;
   std::uint64_t seed = 1;
@@ -25,6 +26,11 @@ int run_generate(const GenerateArgs& a, const Globals& g) {
   const GeneratedSurface gen = generate_surface(opt);
   write_off(a.output, gen.mesh);
   if (!a.truth.empty()) write_truth_csv(a.truth, gen.truth);
+  if (!a.regions.empty()) {
+    std::string seg;
+    for (int r : gen.face_region) seg += std::to_string(r) + "\n";
+    write_file_atomically(a.regions, seg);
+  }
   info(g, a.surface + " (" + a.tessellation + "): " + std::to_string(gen.mesh.num_vertices()) +
               " vertices, " + std::to_string(gen.mesh.num_faces()) + " triangles in " +
               std::to_string(seconds_since(t0)) + " s");
@@ -35,7 +41,8 @@ int run_generate(const GenerateArgs& a, const Globals& g) {
 Runner register_generate(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<GenerateArgs>();
   sub.footer("Surfaces: sphere, ellipsoid, torus (R=4, r=1), cylinder, helicoid, monkey-saddle,\n"
-             "cylinder-cone, gaussian-bump. Tessellations: regular, irregular, mixed.\n"
+             "cylinder-cone, gaussian-bump, box, rounded-box. Tessellations: regular, irregular,\n"
+             "mixed (monkey-saddle, sphere, ellipsoid).\n"
              "Noise: each vertex moved by P x median edge length in a uniform random direction.\n"
              "Truth CSV: k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid");
   sub.add_option("-s,--surface", a->surface, "Analytic surface")->capture_default_str();
@@ -45,6 +52,7 @@ Runner register_generate(CLI::App& sub, Globals& g) {
   sub.add_option("--seed", a->seed, "Random seed (tessellation and noise)")->capture_default_str();
   sub.add_option("-o,--output", a->output, "Output mesh (OFF)")->required();
   sub.add_option("--truth", a->truth, "Output ground truth CSV, one row per vertex");
+  sub.add_option("--regions", a->regions, "Output the true region of each face (.seg: one label per line)");
   return [a, &g] { return run_generate(*a, g); };
 }
 

@@ -21,6 +21,7 @@ Runner register_estimate(CLI::App& sub, Globals& g);
 Runner register_generate(CLI::App& sub, Globals& g);
 Runner register_eval(CLI::App& sub, Globals& g);
 Runner register_compare(CLI::App& sub, Globals& g);
+Runner register_render(CLI::App& sub, Globals& g);
 
 //! Prints to stderr unless quiet.
 void info(const Globals& g, const std::string& line);

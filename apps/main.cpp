@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
       register_eval);
   add("compare", "Run several estimators on one input and compare their outputs",
       register_compare);
+  add("render", "Line drawing (contours, suggestive contours, ridges) of a mesh to PNG/SVG",
+      register_render);
 
   try {
     app.parse(argc, argv);

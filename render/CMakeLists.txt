@@ -11,14 +11,25 @@ endif()
 add_library(curv_render SHARED ${CURV_RENDER_SOURCES})
 add_library(curv::render ALIAS curv_render)
 set_target_properties(curv_render PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                             LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                                              EXPORT_NAME render)
 target_include_directories(curv_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(curv_render PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(curv_render PUBLIC curv::curv
-  PRIVATE curv_warnings PkgConfig::OSMESA PkgConfig::OIIO glm::glm OpenMP::OpenMP_CXX)
+  PRIVATE curv_warnings PkgConfig::OSMESA glm::glm OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 install(TARGETS curv_render EXPORT curvTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# PNG through OpenImageIO, as a plugin that libcurv_render dlopens from its own directory on
+# first use: linking OpenImageIO directly would load its ~260 dependent libraries (~0.5 s of CPU)
+# at the start of every program using the library, every `curv` subcommand included.
+add_library(curv_render_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugin/oiio_png.cpp)
+set_target_properties(curv_render_oiio PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(curv_render_oiio PRIVATE curv_warnings PkgConfig::OIIO)
+add_dependencies(curv_render curv_render_oiio)
+install(TARGETS curv_render_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(h ${CURV_RENDER_HEADERS})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
   get_filename_component(dir ${rel} DIRECTORY)

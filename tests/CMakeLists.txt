@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(CURV_TEST_EXTRA_LIBS_io curv_openmesh)  # io: OpenMesh as an oracle for the readers
+set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
 
 # Shared helpers for all test executables (paths to data and to the curv binary).
 add_library(curv_test_support STATIC support/test_support.cpp)

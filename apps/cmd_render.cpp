@@ -1,0 +1,316 @@
+// curv render: a line drawing of a mesh (contours, suggestive contours, ridges, valleys,
+// boundaries) from estimated curvature, rendered headless on OSMesa; or a comparison sheet of
+// several estimators drawn with the same camera, normals, thresholds and feature size.
+#include "app.h"
+
+#include "curv/core/error.h"
+#include "curv/core/topology.h"
+#include "curv/estimators/estimate.h"
+#include "curv/io/atomic_file.h"
+#include "curv/io/read.h"
+#include "curv/normals/normals.h"
+#include "curv/render/render.h"
+#include "curv/render/svg.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace curv::app {
+
+namespace {
+
+//! The default estimator of `curv render` (one constant: the lead switches it to robust).
+constexpr const char* kDefaultRenderMethod = "rusinkiewicz";
+
+struct RenderArgs {
+  std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,
+                         lines = "contours,suggestive,boundaries", feature = "auto", shade = "none",
+                         svg, stats, normals = "auto";
+  double sc_threshold = 0.01, line_width = 2.5, fov = render::kDefaultFovY;
+  bool no_fade = false, colored = false;
+  int supersample = 1, threads = 0;
+};
+
+std::vector<double> parse_numbers(const std::string& s, const char* what) {
+  std::vector<double> out;
+  for (const std::string& part : split_list(s)) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || !std::isfinite(v))
+      throw UsageError(std::string(what) + ": '" + part + "' is not a finite number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void parse_size(const std::string& s, int& w, int& h) {
+  const size_t x = s.find_first_of("xX");
+  const auto num = [&](const std::string& t) {
+    size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || t.empty() || v < 1 || v > 16384)
+      throw UsageError("--size: expected WxH with 1 <= W, H <= 16384, got '" + s + "'");
+    return static_cast<int>(v);
+  };
+  if (x == std::string::npos) throw UsageError("--size: expected WxH (e.g. 820x668), got '" + s + "'");
+  w = num(s.substr(0, x));
+  h = num(s.substr(x + 1));
+}
+
+nlohmann::json stats_json(const render::RenderStats& st) {
+  nlohmann::json j;
+  j["feature_size"] = st.feature_size;
+  j["feature_size_auto"] = st.feature_size_auto;
+  j["sc_threshold"] = st.sc_threshold;
+  j["sc_test_threshold"] = st.sc_test_threshold;
+  j["sc_fade"] = st.sc_fade;
+  j["rv_threshold"] = st.rv_threshold;
+  nlohmann::json lines = nlohmann::json::object();
+  for (int t = 0; t < render::kLineTypeCount; ++t) {
+    const auto& s = st.types[t];
+    lines[std::string(render::name_of(static_cast<render::LineType>(t)))] = {
+        {"segments", s.segments}, {"length", s.length}, {"ink", s.ink}, {"pixels", s.pixels}};
+  }
+  j["lines"] = lines;
+  j["seconds"] = {{"fields", st.fields_seconds},
+                  {"lines", st.lines_seconds},
+                  {"draw", st.draw_seconds},
+                  {"compose", st.compose_seconds}};
+  return j;
+}
+
+std::string summary(const std::string& label, const render::RenderStats& st) {
+  std::ostringstream s;
+  s << label << ": fs=" << st.feature_size;
+  for (int t = 0; t < render::kLineTypeCount; ++t) {
+    const auto& ty = st.types[t];
+    if (!ty.segments) continue;
+    s << "  " << render::name_of(static_cast<render::LineType>(t)) << " " << ty.segments << " seg/"
+      << ty.pixels << " px";
+  }
+  return s.str();
+}
+
+int run_render(const RenderArgs& a, const Globals& g) {
+  using clock = std::chrono::steady_clock;
+  int width = 0, height = 0;
+  parse_size(a.size, width, height);
+  if (!a.view.empty() && !a.lookat.empty()) throw UsageError("give --view or --lookat, not both");
+  if (a.supersample < 1 || a.supersample > 8) throw UsageError("--supersample must be in 1..8");
+  if (!(a.line_width > 0.0) || a.line_width > 100.0) throw UsageError("--line-width must be in (0, 100]");
+  if (!(a.sc_threshold >= 0.0)) throw UsageError("--sc-threshold must be non-negative");
+  if (!(a.fov > 1.0 && a.fov < 170.0)) throw UsageError("--fov must be in (1, 170) degrees");
+
+  render::RenderSettings settings;
+  settings.lines.enabled.fill(false);
+  for (const std::string& name : split_list(a.lines)) {
+    const render::LineType t = render::parse_line_type(name);
+    if (t == render::LineType::apparent)
+      throw UsageError("apparent ridges are not implemented in this version");
+    settings.lines.enabled[static_cast<int>(t)] = true;
+  }
+  settings.lines.sc_threshold = a.sc_threshold;
+  settings.lines.fade = !a.no_fade;
+  settings.lines.threads = a.threads;
+  settings.draw.shading = render::parse_shading(a.shade);
+  settings.draw.line_width = a.line_width;
+  settings.draw.supersample = a.supersample;
+  settings.draw.colored = a.colored;
+  double fixed_fs = 0.0;
+  if (a.feature != "auto") {
+    const auto v = parse_numbers(a.feature, "--feature-size");
+    if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--feature-size: 'auto' or a positive number");
+    fixed_fs = v[0];
+  }
+  const std::vector<std::string> methods = a.compare.empty() ? std::vector<std::string>{a.method}
+                                                              : split_list(a.compare);
+  if (!a.compare.empty() && !a.svg.empty()) throw UsageError("--svg is for single renders, not --compare");
+  const bool derivs = settings.lines.enabled[static_cast<int>(render::LineType::suggestive)] ||
+                      settings.lines.enabled[static_cast<int>(render::LineType::ridge)] ||
+                      settings.lines.enabled[static_cast<int>(render::LineType::valley)];
+  for (const auto& m : methods) {
+    const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
+    if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
+    if (derivs && !mi.derivatives)
+      throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
+                       "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+  }
+
+  const auto t0 = clock::now();
+  ReadOptions ro;
+  ro.require_mesh = true;
+  const Surface surface = read_surface(a.input, ro);
+  const double t_read = seconds_since(t0);
+  if (surface.num_faces() == 0) throw InputError(a.input + ": no faces to draw");
+  info(g, a.input + ": " + std::to_string(surface.num_vertices()) + " vertices, " +
+              std::to_string(surface.num_faces()) + " triangles (read in " + std::to_string(t_read) + " s)");
+  const MeshTopology topology(surface);
+  NormalOptions no;
+  no.method = parse_normal_method(a.normals);
+  const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
+
+  const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
+  render::Camera camera;
+  if (!a.lookat.empty()) {
+    const auto v = parse_numbers(a.lookat, "--lookat");
+    if (v.size() != 6) throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
+    camera = render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width,
+                                   height, a.fov);
+  } else {
+    double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
+    if (!a.view.empty()) {
+      const auto v = parse_numbers(a.view, "--view");
+      if (v.size() < 2 || v.size() > 3) throw UsageError("--view: expected AZ,EL[,DIST]");
+      az = v[0];
+      el = v[1];
+      if (v.size() == 3) {
+        if (!(v[2] > 1.0)) throw UsageError("--view: DIST (in bounding-sphere radii) must exceed 1");
+        dist = v[2] * sphere.radius;
+      }
+    }
+    camera = render::orbit_camera(sphere, az, el, dist, width, height, a.fov);
+  }
+
+  render::Renderer renderer;
+  std::vector<render::Image> images;
+  nlohmann::json per_method = nlohmann::json::array();
+  nlohmann::json single;
+  double fs_used = fixed_fs;
+  std::string fs_source = fixed_fs > 0.0 ? "given" : "auto";
+  for (size_t i = 0; i < methods.size(); ++i) {
+    const std::string& m = methods[i];
+    EstimateOptions eo;
+    eo.method = m;
+    eo.normals = no;
+    eo.derivatives = derivs;
+    eo.threads = a.threads;
+    const auto te = clock::now();
+    CurvatureField field;
+    {
+      Progress progress(g, "estimate " + m);
+      eo.progress = progress.fn();
+      field = estimate_curvature(surface, eo);
+    }
+    const double t_est = seconds_since(te);
+    // One fixed feature size for every method of a comparison: from the first method, or given.
+    if (!(fs_used > 0.0) && methods.size() > 1) {
+      fs_used = render::feature_size(field, sphere);
+      fs_source = "auto (" + methods[0] + ")";
+    }
+    settings.lines.feature_size = fs_used;
+    const auto tr = clock::now();
+    render::RenderOutput out = render::render_lines(renderer, surface, topology, normals, field, camera, settings);
+    const double t_render = seconds_since(tr);
+    if (methods.size() == 1) fs_source = out.stats.feature_size_auto ? "auto" : fs_source;
+    info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
+                std::to_string(t_render) + " s)");
+    nlohmann::json j = stats_json(out.stats);
+    j["method"] = m;
+    j["feature_size_source"] = fs_source;
+    j["seconds"]["estimate"] = t_est;
+    j["seconds"]["render"] = t_render;
+    if (methods.size() == 1) {
+      const auto tw = clock::now();
+      render::write_png(a.output, out.draw.image);
+      j["seconds"]["png"] = seconds_since(tw);
+      if (!a.svg.empty()) {
+        const auto polys = render::visible_polylines(out.lines, camera, out.draw);
+        render::write_svg(a.svg, polys, width, height, settings.draw);
+        j["svg_polylines"] = polys.size();
+      }
+      info(g, "render total (fields + lines + draw + compose + png): " +
+                  std::to_string(t_render + j["seconds"]["png"].get<double>()) + " s");
+      single = j;
+    } else {
+      images.push_back(std::move(out.draw.image));
+      per_method.push_back(j);
+    }
+  }
+  if (methods.size() > 1) render::write_png(a.output, render::side_by_side(images, methods));
+
+  if (!a.stats.empty()) {
+    nlohmann::json s;
+    s["input"] = a.input;
+    s["vertices"] = surface.num_vertices();
+    s["faces"] = surface.num_faces();
+    s["size"] = {width, height};
+    s["camera"] = {{"eye", {camera.eye.x(), camera.eye.y(), camera.eye.z()}},
+                   {"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
+                   {"up", {camera.up.x(), camera.up.y(), camera.up.z()}},
+                   {"fov_y_degrees", camera.fov_y_degrees}};
+    s["bounding_sphere"] = {{"center", {sphere.center.x(), sphere.center.y(), sphere.center.z()}},
+                            {"radius", sphere.radius}};
+    s["normals"] = a.normals;
+    s["line_width"] = a.line_width;
+    s["supersample"] = a.supersample;
+    s["shade"] = a.shade;
+    s["fade"] = !a.no_fade;
+    s["pixel_coverage_threshold"] = render::kPixelCoverageThreshold;
+    s["renderer"] = renderer.context().renderer();
+    if (methods.size() == 1) {
+      s.update(single);
+    } else {
+      s["feature_size"] = fs_used;
+      s["feature_size_source"] = fs_source;
+      s["methods"] = per_method;
+    }
+    write_file_atomically(a.stats, s.dump(2) + "\n");
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Runner register_render(CLI::App& sub, Globals& g) {
+  auto a = std::make_shared<RenderArgs>();
+  sub.footer(
+      "Lines: contours (n.v = 0, kept where the radial curvature is >= 0), suggestive (DeCarlo et\n"
+      "al. 2003, as rtsc draws them: kr = 0 where D/(n.v) > T/fs^2, faded), ridges, valleys\n"
+      "(Ohtake 2004), boundaries. Apparent ridges are not implemented.\n"
+      "Views: --view AZ,EL[,DIST] orbits the bounding sphere's centre about the z axis (degrees;\n"
+      "DIST in bounding-sphere radii, default: the sphere fills 90% of the smaller side). The\n"
+      "default view is AZ,EL = -90,90: from +z with +y up, as rtsc starts.\n"
+      "--compare m1,m2,...: one sheet, same camera, normals, thresholds and ONE feature size\n"
+      "(from the first method unless --feature-size is given); --stats lists each method.\n"
+      "Stats JSON: feature size, thresholds, per line type: segments, length (world units),\n"
+      "ink (sum of coverage x alpha), pixels (coverage > 0.5/255); timings.");
+  sub.add_option("input", a->input, "Triangle mesh (OFF, OBJ, PLY, STL)")->required();
+  sub.add_option("-o,--output", a->output, "Output PNG (the sheet with --compare)")->required();
+  sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
+  sub.add_option("--compare", a->compare, "Comma-separated estimators drawn side by side");
+  sub.add_option("--size", a->size, "Image size WxH")->capture_default_str();
+  sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] (degrees, bounding-sphere radii)");
+  sub.add_option("--lookat", a->lookat, "Look-at view EX,EY,EZ,CX,CY,CZ (world units)");
+  sub.add_option("--fov", a->fov, "Vertical field of view (degrees)")->capture_default_str();
+  sub.add_option("--lines", a->lines, "contours,suggestive,ridges,valleys,boundaries")->capture_default_str();
+  sub.add_option("--sc-threshold", a->sc_threshold, "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)")
+      ->capture_default_str();
+  sub.add_flag("--no-fade", a->no_fade, "Draw suggestive contours and ridges without fading");
+  sub.add_option("--feature-size", a->feature, "auto (rtsc's 1%/k10 rule) or a length in world units")
+      ->capture_default_str();
+  sub.add_option("--shade", a->shade, "Surface shading: none, lambert, toon")->capture_default_str();
+  sub.add_option("--line-width", a->line_width, "Line width in pixels")->capture_default_str();
+  sub.add_option("--supersample", a->supersample, "Draw at N x the size and filter down")->capture_default_str();
+  sub.add_flag("--colors", a->colored, "Each line type in its own colour");
+  sub.add_option("--normals", a->normals, "Normals: auto, input, max, area, angle")->capture_default_str();
+  sub.add_option("--svg", a->svg, "Also write the visible lines as SVG polylines");
+  sub.add_option("--stats", a->stats, "Write statistics as JSON");
+  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  return [a, &g] { return run_render(*a, g); };
+}
+
+}  // namespace curv::app

@@ -1,0 +1,510 @@
+#include "curv/render/draw.h"
+
+#include "curv/core/error.h"
+#include "curv/render/gl.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace curv::render {
+
+Shading parse_shading(std::string_view name) {
+  if (name == "none") return Shading::none;
+  if (name == "lambert") return Shading::lambert;
+  if (name == "toon") return Shading::toon;
+  throw UsageError("unknown shading '" + std::string(name) + "' (known: none, lambert, toon)");
+}
+
+std::string_view name_of(Shading s) {
+  switch (s) {
+    case Shading::none: return "none";
+    case Shading::lambert: return "lambert";
+    case Shading::toon: return "toon";
+  }
+  return "unknown";
+}
+
+Rgb line_color(LineType t) {
+  switch (t) {
+    case LineType::contour: return {0.0, 0.6, 0.0};
+    case LineType::suggestive: return {0.0, 0.0, 0.8};
+    case LineType::ridge: return {0.8, 0.0, 0.0};
+    case LineType::valley: return {0.85, 0.55, 0.0};
+    case LineType::apparent: return {0.4, 0.4, 0.0};
+    case LineType::boundary: return {0.0, 0.0, 0.0};
+  }
+  return {0.0, 0.0, 0.0};
+}
+
+namespace {
+
+const char* kMeshVS = R"(#version 450 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+uniform mat4 u_mvp;
+uniform vec3 u_eye;
+out vec3 v_nrm;
+out vec3 v_toeye;
+void main() {
+  v_nrm = a_nrm;
+  v_toeye = u_eye - a_pos;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+
+const char* kMeshFS = R"(#version 450 core
+in vec3 v_nrm;
+in vec3 v_toeye;
+uniform int u_shading;
+uniform vec3 u_color;
+layout(location = 0) out vec4 o_color;
+void main() {
+  float shade = 1.0;
+  if (u_shading != 0) {
+    float len_n = length(v_nrm);
+    float ndl = len_n > 0.0 ? max(dot(v_nrm / len_n, normalize(v_toeye)), 0.0) : 0.0;
+    if (u_shading == 1) {
+      shade = 0.2 + 0.8 * ndl;
+    } else {
+      shade = ndl > 0.6 ? 1.0 : (ndl > 0.25 ? 0.75 : 0.5);
+    }
+  }
+  o_color = vec4(u_color * shade, 1.0);
+}
+)";
+
+const char* kLineVS = R"(#version 450 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_alpha;
+uniform mat4 u_mvp;
+out float v_alpha;
+void main() {
+  v_alpha = a_alpha;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+
+const char* kLineGS = R"(#version 450 core
+layout(lines) in;
+layout(triangle_strip, max_vertices = 4) out;
+in float v_alpha[];
+uniform vec2 u_viewport;
+uniform float u_extent;
+noperspective out vec2 g_local;
+flat out float g_len;
+flat out vec2 g_alpha;
+void corner(vec2 p, float z, vec2 local, float len, vec2 alpha) {
+  gl_Position = vec4(p / u_viewport * 2.0 - 1.0, z, 1.0);
+  g_local = local;
+  g_len = len;
+  g_alpha = alpha;
+  EmitVertex();
+}
+void main() {
+  vec4 c0 = gl_in[0].gl_Position, c1 = gl_in[1].gl_Position;
+  float a0 = v_alpha[0], a1 = v_alpha[1];
+  float s0 = c0.z + c0.w, s1 = c1.z + c1.w;
+  if (s0 < 0.0 && s1 < 0.0) return;
+  if (s0 < 0.0) {
+    float t = s0 / (s0 - s1);
+    c0 = mix(c0, c1, t);
+    a0 = mix(a0, a1, t);
+  } else if (s1 < 0.0) {
+    float t = s1 / (s1 - s0);
+    c1 = mix(c1, c0, t);
+    a1 = mix(a1, a0, t);
+  }
+  vec3 n0 = c0.xyz / c0.w, n1 = c1.xyz / c1.w;
+  vec2 p0 = (n0.xy * 0.5 + 0.5) * u_viewport, p1 = (n1.xy * 0.5 + 0.5) * u_viewport;
+  vec2 d = p1 - p0;
+  float len = length(d);
+  vec2 dir = len > 1e-6 ? d / len : vec2(1.0, 0.0);
+  vec2 nrm = vec2(-dir.y, dir.x);
+  float e = u_extent;
+  vec2 alpha = vec2(a0, a1);
+  corner(p0 - dir * e - nrm * e, n0.z, vec2(-e, -e), len, alpha);
+  corner(p0 - dir * e + nrm * e, n0.z, vec2(-e, e), len, alpha);
+  corner(p1 + dir * e - nrm * e, n1.z, vec2(len + e, -e), len, alpha);
+  corner(p1 + dir * e + nrm * e, n1.z, vec2(len + e, e), len, alpha);
+  EndPrimitive();
+}
+)";
+
+const char* kLineFS = R"(#version 450 core
+noperspective in vec2 g_local;
+flat in float g_len;
+flat in vec2 g_alpha;
+uniform float u_half;
+uniform vec4 u_mask0;
+uniform vec4 u_mask1;
+layout(location = 0) out vec4 o0;
+layout(location = 1) out vec4 o1;
+void main() {
+  float along = g_local.x, across = g_local.y;
+  float dist;
+  if (along < 0.0) dist = length(vec2(along, across));
+  else if (along > g_len) dist = length(vec2(along - g_len, across));
+  else dist = abs(across);
+  float cov = clamp(u_half + 0.5 - dist, 0.0, 1.0);
+  float t = g_len > 0.0 ? clamp(along / g_len, 0.0, 1.0) : 0.5;
+  float a = cov * clamp(mix(g_alpha.x, g_alpha.y, t), 0.0, 1.0);
+  if (a <= 0.0) discard;
+  o0 = u_mask0 * a;
+  o1 = u_mask1 * a;
+}
+)";
+
+GLuint compile(GLenum kind, const char* src) {
+  const GLuint s = glCreateShader(kind);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    GLsizei n = 0;
+    glGetShaderInfoLog(s, sizeof log, &n, log);
+    glDeleteShader(s);
+    throw std::runtime_error("shader compilation failed: " + std::string(log, static_cast<size_t>(n)));
+  }
+  return s;
+}
+
+GLuint link(std::initializer_list<GLuint> shaders) {
+  const GLuint p = glCreateProgram();
+  for (GLuint s : shaders) glAttachShader(p, s);
+  glLinkProgram(p);
+  for (GLuint s : shaders) {
+    glDetachShader(p, s);
+    glDeleteShader(s);
+  }
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    GLsizei n = 0;
+    glGetProgramInfoLog(p, sizeof log, &n, log);
+    glDeleteProgram(p);
+    throw std::runtime_error("shader link failed: " + std::string(log, static_cast<size_t>(n)));
+  }
+  return p;
+}
+
+void check_gl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR)
+    throw std::runtime_error(std::string("OpenGL error 0x") + std::to_string(e) + " in " + where);
+}
+
+void to_float_matrix(const Eigen::Matrix4d& m, float out[16]) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out[4 * c + r] = static_cast<float>(m(r, c));  // column-major
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  GLContext context;
+  GLuint mesh_prog = 0, line_prog = 0;
+  GLuint vao = 0, mesh_vbo = 0, mesh_ebo = 0, line_vbo = 0;
+  GLuint fbo = 0, rb_color = 0, rb_lines0 = 0, rb_lines1 = 0, rb_depth = 0;
+  int fb_w = 0, fb_h = 0;
+
+  Impl() {
+    mesh_prog = link({compile(GL_VERTEX_SHADER, kMeshVS), compile(GL_FRAGMENT_SHADER, kMeshFS)});
+    line_prog = link({compile(GL_VERTEX_SHADER, kLineVS), compile(GL_GEOMETRY_SHADER, kLineGS),
+                      compile(GL_FRAGMENT_SHADER, kLineFS)});
+    glGenVertexArrays(1, &vao);
+    glGenBuffers(1, &mesh_vbo);
+    glGenBuffers(1, &mesh_ebo);
+    glGenBuffers(1, &line_vbo);
+    check_gl("renderer setup");
+  }
+  ~Impl() {
+    release_framebuffer();
+    glDeleteBuffers(1, &mesh_vbo);
+    glDeleteBuffers(1, &mesh_ebo);
+    glDeleteBuffers(1, &line_vbo);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteProgram(mesh_prog);
+    glDeleteProgram(line_prog);
+  }
+  void release_framebuffer() {
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    const GLuint rbs[4] = {rb_color, rb_lines0, rb_lines1, rb_depth};
+    for (GLuint r : rbs)
+      if (r) glDeleteRenderbuffers(1, &r);
+    fbo = rb_color = rb_lines0 = rb_lines1 = rb_depth = 0;
+    fb_w = fb_h = 0;
+  }
+  void ensure_framebuffer(int w, int h) {
+    if (fbo && fb_w == w && fb_h == h) return;
+    release_framebuffer();
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    const auto make = [&](GLuint& rb, GLenum format, GLenum attachment) {
+      glGenRenderbuffers(1, &rb);
+      glBindRenderbuffer(GL_RENDERBUFFER, rb);
+      glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+    };
+    make(rb_color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    make(rb_lines0, GL_RGBA16F, GL_COLOR_ATTACHMENT1);
+    make(rb_lines1, GL_RGBA16F, GL_COLOR_ATTACHMENT2);
+    make(rb_depth, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      release_framebuffer();
+      throw std::runtime_error("framebuffer incomplete (status 0x" + std::to_string(status) + ")");
+    }
+    fb_w = w;
+    fb_h = h;
+    check_gl("framebuffer setup");
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+const GLContext& Renderer::context() const { return impl_->context; }
+
+DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
+                          const LineSet& lines, const Camera& camera, const DrawOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  if (opt.supersample < 1) throw UsageError("supersample must be at least 1");
+  if (!(opt.line_width > 0.0) || !std::isfinite(opt.line_width))
+    throw UsageError("line width must be positive");
+  if (!normals.empty() && normals.size() != mesh.positions.size())
+    throw UsageError("draw: one normal per vertex expected");
+  const int N = opt.supersample;
+  const int W = camera.width, H = camera.height;
+  const int maxs = impl_->context.max_framebuffer_size();
+  if (W < 1 || H < 1 || static_cast<long long>(W) * N > maxs || static_cast<long long>(H) * N > maxs)
+    throw UsageError("image size x supersample must be between 1 and " + std::to_string(maxs) +
+                     " pixels per side");
+  const int SW = W * N, SH = H * N;
+  Impl& g = *impl_;
+  g.ensure_framebuffer(SW, SH);
+
+  // Camera-relative coordinates: the floats sent to the GPU stay precise far from the origin.
+  const Vec3 origin = camera.target;
+  Eigen::Matrix4d view = camera.view_matrix();
+  view.block<3, 1>(0, 3) += view.block<3, 3>(0, 0) * origin;
+  float mvp[16];
+  to_float_matrix(camera.projection_matrix() * view, mvp);
+  const Vec3 eye_rel = camera.eye - origin;
+
+  // Mesh buffers.
+  std::vector<float> vtx(6 * mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3 p = mesh.positions[i] - origin;
+    const Vec3 n = normals.empty() ? Vec3::Zero() : normals[i];
+    for (int k = 0; k < 3; ++k) {
+      vtx[6 * i + k] = static_cast<float>(p[k]);
+      vtx[6 * i + 3 + k] = static_cast<float>(n[k]);
+    }
+  }
+  std::vector<GLuint> idx;
+  idx.reserve(3 * mesh.faces.size());
+  for (const Face& f : mesh.faces)
+    for (int v : f) idx.push_back(static_cast<GLuint>(v));
+
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, SW, SH);
+  glBindVertexArray(g.vao);
+
+  // Pass 1: the surface into colour attachment 0 and the depth buffer.
+  {
+    const GLenum bufs[1] = {GL_COLOR_ATTACHMENT0};
+    glDrawBuffers(1, bufs);
+    glClearColor(static_cast<float>(opt.background.r), static_cast<float>(opt.background.g),
+                 static_cast<float>(opt.background.b), 1.0f);
+    glClearDepth(1.0);
+    glDepthMask(GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(static_cast<float>(opt.offset_factor), static_cast<float>(opt.offset_units));
+    if (opt.cull_back_faces) {
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      glFrontFace(GL_CCW);
+    } else {
+      glDisable(GL_CULL_FACE);
+    }
+    glDisable(GL_BLEND);
+    if (!idx.empty()) {
+      glUseProgram(g.mesh_prog);
+      glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_mvp"), 1, GL_FALSE, mvp);
+      glUniform3f(glGetUniformLocation(g.mesh_prog, "u_eye"), static_cast<float>(eye_rel.x()),
+                  static_cast<float>(eye_rel.y()), static_cast<float>(eye_rel.z()));
+      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shading"), static_cast<int>(opt.shading));
+      const Rgb sc = opt.shading == Shading::none ? opt.background : opt.surface;
+      glUniform3f(glGetUniformLocation(g.mesh_prog, "u_color"), static_cast<float>(sc.r),
+                  static_cast<float>(sc.g), static_cast<float>(sc.b));
+      glBindBuffer(GL_ARRAY_BUFFER, g.mesh_vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vtx.size() * sizeof(float)), vtx.data(),
+                   GL_STREAM_DRAW);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.mesh_ebo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(GLuint)),
+                   idx.data(), GL_STREAM_DRAW);
+      glEnableVertexAttribArray(0);
+      glEnableVertexAttribArray(1);
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                            reinterpret_cast<const void*>(3 * sizeof(float)));
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(idx.size()), GL_UNSIGNED_INT, nullptr);
+      glDisableVertexAttribArray(1);
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_CULL_FACE);
+    check_gl("surface pass");
+  }
+
+  // Pass 2: lines, one channel per type, MAX blending, depth test without depth writes.
+  {
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(2, bufs);
+    const float zero[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_MAX);
+    glBlendFunc(GL_ONE, GL_ONE);
+    std::vector<float> lv;
+    lv.reserve(8 * lines.segments.size());
+    std::array<int, kLineTypeCount> first{}, count{};
+    int prev_type = -1;
+    for (size_t i = 0; i < lines.segments.size(); ++i) {
+      const Segment& s = lines.segments[i];
+      const int t = static_cast<int>(s.type);
+      if (t < prev_type) throw std::logic_error("draw: segments must be grouped by type");
+      if (t != prev_type) first[t] = static_cast<int>(2 * i);
+      prev_type = t;
+      count[t] += 2;
+      for (int e = 0; e < 2; ++e) {
+        const Vec3 p = s.p[e] - origin;
+        lv.push_back(static_cast<float>(p.x()));
+        lv.push_back(static_cast<float>(p.y()));
+        lv.push_back(static_cast<float>(p.z()));
+        lv.push_back(static_cast<float>(std::clamp(s.alpha[e], 0.0, 1.0)));
+      }
+    }
+    if (!lv.empty()) {
+      glUseProgram(g.line_prog);
+      glUniformMatrix4fv(glGetUniformLocation(g.line_prog, "u_mvp"), 1, GL_FALSE, mvp);
+      glUniform2f(glGetUniformLocation(g.line_prog, "u_viewport"), static_cast<float>(SW),
+                  static_cast<float>(SH));
+      const double half = 0.5 * opt.line_width * N;
+      glUniform1f(glGetUniformLocation(g.line_prog, "u_half"), static_cast<float>(half));
+      glUniform1f(glGetUniformLocation(g.line_prog, "u_extent"), static_cast<float>(half + 1.0));
+      glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lv.size() * sizeof(float)), lv.data(),
+                   GL_STREAM_DRAW);
+      glEnableVertexAttribArray(0);
+      glEnableVertexAttribArray(1);
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+      glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
+                            reinterpret_cast<const void*>(3 * sizeof(float)));
+      const GLint m0 = glGetUniformLocation(g.line_prog, "u_mask0");
+      const GLint m1 = glGetUniformLocation(g.line_prog, "u_mask1");
+      for (int t = 0; t < kLineTypeCount; ++t) {
+        if (!count[t]) continue;
+        float mask[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        mask[t] = 1.0f;
+        glUniform4fv(m0, 1, mask);
+        glUniform4fv(m1, 1, mask + 4);
+        glDrawArrays(GL_LINES, first[t], count[t]);
+      }
+      glDisableVertexAttribArray(1);
+    }
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    check_gl("line pass");
+  }
+
+  // Readback (bottom-up rows).
+  std::vector<std::uint8_t> color(4 * static_cast<size_t>(SW) * SH);
+  std::vector<float> lines0(4 * static_cast<size_t>(SW) * SH), lines1(lines0.size());
+  DrawResult res;
+  res.depth.resize(static_cast<size_t>(SW) * SH);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_UNSIGNED_BYTE, color.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, lines0.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, lines1.data());
+  std::vector<float> depth_up(static_cast<size_t>(SW) * SH);
+  glReadPixels(0, 0, SW, SH, GL_DEPTH_COMPONENT, GL_FLOAT, depth_up.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  check_gl("readback");
+  const auto t1 = clock::now();
+
+  // Depth at drawing resolution, top-down.
+  res.depth_width = SW;
+  res.depth_height = SH;
+  for (int y = 0; y < SH; ++y)
+    std::copy(depth_up.begin() + static_cast<std::ptrdiff_t>(y) * SW,
+              depth_up.begin() + static_cast<std::ptrdiff_t>(y + 1) * SW,
+              res.depth.begin() + static_cast<std::ptrdiff_t>(SH - 1 - y) * SW);
+
+  // Box filter down to W x H, flip to top-down, composite.
+  for (auto& c : res.coverage) c.assign(static_cast<size_t>(W) * H, 0.0f);
+  res.image = Image(W, H);
+  const double inv = 1.0 / (static_cast<double>(N) * N);
+  // Composite order: boundaries, ridges, valleys, apparent, suggestive, contours on top.
+  constexpr LineType kOrder[kLineTypeCount] = {LineType::boundary, LineType::ridge,
+                                               LineType::valley,   LineType::apparent,
+                                               LineType::suggestive, LineType::contour};
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      double rgb[3] = {0, 0, 0};
+      double cov[kLineTypeCount] = {0, 0, 0, 0, 0, 0};
+      for (int sy = 0; sy < N; ++sy) {
+        const int gy = SH - 1 - (y * N + sy);  // GL row of this sub-row
+        for (int sx = 0; sx < N; ++sx) {
+          const size_t gi = static_cast<size_t>(gy) * SW + static_cast<size_t>(x * N + sx);
+          for (int k = 0; k < 3; ++k) rgb[k] += color[4 * gi + k];
+          for (int k = 0; k < 4; ++k) cov[k] += lines0[4 * gi + k];
+          for (int k = 0; k < 2; ++k) cov[4 + k] += lines1[4 * gi + k];
+        }
+      }
+      const size_t oi = static_cast<size_t>(y) * W + x;
+      double out[3];
+      for (int k = 0; k < 3; ++k) out[k] = rgb[k] * inv / 255.0;
+      for (int t = 0; t < kLineTypeCount; ++t) {
+        const double c = std::clamp(cov[t] * inv, 0.0, 1.0);
+        cov[t] = c;
+        res.coverage[t][oi] = static_cast<float>(c);
+        res.ink[t] += c;
+        if (c > kPixelCoverageThreshold) ++res.pixels[t];
+      }
+      for (LineType lt : kOrder) {
+        const double c = cov[static_cast<int>(lt)];
+        if (c <= 0.0) continue;
+        const Rgb col = opt.colored ? line_color(lt) : opt.ink;
+        out[0] = out[0] * (1.0 - c) + col.r * c;
+        out[1] = out[1] * (1.0 - c) + col.g * c;
+        out[2] = out[2] * (1.0 - c) + col.b * c;
+      }
+      std::uint8_t* p = res.image.pixel(x, y);
+      p[0] = to_byte(out[0]);
+      p[1] = to_byte(out[1]);
+      p[2] = to_byte(out[2]);
+      p[3] = 255;
+    }
+  }
+  const auto t2 = clock::now();
+  res.draw_seconds = std::chrono::duration<double>(t1 - t0).count();
+  res.compose_seconds = std::chrono::duration<double>(t2 - t1).count();
+  return res;
+}
+
+}  // namespace curv::render

@@ -1,0 +1,53 @@
+#pragma once
+//! \file 8-bit RGBA images, PNG output through OpenImageIO (atomic: a temporary file in the
+//! destination's directory renamed over it), PNG input for tests, side-by-side sheets with labels
+//! drawn in a small built-in bitmap font (no font files needed).
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace curv::render {
+
+struct Rgb {
+  double r = 0.0, g = 0.0, b = 0.0;  //!< in [0, 1]
+};
+
+//! Rows top to bottom, 4 bytes per pixel (R, G, B, A).
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+
+  Image() = default;
+  //! A width x height image filled with `fill` (opaque).
+  Image(int w, int h, Rgb fill = {1.0, 1.0, 1.0});
+  std::uint8_t* pixel(int x, int y) { return rgba.data() + 4 * (static_cast<size_t>(y) * width + x); }
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgba.data() + 4 * (static_cast<size_t>(y) * width + x);
+  }
+};
+
+//! Converts a [0, 1] value to a byte (rounded, clamped).
+std::uint8_t to_byte(double v);
+
+//! Writes an RGBA PNG atomically. `compression` is zlib's level (0-9; OpenImageIO's default is 6).
+//! \throw OutputError if the file cannot be written.
+void write_png(const std::string& path, const Image& image, int compression = 6);
+
+//! Reads a PNG (any channel count; converted to RGBA8). \throw InputError if it cannot be read.
+Image read_png(const std::string& path);
+
+//! Width in pixels of `text` in the built-in 5x7 font at integer `scale` (6 x scale per glyph).
+int text_width(std::string_view text, int scale);
+//! Height in pixels of one line of text: 7 x scale.
+int text_height(int scale);
+//! Draws `text` with its top-left corner at (x, y). Letters are drawn in capitals; characters
+//! without a glyph are drawn as a small box. Clipped at the image's border.
+void draw_text(Image& image, int x, int y, std::string_view text, int scale, Rgb color);
+
+//! Places the images side by side (left to right, top-aligned, `gap` pixels apart, white
+//! background) with each label centred in a strip above its image.
+Image side_by_side(const std::vector<Image>& images, const std::vector<std::string>& labels,
+                   int gap = 8, int label_scale = 2);
+
+}  // namespace curv::render

@@ -12,6 +12,12 @@ const std::vector<MethodInfo>& available_methods() {
   static const std::vector<MethodInfo> methods = {
       {"rusinkiewicz", true, false, true,
        "Rusinkiewicz 2004: per-face tensor fit, area-weighted average (meshes)"},
+      {"normal-cycle", true, false, false,
+       "Cohen-Steiner & Morvan 2003: normal-cycle tensor over the one-ring (meshes)"},
+      {"normal-cycle-ball", true, false, false,
+       "Cohen-Steiner & Morvan 2003: normal-cycle tensor over a ball of radius r (meshes)"},
+      {"cubic", true, true, true,
+       "Goldfeather & Interrante 2004: cubic fit to positions and normals (two-ring / kNN)"},
   };
   return methods;
 }
@@ -45,6 +51,20 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     ro.threads = options.threads;
     ro.progress = options.progress;
     return rusinkiewicz_curvature(surface, *topology, normals, ro);
+  }
+  if (options.method == "normal-cycle" || options.method == "normal-cycle-ball") {
+    NormalCycleOptions no = options.normal_cycle;
+    no.region = options.method == "normal-cycle" ? NormalCycleRegion::one_ring : NormalCycleRegion::ball;
+    no.threads = options.threads;
+    no.progress = options.progress;
+    return normal_cycle_curvature(surface, *topology, normals, no);
+  }
+  if (options.method == "cubic") {
+    CubicOptions co = options.cubic;
+    co.derivatives = options.derivatives;
+    co.threads = options.threads;
+    co.progress = options.progress;
+    return cubic_curvature(surface, topology ? &*topology : nullptr, normals, co);
   }
   throw UsageError("method '" + options.method + "' is not implemented");
 }

@@ -5,6 +5,8 @@
 //! `cubic`.
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
+#include "curv/estimators/cubic.h"
+#include "curv/estimators/normal_cycle.h"
 #include "curv/normals/normals.h"
 
 #include <string>
@@ -19,6 +21,11 @@ struct EstimateOptions {
   bool derivatives = false;  //!< also estimate the curvature derivative tensor
   int threads = 0;           //!< 0: all cores; results never depend on it
   ProgressFn progress;       //!< optional, fraction of work done
+  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name; threads, progress
+  //! taken from above).
+  NormalCycleOptions normal_cycle;
+  //! `cubic` (derivatives, threads, progress taken from above).
+  CubicOptions cubic;
 };
 
 struct MethodInfo {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 
 namespace curv::app {
 
@@ -109,7 +110,7 @@ int run_render(const RenderArgs& a, const Globals& g) {
   int width = 0, height = 0;
   parse_size(a.size, width, height);
   if (!a.view.empty() && !a.lookat.empty()) throw UsageError("give --view or --lookat, not both");
-  if (a.supersample < 1 || a.supersample > 8) throw UsageError("--supersample must be in 1..8");
+  if (a.supersample < 1 || a.supersample > 4) throw UsageError("--supersample must be in 1..4");
   if (!(a.line_width > 0.0) || a.line_width > 100.0) throw UsageError("--line-width must be in (0, 100]");
   if (!(a.sc_threshold >= 0.0)) throw UsageError("--sc-threshold must be non-negative");
   if (!(a.fov > 1.0 && a.fov < 170.0)) throw UsageError("--fov must be in (1, 170) degrees");
@@ -149,6 +150,12 @@ int run_render(const RenderArgs& a, const Globals& g) {
                        "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
   }
 
+  // Load the PNG codec (OpenImageIO, ~0.5 s) while the mesh is read and its curvature estimated.
+  std::thread png_preload([] { render::preload_png_codec(); });
+  struct Joiner {
+    std::thread& t;
+    ~Joiner() { if (t.joinable()) t.join(); }
+  } joiner{png_preload};
   const auto t0 = clock::now();
   ReadOptions ro;
   ro.require_mesh = true;

@@ -82,6 +82,48 @@ TEST(RenderDrawing, SphereContourRadiusMatchesProjection) {
   // One thin circle: every inked pixel within a line width of it.
   EXPECT_GT(rs.min_r, expected - 3.0);
   EXPECT_LT(rs.max_r, expected + 3.0);
+  // SVG: the contour chains into a few polylines on the circle, as long as the circle.
+  const auto polys = render::visible_polylines(out.lines, cam, out.draw);
+  ASSERT_GE(polys.size(), 1u);
+  EXPECT_LE(polys.size(), 3u);
+  double len = 0.0;
+  for (const auto& pl : polys) {
+    EXPECT_EQ(pl.type, LineType::contour);
+    for (size_t i = 0; i < pl.points.size(); ++i) {
+      EXPECT_NEAR((pl.points[i] - Eigen::Vector2d(c.x(), c.y())).norm(), expected, 1.0);
+      if (i) len += (pl.points[i] - pl.points[i - 1]).norm();
+    }
+  }
+  EXPECT_NEAR(len / (2.0 * 3.14159265358979 * expected), 1.0, 0.01);
+}
+
+// Ridges (Ohtake et al. 2004, rtsc's test) of the ellipsoid, with the exact curvature and no
+// threshold: they lie on its symmetry planes (by symmetry the derivative of k1 along its line of
+// curvature vanishes there). A convex surface has no valleys (k2 < 0 nowhere).
+TEST(RenderDrawing, EllipsoidRidgesLieOnSymmetryPlanesAndItHasNoValleys) {
+  render::Renderer r;
+  const Scene sc = truth_scene(AnalyticSurface::ellipsoid, 20000);
+  for (double el : {90.0, 20.0}) {
+    const auto cam = default_camera(sc.mesh, kW, kH, 30.0, el);
+    render::RenderSettings s = only({LineType::ridge, LineType::valley});
+    s.lines.rv_threshold = 0.0;
+    s.lines.feature_size = 0.02;
+    const auto out = render_scene(r, sc, cam, s);
+    EXPECT_GT(out.lines.count[static_cast<int>(LineType::ridge)], 100);
+    EXPECT_GT(pixels(out, LineType::ridge), 200);
+    EXPECT_EQ(out.lines.count[static_cast<int>(LineType::valley)], 0);
+    for (const auto& seg : out.lines.segments) {
+      const Vec3 m = 0.5 * (seg.p[0] + seg.p[1]);
+      // Distance to the nearest symmetry plane in the normalised coordinates x/a, y/b, z/c
+      // (semi-axes 1.5, 1, 0.75); the mesh's edges are about 0.03 long there.
+      const double d = std::min({std::abs(m.x() / 1.5), std::abs(m.y()), std::abs(m.z() / 0.75)});
+      EXPECT_LT(d, 0.05);
+    }
+    // rtsc's default threshold (0.1 / fs, with the automatic fs) keeps none of them here: the
+    // ellipsoid's curvature never exceeds it.
+    render::RenderSettings d = only({LineType::ridge});
+    EXPECT_EQ(render_scene(r, sc, cam, d).lines.count[static_cast<int>(LineType::ridge)], 0);
+  }
 }
 
 // A Gaussian bump z = exp(-rho^2 / 2 s^2) seen from above: one suggestive-contour circle, at the

@@ -286,6 +286,10 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
     throw UsageError("image size x supersample must be between 1 and " + std::to_string(maxs) +
                      " pixels per side");
   const int SW = W * N, SH = H * N;
+  // Readback holds ~44 bytes per drawn pixel: keep it below ~2 GB.
+  if (static_cast<long long>(SW) * SH > 45'000'000LL)
+    throw UsageError("image size x supersample too large (" + std::to_string(SW) + "x" +
+                     std::to_string(SH) + " drawn pixels, at most 45 million): lower the supersampling");
   Impl& g = *impl_;
   g.ensure_framebuffer(SW, SH);
 

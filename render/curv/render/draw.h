@@ -80,7 +80,7 @@ class Renderer {
   //! `normals` are used for shading only. Positions are sent to the GPU as floats relative to the
   //! camera's target, so large coordinates keep their precision.
   //! \throw UsageError for a size the driver cannot draw (width or height x supersample above
-  //! max_framebuffer_size), a supersample below 1, a non-positive line width, or a normals array
+  //! max_framebuffer_size, or more than 45 million drawn pixels), a supersample below 1, a non-positive line width, or a normals array
   //! of the wrong size; std::runtime_error on an OpenGL failure.
   DrawResult draw(const Surface& mesh, const std::vector<Vec3>& normals, const LineSet& lines,
                   const Camera& camera, const DrawOptions& options);

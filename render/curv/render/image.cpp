@@ -70,6 +70,8 @@ const Codec& codec() {
 
 }  // namespace
 
+bool preload_png_codec() { return codec().write != nullptr; }
+
 void write_png(const std::string& path, const Image& image, int compression) {
   if (image.width <= 0 || image.height <= 0) throw OutputError(path + ": cannot write an empty image");
   if (image.rgba.size() != 4 * static_cast<size_t>(image.width) * image.height)

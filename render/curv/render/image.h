@@ -37,6 +37,13 @@ void write_png(const std::string& path, const Image& image, int compression = 6)
 //! Reads a PNG (any channel count; converted to RGBA8). \throw InputError if it cannot be read.
 Image read_png(const std::string& path);
 
+//! PNG goes through OpenImageIO in a plugin (libcurv_render_oiio.so, beside this library) loaded
+//! on first use, because loading OpenImageIO's dependencies costs ~0.5 s of CPU. Calling this
+//! early (e.g. on a thread while curvature is estimated) takes that cost off the critical path.
+//! Thread-safe; returns whether the plugin is usable. write_png/read_png throw
+//! std::runtime_error when it is not.
+bool preload_png_codec();
+
 //! Width in pixels of `text` in the built-in 5x7 font at integer `scale` (6 x scale per glyph).
 int text_width(std::string_view text, int scale);
 //! Height in pixels of one line of text: 7 x scale.

@@ -252,7 +252,7 @@ void ridge_segment(const Ctx& ctx, int f, int i0, int i1, int i2, const Face& c,
   s.type = type;
   s.p = {p01, p12};
   s.key = {static_cast<std::int64_t>(fe[i2]), key12};  // edge (i0, i1) is opposite corner i2
-  if (ctx.opt.fade) s.alpha = {k01 / (k01 + thresh), k12 / (k12 + thresh)};
+  if (ctx.opt.fade && thresh > 0.0) s.alpha = {k01 / (k01 + thresh), k12 / (k12 + thresh)};
   out.push_back(s);
 }
 

@@ -79,7 +79,8 @@ struct LineOptions {
   double feature_size = 0.0;  //!< fs, world units; must be > 0 for suggestive, ridges, valleys
   double sc_threshold = 0.01;  //!< t: keep suggestive contours where D / (n.v) > t / fs^2
   double sc_fade = 0.03;       //!< F x fs^2: alpha = (q - T) / (q - T + F), q = D / (n.v)
-  double rv_threshold = 0.1;   //!< ridges/valleys: |k| - 0.1 / fs > 0, alpha = k' / (k' + 0.1 / fs)
+  double rv_threshold = 0.1;   //!< ridges/valleys (rtsc): keep |k| > rv / fs, alpha = k' / (k' + rv / fs)
+                               //!< with k' = |k| - rv / fs
   bool fade = true;            //!< false: alpha 1 wherever the test passes
   bool trim_contours = true;   //!< keep contours only where kr_s >= 0 (where they are visible)
   bool ridge_test = true;      //!< ridges/valleys: keep only extrema of the right flavour
@@ -94,7 +95,7 @@ struct Segment {
   std::array<Vec3, 2> p;
   std::array<double, 2> alpha{1.0, 1.0};  //!< in [0, 1]
   std::array<std::int64_t, 2> key{-1, -1};
-  int face = -1;  //!< face it lies in (-1 for boundaries... the face of the boundary edge)
+  int face = -1;  //!< the face it lies in (for boundaries: the face of the boundary edge)
   LineType type = LineType::contour;
 };
 

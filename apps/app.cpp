@@ -26,8 +26,12 @@ Progress::~Progress() {
 void Progress::operator()(double fraction) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500)) return;
+  // A terminal gets a live percentage; a log (non-tty stderr) a line every 10% at most.
+  const auto gap = tty_ ? std::chrono::milliseconds(500) : std::chrono::milliseconds(3000);
+  if (now - start_ < std::chrono::seconds(1) || now - last_ < gap) return;
+  if (!tty_ && printed_ && fraction < last_fraction_ + 0.1) return;
   last_ = now;
+  last_fraction_ = fraction;
   printed_ = true;
   std::fprintf(stderr, tty_ ? "\r%s: %3.0f%%" : "%s: %3.0f%%\n", label_.c_str(), 100.0 * fraction);
   std::fflush(stderr);

@@ -21,6 +21,8 @@ Runner register_estimate(CLI::App& sub, Globals& g);
 Runner register_generate(CLI::App& sub, Globals& g);
 Runner register_eval(CLI::App& sub, Globals& g);
 Runner register_compare(CLI::App& sub, Globals& g);
+Runner register_segment(CLI::App& sub, Globals& g);
+Runner register_segeval(CLI::App& sub, Globals& g);
 Runner register_render(CLI::App& sub, Globals& g);
 
 //! Prints to stderr unless quiet.
@@ -43,6 +45,7 @@ class Progress {
   std::string label_;
   bool tty_;
   bool printed_ = false;
+  double last_fraction_ = 0.0;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

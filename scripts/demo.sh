@@ -10,9 +10,20 @@ out="$root/out"
 mkdir -p "$out"
 example="$root/examples/fandisk.off"
 
+bust="$root/examples/nefertiti_lowres.obj"
+
+echo "== curvature of the fandisk (PLY for MeshLab, CSV)"
 "$curv" estimate "$example" -o "$out/fandisk_curvature.ply" --csv "$out/fandisk_curvature.csv" --derivatives
+
+echo "== line drawings of the Nefertiti bust, one per estimator, and the comparison sheet"
+for m in rusinkiewicz robust cubic; do
+  "$curv" render "$bust" --method "$m" -o "$out/nefertiti_$m.png" --svg "$out/nefertiti_$m.svg" \
+    --stats "$out/nefertiti_$m.json"
+done
+"$curv" render "$bust" --compare robust,rusinkiewicz,cubic -o "$out/nefertiti_compare.png" \
+  --stats "$out/nefertiti_compare.json"
 
 echo
 echo "curv demo: outputs in $out"
 ls -1 "$out" | sed 's/^/  /'
-echo "Open out/fandisk_curvature.ply in MeshLab: vertices are coloured by mean curvature (quality)."
+echo "Look at out/nefertiti_compare.png; open out/fandisk_curvature.ply in MeshLab (colour = mean curvature)."

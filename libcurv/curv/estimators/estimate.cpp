@@ -18,6 +18,10 @@ const std::vector<MethodInfo>& available_methods() {
        "Cohen-Steiner & Morvan 2003: normal-cycle tensor over a ball of radius r (meshes)"},
       {"cubic", true, true, true,
        "Goldfeather & Interrante 2004: cubic fit to positions and normals (two-ring / kNN)"},
+      {"robust", true, true, true,
+       "Kalogerakis et al. 2007: robust M-estimation over all sample pairs of a region"},
+      {"robust-edge", true, false, true,
+       "Kalogerakis et al. 2007: robust M-estimation over mesh-edge samples (meshes)"},
   };
   return methods;
 }
@@ -65,6 +69,14 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     co.threads = options.threads;
     co.progress = options.progress;
     return cubic_curvature(surface, topology ? &*topology : nullptr, normals, co);
+  }
+  if (options.method == "robust" || options.method == "robust-edge") {
+    RobustOptions ro = options.robust;
+    ro.sampling = options.method == "robust" ? RobustSampling::all_pairs : RobustSampling::edges;
+    ro.derivatives = options.derivatives;
+    ro.threads = options.threads;
+    ro.progress = options.progress;
+    return robust_curvature(surface, topology ? &*topology : nullptr, normals, ro);
   }
   throw UsageError("method '" + options.method + "' is not implemented");
 }

@@ -7,6 +7,7 @@
 #include "curv/core/parallel.h"
 #include "curv/estimators/cubic.h"
 #include "curv/estimators/normal_cycle.h"
+#include "curv/estimators/robust.h"
 #include "curv/normals/normals.h"
 
 #include <string>
@@ -26,6 +27,9 @@ struct EstimateOptions {
   NormalCycleOptions normal_cycle;
   //! `cubic` (derivatives, threads, progress taken from above).
   CubicOptions cubic;
+  //! `robust` / `robust-edge` (sampling set from the method name; derivatives, threads,
+  //! progress taken from above).
+  RobustOptions robust;
 };
 
 struct MethodInfo {

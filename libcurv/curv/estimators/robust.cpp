@@ -1,0 +1,903 @@
+#include "curv/estimators/robust.h"
+
+#include "curv/core/areas.h"
+#include "curv/core/error.h"
+#include "curv/core/tensor_frames.h"
+#include "curv/neighborhoods/neighborhoods.h"
+#include "curv/normals/normals.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace curv {
+
+// ---------------------------------------------------------------------------------------------
+// Names
+
+RobustSampling parse_robust_sampling(std::string_view name) {
+  if (name == "all-pairs") return RobustSampling::all_pairs;
+  if (name == "edges") return RobustSampling::edges;
+  throw UsageError("unknown robust sampling '" + std::string(name) + "' (known: all-pairs, edges)");
+}
+
+ResidualScaling parse_residual_scaling(std::string_view name) {
+  if (name == "none") return ResidualScaling::none;
+  if (name == "length") return ResidualScaling::length;
+  throw UsageError("unknown residual scaling '" + std::string(name) + "' (known: none, length)");
+}
+
+std::string_view name_of(RobustSampling s) {
+  return s == RobustSampling::edges ? "edges" : "all-pairs";
+}
+
+std::string_view name_of(ResidualScaling s) {
+  return s == ResidualScaling::length ? "length" : "none";
+}
+
+namespace {
+
+constexpr int kNearest = 6;              // the paper's 6 nearest neighbours
+constexpr double kMad = 1.4826;          // median absolute residual -> Gaussian sigma
+constexpr double kRidge = 1e-12;         // x trace, added to the normal equations' diagonal
+constexpr double kSingular = 1e-10;      // reciprocal condition below which a fit is singular
+constexpr double kSigmaRelFloor = 1e-12; // sigma never below this x the largest |dn| ...
+constexpr double kSigmaAbsFloor = 1e-150;  // ... nor this (keeps sigma^2 a normal double)
+// The second-order normal correction is shrunk as max(0, 1 - (z sd / |gap|)^2): it is applied in
+// full only where the gap exceeds z of its estimated standard deviations. The estimate assumes
+// independent normal errors; Max (1999) normals of neighbouring vertices share their noise (one
+// displaced vertex tilts all its neighbours' normals), so the true deviation is several times
+// larger: z = 4 was measured to leave noisy results unchanged and to remove the clean bias.
+constexpr double kCorrectionSignificance = 4.0;
+
+// Everything that does not depend on the vertex, built once per call.
+struct Context {
+  const Surface& surface;
+  const MeshTopology* topology = nullptr;  // null for clouds
+  RobustOptions options;
+  std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
+  std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
+  PointIndex index;
+
+  Context(const Surface& s, const MeshTopology* t, const RobustOptions& o)
+      : surface(s), topology(s.is_mesh() ? t : nullptr), options(o), index(s.positions) {
+    if (s.is_mesh()) {
+      corners = corner_areas(s);
+      face_normals = curv::face_normals(s);
+    }
+  }
+  bool mesh() const { return topology != nullptr; }
+};
+
+// Per-thread buffers: per region point, then per sample in structure-of-arrays form. Reused from
+// vertex to vertex (clear() keeps the capacity), so a warm workspace allocates nothing.
+struct Workspace {
+  std::optional<GeodesicBall> ball;
+  std::vector<Neighbor> region, nearest;
+  std::vector<int> local_of;  // vertex -> local point index, -1 elsewhere (reset after use)
+
+  // Points kept after pruning; point 0 is the centre.
+  std::vector<int> pid;
+  std::vector<double> pdist, pu, pv, nu, nv, nw, ring_weight;
+  std::vector<unsigned char> pring;  // one-ring neighbour (clouds: among the 6 nearest)
+  std::vector<int> pc_sample;        // index of sample (c, p), or -1
+  std::vector<int> pruned;
+
+  // Samples (a, b), a < b local indices.
+  std::vector<int> sa, sb;
+  std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, lscale, init_w;
+  std::vector<unsigned char> ring;
+  std::vector<double> r, r_new, w, lsw, tmp, wsum, wcount;
+  double dn_max = 0.0;
+  double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
+
+  explicit Workspace(const Context& ctx) {
+    const int n = ctx.surface.num_vertices();
+    if (ctx.mesh()) ball.emplace(n);
+    local_of.assign(static_cast<size_t>(n), -1);
+  }
+  void clear() {
+    pid.clear(); pdist.clear(); pu.clear(); pv.clear(); nu.clear(); nv.clear(); nw.clear();
+    ring_weight.clear(); pring.clear(); pc_sample.clear(); pruned.clear();
+    sa.clear(); sb.clear(); dpu.clear(); dpv.clear(); dnu.clear(); dnv.clear(); dnw.clear();
+    prior.clear(); lscale.clear(); init_w.clear(); ring.clear();
+    dn_max = 0.0;
+  }
+  int points() const { return static_cast<int>(pid.size()); }
+  int samples() const { return static_cast<int>(sa.size()); }
+};
+
+class WorkspacePool {
+ public:
+  explicit WorkspacePool(const Context& ctx) : ctx_(ctx) {}
+  std::unique_ptr<Workspace> acquire() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        auto ws = std::move(free_.back());
+        free_.pop_back();
+        return ws;
+      }
+    }
+    return std::make_unique<Workspace>(ctx_);
+  }
+  void release(std::unique_ptr<Workspace> ws) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(ws));
+  }
+
+ private:
+  const Context& ctx_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Workspace>> free_;
+};
+
+// Outcome of gathering the region and the samples of one vertex.
+enum class Gather { ok, unreferenced, degenerate, too_few };
+
+// Fills ws with the pruned region of c and its samples, in the frame (u, v) of n_c.
+Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+              const Vec3& nc, const Vec3& u, const Vec3& v) {
+  ws.clear();
+  const Surface& s = ctx.surface;
+  const auto& pos = s.positions;
+  if (ctx.mesh() && !ctx.topology->is_referenced(c)) return Gather::unreferenced;
+  if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite()) return Gather::degenerate;
+
+  // Operating radius from the 6 nearest other points.
+  ctx.index.knn_of(c, kNearest, ws.nearest);
+  double mean = 0.0;
+  for (const auto& q : ws.nearest) mean += q.distance;
+  if (!ws.nearest.empty()) mean /= static_cast<double>(ws.nearest.size());
+  const double rho = ctx.options.region_scale * mean;
+  ws.rho = rho;
+  ws.spacing = mean;
+  if (!(rho > 0.0) || !std::isfinite(rho)) return Gather::too_few;
+
+  if (ctx.mesh())
+    ws.ball->gather(s, *ctx.topology, c, rho, ws.region);
+  else
+    ctx.index.radius(pos[c], rho, ws.region);
+
+  // Mark the region, then add the one-ring (clouds: the 6 nearest) where it lies beyond rho.
+  // local_of holds -2 for "in region, not yet placed".
+  for (const auto& q : ws.region) ws.local_of[q.index] = -2;
+  auto add_missing = [&](int q) {
+    if (q == c || ws.local_of[q] != -1) return;
+    ws.local_of[q] = -2;
+    ws.region.push_back({q, (pos[q] - pos[c]).norm()});
+  };
+  if (ctx.mesh()) {
+    for (int q : ctx.topology->vertex_neighbors(c)) add_missing(q);
+  } else {
+    for (const auto& q : ws.nearest) add_missing(q.index);
+  }
+  // Clouds: a radius query may not return c first (coincident points); put the centre first.
+  {
+    auto it = std::find_if(ws.region.begin(), ws.region.end(),
+                           [&](const Neighbor& q) { return q.index == c; });
+    if (it == ws.region.end()) {
+      ws.region.insert(ws.region.begin(), Neighbor{c, 0.0});
+      ws.local_of[c] = -2;
+    } else if (it != ws.region.begin()) {
+      const Neighbor centre{c, 0.0};
+      ws.region.erase(it);
+      ws.region.insert(ws.region.begin(), centre);
+    }
+  }
+
+  // Prune and place the points.
+  for (const auto& q : ws.region) {
+    const int p = q.index;
+    bool keep = true;
+    const Vec3& np = normals[p];
+    if (p != c) {
+      if (!(np.squaredNorm() > 0.0) || !np.allFinite() || !pos[p].allFinite() || np.dot(nc) < 0.0)
+        keep = false;
+      if (keep && ctx.mesh())
+        for (int f : ctx.topology->vertex_faces(p))
+          if (ctx.face_normals[f].dot(nc) < 0.0) {
+            keep = false;
+            break;
+          }
+    }
+    if (!keep) {
+      ws.pruned.push_back(p);
+      ws.local_of[p] = -1;
+      continue;
+    }
+    ws.local_of[p] = ws.points();
+    const Vec3 dp = pos[p] - pos[c];
+    ws.pid.push_back(p);
+    ws.pdist.push_back(p == c ? 0.0 : q.distance);
+    ws.pu.push_back(dp.dot(u));
+    ws.pv.push_back(dp.dot(v));
+    ws.nu.push_back(p == c ? 0.0 : np.dot(u));
+    ws.nv.push_back(p == c ? 0.0 : np.dot(v));
+    ws.nw.push_back(np.dot(nc));
+    ws.pring.push_back(0);
+    ws.ring_weight.push_back(0.0);
+    ws.pc_sample.push_back(-1);
+  }
+
+  // One-ring flags and the initial guess's weights.
+  if (ctx.mesh()) {
+    const auto nb = ctx.topology->vertex_neighbors(c);
+    const auto ed = ctx.topology->vertex_edges(c);
+    for (size_t k = 0; k < nb.size(); ++k) {
+      const int l = ws.local_of[nb[k]];
+      if (l <= 0) continue;
+      const Edge& e = ctx.topology->edges()[ed[k]];
+      double area = 0.0;
+      int nfaces = 0;
+      for (int f : {e.f0, e.f1}) {
+        if (f < 0) continue;
+        const Face& face = s.faces[f];
+        const int corner = face[0] == c ? 0 : face[1] == c ? 1 : 2;
+        area += ctx.corners[f][corner];
+        ++nfaces;
+      }
+      ws.pring[l] = 1;
+      ws.ring_weight[l] = nfaces > 0 ? area / nfaces : 0.0;
+    }
+  } else {
+    for (const auto& q : ws.nearest) {
+      const int l = ws.local_of[q.index];
+      if (l <= 0) continue;
+      ws.pring[l] = 1;
+      ws.ring_weight[l] = 1.0;
+    }
+  }
+
+  // Samples.
+  const bool scale = ctx.options.residual_scaling == ResidualScaling::length;
+  const double offset = 2.0 * std::pow(ctx.options.prior_offset * mean, 2);
+  auto add = [&](int a, int b) {
+    const double du = ws.pu[b] - ws.pu[a], dv = ws.pv[b] - ws.pv[a];
+    const double len2 = du * du + dv * dv;
+    const double d2 = ws.pdist[a] * ws.pdist[a] + ws.pdist[b] * ws.pdist[b];
+    if (!(len2 > 0.0) || !(d2 > 0.0)) return;
+    const bool one_ring = a == 0 && ws.pring[b];
+    if (a == 0) ws.pc_sample[b] = ws.samples();
+    ws.sa.push_back(a);
+    ws.sb.push_back(b);
+    ws.dpu.push_back(du);
+    ws.dpv.push_back(dv);
+    const double ndu = ws.nu[b] - ws.nu[a], ndv = ws.nv[b] - ws.nv[a];
+    ws.dnu.push_back(ndu);
+    ws.dnv.push_back(ndv);
+    ws.dnw.push_back(ws.nw[b] - ws.nw[a]);
+    ws.dn_max = std::max(ws.dn_max, std::sqrt(ndu * ndu + ndv * ndv));
+    ws.prior.push_back(2.0 / (d2 + offset));
+    ws.lscale.push_back(scale ? 1.0 / len2 : 1.0);
+    ws.ring.push_back(one_ring ? 1 : 0);
+    ws.init_w.push_back(one_ring ? ws.ring_weight[b] : 0.0);
+  };
+  const int m = ws.points();
+  if (ctx.options.sampling == RobustSampling::all_pairs) {
+    for (int a = 0; a < m; ++a)
+      for (int b = a + 1; b < m; ++b) add(a, b);
+  } else {
+    for (int a = 0; a < m; ++a)
+      for (int q : ctx.topology->vertex_neighbors(ws.pid[a])) {
+        const int b = ws.local_of[q];
+        if (b > a) add(a, b);
+      }
+  }
+  for (const auto& q : ws.region) ws.local_of[q.index] = -1;
+
+  if (m < 3 || ws.samples() < 3) return Gather::too_few;
+  return Gather::ok;
+}
+
+// Weighted least squares for the symmetric tensor (e, f, g): rows [u v 0] and [0 u v] against
+// (du, dv), weights w. False when the normal equations are singular.
+bool solve_tensor(const Workspace& ws, const std::vector<double>& w, Tensor2& out) {
+  double a00 = 0, a01 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
+  const int n = ws.samples();
+  for (int i = 0; i < n; ++i) {
+    const double wi = w[i];
+    if (wi == 0.0) continue;
+    const double u = ws.dpu[i], v = ws.dpv[i], du = ws.dnu[i], dv = ws.dnv[i];
+    const double wu = wi * u, wv = wi * v;
+    const double wuu = wu * u, wuv = wu * v, wvv = wv * v;
+    a00 += wuu;
+    a01 += wuv;
+    a11 += wuu + wvv;
+    a12 += wuv;
+    a22 += wvv;
+    b0 += wu * du;
+    b1 += wv * du + wu * dv;
+    b2 += wv * dv;
+  }
+  const double trace = a00 + a11 + a22;
+  if (!(trace > 0.0) || !std::isfinite(trace)) return false;
+  const double ridge = kRidge * trace;
+  Eigen::Matrix3d A;
+  A << a00 + ridge, a01, 0.0, a01, a11 + ridge, a12, 0.0, a12, a22 + ridge;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kSingular)) return false;
+  const Eigen::Vector3d x = ldlt.solve(Eigen::Vector3d(b0, b1, b2));
+  if (!x.allFinite()) return false;
+  out = {x(0), x(1), x(2)};
+  return true;
+}
+
+void residuals(const Workspace& ws, const Tensor2& S, std::vector<double>& r) {
+  const int n = ws.samples();
+  r.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double u = ws.dpu[i], v = ws.dpv[i];
+    const double ru = S.e * u + S.f * v - ws.dnu[i];
+    const double rv = S.f * u + S.g * v - ws.dnv[i];
+    r[i] = std::sqrt((ru * ru + rv * rv) * ws.lscale[i]);
+  }
+}
+
+double median(const std::vector<double>& x, std::vector<double>& tmp) {
+  tmp.assign(x.begin(), x.end());
+  const size_t n = tmp.size();
+  if (n == 0) return 0.0;
+  const auto mid = tmp.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(tmp.begin(), mid, tmp.end());
+  if (n % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(tmp.begin(), mid));
+}
+
+double cost_of(const Workspace& ws, const std::vector<double>& r, double sigma) {
+  const double s2 = sigma * sigma;
+  double cost = 0.0;
+  const int n = ws.samples();
+  for (int i = 0; i < n; ++i) cost += ws.prior[i] * (r[i] * r[i] / (s2 + r[i] * r[i]));
+  return cost;
+}
+
+// Full weights prior x GM(r / sigma), with the leverage cutoff on non-one-ring samples.
+void weights_of(const Workspace& ws, const std::vector<double>& r, double sigma, double cutoff,
+                std::vector<double>& w) {
+  const double s2 = sigma * sigma;
+  const double lim = cutoff * sigma;
+  const int n = ws.samples();
+  w.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (cutoff > 0.0 && !ws.ring[i] && r[i] > lim) {
+      w[i] = 0.0;
+      continue;
+    }
+    const double q = s2 / (s2 + r[i] * r[i]);
+    w[i] = ws.prior[i] * 2.0 * q * q;
+  }
+}
+
+void ls_weights(const Workspace& ws, const std::vector<double>& w, std::vector<double>& out) {
+  const int n = ws.samples();
+  out.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) out[i] = w[i] * ws.lscale[i];
+}
+
+struct Fit {
+  VertexStatus status = VertexStatus::ok;
+  Tensor2 S;
+  double sigma = 0.0, sigma0 = 0.0;
+  int iterations = 0;
+};
+
+std::pair<double, double> principal(const Tensor2& S) {
+  const double m = 0.5 * (S.e + S.g), d = std::hypot(0.5 * (S.e - S.g), S.f);
+  return {m + d, m - d};
+}
+
+// The IRLS of one vertex on the gathered samples. Leaves the final residuals in ws.r and the final
+// full weights in ws.w.
+Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
+  Fit fit;
+  // Initial guess: the one-ring samples with their area weights; else all samples with priors.
+  if (!solve_tensor(ws, ws.init_w, fit.S)) {
+    ls_weights(ws, ws.prior, ws.lsw);
+    if (!solve_tensor(ws, ws.lsw, fit.S)) {
+      fit.status = VertexStatus::ill_conditioned;
+      return fit;
+    }
+  }
+  residuals(ws, fit.S, ws.r);
+  const double floor = std::max(kSigmaAbsFloor, kSigmaRelFloor * ws.dn_max);
+  fit.sigma0 = std::max(kMad * median(ws.r, ws.tmp), floor);
+  fit.sigma = fit.sigma0;
+  const double sigma_floor = std::max(o.sigma_floor * fit.sigma0, floor);
+  double cost = cost_of(ws, ws.r, fit.sigma);
+  if (trace) {
+    trace->cost.push_back(cost);
+    trace->k.push_back(principal(fit.S));
+  }
+  fit.status = VertexStatus::not_converged;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    weights_of(ws, ws.r, fit.sigma, o.leverage_cutoff, ws.w);
+    if (trace && it == 1) trace->initial_weight = ws.w;
+    ls_weights(ws, ws.w, ws.lsw);
+    Tensor2 S;
+    fit.iterations = it;
+    if (!solve_tensor(ws, ws.lsw, S)) {  // nothing better to be had: keep the current tensor
+      fit.status = VertexStatus::ok;
+      break;
+    }
+    residuals(ws, S, ws.r_new);
+    // Accept the step if it does not raise the cost at the scale its weights were made with.
+    const double c_same = cost_of(ws, ws.r_new, fit.sigma);
+    if (c_same > cost) {  // the cost rose: keep the previous tensor
+      fit.status = VertexStatus::ok;
+      break;
+    }
+    fit.S = S;
+    std::swap(ws.r, ws.r_new);
+    // Then re-estimate the scale and the cost at the new scale.
+    const double sigma = std::max(kMad * median(ws.r, ws.tmp), sigma_floor);
+    const double c = cost_of(ws, ws.r, sigma);
+    if (trace) {
+      trace->cost.push_back(c);
+      trace->k.push_back(principal(S));
+    }
+    const bool done = cost - c_same <= o.tolerance * cost &&
+                      std::abs(sigma - fit.sigma) <= o.tolerance * fit.sigma;
+    fit.sigma = sigma;
+    cost = c;
+    if (done) {
+      fit.status = VertexStatus::ok;
+      break;
+    }
+  }
+  weights_of(ws, ws.r, fit.sigma, o.leverage_cutoff, ws.w);
+  return fit;
+}
+
+// Section 3: the new normal of the centre from the final weights (ws.w) of a successful fit.
+Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<Vec3>& normals,
+                       const Vec3& u, const Vec3& v, const Vec3& nc) {
+  const int n = ws.samples(), m = ws.points();
+  // Equation (4): the normal difference (u, v, w components) as a linear function of dp, three
+  // rows sharing one 2x2 least-squares matrix.
+  double a00 = 0, a01 = 0, a11 = 0;
+  Eigen::Vector2d bu(0, 0), bv(0, 0), bw(0, 0);
+  for (int i = 0; i < n; ++i) {
+    const double wi = ws.w[i] * ws.lscale[i];
+    if (wi == 0.0) continue;
+    const Eigen::Vector2d d(ws.dpu[i], ws.dpv[i]);
+    a00 += wi * d.x() * d.x();
+    a01 += wi * d.x() * d.y();
+    a11 += wi * d.y() * d.y();
+    bu += wi * ws.dnu[i] * d;
+    bv += wi * ws.dnv[i] * d;
+    bw += wi * ws.dnw[i] * d;
+  }
+  const double tr = a00 + a11;
+  if (!(tr > 0.0) || !std::isfinite(tr)) return nc;
+  Eigen::Matrix2d A;
+  A << a00 + kRidge * tr, a01, a01, a11 + kRidge * tr;
+  const Eigen::LDLT<Eigen::Matrix2d> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kSingular)) return nc;
+  const Eigen::Vector2d mu = ldlt.solve(bu), mv = ldlt.solve(bv), mw = ldlt.solve(bw);
+
+  // w_pc: per the option, the final weight of (c, p) or a mean over the samples containing p.
+  auto& wsum = ws.wsum;
+  auto& wcount = ws.wcount;
+  wsum.assign(static_cast<size_t>(m), 0.0);
+  wcount.assign(static_cast<size_t>(m), 0.0);
+  const bool robust_only = o.normal_weight == RobustNormalWeight::point_robust;
+  for (int i = 0; i < n; ++i) {
+    const double wi = robust_only ? ws.w[i] / ws.prior[i] : ws.w[i];
+    wsum[ws.sa[i]] += wi;
+    wsum[ws.sb[i]] += wi;
+    wcount[ws.sa[i]] += 1.0;
+    wcount[ws.sb[i]] += 1.0;
+  }
+  // Predictions y_p = n_p + dn_pc in the (u, v, w) frame, and their weights (kept in wsum).
+  auto& py = ws.tmp;  // 3 per point
+  py.assign(static_cast<size_t>(3 * m), 0.0);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double wtotal = 0.0;
+  int used = 0;
+  for (int p = 1; p < m; ++p) {
+    const bool own = o.normal_weight == RobustNormalWeight::sample && ws.pc_sample[p] >= 0;
+    const double wpc = own ? ws.w[ws.pc_sample[p]] : wcount[p] > 0 ? wsum[p] / wcount[p] : 0.0;
+    wsum[p] = wpc > 0.0 && std::isfinite(wpc) ? wpc : 0.0;
+    if (wsum[p] == 0.0) continue;
+    const Eigen::Vector2d d(-ws.pu[p], -ws.pv[p]);  // c - p
+    const Vec3& np = normals[ws.pid[p]];
+    const Eigen::Vector3d y(np.dot(u) + mu.dot(d), np.dot(v) + mv.dot(d), np.dot(nc) + mw.dot(d));
+    for (int k = 0; k < 3; ++k) py[3 * p + k] = y(k);
+    mean += wsum[p] * y;
+    wtotal += wsum[p];
+    ++used;
+  }
+  if (!(wtotal > 0.0)) return nc;
+  mean /= wtotal;
+
+  if (o.normal_model == RobustNormalModel::corrected && used >= 12) {
+    // The linear transport leaves the second-order term of the normal field, (1/2) H(p - c, p - c)
+    // on average: a bias of order |grad S| rho^2. Its estimate is the gap between the intercept
+    // of a weighted quadratic regression of y_p on the position of p and the weighted mean;
+    // the gap is shrunk by its own noise (positive-part James-Stein), so under noise the
+    // correction fades out instead of adding variance.
+    using Mat6 = Eigen::Matrix<double, 6, 6>;
+    using Vec6 = Eigen::Matrix<double, 6, 1>;
+    const double unit = ws.rho > 0.0 ? 1.0 / ws.rho : 1.0;
+    auto basis = [&](int p) {
+      const double x = ws.pu[p] * unit, y = ws.pv[p] * unit;
+      Vec6 f;
+      f << 1.0, x, y, x * x, x * y, y * y;
+      return f;
+    };
+    // Coordinates in units of the operating radius keep X well scaled.
+    Mat6 X = Mat6::Zero();
+    for (int p = 1; p < m; ++p)
+      if (wsum[p] > 0.0) X.selfadjointView<Eigen::Lower>().rankUpdate(basis(p), wsum[p]);
+    X = X.selfadjointView<Eigen::Lower>();
+    const Eigen::LDLT<Mat6> xl(X);
+    if (xl.info() == Eigen::Success && xl.rcond() > 1e-12) {
+      // Intercept functional: b0 = g^T sum_p w_p f_p y_p with g = X^-1 e_0.
+      const Vec6 g = xl.solve(Vec6::Unit(0));
+      Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), rss = Eigen::Vector3d::Zero();
+      double c2 = 0.0;  // sum of the squared coefficients of (b0 - mean) on the y_p
+      for (int p = 1; p < m; ++p) {
+        if (wsum[p] == 0.0) continue;
+        const double cp = wsum[p] * g.dot(basis(p));
+        const Eigen::Vector3d y(py[3 * p], py[3 * p + 1], py[3 * p + 2]);
+        b0 += cp * y;
+        const double diff = cp - wsum[p] / wtotal;
+        c2 += diff * diff;
+      }
+      // Residual variance of the quadratic fit, per component.
+      Eigen::Matrix<double, 6, 3> coef = Eigen::Matrix<double, 6, 3>::Zero();
+      {
+        Eigen::Matrix<double, 6, 3> rhs = Eigen::Matrix<double, 6, 3>::Zero();
+        for (int p = 1; p < m; ++p) {
+          if (wsum[p] == 0.0) continue;
+          const Vec6 f = basis(p);
+          for (int k = 0; k < 3; ++k) rhs.col(k) += wsum[p] * py[3 * p + k] * f;
+        }
+        coef = xl.solve(rhs);
+      }
+      for (int p = 1; p < m; ++p) {
+        if (wsum[p] == 0.0) continue;
+        const Vec6 f = basis(p);
+        for (int k = 0; k < 3; ++k) {
+          const double r = py[3 * p + k] - coef.col(k).dot(f);
+          rss(k) += wsum[p] * r * r;
+        }
+      }
+      const double dof = static_cast<double>(used) / static_cast<double>(used - 6);
+      const Eigen::Vector3d var = rss / wtotal * dof * c2;
+      const Eigen::Vector3d delta = b0 - mean;
+      const double d2 = delta(0) * delta(0) + delta(1) * delta(1);
+      const double v2 = var(0) + var(1);
+      if (d2 > 0.0 && std::isfinite(d2) && std::isfinite(v2)) {
+        const double z2 = kCorrectionSignificance * kCorrectionSignificance;
+        const double lambda = std::max(0.0, 1.0 - z2 * v2 / d2);
+        mean += lambda * delta;
+      }
+    }
+  }
+  const Vec3 out = mean(0) * u + mean(1) * v + mean(2) * nc;
+  const double len = out.norm();
+  if (!(len > 0.0) || !std::isfinite(len)) return nc;
+  return out / len;
+}
+
+// Per-vertex result of one pass.
+struct VertexFit {
+  VertexCurvature vc;
+  Tensor2 S;
+  double sigma = 0.0;
+  int iterations = 0;
+  int samples = 0;
+  double mean_weight = 0.0;
+};
+
+VertexStatus status_of(Gather g) {
+  switch (g) {
+    case Gather::unreferenced: return VertexStatus::unreferenced;
+    case Gather::degenerate: return VertexStatus::degenerate;
+    case Gather::too_few: return VertexStatus::too_few_samples;
+    case Gather::ok: break;
+  }
+  return VertexStatus::ok;
+}
+
+// Gathers and fits vertex c. `new_normal` (optional) receives the section 3 normal.
+VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+                     Vec3* new_normal, IrlsTrace* trace) {
+  VertexFit out;
+  const Vec3& nc = normals[c];
+  out.vc.normal = nc;
+  if (new_normal) *new_normal = nc;
+  Vec3 u = Vec3::UnitX(), v = Vec3::UnitY();
+  if (nc.squaredNorm() > 0.0 && nc.allFinite()) tangent_frame(nc, u, v);
+  const Gather g = gather(ctx, ws, c, normals, nc, u, v);
+  if (g != Gather::ok) {
+    out.vc.status = status_of(g);
+    if (out.vc.status == VertexStatus::unreferenced || out.vc.status == VertexStatus::degenerate)
+      out.vc.normal = nc.allFinite() ? nc : Vec3::Zero();
+    // Re-estimation only: a centre normal that disagrees with most of its region (flipped, e.g.
+    // on a folded sliver) is re-estimated from the region with the normal reversed.
+    const int region = ws.points() + static_cast<int>(ws.pruned.size());
+    if (new_normal && g == Gather::too_few && 2 * static_cast<int>(ws.pruned.size()) > region - 1) {
+      const Vec3 flipped = -nc;
+      Vec3 fu, fv;
+      tangent_frame(flipped, fu, fv);
+      if (gather(ctx, ws, c, normals, flipped, fu, fv) == Gather::ok) {
+        const Fit fit = irls(ctx.options, ws, nullptr);
+        if (status_has_estimate(fit.status))
+          *new_normal = reestimate_normal(ctx.options, ws, normals, fu, fv, flipped);
+      }
+    }
+    return out;
+  }
+  const Fit fit = irls(ctx.options, ws, trace);
+  out.samples = ws.samples();
+  out.iterations = fit.iterations;
+  out.sigma = fit.sigma;
+  if (trace) {
+    trace->sigma = fit.sigma;
+    trace->initial_sigma = fit.sigma0;
+  }
+  if (fit.status == VertexStatus::ill_conditioned) {
+    out.vc.status = fit.status;
+    return out;
+  }
+  out.S = fit.S;
+  set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
+  out.vc.status = fit.status;
+  double wsum = 0.0;
+  int wn = 0;
+  for (int i = 0; i < ws.samples(); ++i)
+    if (ws.sa[i] == 0) {
+      wsum += ws.w[i] / ws.prior[i];
+      ++wn;
+    }
+  out.mean_weight = wn > 0 ? wsum / wn : 0.0;
+  if (new_normal) *new_normal = reestimate_normal(ctx.options, ws, normals, u, v, nc);
+  return out;
+}
+
+void check_inputs(const Surface& s, const MeshTopology* topology, const std::vector<Vec3>& normals,
+                  const RobustOptions& o) {
+  if (normals.size() != s.positions.size())
+    throw UsageError("robust: one normal per vertex is required");
+  if (s.is_mesh()) {
+    if (!topology) throw UsageError("robust: a mesh needs its topology");
+    if (topology->num_vertices() != s.num_vertices())
+      throw UsageError("robust: the topology does not belong to this mesh");
+  } else if (o.sampling == RobustSampling::edges) {
+    throw UsageError("robust-edge needs a triangle mesh; the input is a point cloud");
+  }
+  if (!(o.region_scale > 0.0) || !std::isfinite(o.region_scale))
+    throw UsageError("robust: region_scale must be > 0");
+  if (o.max_iterations < 1) throw UsageError("robust: max_iterations must be >= 1");
+  if (!(o.tolerance >= 0.0)) throw UsageError("robust: tolerance must be >= 0");
+  if (std::isnan(o.leverage_cutoff)) throw UsageError("robust: leverage_cutoff must be a number");
+  if (o.refine_normals < 0) throw UsageError("robust: refine_normals must be >= 0");
+}
+
+constexpr int kChunk = 32;
+
+// Unit copies of the normals (zero stays zero; non-finite becomes zero).
+std::vector<Vec3> unit_normals(const std::vector<Vec3>& normals) {
+  std::vector<Vec3> out(normals.size());
+  for (size_t i = 0; i < normals.size(); ++i) {
+    const double len = normals[i].norm();
+    out[i] = (len > 0.0 && std::isfinite(len)) ? Vec3(normals[i] / len) : Vec3::Zero();
+  }
+  return out;
+}
+
+ProgressFn sub_progress(const ProgressFn& p, double lo, double hi) {
+  if (!p) return {};
+  return [p, lo, hi](double x) { p(lo + (hi - lo) * x); };
+}
+
+// One pass over all vertices; new normals when `next` is given, and per-vertex fits.
+void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
+              std::vector<VertexFit>& fits, std::vector<Vec3>* next, const ProgressFn& progress) {
+  const int n = ctx.surface.num_vertices();
+  fits.assign(static_cast<size_t>(n), VertexFit{});
+  if (next) next->assign(normals.begin(), normals.end());
+  parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
+    auto ws = pool.acquire();
+    for (int c = begin; c < end; ++c) {
+      Vec3* nn = next ? &(*next)[c] : nullptr;
+      fits[c] = fit_vertex(ctx, *ws, c, normals, nn, nullptr);
+    }
+    pool.release(std::move(ws));
+  }, progress);
+}
+
+// Derivative tensors of every estimated vertex (second pass, needs every final tensor).
+void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
+                     std::vector<VertexFit>& fits, const ProgressFn& progress) {
+  const int n = ctx.surface.num_vertices();
+  std::vector<Vec3> fu(static_cast<size_t>(n), Vec3::Zero()), fv(static_cast<size_t>(n), Vec3::Zero());
+  for (int i = 0; i < n; ++i)
+    if (status_has_estimate(fits[i].vc.status)) tangent_frame(normals[i], fu[i], fv[i]);
+  std::vector<std::array<double, 4>> dc(static_cast<size_t>(n), {0, 0, 0, 0});
+  parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
+    auto ws = pool.acquire();
+    std::vector<Tensor2> local;
+    std::vector<unsigned char> valid;
+    for (int c = begin; c < end; ++c) {
+      const VertexFit& fc = fits[c];
+      if (!status_has_estimate(fc.vc.status)) continue;
+      const Vec3 &u = fu[c], &v = fv[c];
+      if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
+      // The final weights, recomputed exactly as the first pass left them.
+      residuals(*ws, fc.S, ws->r);
+      weights_of(*ws, ws->r, fc.sigma, ctx.options.leverage_cutoff, ws->w);
+      const int m = ws->points();
+      local.resize(static_cast<size_t>(m));
+      valid.assign(static_cast<size_t>(m), 0);
+      for (int p = 0; p < m; ++p) {
+        const int q = ws->pid[p];
+        if (!status_has_estimate(fits[q].vc.status)) continue;
+        local[p] = q == c ? fc.S : project_tensor(fits[q].S, fu[q], fv[q], u, v);
+        valid[p] = 1;
+      }
+      Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+      Eigen::Vector4d b = Eigen::Vector4d::Zero();
+      for (int i = 0; i < ws->samples(); ++i) {
+        const double wi = ws->w[i] * ws->lscale[i];
+        const int pa = ws->sa[i], pb = ws->sb[i];
+        if (wi == 0.0 || !valid[pa] || !valid[pb]) continue;
+        const double x = ws->dpu[i], y = ws->dpv[i];
+        const double de = local[pb].e - local[pa].e, df = local[pb].f - local[pa].f,
+                     dg = local[pb].g - local[pa].g;
+        // Rows [x y 0 0], [0 x y 0], [0 0 x y] against (de, df, dg).
+        const double xx = wi * x * x, xy = wi * x * y, yy = wi * y * y;
+        A(0, 0) += xx;
+        A(0, 1) += xy;
+        A(1, 1) += xx + yy;
+        A(1, 2) += xy;
+        A(2, 2) += xx + yy;
+        A(2, 3) += xy;
+        A(3, 3) += yy;
+        b(0) += wi * x * de;
+        b(1) += wi * (y * de + x * df);
+        b(2) += wi * (y * df + x * dg);
+        b(3) += wi * y * dg;
+      }
+      const double tr = A.trace();
+      if (!(tr > 0.0) || !std::isfinite(tr)) continue;
+      A(1, 0) = A(0, 1);
+      A(2, 1) = A(1, 2);
+      A(3, 2) = A(2, 3);
+      A.diagonal().array() += kRidge * tr;
+      const Eigen::LDLT<Eigen::Matrix4d> ldlt(A);
+      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kSingular)) continue;
+      const Eigen::Vector4d x = ldlt.solve(b);
+      if (!x.allFinite()) continue;
+      const Tensor3 C{x(0), x(1), x(2), x(3)};
+      dc[c] = rotate_tensor(C, fc.vc.d1.dot(u), fc.vc.d1.dot(v));
+    }
+    pool.release(std::move(ws));
+  }, progress);
+  for (int i = 0; i < n; ++i) fits[i].vc.dcurv = dc[i];
+}
+
+}  // namespace
+
+CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
+                                const std::vector<Vec3>& normals, const RobustOptions& options) {
+  check_inputs(surface, topology, normals, options);
+  const Context ctx(surface, topology, options);
+  WorkspacePool pool(ctx);
+  const int passes = options.refine_normals + 1 + (options.derivatives ? 1 : 0);
+  const double step = 1.0 / passes;
+
+  std::vector<Vec3> current = unit_normals(normals), next;
+  std::vector<VertexFit> fits;
+  for (int pass = 0; pass < options.refine_normals; ++pass) {
+    run_pass(ctx, pool, current, fits, &next, sub_progress(options.progress, pass * step, (pass + 1) * step));
+    std::swap(current, next);
+  }
+  const int r = options.refine_normals;
+  run_pass(ctx, pool, current, fits, nullptr, sub_progress(options.progress, r * step, (r + 1) * step));
+  if (options.derivatives)
+    derivative_pass(ctx, pool, current, fits, sub_progress(options.progress, (r + 1) * step, 1.0));
+
+  CurvatureField field;
+  field.has_derivatives = options.derivatives;
+  const int n = surface.num_vertices();
+  field.vertices.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) field.vertices[i] = fits[i].vc;
+  if (options.diagnostics) {
+    auto& d = field.diagnostics;
+    d.iterations.resize(static_cast<size_t>(n));
+    d.sigma.resize(static_cast<size_t>(n));
+    d.mean_weight.resize(static_cast<size_t>(n));
+    d.samples.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      d.iterations[i] = fits[i].iterations;
+      d.sigma[i] = fits[i].sigma;
+      d.mean_weight[i] = fits[i].mean_weight;
+      d.samples[i] = fits[i].samples;
+    }
+  }
+  return field;
+}
+
+std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
+                                 const std::vector<Vec3>& normals, const RobustOptions& options) {
+  check_inputs(surface, topology, normals, options);
+  const Context ctx(surface, topology, options);
+  WorkspacePool pool(ctx);
+  const int passes = std::max(1, options.refine_normals);
+  std::vector<Vec3> current = unit_normals(normals), next;
+  std::vector<VertexFit> fits;
+  for (int pass = 0; pass < passes; ++pass) {
+    run_pass(ctx, pool, current, fits, &next,
+             sub_progress(options.progress, static_cast<double>(pass) / passes,
+                          static_cast<double>(pass + 1) / passes));
+    std::swap(current, next);
+  }
+  return current;
+}
+
+IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
+                              const std::vector<Vec3>& normals, int vertex,
+                              const RobustOptions& options) {
+  check_inputs(surface, topology, normals, options);
+  if (vertex < 0 || vertex >= surface.num_vertices())
+    throw UsageError("robust_trace_vertex: vertex " + std::to_string(vertex) + " out of range");
+  const Context ctx(surface, topology, options);
+  Workspace ws(ctx);
+  const std::vector<Vec3> unit = unit_normals(normals);
+  IrlsTrace t;
+  const VertexFit fit = fit_vertex(ctx, ws, vertex, unit, nullptr, &t);
+  t.status = fit.vc.status;
+  t.result = fit.vc;
+  t.iterations = fit.iterations;
+  {
+    std::vector<Neighbor> nearest;
+    ctx.index.knn_of(vertex, kNearest, nearest);
+    double mean = 0.0;
+    for (const auto& q : nearest) mean += q.distance;
+    if (!nearest.empty()) mean /= static_cast<double>(nearest.size());
+    t.radius = options.region_scale * mean;
+  }
+  t.points = ws.pid;
+  t.distance = ws.pdist;
+  t.pruned = ws.pruned;
+  const int n = ws.samples(), m = ws.points();
+  if (ws.w.size() != static_cast<size_t>(n)) return t;  // no IRLS ran
+  t.samples.resize(static_cast<size_t>(n));
+  t.prior = ws.prior;
+  t.residual = ws.r;
+  t.one_ring = ws.ring;
+  t.final_weight = ws.w;
+  t.final_robust_weight.resize(static_cast<size_t>(n));
+  t.initial_robust_weight.resize(static_cast<size_t>(n));
+  if (t.initial_weight.size() != static_cast<size_t>(n)) t.initial_weight.assign(static_cast<size_t>(n), 0.0);
+  std::vector<double> sum_r(static_cast<size_t>(m), 0.0), sum_w(static_cast<size_t>(m), 0.0),
+      count(static_cast<size_t>(m), 0.0);
+  for (int i = 0; i < n; ++i) {
+    t.samples[i] = {ws.pid[ws.sa[i]], ws.pid[ws.sb[i]]};
+    t.final_robust_weight[i] = ws.w[i] / ws.prior[i];
+    t.initial_robust_weight[i] = t.initial_weight[i] / ws.prior[i];
+    for (int p : {ws.sa[i], ws.sb[i]}) {
+      sum_r[p] += t.final_robust_weight[i];
+      sum_w[p] += ws.w[i];
+      count[p] += 1.0;
+    }
+  }
+  t.point_mean_robust_weight.resize(static_cast<size_t>(m));
+  t.point_mean_weight.resize(static_cast<size_t>(m));
+  for (int p = 0; p < m; ++p) {
+    t.point_mean_robust_weight[p] = count[p] > 0 ? sum_r[p] / count[p] : 0.0;
+    t.point_mean_weight[p] = count[p] > 0 ? sum_w[p] / count[p] : 0.0;
+  }
+  return t;
+}
+
+}  // namespace curv

@@ -1,0 +1,192 @@
+#pragma once
+//! \file Robust statistical estimation of curvature (Kalogerakis, Simari, Nowrouzezahrai & Singh,
+//! SGP 2007): per point, a Geman-McLure M-estimation (IRLS) of the symmetric shape operator S from
+//! normal variation samples S [dp.u, dp.v] = [dn.u, dn.v] taken over a fixed operating region, so
+//! that the support adapts (shrinks on clean data, widens under noise, avoids feature edges).
+//! Also the curvature derivative tensor fitted with the final weights (paper section 2.1) and the
+//! re-estimation of normals from the final weights (section 3). Meshes and point clouds.
+//!
+//! The algorithm, per point c with unit normal n_c and tangent frame (u, v) (see
+//! ../shared/reference/algorithms.md section 1 for the project's decisions):
+//! 1. Operating region: the points within geodesic distance rho = region_scale x (mean Euclidean
+//!    distance from c to its 6 nearest other points); meshes: Dijkstra along edges (centre
+//!    included), clouds: Euclidean radius. The one-ring (clouds: the 6 nearest neighbours) is always
+//!    part of the region, also where an edge is longer than rho (a departure that only matters on
+//!    badly shaped meshes; it keeps the initial guess defined).
+//! 2. Pruning: a point p != c is dropped (with every sample containing it) if n_p . n_c < 0 or, on
+//!    meshes, one of its incident face normals has a negative dot product with n_c.
+//! 3. Samples: every pair of region points (`all_pairs`) or the mesh edges with both ends in the
+//!    region (`edges`). Prior weight 2 / (d1^2 + d2^2) with d the distances of the two points from c.
+//! 4. Initial guess: meshes: the one-ring edge samples (c, q) weighted by the mean of c's mixed
+//!    Voronoi areas (Meyer et al. 2002) in the two triangles of the edge; clouds: the samples
+//!    (c, p), p among the 6 nearest neighbours, equally weighted. If that system is singular the
+//!    prior-weighted fit of all samples is used instead.
+//! 5. IRLS: residual r = |S dp - dn| (2-vector in (u, v)); sigma = 1.4826 median r over all
+//!    samples, never below the initial guess's sigma; weight = prior x 2 / (1 + (r / sigma)^2)^2,
+//!    and 0 for samples other than the one-ring ones (clouds: (c, 6-NN)) whose previous residual
+//!    exceeds leverage_cutoff x sigma. Weighted least squares on the 3x3 normal equations (ridge
+//!    1e-12 x trace). Cost = sum prior x r^2 / (sigma^2 + r^2); stop when its relative decrease is
+//!    below `tolerance`, keep the previous tensor when it rises, at most `max_iterations`.
+//! 6. Output: k1 >= k2 and d1, d2 from S (curvature.h conventions).
+#include "curv/core/curvature.h"
+#include "curv/core/parallel.h"
+#include "curv/core/topology.h"
+
+#include <cstdint>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace curv {
+
+//! Which pairs of region points give normal variation samples.
+enum class RobustSampling : std::uint8_t {
+  all_pairs,  //!< every pair of region points (the paper's dense mode; method `robust`)
+  edges,      //!< only mesh edges inside the region (method `robust-edge`; meshes only)
+};
+
+//! How a sample's residual is measured.
+enum class ResidualScaling : std::uint8_t {
+  none,    //!< |S dp - dn|, a normal difference (the paper)
+  length,  //!< |S dp - dn| / |dp|, a curvature difference: short samples no longer look like
+           //!< inliers whatever their normals; the least squares then weight each sample by
+           //!< 1 / |dp|^2 on top of its prior and M-estimation weight
+};
+
+//! Which weight w_pc a neighbour p gets in the section 3 normal re-estimation of c.
+enum class RobustNormalWeight : std::uint8_t {
+  sample,  //!< the final weight of the sample (p, c), else the mean final weight of the samples
+           //!< containing p (the paper / algorithms.md)
+  point,   //!< always the mean final weight of the samples containing p
+  point_robust,  //!< the mean final M-estimation (Geman-McLure) weight of the samples
+                 //!< containing p, without the distance prior
+};
+
+//! The model of the normal field fitted for the section 3 re-estimation.
+enum class RobustNormalModel : std::uint8_t {
+  linear,     //!< equation (4): dn = M dp, M 3x2 (the paper)
+  corrected,  //!< equation (4), plus the second-order term of the normal field that the linear
+              //!< transport leaves (a bias of order |grad S| rho^2): estimated by a weighted
+              //!< quadratic regression of the transported normals on position and shrunk by
+              //!< its own noise (positive-part James-Stein), so it fades out under noise
+};
+
+//! "all-pairs", "edges"; "none", "length". \throw UsageError on an unknown name.
+RobustSampling parse_robust_sampling(std::string_view name);
+ResidualScaling parse_residual_scaling(std::string_view name);
+std::string_view name_of(RobustSampling s);
+std::string_view name_of(ResidualScaling s);
+
+struct RobustOptions {
+  //! Sample pairs: all pairs of the region (paper's dense mode) or mesh edges only.
+  RobustSampling sampling = RobustSampling::all_pairs;
+  //! Operating radius = region_scale x mean distance to the 6 nearest other points (paper: 3).
+  //! Must be > 0.
+  double region_scale = 3.0;
+  //! IRLS iteration cap (paper: 50). Must be >= 1. A vertex that reaches it is `not_converged`.
+  int max_iterations = 50;
+  //! IRLS stops when the cost's relative decrease falls below this (>= 0).
+  double tolerance = 1e-6;
+  //! Samples other than the one-ring ones get weight 0 when their residual exceeds this many
+  //! sigmas (the paper's leverage control: 2). 0 or less: no cutoff.
+  double leverage_cutoff = 2.0;
+  //! sigma never falls below sigma_floor x the initial guess's sigma (paper: 1, "to ensure
+  //! stability"). In [0, 1].
+  double sigma_floor = 1.0;
+  //! Prior weight 2 / (d1^2 + d2^2 + 2 (prior_offset x l)^2), l = mean 6-NN distance of c: the
+  //! constant term of the variance model (paper: 0, a pure 1 / d^2 prior). Must be >= 0.
+  double prior_offset = 1.0;
+  //! Residual measure (paper: none).
+  ResidualScaling residual_scaling = ResidualScaling::none;
+  //! Also fit the symmetric 2x2x2 derivative tensor C to the curvature tensor variation samples
+  //! S(p2) - S(p1), each tensor re-expressed in c's frame, with the final M-estimation weights.
+  bool derivatives = false;
+  //! Passes of the section 3 normal re-estimation before the final fit: each pass estimates the
+  //! curvature of every point with the current normals and replaces them by the re-estimated ones
+  //! (paper: 0 for the curvature figures; the normals of its Fig. 9 are one pass). Must be >= 0.
+  int refine_normals = 2;
+  //! Fill CurvatureField::diagnostics (iterations, final sigma, mean final weight, samples).
+  bool diagnostics = false;
+  //! Neighbour weights of the normal re-estimation (paper: sample).
+  RobustNormalWeight normal_weight = RobustNormalWeight::point_robust;
+  //! Normal-field model of the re-estimation (paper: linear).
+  RobustNormalModel normal_model = RobustNormalModel::corrected;
+  int threads = 0;  //!< 0: all cores; results are bit-identical for any thread count
+  ProgressFn progress;  //!< optional, fraction of the whole call done
+
+  //! The paper's exact settings: dense sampling, region 3 x mean 6-NN distance, 50 iterations,
+  //! leverage cutoff 2 sigma, residuals as normal differences, pure 1 / d^2 prior, no normal
+  //! refinement (and, for robust_normals, the sample weights and linear model of section 3).
+  static RobustOptions paper() {
+    RobustOptions o;
+    o.prior_offset = 0.0;
+    o.refine_normals = 0;
+    o.normal_weight = RobustNormalWeight::sample;
+    o.normal_model = RobustNormalModel::linear;
+    o.residual_scaling = ResidualScaling::none;
+    return o;
+  }
+};
+
+//! Robust curvature at every vertex (mesh) or point (cloud) from the given unit outward normals.
+//! `topology` must be the topology of `surface` when it is a mesh and is ignored (may be null)
+//! for point clouds. The returned normals are the ones the final fit used (the re-estimated ones
+//! when refine_normals > 0). Statuses: `unreferenced` (mesh vertex without faces), `degenerate`
+//! (zero or non-finite normal), `too_few_samples` (fewer than 3 points left in the region or fewer
+//! than 3 samples), `ill_conditioned` (singular normal equations), `not_converged` (iteration cap
+//! reached; the estimate is valid). Derivatives are left at zero where their fit is singular.
+//! \throw UsageError if the normals' count differs from the points', a mesh comes without its
+//! topology (or with one of a different size), edge sampling is asked on a point cloud, or an
+//! option is out of range.
+CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
+                                const std::vector<Vec3>& normals, const RobustOptions& options = {});
+
+//! Section 3 of the paper: normals re-estimated from the final M-estimation weights,
+//! n_c = unit(sum_p w_pc (n_p + dn_pc)) over the region's points p != c, where dn_pc is predicted
+//! for dp = c - p by the 3x2 model of equation (4) (rows u, v, w, fitted with the final weights),
+//! and w_pc is the final weight of the sample (p, c), or where there is none (edge sampling) the
+//! mean final weight of the samples containing p. Runs max(1, options.refine_normals) passes, each
+//! on the previous pass's normals. Points whose fit failed keep their input normal; zero normals
+//! stay zero. Same preconditions and exceptions as robust_curvature.
+std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
+                                 const std::vector<Vec3>& normals,
+                                 const RobustOptions& options = {});
+
+//! The IRLS of one vertex in full, for the paper's Figs. 6-8 and for tests. Uses the given normals
+//! as they are (refine_normals and derivatives are ignored).
+struct IrlsTrace {
+  VertexStatus status = VertexStatus::ok;
+  //! Cost per iterate: [0] the initial guess, then each accepted IRLS iterate.
+  std::vector<double> cost;
+  //! (k1, k2) per iterate, parallel to `cost`.
+  std::vector<std::pair<double, double>> k;
+  int iterations = 0;         //!< IRLS solves performed (accepted or not)
+  double sigma = 0.0;         //!< final scale estimate
+  double initial_sigma = 0.0; //!< scale of the initial guess (the floor of sigma)
+  double radius = 0.0;        //!< operating radius rho
+  //! Region points kept after pruning, centre first, with their distance from the centre.
+  std::vector<int> points;
+  std::vector<double> distance;
+  std::vector<int> pruned;  //!< region points dropped by the normal tests
+  //! Samples as pairs of vertex indices, with per-sample prior, residual under the final tensor,
+  //! whether the sample is a one-ring (clouds: centre-to-6-NN) sample, and weights. The robust
+  //! weights are the Geman-McLure factor with the leverage cutoff (in [0, 2]); the full weights
+  //! multiply the prior in. "initial" = the weights of the first IRLS solve (from the initial
+  //! guess), "final" = the weights the final tensor's residuals give.
+  std::vector<std::pair<int, int>> samples;
+  std::vector<double> prior, residual;
+  std::vector<unsigned char> one_ring;
+  std::vector<double> initial_robust_weight, final_robust_weight;
+  std::vector<double> initial_weight, final_weight;
+  //! Per point of `points`: mean final robust weight and mean final full weight of the samples
+  //! containing it (0 when none), as the paper's Figs. 6 and 7 colour vertices.
+  std::vector<double> point_mean_robust_weight, point_mean_weight;
+  VertexCurvature result;  //!< the final estimate at the vertex
+};
+
+//! \throw UsageError as robust_curvature, or if `vertex` is out of range.
+IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
+                              const std::vector<Vec3>& normals, int vertex,
+                              const RobustOptions& options = {});
+
+}  // namespace curv

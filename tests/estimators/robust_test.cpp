@@ -435,6 +435,14 @@ TEST(Robust, StatusesAndPreconditions) {
   EXPECT_EQ(parse_robust_sampling("edges"), RobustSampling::edges);
   EXPECT_EQ(parse_residual_scaling(name_of(ResidualScaling::length)), ResidualScaling::length);
   EXPECT_THROW(parse_robust_sampling("dense"), UsageError);
+  for (auto w : {RobustNormalWeight::sample, RobustNormalWeight::point,
+                 RobustNormalWeight::point_robust})
+    EXPECT_EQ(parse_robust_normal_weight(name_of(w)), w);
+  for (auto nm : {RobustNormalModel::linear, RobustNormalModel::corrected})
+    EXPECT_EQ(parse_robust_normal_model(name_of(nm)), nm);
+  bad = {};
+  bad.sigma_floor = 1.5;
+  EXPECT_THROW(robust_curvature(m, &topo, normals, bad), UsageError);
 }
 
 TEST(Robust, EstimateCurvatureDispatch) {

@@ -40,6 +40,34 @@ std::string_view name_of(ResidualScaling s) {
   return s == ResidualScaling::length ? "length" : "none";
 }
 
+RobustNormalWeight parse_robust_normal_weight(std::string_view name) {
+  if (name == "sample") return RobustNormalWeight::sample;
+  if (name == "point") return RobustNormalWeight::point;
+  if (name == "point-robust") return RobustNormalWeight::point_robust;
+  throw UsageError("unknown robust normal weight '" + std::string(name) +
+                   "' (known: sample, point, point-robust)");
+}
+
+RobustNormalModel parse_robust_normal_model(std::string_view name) {
+  if (name == "linear") return RobustNormalModel::linear;
+  if (name == "corrected") return RobustNormalModel::corrected;
+  throw UsageError("unknown robust normal model '" + std::string(name) +
+                   "' (known: linear, corrected)");
+}
+
+std::string_view name_of(RobustNormalWeight w) {
+  switch (w) {
+    case RobustNormalWeight::sample: return "sample";
+    case RobustNormalWeight::point: return "point";
+    case RobustNormalWeight::point_robust: return "point-robust";
+  }
+  return "sample";
+}
+
+std::string_view name_of(RobustNormalModel m) {
+  return m == RobustNormalModel::corrected ? "corrected" : "linear";
+}
+
 namespace {
 
 constexpr int kNearest = 6;              // the paper's 6 nearest neighbours
@@ -441,8 +469,7 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
       trace->cost.push_back(c);
       trace->k.push_back(principal(S));
     }
-    const bool done = cost - c_same <= o.tolerance * cost &&
-                      std::abs(sigma - fit.sigma) <= o.tolerance * fit.sigma;
+    const bool done = cost - c_same <= o.tolerance * cost;
     fit.sigma = sigma;
     cost = c;
     if (done) {
@@ -680,6 +707,10 @@ void check_inputs(const Surface& s, const MeshTopology* topology, const std::vec
   if (!(o.tolerance >= 0.0)) throw UsageError("robust: tolerance must be >= 0");
   if (std::isnan(o.leverage_cutoff)) throw UsageError("robust: leverage_cutoff must be a number");
   if (o.refine_normals < 0) throw UsageError("robust: refine_normals must be >= 0");
+  if (!(o.sigma_floor >= 0.0 && o.sigma_floor <= 1.0))
+    throw UsageError("robust: sigma_floor must be in [0, 1]");
+  if (!(o.prior_offset >= 0.0) || !std::isfinite(o.prior_offset))
+    throw UsageError("robust: prior_offset must be >= 0");
 }
 
 constexpr int kChunk = 32;

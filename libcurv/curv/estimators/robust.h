@@ -25,9 +25,37 @@
 //!    samples, never below the initial guess's sigma; weight = prior x 2 / (1 + (r / sigma)^2)^2,
 //!    and 0 for samples other than the one-ring ones (clouds: (c, 6-NN)) whose previous residual
 //!    exceeds leverage_cutoff x sigma. Weighted least squares on the 3x3 normal equations (ridge
-//!    1e-12 x trace). Cost = sum prior x r^2 / (sigma^2 + r^2); stop when its relative decrease is
-//!    below `tolerance`, keep the previous tensor when it rises, at most `max_iterations`.
+//!    1e-12 x trace). Cost = sum prior x r^2 / (sigma^2 + r^2). A step is kept when it does not
+//!    raise the cost at the scale its weights were made with (costs at different scales are not
+//!    comparable), otherwise the previous tensor stays and the IRLS ends; then sigma is
+//!    re-estimated. It stops when the step's relative decrease is below `tolerance`, or at
+//!    `max_iterations`.
 //! 6. Output: k1 >= k2 and d1, d2 from S (curvature.h conventions).
+//!
+//! Defaults and departures from the paper (RobustOptions::paper() gives the paper's settings):
+//! the defaults re-estimate the normals twice (section 3) before the final fit, weight the
+//! neighbours of that re-estimation by their mean Geman-McLure weight, correct its second-order
+//! transport bias, and add a constant term to the 1 / d^2 prior. Measured reasons (regular torus
+//! of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input normals; RMS of
+//! k1, k2 — see the project's docs for the full table):
+//! - With the paper's settings the input normals dominate the error on irregular meshes: Max
+//!   normals on short edges are off by 20-60 degrees (even flipped on folded slivers), a centre with
+//!   such a normal cannot be fitted in its own frame, and the paper's sample weight of (p, c) in the
+//!   normal re-estimation favours neighbours sharing the centre's error (its residual involves
+//!   n_c). Irregular torus 8K: 0.36 (paper) -> 0.025 (defaults); 32K: 0.55 -> 0.029.
+//! - The pure 1 / d^2 prior gives a sample (c, q) with q at 1% of an edge from c a weight 10^4
+//!   times a typical one: with the bounded Geman-McLure cost a single such sample (with noisy
+//!   normals) captures the fit. The constant term (the variance model's intercept) caps it.
+//! - Each linear re-estimation pass leaves a bias of order |grad S| rho^2 (0.15 degrees per pass
+//!   on the clean torus, RMS 0.0025 after one pass instead of 0.001): the `corrected` model
+//!   removes it where it is significant and leaves noisy estimates unchanged.
+//! - Noise on the regular torus (p = 0.05 / 0.1 / 0.2 of the median edge): paper 0.025 / 0.053 /
+//!   0.124, defaults 0.007 / 0.010 / 0.025 (Rusinkiewicz 0.13 / 0.27 / 0.56).
+//! Known limitation: a vertex whose one-ring reaches a crease (cylinder-cone, Fig. 7) has a
+//! contaminated initial guess and more than half of its pair samples involve crease or far-side
+//! points (Max normals on the crease blend both sides): the M-estimator's breakdown point is
+//! exceeded and the estimate is wrong there (k1 ~ 3 instead of 1 on the cylinder side); one row
+//! further away the cross-crease samples are rejected as the paper shows.
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
@@ -71,11 +99,16 @@ enum class RobustNormalModel : std::uint8_t {
               //!< its own noise (positive-part James-Stein), so it fades out under noise
 };
 
-//! "all-pairs", "edges"; "none", "length". \throw UsageError on an unknown name.
+//! "all-pairs", "edges"; "none", "length"; "sample", "point", "point-robust"; "linear",
+//! "corrected". \throw UsageError on an unknown name.
 RobustSampling parse_robust_sampling(std::string_view name);
 ResidualScaling parse_residual_scaling(std::string_view name);
+RobustNormalWeight parse_robust_normal_weight(std::string_view name);
+RobustNormalModel parse_robust_normal_model(std::string_view name);
 std::string_view name_of(RobustSampling s);
 std::string_view name_of(ResidualScaling s);
+std::string_view name_of(RobustNormalWeight w);
+std::string_view name_of(RobustNormalModel m);
 
 struct RobustOptions {
   //! Sample pairs: all pairs of the region (paper's dense mode) or mesh edges only.
@@ -104,10 +137,13 @@ struct RobustOptions {
   //! Passes of the section 3 normal re-estimation before the final fit: each pass estimates the
   //! curvature of every point with the current normals and replaces them by the re-estimated ones
   //! (paper: 0 for the curvature figures; the normals of its Fig. 9 are one pass). Must be >= 0.
+  //! Each pass costs one more estimation of every point. In the re-estimation passes, a centre
+  //! whose normal opposes most of its region (all pruned) is re-estimated with its normal reversed.
   int refine_normals = 2;
   //! Fill CurvatureField::diagnostics (iterations, final sigma, mean final weight, samples).
   bool diagnostics = false;
-  //! Neighbour weights of the normal re-estimation (paper: sample).
+  //! Neighbour weights of the normal re-estimation (paper: sample). The default's weights do not
+  //! depend on the centre's own (possibly wrong) normal.
   RobustNormalWeight normal_weight = RobustNormalWeight::point_robust;
   //! Normal-field model of the re-estimation (paper: linear).
   RobustNormalModel normal_model = RobustNormalModel::corrected;
@@ -156,7 +192,8 @@ std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* top
 //! as they are (refine_normals and derivatives are ignored).
 struct IrlsTrace {
   VertexStatus status = VertexStatus::ok;
-  //! Cost per iterate: [0] the initial guess, then each accepted IRLS iterate.
+  //! Cost per iterate, each at its own scale sigma: [0] the initial guess, then each accepted
+  //! IRLS iterate.
   std::vector<double> cost;
   //! (k1, k2) per iterate, parallel to `cost`.
   std::vector<std::pair<double, double>> k;

@@ -1,5 +1,6 @@
 // curv compare: the estimators side by side on a real surface without ground truth.
 #include "app.h"
+#include "method_options.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
@@ -14,9 +15,9 @@ namespace curv::app {
 
 namespace {
 struct CompareArgs {
-  std::string input, methods, csv, normals = "auto", reference;
+  std::string input, methods, csv, reference;
   double threshold = 0.25;
-  int threads = 0;
+  std::shared_ptr<MethodFlags> flags;
 };
 
 std::vector<std::string> default_methods(const Surface& s) {
@@ -52,9 +53,8 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   std::vector<double> seconds;
   for (const auto& m : methods) {
     EstimateOptions eo;
+    apply_method_flags(*a.flags, eo);
     eo.method = m;
-    eo.normals.method = parse_normal_method(a.normals);
-    eo.threads = a.threads;
     Progress progress(g, "compare " + m);
     eo.progress = progress.fn();
     const auto t0 = std::chrono::steady_clock::now();
@@ -131,8 +131,7 @@ Runner register_compare(CLI::App& sub, Globals& g) {
   sub.add_option("--reference", a->reference, "Reference method for 'differs' (default: robust if listed, else the first)");
   sub.add_option("--threshold", a->threshold, "Difference threshold as a fraction of the reference's p95 |k|")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub.add_option("--normals", a->normals, "Input normals: auto, input, max, area, angle, pca")->capture_default_str();
-  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
   return [a, &g] { return run_compare(*a, g); };
 }

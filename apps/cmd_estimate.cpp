@@ -1,5 +1,6 @@
 // curv estimate: curvature of a mesh or point cloud, written as PLY (MeshLab-ready) and/or CSV.
 #include "app.h"
+#include "method_options.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
@@ -12,9 +13,9 @@ namespace curv::app {
 
 namespace {
 struct EstimateArgs {
-  std::string input, output, csv, method = "rusinkiewicz", normals = "auto";
+  std::string input, output, csv, method = EstimateOptions{}.method, diagnostics, refined_normals;
   bool derivatives = false, ascii = false;
-  int threads = 0;
+  std::shared_ptr<MethodFlags> flags;
 };
 
 std::string method_list() {
@@ -24,7 +25,10 @@ std::string method_list() {
 }
 
 int run_estimate(const EstimateArgs& a, const Globals& g) {
-  if (a.output.empty() && a.csv.empty()) throw UsageError("nothing to write: give -o OUT.ply and/or --csv OUT.csv");
+  if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
+    throw UsageError("nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
+  if (!a.diagnostics.empty() && a.method != "robust" && a.method != "robust-edge")
+    throw UsageError("--diagnostics is recorded by the robust methods only");
   const auto t0 = std::chrono::steady_clock::now();
   ReadReport report;
   const Surface surface = read_surface(a.input, {}, &report);
@@ -43,10 +47,18 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (report.degenerate_faces) info(g, "  note: " + std::to_string(report.degenerate_faces) + " degenerate faces (skipped by estimators)");
   }
   EstimateOptions opt;
+  apply_method_flags(*a.flags, opt);
   opt.method = a.method;
-  opt.normals.method = parse_normal_method(a.normals);
   opt.derivatives = a.derivatives;
-  opt.threads = a.threads;
+  opt.robust.diagnostics = !a.diagnostics.empty();
+  if (!a.refined_normals.empty()) {
+    // At least one re-estimation pass, so the written normals are the re-estimated ones.
+    const bool robust = a.method == "robust" || a.method == "robust-edge";
+    const int passes = opt.robust_normal_passes >= 0 ? opt.robust_normal_passes
+                       : robust                      ? opt.robust.refine_normals
+                                                     : 0;
+    if (passes == 0) opt.robust_normal_passes = std::max(1, opt.robust.refine_normals);
+  }
   Progress progress(g, "estimate " + a.method);
   opt.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();
@@ -55,6 +67,12 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
 
   if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
   if (!a.csv.empty()) write_curvature_csv(a.csv, field);
+  if (!a.diagnostics.empty()) write_diagnostics_csv(a.diagnostics, field);
+  if (!a.refined_normals.empty()) {
+    std::vector<Vec3> normals(field.vertices.size());
+    for (size_t i = 0; i < normals.size(); ++i) normals[i] = field.vertices[i].normal;
+    write_normals_ply(a.refined_normals, surface, normals, a.ascii);
+  }
 
   std::ostringstream s;
   s << a.method << ": " << t_est << " s (" << 1e6 * t_est / std::max(1, surface.num_vertices())
@@ -72,16 +90,21 @@ Runner register_estimate(CLI::App& sub, Globals& g) {
   sub.footer("Methods:\n" + method_list() +
              "PLY vertex properties: x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z [a b c d] quality red green blue\n"
              "CSV columns: k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status (input vertex order)\n"
-             "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.");
+             "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.\n"
+             "Diagnostics CSV: iterations,sigma,mean_weight,samples,status");
   sub.add_option("input", a->input, "Mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ)")->required();
   sub.add_option("-o,--output", a->output, "Output PLY with curvature per vertex");
   sub.add_option("--csv", a->csv, "Output CSV with curvature per vertex");
   sub.add_option("-m,--method", a->method, "Estimator (see below)")->capture_default_str();
   sub.add_flag("--derivatives", a->derivatives, "Also estimate the curvature derivative tensor (a, b, c, d)");
-  sub.add_option("--normals", a->normals, "Input normals: auto, input, max, area, angle, pca")->capture_default_str();
-  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--diagnostics", a->diagnostics,
+                 "robust: write per-vertex IRLS iterations, final sigma, mean final weight and "
+                 "sample count to this CSV");
+  sub.add_option("--refine-normals", a->refined_normals,
+                 "Write the robustly re-estimated normals (paper section 3) to this PLY; with a "
+                 "baseline method they are also its input normals");
   sub.add_flag("--ascii", a->ascii, "Write ascii PLY instead of binary");
+  a->flags = add_method_flags(sub);
   return [a, &g] { return run_estimate(*a, g); };
 }
 

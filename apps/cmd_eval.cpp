@@ -1,5 +1,6 @@
 // curv eval: estimators against analytic ground truth, case by case (the paper's Fig. 10).
 #include "app.h"
+#include "method_options.h"
 
 #include "curv/estimators/estimate.h"
 #include "curv/eval/accuracy.h"
@@ -15,9 +16,10 @@ namespace curv::app {
 namespace {
 struct EvalArgs {
   std::string surfaces = "torus", tessellations = "regular", vertices = "10000", noise = "0",
-              methods = "rusinkiewicz", csv, normals = "auto";
+              methods = "robust,robust-edge,rusinkiewicz", csv;
   std::uint64_t seed = 1;
-  int threads = 0;
+  bool point_cloud = false;
+  std::shared_ptr<MethodFlags> flags;
 };
 
 std::string fmt(const char* f, double x) {
@@ -34,12 +36,13 @@ int run_eval(const EvalArgs& a, const Globals& g) {
   std::vector<double> noises;
   for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
   for (const auto& m : methods) method_info(m);  // fail early on unknown names
+  const auto normal_specs = split_list(a.flags->normals);
 
   std::string csv =
       "surface,tessellation,target_vertices,vertices,noise,seed,method,rms_k1,rms_k2,rms_mean,"
-      "gross_pct,failed,normal_err_deg,normal_err_p99_deg,dir_err_deg,us_per_vertex\n";
-  std::printf("%-14s %-9s %8s %6s %-18s %10s %10s %7s %6s %8s %9s\n", "surface", "tess", "V",
-              "noise", "method", "rms_k1", "rms_k2", "gross%", "failed", "n_err", "us/vert");
+      "gross_pct,failed,normal_err_deg,normal_err_p99_deg,dir_err_deg,us_per_vertex,normals,kind\n";
+  std::printf("%-14s %-9s %8s %6s %-10s %-18s %10s %10s %7s %6s %8s %9s\n", "surface", "tess", "V",
+              "noise", "normals", "method", "rms_k1", "rms_k2", "gross%", "failed", "n_err", "us/vert");
   for (const auto& sname : surfaces)
     for (const auto& tname : tessellations)
       for (int n : counts)
@@ -50,20 +53,28 @@ int run_eval(const EvalArgs& a, const Globals& g) {
           go.vertices = n;
           go.noise = p;
           go.seed = a.seed;
-          const GeneratedSurface gen = generate_surface(go);
+          GeneratedSurface gen = generate_surface(go);
+          if (a.point_cloud) {  // the same points without their faces
+            gen.mesh.kind = SurfaceKind::point_cloud;
+            gen.mesh.faces.clear();
+            gen.mesh.face_source.clear();
+            gen.mesh.input_face_count = 0;
+          }
+          for (const auto& spec : normal_specs)
           for (const auto& m : methods) {
             EstimateOptions eo;
+            MethodFlags flags = *a.flags;
+            flags.normals = spec;
+            apply_method_flags(flags, eo);
             eo.method = m;
-            eo.normals.method = parse_normal_method(a.normals);
-            eo.threads = a.threads;
             Progress progress(g, sname + " " + std::to_string(n) + " " + m);
             eo.progress = progress.fn();
             const auto t0 = std::chrono::steady_clock::now();
             const CurvatureField field = estimate_curvature(gen.mesh, eo);
             const double us = 1e6 * seconds_since(t0) / gen.mesh.num_vertices();
             const AccuracyStats st = measure_accuracy(field, gen.truth);
-            std::printf("%-14s %-9s %8d %6.3f %-18s %10.3e %10.3e %7.2f %6d %8.3f %9.2f\n",
-                        sname.c_str(), tname.c_str(), gen.mesh.num_vertices(), p, m.c_str(),
+            std::printf("%-14s %-9s %8d %6.3f %-10s %-18s %10.3e %10.3e %7.2f %6d %8.3f %9.2f\n",
+                        sname.c_str(), tname.c_str(), gen.mesh.num_vertices(), p, spec.c_str(), m.c_str(),
                         st.rms_k1, st.rms_k2, 100.0 * st.gross_fraction, st.failed,
                         st.normal_error_mean_deg, us);
             std::fflush(stdout);
@@ -81,7 +92,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
               csv += ',';
               append_number(csv, x);
             }
-            csv += "," + fmt("%.3f", us) + "\n";
+            csv += "," + fmt("%.3f", us) + "," + spec + "," + (a.point_cloud ? "cloud" : "mesh") + "\n";
           }
         }
   if (!a.csv.empty()) write_file_atomically(a.csv, csv);
@@ -94,15 +105,16 @@ Runner register_eval(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<EvalArgs>();
   sub.footer("Prints per case and method: RMS error of k1 and k2 over interior vertices, gross\n"
              "errors (|k - k*| > 0.5 max|k*|, failed vertices included), mean normal error in\n"
-             "degrees, time per vertex. Lists are comma-separated; every combination is run.");
+             "degrees, time per vertex. Lists are comma-separated (also --normals, e.g. max,robust:1);\n"
+             "every combination is run.");
   sub.add_option("-s,--surface", a->surfaces, "Surface(s)")->capture_default_str();
   sub.add_option("-t,--tessellation", a->tessellations, "Tessellation(s)")->capture_default_str();
   sub.add_option("-n,--vertices", a->vertices, "Vertex count(s), e.g. 2000,8000,32000")->capture_default_str();
   sub.add_option("--noise", a->noise, "Noise level(s) as fractions of the median edge length")->capture_default_str();
   sub.add_option("-m,--methods", a->methods, "Methods, comma-separated")->capture_default_str();
-  sub.add_option("--normals", a->normals, "Input normals: auto, max, area, angle")->capture_default_str();
   sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
-  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  sub.add_flag("--point-cloud", a->point_cloud, "Drop the faces: estimate on the vertices as a point cloud");
+  a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
   return [a, &g] { return run_eval(*a, g); };
 }

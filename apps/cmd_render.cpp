@@ -24,7 +24,7 @@ namespace curv::app {
 namespace {
 
 //! The default estimator of `curv render` (one constant: the lead switches it to robust).
-constexpr const char* kDefaultRenderMethod = "rusinkiewicz";
+constexpr const char* kDefaultRenderMethod = "robust";
 
 struct RenderArgs {
   std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,

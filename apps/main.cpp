@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
       register_eval);
   add("compare", "Run several estimators on one input and compare their outputs",
       register_compare);
+  add("trace", "Follow the robust IRLS at one vertex (cost per iteration, final weights)",
+      register_trace);
+  add("methods", "List the curvature estimators", register_methods);
   add("render", "Line drawing (contours, suggestive contours, ridges) of a mesh to PNG/SVG",
       register_render);
 

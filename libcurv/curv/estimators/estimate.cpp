@@ -10,6 +10,10 @@ namespace curv {
 
 const std::vector<MethodInfo>& available_methods() {
   static const std::vector<MethodInfo> methods = {
+      {"robust", true, true, true,
+       "Kalogerakis et al. 2007: robust M-estimation over all sample pairs of a region"},
+      {"robust-edge", true, false, true,
+       "Kalogerakis et al. 2007: robust M-estimation over mesh-edge samples (meshes)"},
       {"rusinkiewicz", true, false, true,
        "Rusinkiewicz 2004: per-face tensor fit, area-weighted average (meshes)"},
       {"normal-cycle", true, false, false,
@@ -18,10 +22,6 @@ const std::vector<MethodInfo>& available_methods() {
        "Cohen-Steiner & Morvan 2003: normal-cycle tensor over a ball of radius r (meshes)"},
       {"cubic", true, true, true,
        "Goldfeather & Interrante 2004: cubic fit to positions and normals (two-ring / kNN)"},
-      {"robust", true, true, true,
-       "Kalogerakis et al. 2007: robust M-estimation over all sample pairs of a region"},
-      {"robust-edge", true, false, true,
-       "Kalogerakis et al. 2007: robust M-estimation over mesh-edge samples (meshes)"},
   };
   return methods;
 }
@@ -46,8 +46,16 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
 
   std::optional<MeshTopology> topology;
   if (surface.is_mesh()) topology.emplace(surface);
-  const std::vector<Vec3> normals =
-      vertex_normals(surface, topology ? &*topology : nullptr, options.normals);
+  std::vector<Vec3> normals = vertex_normals(surface, topology ? &*topology : nullptr, options.normals);
+  const bool is_robust = options.method == "robust" || options.method == "robust-edge";
+  if (options.robust_normal_passes > 0 && !is_robust) {
+    RobustOptions ro = options.robust;
+    ro.refine_normals = options.robust_normal_passes;
+    ro.derivatives = false;
+    ro.diagnostics = false;
+    ro.threads = options.threads;
+    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, ro);
+  }
 
   if (options.method == "rusinkiewicz") {
     RusinkiewiczOptions ro;
@@ -70,8 +78,9 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     co.progress = options.progress;
     return cubic_curvature(surface, topology ? &*topology : nullptr, normals, co);
   }
-  if (options.method == "robust" || options.method == "robust-edge") {
+  if (is_robust) {
     RobustOptions ro = options.robust;
+    if (options.robust_normal_passes >= 0) ro.refine_normals = options.robust_normal_passes;
     ro.sampling = options.method == "robust" ? RobustSampling::all_pairs : RobustSampling::edges;
     ro.derivatives = options.derivatives;
     ro.threads = options.threads;

@@ -1,8 +1,9 @@
 #pragma once
 //! \file One entry point for every curvature estimator of the suite, by name, so the apps and the
 //! comparisons treat them alike. Method names (a contract of the `curv` command):
-//! `rusinkiewicz` (meshes). Later: `robust`, `robust-edge`, `normal-cycle`, `normal-cycle-ball`,
-//! `cubic`.
+//! `robust` (the paper's dense estimator, meshes and clouds), `robust-edge` (its edge sampling,
+//! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`
+//! (meshes and clouds).
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/estimators/cubic.h"
@@ -17,8 +18,13 @@
 namespace curv {
 
 struct EstimateOptions {
-  std::string method = "rusinkiewicz";
+  std::string method = "robust";
   NormalOptions normals;     //!< how the input normals of the estimator are obtained
+  //! Section 3 re-estimation of the input normals (`--normals robust:N`): -1 leaves each method
+  //! as configured (robust: `robust.refine_normals` passes; the others: none); N >= 0 makes robust
+  //! run N passes and gives every other method the normals after N passes of robust_normals()
+  //! (with the `robust` options), so all estimators can be compared on the same normals.
+  int robust_normal_passes = -1;
   bool derivatives = false;  //!< also estimate the curvature derivative tensor
   int threads = 0;           //!< 0: all cores; results never depend on it
   ProgressFn progress;       //!< optional, fraction of work done

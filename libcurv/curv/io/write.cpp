@@ -2,6 +2,7 @@
 
 #include "curv/core/error.h"
 #include "curv/io/atomic_file.h"
+#include "curv/io/detail_read.h"
 
 #include <algorithm>
 #include <charconv>
@@ -181,6 +182,109 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
   write_file_atomically(path, s);
 }
 
+void write_diagnostics_csv(const std::string& path, const CurvatureField& field) {
+  const auto& d = field.diagnostics;
+  const size_t n = field.vertices.size();
+  if (d.iterations.size() != n || d.sigma.size() != n || d.mean_weight.size() != n || d.samples.size() != n)
+    throw UsageError("this method records no per-vertex diagnostics");
+  std::string s = "iterations,sigma,mean_weight,samples,status\n";
+  for (size_t i = 0; i < n; ++i) {
+    append_int(s, d.iterations[i]);
+    s += ',';
+    append_number(s, finite_or_zero(d.sigma[i]));
+    s += ',';
+    append_number(s, finite_or_zero(d.mean_weight[i]));
+    s += ',';
+    append_int(s, d.samples[i]);
+    s += ',';
+    s += status_name(field.vertices[i].status);
+    s += '\n';
+  }
+  write_file_atomically(path, s);
+}
+
+void write_normals_ply(const std::string& path, const Surface& surface,
+                       const std::vector<Vec3>& normals, bool ascii) {
+  if (normals.size() != surface.positions.size())
+    throw UsageError("write_normals_ply: one normal per vertex is required");
+  std::string s = "ply\nformat ";
+  s += ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
+  s += "element vertex ";
+  append_int(s, surface.num_vertices());
+  s += "\nproperty double x\nproperty double y\nproperty double z\n"
+       "property double nx\nproperty double ny\nproperty double nz\n";
+  if (surface.is_mesh()) {
+    s += "element face ";
+    append_int(s, surface.num_faces());
+    s += "\nproperty list uchar int vertex_indices\n";
+  }
+  s += "end_header\n";
+  for (int i = 0; i < surface.num_vertices(); ++i) {
+    const double row[6] = {surface.positions[i].x(), surface.positions[i].y(), surface.positions[i].z(),
+                           finite_or_zero(normals[i].x()), finite_or_zero(normals[i].y()),
+                           finite_or_zero(normals[i].z())};
+    for (int k = 0; k < 6; ++k) {
+      if (ascii) {
+        append_number(s, row[k]);
+        s += k < 5 ? ' ' : '\n';
+      } else {
+        append_binary(s, row[k]);
+      }
+    }
+  }
+  for (const auto& f : surface.faces) {
+    if (ascii) {
+      s += "3 ";
+      for (int k = 0; k < 3; ++k) {
+        append_int(s, f[k]);
+        s += k < 2 ? ' ' : '\n';
+      }
+    } else {
+      s += static_cast<char>(3);
+      for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
+    }
+  }
+  write_file_atomically(path, s);
+}
+
+void write_scalar_ply(const std::string& path, const Surface& surface,
+                      const std::vector<double>& values, double lo, double hi) {
+  if (values.size() != surface.positions.size())
+    throw UsageError("write_scalar_ply: one value per vertex is required");
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex ";
+  append_int(s, surface.num_vertices());
+  s += "\nproperty double x\nproperty double y\nproperty double z\nproperty double quality\n"
+       "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (surface.is_mesh()) {
+    s += "element face ";
+    append_int(s, surface.num_faces());
+    s += "\nproperty list uchar int vertex_indices\n";
+  }
+  s += "end_header\n";
+  const double span = hi > lo ? hi - lo : 1.0;
+  for (int i = 0; i < surface.num_vertices(); ++i) {
+    for (int k = 0; k < 3; ++k) append_binary(s, surface.positions[i][k]);
+    const double v = values[i];
+    unsigned char rgb[3] = {128, 128, 128};
+    if (std::isfinite(v)) {
+      // Dark blue -> teal -> yellow, linear in two halves.
+      const double t = std::clamp((v - lo) / span, 0.0, 1.0);
+      const double a[3] = {0.15, 0.10, 0.45}, b[3] = {0.10, 0.60, 0.55}, c[3] = {0.98, 0.90, 0.15};
+      for (int k = 0; k < 3; ++k) {
+        const double x = t < 0.5 ? a[k] + (b[k] - a[k]) * 2 * t : b[k] + (c[k] - b[k]) * (2 * t - 1);
+        rgb[k] = static_cast<unsigned char>(std::lround(255.0 * x));
+      }
+    }
+    append_binary(s, std::isfinite(v) ? v : 0.0);
+    s.append(reinterpret_cast<const char*>(rgb), 3);
+  }
+  for (const auto& f : surface.faces) {
+    s += static_cast<char>(3);
+    for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
+  }
+  write_file_atomically(path, s);
+}
+
 namespace {
 
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -202,12 +306,14 @@ double parse_double(const std::string& tok, const std::string& path, int line) {
   double x = 0;
   const auto res = std::from_chars(tok.data(), tok.data() + tok.size(), x);
   if (res.ec != std::errc() || res.ptr != tok.data() + tok.size() || !std::isfinite(x))
-    throw InputError(path + ":" + std::to_string(line) + ": not a finite number: '" + tok + "'");
+    throw InputError(path + ":" + std::to_string(line) + ": not a finite number: " + io_detail::quote(tok));
   return x;
 }
 
+// The rows after the header, split at commas; `lines` gets each row's 1-based line number (blank
+// lines are skipped, so a row's line is not its index + 2).
 std::vector<std::vector<std::string>> read_csv(const std::string& path, const std::string& header,
-                                               std::vector<std::string>& columns) {
+                                               std::vector<std::string>& columns, std::vector<int>& lines) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::string line;
@@ -226,6 +332,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path, const st
                        std::to_string(columns.size()) + " columns, found " +
                        std::to_string(row.size()));
     rows.push_back(std::move(row));
+    lines.push_back(n);
   }
   return rows;
 }
@@ -234,13 +341,14 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path, const st
 
 CurvatureField read_curvature_csv(const std::string& path) {
   std::vector<std::string> cols;
-  const auto rows = read_csv(path, "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz", cols);
+  std::vector<int> lines;
+  const auto rows = read_csv(path, "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz", cols, lines);
   CurvatureField field;
   field.has_derivatives = cols.size() == 16;
   if (cols.size() != 12 && cols.size() != 16) throw InputError(path + ":1: unexpected column count");
   field.vertices.resize(rows.size());
   for (size_t i = 0; i < rows.size(); ++i) {
-    const int line = static_cast<int>(i) + 2;
+    const int line = lines[i];
     std::vector<double> x;
     for (size_t k = 0; k + 1 < cols.size(); ++k) x.push_back(parse_double(rows[i][k], path, line));
     auto& v = field.vertices[i];
@@ -256,7 +364,7 @@ CurvatureField read_curvature_csv(const std::string& path) {
         v.status = static_cast<VertexStatus>(s);
         known = true;
       }
-    if (!known) throw InputError(path + ":" + std::to_string(line) + ": unknown status '" + rows[i].back() + "'");
+    if (!known) throw InputError(path + ":" + std::to_string(line) + ": unknown status " + io_detail::quote(rows[i].back()));
   }
   return field;
 }
@@ -282,11 +390,12 @@ void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& tr
 
 std::vector<TruthVertex> read_truth_csv(const std::string& path) {
   std::vector<std::string> cols;
-  const auto rows = read_csv(path, "k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior", cols);
+  std::vector<int> lines;
+  const auto rows = read_csv(path, "k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior", cols, lines);
   if (cols.size() != 17) throw InputError(path + ":1: unexpected column count");
   std::vector<TruthVertex> truth(rows.size());
   for (size_t i = 0; i < rows.size(); ++i) {
-    const int line = static_cast<int>(i) + 2;
+    const int line = lines[i];
     std::vector<double> x;
     for (const auto& tok : rows[i]) x.push_back(parse_double(tok, path, line));
     auto& t = truth[i];

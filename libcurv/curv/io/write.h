@@ -32,6 +32,20 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
 //! input order; status is status_name(). \throw OutputError.
 void write_curvature_csv(const std::string& path, const CurvatureField& field);
 
+//! Per-vertex diagnostics of iterative estimators as CSV, header
+//! `iterations,sigma,mean_weight,samples,status`. \throw UsageError if the field has none.
+void write_diagnostics_csv(const std::string& path, const CurvatureField& field);
+
+//! The surface with the given normals as a PLY (`x y z nx ny nz`, double; faces for meshes).
+void write_normals_ply(const std::string& path, const Surface& surface,
+                       const std::vector<Vec3>& normals, bool ascii = false);
+
+//! A scalar per vertex as a PLY a person can look at: `x y z` (double), `quality` = the value
+//! (double), `red green blue` on a sequential map from `lo` (dark blue) to `hi` (yellow); vertices
+//! whose value is NaN are grey with quality 0 (e.g. outside a region). Faces for meshes.
+void write_scalar_ply(const std::string& path, const Surface& surface,
+                      const std::vector<double>& values, double lo, double hi);
+
 //! Reads a file written by write_curvature_csv. \throw InputError.
 CurvatureField read_curvature_csv(const std::string& path);
 

@@ -1,0 +1,148 @@
+// curv trace: the IRLS of the robust estimator at one vertex, iteration by iteration (the
+// paper's Fig. 8), and the final sample weights around it (Figs. 6 and 7).
+#include "app.h"
+#include "method_options.h"
+
+#include "curv/core/error.h"
+#include "curv/core/topology.h"
+#include "curv/normals/normals.h"
+#include "curv/estimators/robust.h"
+#include "curv/io/atomic_file.h"
+#include "curv/io/read.h"
+#include "curv/io/write.h"
+#include "curv/surfaces/ground_truth.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+
+namespace curv::app {
+
+namespace {
+struct TraceArgs {
+  std::string input, surface = "torus", tessellation = "regular", near = "5,0,0", csv, weights,
+              method = "robust";
+  int vertices = 10000, vertex = -1;
+  double noise = 0.2;
+  std::uint64_t seed = 1;
+  std::shared_ptr<MethodFlags> flags;
+};
+
+int run_trace(const TraceArgs& a, const Globals& g) {
+  Surface surface;
+  if (!a.input.empty()) {
+    surface = read_surface(a.input);
+  } else {
+    GenerateOptions go;
+    go.surface = parse_analytic_surface(a.surface);
+    go.tessellation = parse_tessellation(a.tessellation);
+    go.vertices = a.vertices;
+    go.noise = a.noise;
+    go.seed = a.seed;
+    surface = generate_surface(go).mesh;
+  }
+  int vertex = a.vertex;
+  if (vertex < 0) {  // the vertex nearest to --near
+    const auto parts = split_list(a.near);
+    if (parts.size() != 3) throw UsageError("--near takes X,Y,Z");
+    const Vec3 q(std::stod(parts[0]), std::stod(parts[1]), std::stod(parts[2]));
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < surface.num_vertices(); ++i)
+      if (const double d = (surface.positions[i] - q).squaredNorm(); d < best) {
+        best = d;
+        vertex = i;
+      }
+  }
+  if (vertex < 0 || vertex >= surface.num_vertices())
+    throw UsageError("--vertex " + std::to_string(vertex) + " is out of range");
+
+  EstimateOptions eo;
+  apply_method_flags(*a.flags, eo);
+  RobustOptions ro = eo.robust;
+  ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
+  if (a.method != "robust" && a.method != "robust-edge") throw UsageError("trace follows robust or robust-edge");
+  std::optional<MeshTopology> topology;
+  if (surface.is_mesh()) topology.emplace(surface);
+  std::vector<Vec3> normals = vertex_normals(surface, topology ? &*topology : nullptr, eo.normals);
+  const int passes = eo.robust_normal_passes >= 0 ? eo.robust_normal_passes : 0;
+  if (passes > 0) {
+    RobustOptions rn = ro;
+    rn.refine_normals = passes;
+    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, rn);
+  }
+  const IrlsTrace t = robust_trace_vertex(surface, topology ? &*topology : nullptr, normals, vertex, ro);
+
+  const Vec3& p = surface.positions[vertex];
+  std::printf("vertex %d at (%.4f, %.4f, %.4f): %s, %d IRLS solves, sigma %.4g (initial %.4g), "
+              "radius %.4g, %zu points, %zu samples\n",
+              vertex, p.x(), p.y(), p.z(), std::string(status_name(t.status)).c_str(), t.iterations,
+              t.sigma, t.initial_sigma, t.radius, t.points.size(), t.samples.size());
+  std::printf("%9s %14s %10s %10s\n", "iteration", "cost", "k1", "k2");
+  std::string csv = "iteration,cost,k1,k2\n";
+  for (size_t i = 0; i < t.cost.size(); ++i) {
+    std::printf("%9zu %14.6g %10.5f %10.5f\n", i, t.cost[i], t.k[i].first, t.k[i].second);
+    csv += std::to_string(i) + ",";
+    append_number(csv, t.cost[i]);
+    csv += ",";
+    append_number(csv, t.k[i].first);
+    csv += ",";
+    append_number(csv, t.k[i].second);
+    csv += "\n";
+  }
+  if (!a.csv.empty()) write_file_atomically(a.csv, csv);
+  if (!a.weights.empty()) {
+    std::vector<double> w(surface.positions.size(), std::numeric_limits<double>::quiet_NaN());
+    double hi = 0;
+    for (size_t i = 0; i < t.points.size(); ++i) {
+      w[t.points[i]] = t.point_mean_robust_weight[i];
+      hi = std::max(hi, t.point_mean_robust_weight[i]);
+    }
+    write_scalar_ply(a.weights, surface, w, 0.0, hi);
+  }
+  (void)g;
+  return kOk;
+}
+}  // namespace
+
+Runner register_trace(CLI::App& sub, Globals& g) {
+  auto a = std::make_shared<TraceArgs>();
+  sub.footer("Without INPUT a surface is generated (default: the torus of the paper's Fig. 8 with\n"
+             "20% noise, at the outer-equator vertex nearest (5, 0, 0)). CSV: iteration,cost,k1,k2.\n"
+             "--weights writes a PLY coloured by the mean final Geman-McLure weight of the samples\n"
+             "containing each vertex (grey outside the operating region), as in Figs. 6 and 7.");
+  sub.add_option("input", a->input, "Mesh or point cloud (instead of a generated surface)");
+  sub.add_option("-m,--method", a->method, "robust or robust-edge")->capture_default_str();
+  sub.add_option("-s,--surface", a->surface, "Generated surface")->capture_default_str();
+  sub.add_option("-t,--tessellation", a->tessellation, "Tessellation")->capture_default_str();
+  sub.add_option("-n,--vertices", a->vertices, "Vertex count")->capture_default_str()->check(CLI::Range(16, 50000000));
+  sub.add_option("--noise", a->noise, "Noise (fraction of the median edge length)")->capture_default_str();
+  sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
+  sub.add_option("--vertex", a->vertex, "Vertex index (default: nearest to --near)");
+  sub.add_option("--near", a->near, "Pick the vertex nearest to X,Y,Z")->capture_default_str();
+  sub.add_option("--csv", a->csv, "Write the per-iteration table as CSV");
+  sub.add_option("--weights", a->weights, "Write the final weights around the vertex as a coloured PLY");
+  a->flags = add_method_flags(sub);
+  a->flags->normals = "max";
+  return [a, &g] { return run_trace(*a, g); };
+}
+
+Runner register_methods(CLI::App& sub, Globals& g) {
+  auto mesh = std::make_shared<bool>(false), cloud = std::make_shared<bool>(false);
+  sub.add_flag("--mesh", *mesh, "Only methods for triangle meshes");
+  sub.add_flag("--cloud", *cloud, "Only methods for point clouds");
+  return [mesh, cloud, &g] {
+    (void)g;
+    if (*mesh || *cloud) {
+      std::printf("%s\n", methods_for(*mesh).c_str());
+      return static_cast<int>(kOk);
+    }
+    for (const auto& m : available_methods())
+      std::printf("%-18s %-6s %-6s %-11s %s\n", std::string(m.name).c_str(), m.meshes ? "mesh" : "",
+                  m.point_clouds ? "cloud" : "", m.derivatives ? "derivatives" : "",
+                  std::string(m.summary).c_str());
+    return static_cast<int>(kOk);
+  };
+}
+
+}  // namespace curv::app

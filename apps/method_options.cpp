@@ -1,0 +1,91 @@
+#include "method_options.h"
+
+#include "curv/core/error.h"
+
+namespace curv::app {
+
+std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
+  auto f = std::make_shared<MethodFlags>();
+  sub.add_option("--normals", f->normals,
+                 "Input normals: auto (file's, else max / pca), input, max (Max 1999), area, "
+                 "angle, pca, or robust[:N] (N passes of the paper's section 3 re-estimation; "
+                 "robust: its refinement passes)")
+      ->capture_default_str();
+  sub.add_option("-j,--threads", f->threads, "Threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  const std::string g = "Robust estimator";
+  sub.add_flag("--paper", f->paper,
+               "robust: the paper's exact settings (region 3x, pure 1/d^2 prior, no normal "
+               "refinement) instead of the project's defaults")
+      ->group(g);
+  sub.add_option("--region-scale", f->region_scale, "robust: operating radius / mean 6-NN distance")
+      ->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--max-iterations", f->max_iterations, "robust: IRLS iteration cap")
+      ->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--leverage-cutoff", f->leverage_cutoff, "robust: zero weight beyond this many sigmas (0: off)")
+      ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--prior-offset", f->prior_offset, "robust: constant term of the distance prior (paper: 0)")
+      ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--residual-scaling", f->residual_scaling, "robust: none (paper) or length")->group(g);
+  sub.add_option("--normal-weight", f->normal_weight, "robust: neighbour weights of the normal re-estimation")->group(g);
+  sub.add_option("--normal-model", f->normal_model, "robust: normal-field model of the re-estimation")->group(g);
+  const std::string b = "Baselines";
+  sub.add_option("--radius", f->nc_radius, "normal-cycle-ball: radius as a multiple of the mean edge length (default 2)")
+      ->check(CLI::PositiveNumber)->group(b);
+  sub.add_option("--radius-abs", f->nc_radius_abs, "normal-cycle-ball: absolute radius (overrides --radius)")
+      ->check(CLI::PositiveNumber)->group(b);
+  sub.add_option("--k", f->cubic_k, "cubic on point clouds: neighbours (default 20)")
+      ->check(CLI::Range(3, 10000))->group(b);
+  sub.add_option("--rings", f->cubic_rings, "cubic on meshes: neighbourhood rings (default 2)")
+      ->check(CLI::Range(1, 10))->group(b);
+  return f;
+}
+
+void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
+  if (spec.rfind("robust", 0) == 0) {
+    o.normals.method = NormalMethod::automatic;
+    if (spec == "robust") {
+      o.robust_normal_passes = std::max(1, o.robust.refine_normals);
+    } else if (spec.size() > 7 && spec[6] == ':') {
+      try {
+        size_t used = 0;
+        const int n = std::stoi(spec.substr(7), &used);
+        if (used != spec.size() - 7 || n < 0 || n > 100) throw std::invalid_argument(spec);
+        o.robust_normal_passes = n;
+      } catch (const std::exception&) {
+        throw UsageError("--normals " + spec + ": expected robust or robust:N with 0 <= N <= 100");
+      }
+    } else {
+      throw UsageError("--normals " + spec + ": expected robust or robust:N");
+    }
+    return;
+  }
+  o.normals.method = parse_normal_method(spec);
+  o.robust_normal_passes = -1;
+}
+
+void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
+  if (f.paper) o.robust = RobustOptions::paper();
+  if (f.region_scale > 0) o.robust.region_scale = f.region_scale;
+  if (f.max_iterations > 0) o.robust.max_iterations = f.max_iterations;
+  if (f.leverage_cutoff >= 0) o.robust.leverage_cutoff = f.leverage_cutoff;
+  if (f.prior_offset >= 0) o.robust.prior_offset = f.prior_offset;
+  if (!f.residual_scaling.empty()) o.robust.residual_scaling = parse_residual_scaling(f.residual_scaling);
+  if (!f.normal_weight.empty()) o.robust.normal_weight = parse_robust_normal_weight(f.normal_weight);
+  if (!f.normal_model.empty()) o.robust.normal_model = parse_robust_normal_model(f.normal_model);
+  if (f.nc_radius > 0) o.normal_cycle.radius = f.nc_radius;
+  if (f.nc_radius_abs > 0) o.normal_cycle.radius_abs = f.nc_radius_abs;
+  if (f.cubic_k > 0) o.cubic.k = f.cubic_k;
+  if (f.cubic_rings > 0) o.cubic.rings = f.cubic_rings;
+  o.threads = f.threads;
+  apply_normals_spec(f.normals, o);
+}
+
+std::string methods_for(bool mesh) {
+  std::string s;
+  for (const auto& m : available_methods())
+    if (mesh ? m.meshes : m.point_clouds) s += (s.empty() ? "" : ",") + std::string(m.name);
+  return s;
+}
+
+}  // namespace curv::app

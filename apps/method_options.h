@@ -1,0 +1,35 @@
+#pragma once
+// Method options shared by every subcommand that runs estimators (estimate, eval, compare,
+// render, segment): one place that turns flags into curv::EstimateOptions.
+#include "curv/estimators/estimate.h"
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+
+namespace curv::app {
+
+struct MethodFlags {
+  std::string normals = "auto";  // auto|input|max|area|angle|pca|robust[:N]
+  bool paper = false;
+  double region_scale = 0, leverage_cutoff = -1, prior_offset = -1, nc_radius = 0, nc_radius_abs = 0;
+  int max_iterations = 0, cubic_k = 0, cubic_rings = 0;
+  std::string residual_scaling, normal_weight, normal_model;
+  int threads = 0;
+};
+
+//! Adds --normals, --threads and the method-specific flags (grouped in --help).
+std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub);
+
+//! Applies the flags to `options` (method and progress are the caller's).
+//! \throw UsageError for bad values.
+void apply_method_flags(const MethodFlags& flags, EstimateOptions& options);
+
+//! Applies one --normals value ("max", "robust", "robust:3", ...).
+void apply_normals_spec(const std::string& spec, EstimateOptions& options);
+
+//! The methods that handle this kind of surface, comma-separated.
+std::string methods_for(bool mesh);
+
+}  // namespace curv::app

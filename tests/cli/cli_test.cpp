@@ -134,6 +134,45 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
   EXPECT_NE(csv.find("torus,regular,2000"), std::string::npos);
 }
 
+TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
+  const fs::path dir = temp_dir();
+  const auto r = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "r.csv") +
+                          " --diagnostics " + q(dir / "d.csv") + " --refine-normals " +
+                          q(dir / "n.ply") + " --region-scale 4 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string diag = read_text(dir / "d.csv");
+  EXPECT_EQ(diag.substr(0, diag.find('\n')), "iterations,sigma,mean_weight,samples,status");
+  EXPECT_EQ(count_lines(diag), count_lines(read_text(dir / "r.csv")));
+  const Surface refined = read_surface((dir / "n.ply").string());
+  ASSERT_TRUE(refined.has_normals());
+  const CurvatureField field = read_curvature_csv((dir / "r.csv").string());
+  for (int i = 0; i < field.size(); ++i) EXPECT_NEAR((refined.normals[i] - field.vertices[i].normal).norm(), 0.0, 1e-12);
+  // Diagnostics belong to the robust methods only.
+  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "x.csv") +
+                     " --method rusinkiewicz --diagnostics " + q(dir / "y.csv")).exit_code, 1);
+  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "x.csv") + " --normals robust:x").exit_code, 1);
+  // The paper's Fig. 8: IRLS converges at the outer-equator vertex of a noisy torus.
+  const auto t = run_curv("trace -s torus -n 4000 --noise 0.2 --csv " + q(dir / "t.csv") +
+                          " --weights " + q(dir / "w.ply") + " -q");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("iteration"), std::string::npos);
+  EXPECT_GT(count_lines(read_text(dir / "t.csv")), 2);
+  EXPECT_EQ(read_surface((dir / "w.ply").string()).num_vertices(), 4000);
+  const auto m = run_curv("methods --cloud");
+  EXPECT_EQ(m.exit_code, 0);
+  EXPECT_EQ(m.out, "robust,cubic\n");
+}
+
+TEST(Cli, CompareTableAndCsv) {
+  const fs::path dir = temp_dir();
+  const auto r = run_curv("compare " + q(torus().mesh) + " --methods robust,rusinkiewicz,normal-cycle -q --csv " +
+                          q(dir / "c.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Spearman"), std::string::npos);
+  EXPECT_NE(r.out.find("reference robust"), std::string::npos);
+  EXPECT_EQ(count_lines(read_text(dir / "c.csv")), 4);
+}
+
 TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
   const fs::path dir = temp_dir();
   const fs::path xyz = dir / "c.xyz";
@@ -177,7 +216,11 @@ TEST(Cli, EveryMeshInSharedDataEstimatesOrFailsCleanly) {
   CURV_REQUIRE_SHARED_DATA();
   for (const auto& entry : fs::directory_iterator(shared_data_dir() / "meshes")) {
     const fs::path out = temp_dir() / "o.csv";
-    const auto r = run_curv("estimate " + q(entry.path()) + " --csv " + q(out) + " -q");
+    // The default (robust) method on the small meshes; the cheap one on the big scans (the robust
+    // estimator's speed on those is measured by the benchmark, not here).
+    const bool big = fs::file_size(entry.path()) > 4'000'000;
+    const auto r = run_curv("estimate " + q(entry.path()) + " --csv " + q(out) + " -q" +
+                            (big ? " --method rusinkiewicz" : ""));
     // Either a result or a clear error: never a crash (exit >= 3 or a signal).
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << entry.path() << ": " << r.exit_code << " " << r.err;
     if (r.exit_code == 0) {

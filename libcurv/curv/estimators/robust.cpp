@@ -121,6 +121,8 @@ struct Workspace {
   std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, lscale, init_w;
   std::vector<unsigned char> ring;
   std::vector<double> r, r_new, w, lsw, tmp, wsum, wcount;
+  std::vector<Tensor2> local_tensor;         // derivative pass: point tensors in c's frame
+  std::vector<unsigned char> local_valid;
   double dn_max = 0.0;
   double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
 
@@ -756,8 +758,8 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
   std::vector<std::array<double, 4>> dc(static_cast<size_t>(n), {0, 0, 0, 0});
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
-    std::vector<Tensor2> local;
-    std::vector<unsigned char> valid;
+    auto& local = ws->local_tensor;
+    auto& valid = ws->local_valid;
     for (int c = begin; c < end; ++c) {
       const VertexFit& fc = fits[c];
       if (!status_has_estimate(fc.vc.status)) continue;

@@ -36,13 +36,14 @@
 //! the defaults re-estimate the normals twice (section 3) before the final fit, weight the
 //! neighbours of that re-estimation by their mean Geman-McLure weight, correct its second-order
 //! transport bias, and add a constant term to the 1 / d^2 prior. Measured reasons (regular torus
-//! of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input normals; RMS of
-//! k1, k2 — see the project's docs for the full table):
+//! of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input normals; the
+//! larger of the RMS errors of k1 and k2 over interior vertices):
 //! - With the paper's settings the input normals dominate the error on irregular meshes: Max
 //!   normals on short edges are off by 20-60 degrees (even flipped on folded slivers), a centre with
 //!   such a normal cannot be fitted in its own frame, and the paper's sample weight of (p, c) in the
 //!   normal re-estimation favours neighbours sharing the centre's error (its residual involves
-//!   n_c). Irregular torus 8K: 0.36 (paper) -> 0.025 (defaults); 32K: 0.55 -> 0.029.
+//!   n_c). Irregular torus 8K: 0.37 (paper) -> 0.028 (defaults); 32K: 0.59 -> 0.029; irregular
+//!   helicoid 8K: 0.64 -> 0.066; 32K: 4.95 -> 0.12 (Rusinkiewicz: 0.45, 1.21, 1.62, 4.13).
 //! - The pure 1 / d^2 prior gives a sample (c, q) with q at 1% of an edge from c a weight 10^4
 //!   times a typical one: with the bounded Geman-McLure cost a single such sample (with noisy
 //!   normals) captures the fit. The constant term (the variance model's intercept) caps it.
@@ -50,7 +51,8 @@
 //!   on the clean torus, RMS 0.0025 after one pass instead of 0.001): the `corrected` model
 //!   removes it where it is significant and leaves noisy estimates unchanged.
 //! - Noise on the regular torus (p = 0.05 / 0.1 / 0.2 of the median edge): paper 0.025 / 0.053 /
-//!   0.124, defaults 0.007 / 0.010 / 0.025 (Rusinkiewicz 0.13 / 0.27 / 0.56).
+//!   0.124, defaults 0.007 / 0.010 / 0.025 (Rusinkiewicz 0.13 / 0.27 / 0.56); clean: paper 0.0010,
+//!   defaults 0.0014 (Rusinkiewicz 0.0006). The price: three estimation passes instead of one.
 //! Known limitation: a vertex whose one-ring reaches a crease (cylinder-cone, Fig. 7) has a
 //! contaminated initial guess and more than half of its pair samples involve crease or far-side
 //! points (Max normals on the crease blend both sides): the M-estimator's breakdown point is

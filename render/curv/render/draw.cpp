@@ -48,9 +48,11 @@ uniform mat4 u_mvp;
 uniform vec3 u_eye;
 out vec3 v_nrm;
 out vec3 v_toeye;
+out vec3 v_pos;
 void main() {
   v_nrm = a_nrm;
   v_toeye = u_eye - a_pos;
+  v_pos = a_pos;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
 }
 )";
@@ -58,21 +60,31 @@ void main() {
 const char* kMeshFS = R"(#version 450 core
 in vec3 v_nrm;
 in vec3 v_toeye;
+in vec3 v_pos;
 uniform int u_shading;
 uniform vec3 u_color;
+uniform int u_face_colors;  // 1: base colour per triangle from the buffer below
+uniform int u_flat;         // 1: the triangle's own normal instead of the interpolated one
+layout(std430, binding = 0) readonly buffer FaceColors { vec4 face_color[]; };
 layout(location = 0) out vec4 o_color;
 void main() {
   float shade = 1.0;
+  vec3 nrm = v_nrm;
+  if (u_flat != 0) {
+    nrm = cross(dFdx(v_pos), dFdy(v_pos));
+    if (dot(nrm, v_toeye) < 0.0) nrm = -nrm;
+  }
   if (u_shading != 0) {
-    float len_n = length(v_nrm);
-    float ndl = len_n > 0.0 ? max(dot(v_nrm / len_n, normalize(v_toeye)), 0.0) : 0.0;
+    float len_n = length(nrm);
+    float ndl = len_n > 0.0 ? max(dot(nrm / len_n, normalize(v_toeye)), 0.0) : 0.0;
     if (u_shading == 1) {
       shade = 0.2 + 0.8 * ndl;
     } else {
       shade = ndl > 0.6 ? 1.0 : (ndl > 0.25 ? 0.75 : 0.5);
     }
   }
-  o_color = vec4(u_color * shade, 1.0);
+  vec3 base = u_face_colors != 0 ? face_color[gl_PrimitiveID].rgb : u_color;
+  o_color = vec4(base * shade, 1.0);
 }
 )";
 
@@ -322,6 +334,7 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
 
   // Pass 1: the surface into colour attachment 0 and the depth buffer.
   {
+    GLuint face_color_buffer = 0;
     const GLenum bufs[1] = {GL_COLOR_ATTACHMENT0};
     glDrawBuffers(1, bufs);
     glClearColor(static_cast<float>(opt.background.r), static_cast<float>(opt.background.g),
@@ -350,6 +363,25 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
       const Rgb sc = opt.shading == Shading::none ? opt.background : opt.surface;
       glUniform3f(glGetUniformLocation(g.mesh_prog, "u_color"), static_cast<float>(sc.r),
                   static_cast<float>(sc.g), static_cast<float>(sc.b));
+      const bool per_face = !opt.face_colors.empty();
+      if (per_face && opt.face_colors.size() != mesh.faces.size())
+        throw UsageError("draw: one face colour per triangle is required");
+      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_face_colors"), per_face ? 1 : 0);
+      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_flat"), opt.flat_shading ? 1 : 0);
+      std::vector<float> fc(per_face ? 4 * opt.face_colors.size() : 4, 0.0f);
+      for (size_t i = 0; per_face && i < opt.face_colors.size(); ++i) {
+        fc[4 * i] = static_cast<float>(opt.face_colors[i].r);
+        fc[4 * i + 1] = static_cast<float>(opt.face_colors[i].g);
+        fc[4 * i + 2] = static_cast<float>(opt.face_colors[i].b);
+        fc[4 * i + 3] = 1.0f;
+      }
+      GLuint ssbo = 0;
+      glGenBuffers(1, &ssbo);
+      glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+      glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(fc.size() * sizeof(float)),
+                   fc.data(), GL_STREAM_DRAW);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ssbo);
+      face_color_buffer = ssbo;
       glBindBuffer(GL_ARRAY_BUFFER, g.mesh_vbo);
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vtx.size() * sizeof(float)), vtx.data(),
                    GL_STREAM_DRAW);
@@ -363,6 +395,8 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
                             reinterpret_cast<const void*>(3 * sizeof(float)));
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(idx.size()), GL_UNSIGNED_INT, nullptr);
       glDisableVertexAttribArray(1);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+      glDeleteBuffers(1, &face_color_buffer);
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glDisable(GL_CULL_FACE);

@@ -46,6 +46,11 @@ struct DrawOptions {
   double offset_factor = 5.0;  //!< glPolygonOffset of the mesh pass (rtsc's values)
   double offset_units = 30.0;
   bool cull_back_faces = true;
+  //! Base colour of each triangle (segmentations); empty: `surface` everywhere. With shading
+  //! `none` the colours are drawn unshaded.
+  std::vector<Rgb> face_colors;
+  //! Shade with each triangle's own normal (flat facets) instead of the interpolated normals.
+  bool flat_shading = false;
 };
 
 //! The colour of a line type in coloured mode (contours green, suggestive blue, as in rtsc).

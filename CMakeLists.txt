@@ -55,6 +55,8 @@ if(CURV_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+# Installed binaries find the installed libraries beside them.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 add_subdirectory(libcurv)
 add_subdirectory(segment)
 add_subdirectory(render)

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 set(CURV_TEST_EXTRA_LIBS_io curv_openmesh)  # io: OpenMesh as an oracle for the readers
 set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
+set(CURV_TEST_EXTRA_LIBS_segment curv::segment)  # segment: the segmentation library
 
 # Shared helpers for all test executables (paths to data and to the curv binary).
 add_library(curv_test_support STATIC support/test_support.cpp)
@@ -33,3 +34,9 @@ foreach(dir ${_test_dirs})
   endif()
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The installed package: find_package(curv) from another project, and the installed binary.
+add_test(NAME install_and_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 300)

@@ -2,7 +2,8 @@
 # Reproduces the paper's experiments (Figs. 8, 9, 10a-d, 11a) with `curv eval` / `curv trace`,
 # writes the CSVs to docs/data/, log-scale plots to docs/img/ (gnuplot) and the tables of
 # docs/results.md between its "BEGIN/END GENERATED" markers.
-# Usage: scripts/paper_figures.sh [--quick]   (--quick: smaller meshes, for a smoke run)
+# Usage: scripts/paper_figures.sh [--quick | --plots-only]
+#   --quick: smaller meshes, for a smoke run; --plots-only: redraw plots and tables from the CSVs.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$root/scripts/install-deps.sh"
@@ -18,6 +19,7 @@ methods="${CURV_FIG_METHODS:-$("$curv" methods --mesh)}"
 cloud_methods="${CURV_FIG_CLOUD_METHODS:-$("$curv" methods --cloud)}"
 
 run() { echo "+ curv $*" >&2; "$curv" "$@"; }
+if [[ "${1:-}" == "--plots-only" ]]; then run() { :; }; fi
 run eval -q -s torus -t regular -n "$torus_n" --noise 0,0.02,0.05,0.1,0.2 -m "$methods" --csv "$data/fig10a.csv" >/dev/null
 run eval -q -s torus -t irregular -n "$sizes" --noise 0.02 -m "$methods" --csv "$data/fig10b.csv" >/dev/null
 run eval -q -s helicoid -t irregular -n "$sizes" --noise 0.02 -m "$methods" --csv "$data/fig10c.csv" >/dev/null
@@ -26,26 +28,32 @@ run eval -q -s helicoid -t irregular -n "$sizes" --noise 0 --point-cloud --norma
 run trace -q -s torus -t regular -n "$torus_n" --noise 0.2 --csv "$data/fig8.csv" >/dev/null
 run eval -q -s torus -t regular -n "$torus_n" --noise 0.1 -m rusinkiewicz --normals max,robust:1 --csv "$data/fig9.csv" >/dev/null
 
-# Log-scale plots: error against the x column, one line per method.
+# Log-scale plots: the larger of the RMS errors of k1 and k2 against the x column, a line per
+# method (and per normal pipeline when a CSV has several).
 plot() {  # plot CSV XCOL YLABEL TITLE OUT [logx]
   local csv="$1" xcol="$2" ylabel="$3" title="$4" out="$5" logx="${6:-}"
-  local ms; ms=$(awk -F, 'NR>1 {print $7}' "$csv" | awk '!seen[$0]++')
+  local x=4; [[ $xcol == noise ]] && x=5
+  local tmp; tmp=$(mktemp -d)
+  local series; series=$(awk -F, 'NR>1 {print $7 "@" $17}' "$csv" | awk '!seen[$0]++')
+  local cmd="plot " first=1 i=0
+  for sname in $series; do
+    local m="${sname%@*}" nrm="${sname#*@}" label="${sname%@*}"
+    [[ "$nrm" != auto ]] && label="$m ($nrm normals)"
+    awk -F, -v m="$m" -v n="$nrm" -v x="$x" 'NR>1 && $7==m && $17==n {print $x, ($8 > $9 ? $8 : $9)}' "$csv" > "$tmp/$i.dat"
+    [[ $first == 1 ]] || cmd+=", "
+    first=0
+    cmd+="'$tmp/$i.dat' using 1:2 with linespoints lw 2 title '$label'"
+    i=$((i + 1))
+  done
   {
     echo "set terminal pngcairo size 800,560 font 'sans,11' noenhanced"
     echo "set output '$out'"
-    echo "set datafile separator ','"
     echo "set logscale y"; [[ -n "$logx" ]] && echo "set logscale x"
     echo "set grid; set key outside right; set title '$title'"
     echo "set xlabel '$xcol'; set ylabel '$ylabel'"
-    local first=1 cmd="plot "
-    for m in $ms; do
-      [[ $first == 1 ]] || cmd+=", "
-      first=0
-      # max(rms_k1, rms_k2) against the x column, rows of this method only
-      cmd+="'$csv' using (strcol(7) eq '$m' ? \$$( [[ $xcol == noise ]] && echo 5 || echo 4) : NaN):(\$8 > \$9 ? \$8 : \$9) with linespoints lw 2 title '$m'"
-    done
     echo "$cmd"
   } | gnuplot
+  rm -rf "$tmp"
 }
 plot "$data/fig10a.csv" noise "RMS error (max of k1, k2)" "Fig. 10a: regular torus, noise" "$img/fig10a.png"
 plot "$data/fig10b.csv" vertices "RMS error (max of k1, k2)" "Fig. 10b: irregular torus, 2% noise" "$img/fig10b.png" logx

@@ -40,6 +40,30 @@ static_assert(std::endian::native == std::endian::little, "binary PLY writer ass
 // Values written for a vertex without an estimate: finite zeros, never NaN.
 double finite_or_zero(double x) { return std::isfinite(x) ? x : 0.0; }
 
+// The face element of a PLY header (meshes only).
+void append_ply_face_header(std::string& s, const Surface& surface) {
+  if (!surface.is_mesh()) return;
+  s += "element face ";
+  append_int(s, surface.num_faces());
+  s += "\nproperty list uchar int vertex_indices\n";
+}
+
+// The faces of a PLY body, ascii or binary little-endian.
+void append_ply_faces(std::string& s, const Surface& surface, bool ascii) {
+  for (const auto& f : surface.faces) {
+    if (ascii) {
+      s += "3 ";
+      for (int k = 0; k < 3; ++k) {
+        append_int(s, f[k]);
+        s += k < 2 ? ' ' : '\n';
+      }
+    } else {
+      s += static_cast<char>(3);
+      for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
+    }
+  }
+}
+
 }  // namespace
 
 double robust_curvature_limit(const CurvatureField& field) {
@@ -103,11 +127,7 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   for (const char* n : kNames) s += std::string("property double ") + n + "\n";
   if (deriv) s += "property double a\nproperty double b\nproperty double c\nproperty double d\n";
   s += "property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
-  if (surface.is_mesh()) {
-    s += "element face ";
-    append_int(s, surface.num_faces());
-    s += "\nproperty list uchar int vertex_indices\n";
-  }
+  append_ply_face_header(s, surface);
   s += "end_header\n";
 
   const double limit = robust_curvature_limit(field);
@@ -144,18 +164,7 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
       s.append(reinterpret_cast<const char*>(rgb.data()), 3);
     }
   }
-  for (const auto& f : surface.faces) {
-    if (options.ascii) {
-      s += "3 ";
-      for (int k = 0; k < 3; ++k) {
-        append_int(s, f[k]);
-        s += k < 2 ? ' ' : '\n';
-      }
-    } else {
-      s += static_cast<char>(3);
-      for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
-    }
-  }
+  append_ply_faces(s, surface, options.ascii);
   write_file_atomically(path, s);
 }
 
@@ -213,11 +222,7 @@ void write_normals_ply(const std::string& path, const Surface& surface,
   append_int(s, surface.num_vertices());
   s += "\nproperty double x\nproperty double y\nproperty double z\n"
        "property double nx\nproperty double ny\nproperty double nz\n";
-  if (surface.is_mesh()) {
-    s += "element face ";
-    append_int(s, surface.num_faces());
-    s += "\nproperty list uchar int vertex_indices\n";
-  }
+  append_ply_face_header(s, surface);
   s += "end_header\n";
   for (int i = 0; i < surface.num_vertices(); ++i) {
     const double row[6] = {surface.positions[i].x(), surface.positions[i].y(), surface.positions[i].z(),
@@ -232,18 +237,7 @@ void write_normals_ply(const std::string& path, const Surface& surface,
       }
     }
   }
-  for (const auto& f : surface.faces) {
-    if (ascii) {
-      s += "3 ";
-      for (int k = 0; k < 3; ++k) {
-        append_int(s, f[k]);
-        s += k < 2 ? ' ' : '\n';
-      }
-    } else {
-      s += static_cast<char>(3);
-      for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
-    }
-  }
+  append_ply_faces(s, surface, ascii);
   write_file_atomically(path, s);
 }
 
@@ -255,11 +249,7 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
   append_int(s, surface.num_vertices());
   s += "\nproperty double x\nproperty double y\nproperty double z\nproperty double quality\n"
        "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  if (surface.is_mesh()) {
-    s += "element face ";
-    append_int(s, surface.num_faces());
-    s += "\nproperty list uchar int vertex_indices\n";
-  }
+  append_ply_face_header(s, surface);
   s += "end_header\n";
   const double span = hi > lo ? hi - lo : 1.0;
   for (int i = 0; i < surface.num_vertices(); ++i) {
@@ -278,10 +268,7 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
     append_binary(s, std::isfinite(v) ? v : 0.0);
     s.append(reinterpret_cast<const char*>(rgb), 3);
   }
-  for (const auto& f : surface.faces) {
-    s += static_cast<char>(3);
-    for (int k = 0; k < 3; ++k) append_binary<int32_t>(s, f[k]);
-  }
+  append_ply_faces(s, surface, false);
   write_file_atomically(path, s);
 }
 

@@ -1,15 +1,21 @@
 // curv compare: the estimators side by side on a real surface without ground truth.
 #include "app.h"
 #include "method_options.h"
+#include "report.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
+#include "curv/eval/accuracy.h"
 #include "curv/eval/compare.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
 #include "curv/io/write.h"
 
+#include "curv/render/image.h"
+
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 namespace curv::app {
 
@@ -18,6 +24,10 @@ struct CompareArgs {
   std::string input, methods, csv, reference;
   double threshold = 0.25;
   std::shared_ptr<MethodFlags> flags;
+  // The report (-o) and the ground truth.
+  std::string output, what, view, size = "400x340", truth;
+  double clamp = 0.0;
+  int clusters = 6, regions = 0;
 };
 
 std::vector<std::string> default_methods(const Surface& s) {
@@ -40,7 +50,43 @@ void print_distribution(const char* what, const std::vector<MethodSummary>& ms,
 }
 
 int run_compare(const CompareArgs& a, const Globals& g) {
+  // Report options are checked before any estimate runs.
+  ReportOptions ro;
+  if (!a.output.empty()) {
+    ro.dir = a.output;
+    ro.kinds = a.what.empty() ? std::vector<std::string>{} : parse_report_kinds(a.what);
+    if (a.what.empty())
+      for (const auto& k : report_kinds())
+        if (k != "segments" || report_has_segments()) ro.kinds.push_back(k);
+    parse_report_view(a.view, ro);
+    parse_report_size(a.size, ro);
+    ro.clamp = a.clamp;
+    ro.clusters = a.clusters;
+    ro.regions = a.regions;
+    ro.threads = a.flags->threads;
+    ro.normals = a.flags->normals;
+  } else if (!a.what.empty() || !a.view.empty() || a.clamp > 0.0) {
+    throw UsageError("--what, --view and --clamp are options of the report: give -o REPORT_DIR");
+  }
+  // Load the PNG codec (~0.5 s) while the estimators run.
+  std::thread png_preload;
+  if (!a.output.empty()) png_preload = std::thread([] { render::preload_png_codec(); });
+  struct Joiner {
+    std::thread& t;
+    ~Joiner() { if (t.joinable()) t.join(); }
+  } joiner{png_preload};
+
   const Surface surface = read_surface(a.input);
+  std::vector<TruthVertex> truth;
+  if (!a.truth.empty()) {
+    truth = read_truth_csv(a.truth);
+    if (static_cast<int>(truth.size()) != surface.num_vertices())
+      throw InputError(a.truth + ": " + std::to_string(truth.size()) + " rows, the surface has " +
+                       std::to_string(surface.num_vertices()) + " vertices");
+  }
+  // Line drawings need the derivatives of the methods that estimate them (k1, k2 do not change).
+  const bool want_derivatives =
+      !a.output.empty() && surface.is_mesh() && std::find(ro.kinds.begin(), ro.kinds.end(), "contours") != ro.kinds.end();
   const std::vector<std::string> methods = a.methods.empty() ? default_methods(surface) : split_list(a.methods);
   int reference = 0;
   const std::string ref_name = !a.reference.empty() ? a.reference : "robust";
@@ -55,6 +101,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     EstimateOptions eo;
     apply_method_flags(*a.flags, eo);
     eo.method = m;
+    eo.derivatives = want_derivatives && method_info(m).derivatives;
     Progress progress(g, "compare " + m);
     eo.progress = progress.fn();
     const auto t0 = std::chrono::steady_clock::now();
@@ -86,6 +133,18 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     for (double r : c.rank_correlation[i]) std::printf(" %12.4f", r);
     std::printf("\n");
   }
+  std::vector<AccuracyStats> accuracy;
+  if (!truth.empty()) {
+    std::printf("\nAccuracy against %s (interior vertices)\n%-18s %10s %10s %10s %8s %7s %9s\n", a.truth.c_str(),
+                "method", "rms_k1", "rms_k2", "rms_H", "gross%", "failed", "n_err");
+    for (size_t i = 0; i < methods.size(); ++i) {
+      accuracy.push_back(measure_accuracy(fields[i], truth));
+      const AccuracyStats& st = accuracy.back();
+      std::printf("%-18s %10.4g %10.4g %10.4g %8.2f %7d %9.3f\n", methods[i].c_str(), st.rms_k1, st.rms_k2,
+                  st.rms_mean, 100.0 * st.gross_fraction, st.failed, st.normal_error_mean_deg);
+    }
+  }
+  std::fflush(stdout);
 
   if (!a.csv.empty()) {
     std::string s = "method,seconds,estimated,differs_fraction";
@@ -117,6 +176,23 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     }
     write_file_atomically(a.csv, s);
   }
+  if (!a.output.empty()) {
+    ReportInput ri;
+    ri.input = a.input;
+    ri.surface = &surface;
+    ri.methods = methods;
+    ri.fields = &fields;
+    ri.comparison = &c;
+    ri.reference = reference;
+    ri.threshold = a.threshold;
+    if (!truth.empty()) {
+      ri.truth_path = a.truth;
+      ri.truth = &truth;
+      ri.accuracy = accuracy;
+    }
+    if (png_preload.joinable()) png_preload.join();
+    write_report(ri, ro, g);
+  }
   return kOk;
 }
 }  // namespace
@@ -125,7 +201,11 @@ Runner register_compare(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<CompareArgs>();
   sub.footer("Runs each method on the same input and normals; prints per method the time, the\n"
              "percentiles of k1, k2 and mean curvature, the share of vertices that differ from the\n"
-             "reference estimate (robust when listed) and the pairwise Spearman rank correlation.");
+             "reference estimate (robust when listed) and the pairwise Spearman rank correlation.\n"
+             "With -o REPORT_DIR also a report: curvature maps (H, k1, k2 on one shared colour scale),\n"
+             "line drawings (one shared feature size), segmentations (one K and R), error maps with\n"
+             "--truth, stats.csv, report.json and index.html (a self-contained page). Same input and\n"
+             "options give byte-identical report files.");
   sub.add_option("input", a->input, "Mesh or point cloud")->required();
   sub.add_option("-m,--methods", a->methods, "Methods, comma-separated (default: all that apply)");
   sub.add_option("--reference", a->reference, "Reference method for 'differs' (default: robust if listed, else the first)");
@@ -133,6 +213,19 @@ Runner register_compare(CLI::App& sub, Globals& g) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
+  sub.add_option("--truth", a->truth, "Ground truth CSV (`curv generate --truth`): adds RMS errors (and error maps to the report)");
+  const std::string r = "Report (-o)";
+  sub.add_option("-o,--output", a->output, "Write a report into this directory: contact sheets, stats.csv, report.json, index.html")
+      ->group(r);
+  sub.add_option("--what", a->what, "Pictures: curvature,contours,segments (default: all)")->group(r);
+  sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] as `curv render` (default -90,90: from +z)")->group(r);
+  sub.add_option("--size", a->size, "Rendered size WxH of each panel")->capture_default_str()->group(r);
+  sub.add_option("--clamp", a->clamp, "Curvature colour scale +-C (default: 95th percentile of |H| of the reference)")
+      ->check(CLI::PositiveNumber)->group(r);
+  sub.add_option("--clusters", a->clusters, "Segmentations: K-means clusters K (the same for every method)")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(r);
+  sub.add_option("--regions", a->regions, "Segmentations: merge down to R regions (default: by the merge threshold)")
+      ->check(CLI::PositiveNumber)->group(r);
   return [a, &g] { return run_compare(*a, g); };
 }
 

@@ -4,6 +4,7 @@ include(GoogleTest)
 set(CURV_TEST_EXTRA_LIBS_io curv_openmesh)  # io: OpenMesh as an oracle for the readers
 set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
 set(CURV_TEST_EXTRA_LIBS_segment curv::segment)  # segment: the segmentation library
+set(CURV_TEST_EXTRA_LIBS_report curv::render)  # report: colour maps, sheets, PNG reading
 
 # Shared helpers for all test executables (paths to data and to the curv binary).
 add_library(curv_test_support STATIC support/test_support.cpp)

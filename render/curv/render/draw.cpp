@@ -44,13 +44,16 @@ namespace {
 const char* kMeshVS = R"(#version 450 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec3 a_col;
 uniform mat4 u_mvp;
 uniform vec3 u_eye;
 out vec3 v_nrm;
 out vec3 v_toeye;
 out vec3 v_pos;
+out vec3 v_col;
 void main() {
   v_nrm = a_nrm;
+  v_col = a_col;
   v_toeye = u_eye - a_pos;
   v_pos = a_pos;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
@@ -61,10 +64,12 @@ const char* kMeshFS = R"(#version 450 core
 in vec3 v_nrm;
 in vec3 v_toeye;
 in vec3 v_pos;
+in vec3 v_col;
 uniform int u_shading;
 uniform vec3 u_color;
 uniform int u_face_colors;  // 1: base colour per triangle from the buffer below
 uniform int u_flat;         // 1: the triangle's own normal instead of the interpolated one
+uniform int u_vertex_colors;  // 1: base colour interpolated from the vertices (attribute 2)
 layout(std430, binding = 0) readonly buffer FaceColors { vec4 face_color[]; };
 layout(location = 0) out vec4 o_color;
 void main() {
@@ -84,6 +89,7 @@ void main() {
     }
   }
   vec3 base = u_face_colors != 0 ? face_color[gl_PrimitiveID].rgb : u_color;
+  if (u_vertex_colors != 0) base = v_col;
   o_color = vec4(base * shade, 1.0);
 }
 )";
@@ -221,7 +227,7 @@ void to_float_matrix(const Eigen::Matrix4d& m, float out[16]) {
 struct Renderer::Impl {
   GLContext context;
   GLuint mesh_prog = 0, line_prog = 0;
-  GLuint vao = 0, mesh_vbo = 0, mesh_ebo = 0, line_vbo = 0;
+  GLuint vao = 0, mesh_vbo = 0, mesh_ebo = 0, line_vbo = 0, color_vbo = 0;
   GLuint fbo = 0, rb_color = 0, rb_lines0 = 0, rb_lines1 = 0, rb_depth = 0;
   int fb_w = 0, fb_h = 0;
 
@@ -233,6 +239,7 @@ struct Renderer::Impl {
     glGenBuffers(1, &mesh_vbo);
     glGenBuffers(1, &mesh_ebo);
     glGenBuffers(1, &line_vbo);
+    glGenBuffers(1, &color_vbo);
     check_gl("renderer setup");
   }
   ~Impl() {
@@ -240,6 +247,7 @@ struct Renderer::Impl {
     glDeleteBuffers(1, &mesh_vbo);
     glDeleteBuffers(1, &mesh_ebo);
     glDeleteBuffers(1, &line_vbo);
+    glDeleteBuffers(1, &color_vbo);
     glDeleteVertexArrays(1, &vao);
     glDeleteProgram(mesh_prog);
     glDeleteProgram(line_prog);
@@ -366,7 +374,12 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
       const bool per_face = !opt.face_colors.empty();
       if (per_face && opt.face_colors.size() != mesh.faces.size())
         throw UsageError("draw: one face colour per triangle is required");
+      const bool per_vertex = !opt.vertex_colors.empty();
+      if (per_vertex && opt.vertex_colors.size() != mesh.positions.size())
+        throw UsageError("draw: one vertex colour per vertex is required");
+      if (per_vertex && per_face) throw UsageError("draw: give face colours or vertex colours, not both");
       glUniform1i(glGetUniformLocation(g.mesh_prog, "u_face_colors"), per_face ? 1 : 0);
+      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_vertex_colors"), per_vertex ? 1 : 0);
       glUniform1i(glGetUniformLocation(g.mesh_prog, "u_flat"), opt.flat_shading ? 1 : 0);
       std::vector<float> fc(per_face ? 4 * opt.face_colors.size() : 4, 0.0f);
       for (size_t i = 0; per_face && i < opt.face_colors.size(); ++i) {
@@ -393,7 +406,21 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
       glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
       glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                             reinterpret_cast<const void*>(3 * sizeof(float)));
+      if (per_vertex) {
+        std::vector<float> vc(3 * opt.vertex_colors.size());
+        for (size_t i = 0; i < opt.vertex_colors.size(); ++i) {
+          vc[3 * i] = static_cast<float>(opt.vertex_colors[i].r);
+          vc[3 * i + 1] = static_cast<float>(opt.vertex_colors[i].g);
+          vc[3 * i + 2] = static_cast<float>(opt.vertex_colors[i].b);
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, g.color_vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vc.size() * sizeof(float)), vc.data(),
+                     GL_STREAM_DRAW);
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+      }
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(idx.size()), GL_UNSIGNED_INT, nullptr);
+      if (per_vertex) glDisableVertexAttribArray(2);
       glDisableVertexAttribArray(1);
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
       glDeleteBuffers(1, &face_color_buffer);

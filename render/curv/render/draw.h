@@ -49,6 +49,10 @@ struct DrawOptions {
   //! Base colour of each triangle (segmentations); empty: `surface` everywhere. With shading
   //! `none` the colours are drawn unshaded.
   std::vector<Rgb> face_colors;
+  //! Base colour of each vertex, interpolated across each triangle (curvature maps); empty:
+  //! `face_colors` or `surface`. Not together with `face_colors`. With shading `none` the colours
+  //! are drawn unshaded.
+  std::vector<Rgb> vertex_colors;
   //! Shade with each triangle's own normal (flat facets) instead of the interpolated normals.
   bool flat_shading = false;
 };
@@ -86,7 +90,8 @@ class Renderer {
   //! camera's target, so large coordinates keep their precision.
   //! \throw UsageError for a size the driver cannot draw (width or height x supersample above
   //! max_framebuffer_size, or more than 45 million drawn pixels), a supersample below 1, a non-positive line width, or a normals array
-  //! of the wrong size; std::runtime_error on an OpenGL failure.
+  //! of the wrong size, face or vertex colours of the wrong size, or both given; std::runtime_error
+  //! on an OpenGL failure.
   DrawResult draw(const Surface& mesh, const std::vector<Vec3>& normals, const LineSet& lines,
                   const Camera& camera, const DrawOptions& options);
 

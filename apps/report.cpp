@@ -126,6 +126,38 @@ int count_nan(const std::vector<double>& x) {
 
 json rect_json(int x, int y, int w, int h) { return {{"x", x}, {"y", y}, {"width", w}, {"height", h}}; }
 
+//! The orbit camera of the report: at the given distance, or (distance 0) moved in or out along
+//! its axis until the mesh's projection fills kFill of the panel's half-width or half-height
+//! (measured from the panel's centre, where the bounding sphere's centre projects), never closer
+//! than 1.2 bounding-sphere radii. Deterministic: a fixed number of steps from the sphere framing.
+constexpr double kFill = 0.92;
+render::Camera fitted_camera(const Surface& s, const render::BoundingSphere& sphere, const ReportOptions& o) {
+  if (o.distance > 0.0)
+    return render::orbit_camera(sphere, o.azimuth, o.elevation, o.distance * sphere.radius, o.width, o.height);
+  render::Camera cam = render::orbit_camera(sphere, o.azimuth, o.elevation, 0.0, o.width, o.height);
+  double dist = (cam.eye - sphere.center).norm();
+  std::vector<char> used(s.positions.size(), 0);
+  for (const Face& f : s.faces)
+    for (int v : f) used[v] = 1;
+  for (int step = 0; step < 8; ++step) {
+    double extent = 0.0;  // the largest |offset| from the centre over the half size, over vertices
+    for (size_t i = 0; i < s.positions.size(); ++i) {
+      if (!used[i]) continue;
+      const Vec3 p = cam.project(s.positions[i]);
+      extent = std::max({extent, std::abs(p.x() - 0.5 * o.width) / (0.5 * o.width),
+                         std::abs(p.y() - 0.5 * o.height) / (0.5 * o.height)});
+    }
+    if (!(extent > 0.0) || std::abs(extent / kFill - 1.0) < 0.01) break;
+    // The apparent size goes as 1 / (distance to the surface): scale the part of the distance in
+    // front of the sphere's centre.
+    const double next = std::max(1.2 * sphere.radius, dist * extent / kFill);
+    if (next == dist) break;
+    dist = next;
+    cam = render::orbit_camera(sphere, o.azimuth, o.elevation, dist, o.width, o.height);
+  }
+  return cam;
+}
+
 //! What every picture shares: the mesh, its topology, the rendering normals, the camera.
 struct Scene {
   const Surface& surface;
@@ -143,8 +175,7 @@ struct Scene {
     no.method = o.normals.rfind("robust", 0) == 0 ? NormalMethod::automatic : parse_normal_method(o.normals);
     normals = vertex_normals(s, &topology, no);
     sphere = render::bounding_sphere(s.positions, s.faces);
-    camera = render::orbit_camera(sphere, o.azimuth, o.elevation, o.distance * sphere.radius, o.width,
-                                  o.height);
+    camera = fitted_camera(s, sphere, o);
     CurvatureField flat;  // contours of n.v only: no curvature test, so every map has the same
     flat.vertices.resize(s.positions.size());
     const render::ViewFields vf = render::view_fields(s.positions, normals, flat, camera.eye, o.threads);
@@ -439,10 +470,12 @@ void write_report(const ReportInput& in, const ReportOptions& o, const Globals& 
                    {"fov_y_degrees", cam.fov_y_degrees},
                    {"azimuth", o.azimuth},
                    {"elevation", o.elevation},
-                   {"distance_radii", o.distance}};
+                   {"distance_radii", (cam.eye - cam.target).norm() / scene->sphere.radius},
+                   {"framing", o.distance > 0.0 ? "given" : "fitted"}};
     char view[128];
-    std::snprintf(view, sizeof view, "azimuth %g, elevation %g degrees%s", o.azimuth, o.elevation,
-                  o.distance > 0 ? (", distance " + fmt(o.distance) + " radii").c_str() : "");
+    std::snprintf(view, sizeof view, "azimuth %g, elevation %g degrees, distance %s bounding-sphere radii (%s)",
+                  o.azimuth, o.elevation, fmt((cam.eye - cam.target).norm() / scene->sphere.radius, "%.3g").c_str(),
+                  o.distance > 0 ? "given" : "fitted to the panel");
     page.facts.emplace_back("View", std::string(view) + "; panels " + std::to_string(o.width) + " x " +
                                         std::to_string(o.height) + " pixels");
   }

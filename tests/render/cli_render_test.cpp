@@ -41,7 +41,7 @@ TEST(RenderCli, WritesPngSvgAndStats) {
   EXPECT_EQ(img.width, 300);
   EXPECT_EQ(img.height, 200);
   const auto j = read_json(dir / "t.json");
-  EXPECT_EQ(j["method"], "rusinkiewicz");
+  EXPECT_EQ(j["method"], "robust");  // the default method
   EXPECT_GT(j["feature_size"].get<double>(), 0.0);
   EXPECT_NEAR(j["sc_test_threshold"].get<double>(),
               0.01 / std::pow(j["feature_size"].get<double>(), 2), 1e-9);

@@ -30,9 +30,8 @@ foreach(dir ${_test_dirs})
   add_executable(${exe} ${_srcs})
   target_link_libraries(${exe} PRIVATE curv_test_support GTest::gtest_main curv_warnings
                         ${CURV_TEST_EXTRA_LIBS_${dir}})
-  if(dir STREQUAL "cli")
-    add_dependencies(${exe} curv_app)
-  endif()
+  # Several suites run the real `curv` binary: build it before any test executable.
+  add_dependencies(${exe} curv_app)
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

@@ -23,7 +23,11 @@ done
 "$curv" render "$bust" --compare robust,rusinkiewicz,cubic -o "$out/nefertiti_compare.png" \
   --stats "$out/nefertiti_compare.json"
 
+echo "== the estimators compared on the fandisk: a report (open out/report/index.html)"
+"$curv" compare "$example" --methods robust,rusinkiewicz,normal-cycle,cubic --view 150,-40 -o "$out/report" -q
+
 echo
 echo "curv demo: outputs in $out"
 ls -1 "$out" | sed 's/^/  /'
-echo "Look at out/nefertiti_compare.png; open out/fandisk_curvature.ply in MeshLab (colour = mean curvature)."
+echo "Look at out/nefertiti_compare.png and out/report/index.html; open out/fandisk_curvature.ply in"
+echo "MeshLab (colour = mean curvature)."

@@ -1,4 +1,5 @@
 #include "curv/estimators/robust.h"
+#include "curv/estimators/robust_kernels.h"
 
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
@@ -83,30 +84,63 @@ constexpr double kSigmaAbsFloor = 1e-150;  // ... nor this (keeps sigma^2 a norm
 // larger: z = 4 was measured to leave noisy results unchanged and to remove the clean bias.
 constexpr double kCorrectionSignificance = 4.0;
 
-// Everything that does not depend on the vertex, built once per call.
+// Everything that does not depend on the vertex (nor on the normals), built once per call and
+// shared by every pass.
 struct Context {
   const Surface& surface;
   const MeshTopology* topology = nullptr;  // null for clouds
   RobustOptions options;
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
-  PointIndex index;
+  std::optional<PointIndex> index;             // clouds: radius queries
+  // Per point: mean distance to its 6 nearest other points (the scale of the operating region),
+  // and for clouds those neighbours (-1 padded). Computed once instead of once per pass.
+  std::vector<double> spacing;
+  std::vector<std::array<int, kNearest>> nearest;
 
   Context(const Surface& s, const MeshTopology* t, const RobustOptions& o)
-      : surface(s), topology(s.is_mesh() ? t : nullptr), options(o), index(s.positions) {
+      : surface(s), topology(s.is_mesh() ? t : nullptr), options(o) {
     if (s.is_mesh()) {
       corners = corner_areas(s);
       face_normals = curv::face_normals(s);
+    }
+    const int n = s.num_vertices();
+    const bool cloud = !s.is_mesh();
+    spacing.assign(static_cast<size_t>(n), 0.0);
+    if (cloud) nearest.assign(static_cast<size_t>(n), {-1, -1, -1, -1, -1, -1});
+    {
+      PointIndex kd(s.positions);
+      parallel_for(n, o.threads, 1024, [&](int begin, int end) {
+        std::vector<Neighbor> nb;
+        for (int c = begin; c < end; ++c) {
+          if (!s.positions[c].allFinite()) continue;  // never estimated (degenerate)
+          kd.knn_of(c, kNearest, nb);
+          double mean = 0.0;
+          for (const auto& q : nb) mean += q.distance;
+          if (!nb.empty()) mean /= static_cast<double>(nb.size());
+          spacing[c] = mean;
+          if (cloud)
+            for (size_t k = 0; k < nb.size(); ++k) nearest[c][k] = nb[k].index;
+        }
+      });
+      if (cloud) index.emplace(std::move(kd));
     }
   }
   bool mesh() const { return topology != nullptr; }
 };
 
+// Grows a buffer to at least n entries (never shrinks: the capacity is reused).
+template <class T>
+void grow(std::vector<T>& v, int n) {
+  if (v.size() < static_cast<size_t>(n)) v.resize(static_cast<size_t>(n));
+}
+
 // Per-thread buffers: per region point, then per sample in structure-of-arrays form. Reused from
-// vertex to vertex (clear() keeps the capacity), so a warm workspace allocates nothing.
+// vertex to vertex, so a warm workspace allocates nothing. The sample arrays hold at least
+// samples() entries; only the first samples() are meaningful.
 struct Workspace {
   std::optional<GeodesicBall> ball;
-  std::vector<Neighbor> region, nearest;
+  std::vector<Neighbor> region;
   std::vector<int> local_of;  // vertex -> local point index, -1 elsewhere (reset after use)
 
   // Points kept after pruning; point 0 is the centre.
@@ -117,10 +151,16 @@ struct Workspace {
   std::vector<int> pruned;
 
   // Samples (a, b), a < b local indices.
+  int ns = 0;
   std::vector<int> sa, sb;
-  std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, lscale, init_w;
+  std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, prior2, lscale, init_w, len2, d2;
   std::vector<unsigned char> ring;
-  std::vector<double> r, r_new, w, lsw, tmp, wsum, wcount;
+  std::vector<std::uint64_t> cutmask;  // all bits set for samples subject to the leverage cutoff
+  std::vector<int> row;  // edge sampling: the partners b > a of one point a
+  std::vector<double> r, r_new, w, tmp, wsum, wcount;
+  bool irls_ran = false;
+  // Selection hints carried from vertex to vertex (speed only; results never depend on them).
+  double hint_median = 0.0, hint_width = 0.25, irls_width = 0.125;
   std::vector<Tensor2> local_tensor;         // derivative pass: point tensors in c's frame
   std::vector<unsigned char> local_valid;
   double dn_max = 0.0;
@@ -134,12 +174,32 @@ struct Workspace {
   void clear() {
     pid.clear(); pdist.clear(); pu.clear(); pv.clear(); nu.clear(); nv.clear(); nw.clear();
     ring_weight.clear(); pring.clear(); pc_sample.clear(); pruned.clear();
-    sa.clear(); sb.clear(); dpu.clear(); dpv.clear(); dnu.clear(); dnv.clear(); dnw.clear();
-    prior.clear(); lscale.clear(); init_w.clear(); ring.clear();
+    ns = 0;
+    irls_ran = false;
     dn_max = 0.0;
   }
+  void reserve_samples(int n) {
+    grow(sa, n); grow(sb, n);
+    for (auto* v : {&dpu, &dpv, &dnu, &dnv, &dnw, &prior, &prior2, &lscale, &init_w, &len2, &d2})
+      grow(*v, n);
+    grow(ring, n);
+    grow(cutmask, n);
+  }
   int points() const { return static_cast<int>(pid.size()); }
-  int samples() const { return static_cast<int>(sa.size()); }
+  int samples() const { return ns; }
+  robust_detail::SampleView view(bool scaled) const {
+    robust_detail::SampleView s;
+    s.n = ns;
+    s.dpu = dpu.data();
+    s.dpv = dpv.data();
+    s.dnu = dnu.data();
+    s.dnv = dnv.data();
+    s.prior = prior.data();
+    s.prior2 = prior2.data();
+    s.lscale = scaled ? lscale.data() : nullptr;
+    s.cutmask = cutmask.data();
+    return s;
+  }
 };
 
 class WorkspacePool {
@@ -180,10 +240,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite()) return Gather::degenerate;
 
   // Operating radius from the 6 nearest other points.
-  ctx.index.knn_of(c, kNearest, ws.nearest);
-  double mean = 0.0;
-  for (const auto& q : ws.nearest) mean += q.distance;
-  if (!ws.nearest.empty()) mean /= static_cast<double>(ws.nearest.size());
+  const double mean = ctx.spacing[c];
   const double rho = ctx.options.region_scale * mean;
   ws.rho = rho;
   ws.spacing = mean;
@@ -192,7 +249,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   if (ctx.mesh())
     ws.ball->gather(s, *ctx.topology, c, rho, ws.region);
   else
-    ctx.index.radius(pos[c], rho, ws.region);
+    ctx.index->radius(pos[c], rho, ws.region);
 
   // Mark the region, then add the one-ring (clouds: the 6 nearest) where it lies beyond rho.
   // local_of holds -2 for "in region, not yet placed".
@@ -205,16 +262,17 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   if (ctx.mesh()) {
     for (int q : ctx.topology->vertex_neighbors(c)) add_missing(q);
   } else {
-    for (const auto& q : ws.nearest) add_missing(q.index);
+    for (int q : ctx.nearest[c])
+      if (q >= 0) add_missing(q);
   }
   // Clouds: a radius query may not return c first (coincident points); put the centre first.
-  {
+  if (ws.region.empty() || ws.region.front().index != c) {
     auto it = std::find_if(ws.region.begin(), ws.region.end(),
                            [&](const Neighbor& q) { return q.index == c; });
     if (it == ws.region.end()) {
       ws.region.insert(ws.region.begin(), Neighbor{c, 0.0});
       ws.local_of[c] = -2;
-    } else if (it != ws.region.begin()) {
+    } else {
       const Neighbor centre{c, 0.0};
       ws.region.erase(it);
       ws.region.insert(ws.region.begin(), centre);
@@ -222,6 +280,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   }
 
   // Prune and place the points.
+  const auto& fn = ctx.face_normals;
   for (const auto& q : ws.region) {
     const int p = q.index;
     bool keep = true;
@@ -231,7 +290,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
         keep = false;
       if (keep && ctx.mesh())
         for (int f : ctx.topology->vertex_faces(p))
-          if (ctx.face_normals[f].dot(nc) < 0.0) {
+          if (fn[f].dot(nc) < 0.0) {
             keep = false;
             break;
           }
@@ -276,48 +335,107 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
       ws.ring_weight[l] = nfaces > 0 ? area / nfaces : 0.0;
     }
   } else {
-    for (const auto& q : ws.nearest) {
-      const int l = ws.local_of[q.index];
+    for (int q : ctx.nearest[c]) {
+      if (q < 0) continue;
+      const int l = ws.local_of[q];
       if (l <= 0) continue;
       ws.pring[l] = 1;
       ws.ring_weight[l] = 1.0;
     }
   }
 
-  // Samples.
+  // Samples. A pair with |dp| = 0 in the tangent plane or both points at distance 0 gives no
+  // sample. Rows of pairs (a, b > a) are written element-wise, then compacted where a pair was
+  // dropped (rare).
   const bool scale = ctx.options.residual_scaling == ResidualScaling::length;
   const double offset = 2.0 * std::pow(ctx.options.prior_offset * mean, 2);
-  auto add = [&](int a, int b) {
-    const double du = ws.pu[b] - ws.pu[a], dv = ws.pv[b] - ws.pv[a];
-    const double len2 = du * du + dv * dv;
-    const double d2 = ws.pdist[a] * ws.pdist[a] + ws.pdist[b] * ws.pdist[b];
-    if (!(len2 > 0.0) || !(d2 > 0.0)) return;
-    const bool one_ring = a == 0 && ws.pring[b];
-    if (a == 0) ws.pc_sample[b] = ws.samples();
-    ws.sa.push_back(a);
-    ws.sb.push_back(b);
-    ws.dpu.push_back(du);
-    ws.dpv.push_back(dv);
-    const double ndu = ws.nu[b] - ws.nu[a], ndv = ws.nv[b] - ws.nv[a];
-    ws.dnu.push_back(ndu);
-    ws.dnv.push_back(ndv);
-    ws.dnw.push_back(ws.nw[b] - ws.nw[a]);
-    ws.dn_max = std::max(ws.dn_max, std::sqrt(ndu * ndu + ndv * ndv));
-    ws.prior.push_back(2.0 / (d2 + offset));
-    ws.lscale.push_back(scale ? 1.0 / len2 : 1.0);
-    ws.ring.push_back(one_ring ? 1 : 0);
-    ws.init_w.push_back(one_ring ? ws.ring_weight[b] : 0.0);
-  };
   const int m = ws.points();
+  const double *pu = ws.pu.data(), *pv = ws.pv.data(), *pn_u = ws.nu.data(),
+               *pn_v = ws.nv.data(), *pn_w = ws.nw.data(), *pd = ws.pdist.data();
+  int k = 0;
+  // Writes the candidate pairs (a, b) for the `count` points listed in bs (or a+1.. when null).
+  auto add_row = [&](int a, const int* bs, int count) {
+    const double pua = pu[a], pva = pv[a], nua = pn_u[a], nva = pn_v[a], nwa = pn_w[a];
+    const double da2 = pd[a] * pd[a];
+    double *du = ws.dpu.data() + k, *dv = ws.dpv.data() + k, *ndu = ws.dnu.data() + k,
+           *ndv = ws.dnv.data() + k, *ndw = ws.dnw.data() + k, *l2 = ws.len2.data() + k,
+           *dd = ws.d2.data() + k;
+    int* sb = ws.sb.data() + k;
+    for (int j = 0; j < count; ++j) {
+      const int b = bs ? bs[j] : a + 1 + j;
+      sb[j] = b;
+      const double x = pu[b] - pua, y = pv[b] - pva;
+      du[j] = x;
+      dv[j] = y;
+      l2[j] = x * x + y * y;
+      dd[j] = da2 + pd[b] * pd[b];
+      ndu[j] = pn_u[b] - nua;
+      ndv[j] = pn_v[b] - nva;
+      ndw[j] = pn_w[b] - nwa;
+    }
+    int kept = 0;
+    for (int j = 0; j < count; ++j) {
+      const bool ok = l2[j] > 0.0 && dd[j] > 0.0;
+      if (ok && kept != j) {
+        sb[kept] = sb[j];
+        du[kept] = du[j];
+        dv[kept] = dv[j];
+        l2[kept] = l2[j];
+        dd[kept] = dd[j];
+        ndu[kept] = ndu[j];
+        ndv[kept] = ndv[j];
+        ndw[kept] = ndw[j];
+      }
+      kept += ok;
+    }
+    double *pr = ws.prior.data() + k, *pr2 = ws.prior2.data() + k, *ls = ws.lscale.data() + k,
+           *iw = ws.init_w.data() + k;
+    int* sa = ws.sa.data() + k;
+    unsigned char* rg = ws.ring.data() + k;
+    std::uint64_t* cm = ws.cutmask.data() + k;
+    for (int j = 0; j < kept; ++j) {
+      sa[j] = a;
+      pr[j] = 2.0 / (dd[j] + offset);
+      pr2[j] = pr[j] * 2.0;
+      ls[j] = scale ? 1.0 / l2[j] : 1.0;
+      rg[j] = 0;
+      cm[j] = ~std::uint64_t{0};
+      iw[j] = 0.0;
+    }
+    if (a == 0)
+      for (int j = 0; j < kept; ++j) {
+        const int b = sb[j];
+        ws.pc_sample[b] = k + j;
+        if (ws.pring[b]) {
+          rg[j] = 1;
+          cm[j] = 0;
+          iw[j] = ws.ring_weight[b];
+        }
+      }
+    k += kept;
+  };
   if (ctx.options.sampling == RobustSampling::all_pairs) {
-    for (int a = 0; a < m; ++a)
-      for (int b = a + 1; b < m; ++b) add(a, b);
+    ws.reserve_samples(m * (m - 1) / 2);
+    for (int a = 0; a + 1 < m; ++a) add_row(a, nullptr, m - 1 - a);
   } else {
-    for (int a = 0; a < m; ++a)
+    int cap = 0;
+    for (int a = 0; a < m; ++a) cap += static_cast<int>(ctx.topology->vertex_neighbors(ws.pid[a]).size());
+    ws.reserve_samples(cap);
+    std::vector<int>& bs = ws.row;
+    for (int a = 0; a < m; ++a) {
+      bs.clear();
       for (int q : ctx.topology->vertex_neighbors(ws.pid[a])) {
         const int b = ws.local_of[q];
-        if (b > a) add(a, b);
+        if (b > a) bs.push_back(b);
       }
+      add_row(a, bs.data(), static_cast<int>(bs.size()));
+    }
+  }
+  ws.ns = k;
+  {
+    double mx = 0.0;
+    for (int i = 0; i < k; ++i) mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
+    ws.dn_max = std::sqrt(mx);
   }
   for (const auto& q : ws.region) ws.local_of[q.index] = -1;
 
@@ -325,89 +443,20 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   return Gather::ok;
 }
 
-// Weighted least squares for the symmetric tensor (e, f, g): rows [u v 0] and [0 u v] against
-// (du, dv), weights w. False when the normal equations are singular.
-bool solve_tensor(const Workspace& ws, const std::vector<double>& w, Tensor2& out) {
-  double a00 = 0, a01 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
-  const int n = ws.samples();
-  for (int i = 0; i < n; ++i) {
-    const double wi = w[i];
-    if (wi == 0.0) continue;
-    const double u = ws.dpu[i], v = ws.dpv[i], du = ws.dnu[i], dv = ws.dnv[i];
-    const double wu = wi * u, wv = wi * v;
-    const double wuu = wu * u, wuv = wu * v, wvv = wv * v;
-    a00 += wuu;
-    a01 += wuv;
-    a11 += wuu + wvv;
-    a12 += wuv;
-    a22 += wvv;
-    b0 += wu * du;
-    b1 += wv * du + wu * dv;
-    b2 += wv * dv;
-  }
-  const double trace = a00 + a11 + a22;
+// Weighted least squares for the symmetric tensor (e, f, g) from its normal equations. False when
+// they are singular.
+bool solve_tensor(const robust_detail::NormalEquations& q, Tensor2& out) {
+  const double trace = q.a00 + q.a11 + q.a22;
   if (!(trace > 0.0) || !std::isfinite(trace)) return false;
   const double ridge = kRidge * trace;
   Eigen::Matrix3d A;
-  A << a00 + ridge, a01, 0.0, a01, a11 + ridge, a12, 0.0, a12, a22 + ridge;
+  A << q.a00 + ridge, q.a01, 0.0, q.a01, q.a11 + ridge, q.a01, 0.0, q.a01, q.a22 + ridge;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kSingular)) return false;
-  const Eigen::Vector3d x = ldlt.solve(Eigen::Vector3d(b0, b1, b2));
+  const Eigen::Vector3d x = ldlt.solve(Eigen::Vector3d(q.b0, q.b1, q.b2));
   if (!x.allFinite()) return false;
   out = {x(0), x(1), x(2)};
   return true;
-}
-
-void residuals(const Workspace& ws, const Tensor2& S, std::vector<double>& r) {
-  const int n = ws.samples();
-  r.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const double u = ws.dpu[i], v = ws.dpv[i];
-    const double ru = S.e * u + S.f * v - ws.dnu[i];
-    const double rv = S.f * u + S.g * v - ws.dnv[i];
-    r[i] = std::sqrt((ru * ru + rv * rv) * ws.lscale[i]);
-  }
-}
-
-double median(const std::vector<double>& x, std::vector<double>& tmp) {
-  tmp.assign(x.begin(), x.end());
-  const size_t n = tmp.size();
-  if (n == 0) return 0.0;
-  const auto mid = tmp.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(tmp.begin(), mid, tmp.end());
-  if (n % 2 == 1) return *mid;
-  return 0.5 * (*mid + *std::max_element(tmp.begin(), mid));
-}
-
-double cost_of(const Workspace& ws, const std::vector<double>& r, double sigma) {
-  const double s2 = sigma * sigma;
-  double cost = 0.0;
-  const int n = ws.samples();
-  for (int i = 0; i < n; ++i) cost += ws.prior[i] * (r[i] * r[i] / (s2 + r[i] * r[i]));
-  return cost;
-}
-
-// Full weights prior x GM(r / sigma), with the leverage cutoff on non-one-ring samples.
-void weights_of(const Workspace& ws, const std::vector<double>& r, double sigma, double cutoff,
-                std::vector<double>& w) {
-  const double s2 = sigma * sigma;
-  const double lim = cutoff * sigma;
-  const int n = ws.samples();
-  w.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    if (cutoff > 0.0 && !ws.ring[i] && r[i] > lim) {
-      w[i] = 0.0;
-      continue;
-    }
-    const double q = s2 / (s2 + r[i] * r[i]);
-    w[i] = ws.prior[i] * 2.0 * q * q;
-  }
-}
-
-void ls_weights(const Workspace& ws, const std::vector<double>& w, std::vector<double>& out) {
-  const int n = ws.samples();
-  out.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) out[i] = w[i] * ws.lscale[i];
 }
 
 struct Fit {
@@ -424,49 +473,66 @@ std::pair<double, double> principal(const Tensor2& S) {
 
 // The IRLS of one vertex on the gathered samples. Leaves the final residuals in ws.r and the final
 // full weights in ws.w.
+//
+// The order of the work: the weights, the cost and the normal equations of one (residuals, scale)
+// are made in one pass (robust_detail::weigh); the final weights are those of the last such pass,
+// which is always at the residuals and scale the IRLS ends with.
 Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
+  namespace rd = robust_detail;
   Fit fit;
+  const int n = ws.samples();
+  const bool scaled = o.residual_scaling == ResidualScaling::length;
+  const rd::SampleView sv = ws.view(scaled);
+  grow(ws.r, n);
+  grow(ws.r_new, n);
+  grow(ws.w, n);
+  ws.irls_ran = true;
   // Initial guess: the one-ring samples with their area weights; else all samples with priors.
-  if (!solve_tensor(ws, ws.init_w, fit.S)) {
-    ls_weights(ws, ws.prior, ws.lsw);
-    if (!solve_tensor(ws, ws.lsw, fit.S)) {
+  if (!solve_tensor(rd::accumulate(sv, ws.init_w.data(), false), fit.S)) {
+    if (!solve_tensor(rd::accumulate(sv, ws.prior.data(), true), fit.S)) {
       fit.status = VertexStatus::ill_conditioned;
+      ws.irls_ran = false;
       return fit;
     }
   }
-  residuals(ws, fit.S, ws.r);
+  rd::residuals(sv, fit.S.e, fit.S.f, fit.S.g, ws.r.data());
   const double floor = std::max(kSigmaAbsFloor, kSigmaRelFloor * ws.dn_max);
-  fit.sigma0 = std::max(kMad * median(ws.r, ws.tmp), floor);
+  // The medians are exact whatever the hints (they only speed up the selection): the first one
+  // starts from the previous vertex's, the later ones from the previous iterate's.
+  double med = rd::median_near(ws.r.data(), n, ws.hint_median, ws.hint_width, ws.tmp);
+  ws.hint_median = med;
+  double& width = ws.irls_width;
+  fit.sigma0 = std::max(kMad * med, floor);
   fit.sigma = fit.sigma0;
   const double sigma_floor = std::max(o.sigma_floor * fit.sigma0, floor);
-  double cost = cost_of(ws, ws.r, fit.sigma);
+  rd::NormalEquations eq;
+  double cost = rd::weigh(sv, ws.r.data(), fit.sigma, o.leverage_cutoff, ws.w.data(), eq);
   if (trace) {
     trace->cost.push_back(cost);
     trace->k.push_back(principal(fit.S));
+    trace->initial_weight.assign(ws.w.begin(), ws.w.begin() + n);
   }
   fit.status = VertexStatus::not_converged;
   for (int it = 1; it <= o.max_iterations; ++it) {
-    weights_of(ws, ws.r, fit.sigma, o.leverage_cutoff, ws.w);
-    if (trace && it == 1) trace->initial_weight = ws.w;
-    ls_weights(ws, ws.w, ws.lsw);
+    // ws.w and eq are the weights and normal equations at (ws.r, fit.sigma).
     Tensor2 S;
     fit.iterations = it;
-    if (!solve_tensor(ws, ws.lsw, S)) {  // nothing better to be had: keep the current tensor
+    if (!solve_tensor(eq, S)) {  // nothing better to be had: keep the current tensor
       fit.status = VertexStatus::ok;
       break;
     }
-    residuals(ws, S, ws.r_new);
     // Accept the step if it does not raise the cost at the scale its weights were made with.
-    const double c_same = cost_of(ws, ws.r_new, fit.sigma);
+    const double c_same = rd::residuals_cost(sv, S.e, S.f, S.g, fit.sigma, ws.r_new.data());
     if (c_same > cost) {  // the cost rose: keep the previous tensor
       fit.status = VertexStatus::ok;
       break;
     }
     fit.S = S;
     std::swap(ws.r, ws.r_new);
-    // Then re-estimate the scale and the cost at the new scale.
-    const double sigma = std::max(kMad * median(ws.r, ws.tmp), sigma_floor);
-    const double c = cost_of(ws, ws.r, sigma);
+    // Then re-estimate the scale, and the cost (with the next weights) at the new scale.
+    med = rd::median_near(ws.r.data(), n, med, width, ws.tmp);
+    const double sigma = std::max(kMad * med, sigma_floor);
+    const double c = rd::weigh(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data(), eq);
     if (trace) {
       trace->cost.push_back(c);
       trace->k.push_back(principal(S));
@@ -479,7 +545,6 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
       break;
     }
   }
-  weights_of(ws, ws.r, fit.sigma, o.leverage_cutoff, ws.w);
   return fit;
 }
 
@@ -766,8 +831,13 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       const Vec3 &u = fu[c], &v = fv[c];
       if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
       // The final weights, recomputed exactly as the first pass left them.
-      residuals(*ws, fc.S, ws->r);
-      weights_of(*ws, ws->r, fc.sigma, ctx.options.leverage_cutoff, ws->w);
+      {
+        const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
+        grow(ws->r, sv.n);
+        grow(ws->w, sv.n);
+        robust_detail::residuals(sv, fc.S.e, fc.S.f, fc.S.g, ws->r.data());
+        robust_detail::weights(sv, ws->r.data(), fc.sigma, ctx.options.leverage_cutoff, ws->w.data());
+      }
       const int m = ws->points();
       local.resize(static_cast<size_t>(m));
       valid.assign(static_cast<size_t>(m), 0);
@@ -891,24 +961,17 @@ IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topolo
   t.status = fit.vc.status;
   t.result = fit.vc;
   t.iterations = fit.iterations;
-  {
-    std::vector<Neighbor> nearest;
-    ctx.index.knn_of(vertex, kNearest, nearest);
-    double mean = 0.0;
-    for (const auto& q : nearest) mean += q.distance;
-    if (!nearest.empty()) mean /= static_cast<double>(nearest.size());
-    t.radius = options.region_scale * mean;
-  }
+  t.radius = options.region_scale * ctx.spacing[vertex];
   t.points = ws.pid;
   t.distance = ws.pdist;
   t.pruned = ws.pruned;
   const int n = ws.samples(), m = ws.points();
-  if (ws.w.size() != static_cast<size_t>(n)) return t;  // no IRLS ran
+  if (!ws.irls_ran && n != 0) return t;  // no IRLS ran (the lists stay empty)
   t.samples.resize(static_cast<size_t>(n));
-  t.prior = ws.prior;
-  t.residual = ws.r;
-  t.one_ring = ws.ring;
-  t.final_weight = ws.w;
+  t.prior.assign(ws.prior.begin(), ws.prior.begin() + n);
+  t.residual.assign(ws.r.begin(), ws.r.begin() + n);
+  t.one_ring.assign(ws.ring.begin(), ws.ring.begin() + n);
+  t.final_weight.assign(ws.w.begin(), ws.w.begin() + n);
   t.final_robust_weight.resize(static_cast<size_t>(n));
   t.initial_robust_weight.resize(static_cast<size_t>(n));
   if (t.initial_weight.size() != static_cast<size_t>(n)) t.initial_weight.assign(static_cast<size_t>(n), 0.0);

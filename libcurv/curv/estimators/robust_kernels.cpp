@@ -1,0 +1,320 @@
+#include "curv/estimators/robust_kernels.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define CURV_ROBUST_AVX2 1
+#else
+#define CURV_ROBUST_AVX2 0
+#endif
+
+namespace curv::robust_detail {
+
+namespace {
+
+// Running sums of the normal equations and the cost, one accumulator each, in sample order.
+struct Sums {
+  double a00 = 0, a01 = 0, a11 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0, c = 0;
+};
+
+// Vector traits: one sample (the tails, and targets without SSE2), two (SSE2), four (AVX2).
+// Acc holds the eight sums; add(acc, t) adds the terms t[0..7] of each of the W samples in turn,
+// sample by sample (a sum's additions stay in sample order, lanes only spread the sums).
+struct Scalar {
+  using Acc = Sums;
+  static Acc zero() { return {}; }
+  static Sums sums(const Acc& a) { return a; }
+  static void add(Acc& a, const double* t) {
+    a.a00 += t[0];
+    a.a01 += t[1];
+    a.a11 += t[2];
+    a.a22 += t[3];
+    a.b0 += t[4];
+    a.b1 += t[5];
+    a.b2 += t[6];
+    a.c += t[7];
+  }
+  static constexpr int W = 1;
+  using V = double;
+  using M = bool;
+  static V load(const double* p) { return *p; }
+  static void store(double* p, V v) { *p = v; }
+  static V set1(double x) { return x; }
+  static V sqrt(V x) { return std::sqrt(x); }
+  static M gt(V a, V b) { return a > b; }
+  static M nonzero(V a) { return a != 0.0; }  // true for NaN, as !(a == 0)
+  static M mask(const std::uint64_t* p) { return *p != 0; }
+  static M both(M a, M b) { return a && b; }
+  static V keep(M m, V a) { return m ? a : 0.0; }
+  static V drop(M m, V a) { return m ? 0.0 : a; }
+  static void spill(V v, double* out) { out[0] = v; }
+  using Count = int;
+  static Count count_zero() { return 0; }
+  static Count count(Count c, M m) { return c + (m ? 1 : 0); }
+  static int total(Count c) { return c; }
+  static M lt(V a, V b) { return a < b; }
+  static M le(V a, V b) { return a <= b; }
+  static M ge(V a, V b) { return a >= b; }
+  static M unordered(V a) { return a != a; }
+  static M no() { return false; }
+  static M either(M a, M b) { return a || b; }
+  static bool any(M m) { return m; }
+  static unsigned bits(M m) { return m ? 1u : 0u; }
+};
+
+#if defined(__SSE2__)
+struct Vec2 {
+  // Pairs of sums: (a00, a01), (a11, a22), (b0, b1), (b2, c).
+  struct Acc {
+    __m128d p[4];
+  };
+  static Acc zero() { return {{_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()}}; }
+  static Sums sums(const Acc& a) {
+    alignas(16) double x[8];
+    for (int g = 0; g < 4; ++g) _mm_store_pd(x + 2 * g, a.p[g]);
+    return {x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]};
+  }
+  static void add(Acc& a, const __m128d* t) {
+    for (int g = 0; g < 4; ++g) {
+      a.p[g] = _mm_add_pd(a.p[g], _mm_unpacklo_pd(t[2 * g], t[2 * g + 1]));  // first sample
+      a.p[g] = _mm_add_pd(a.p[g], _mm_unpackhi_pd(t[2 * g], t[2 * g + 1]));  // second
+    }
+  }
+  static constexpr int W = 2;
+  using V = __m128d;
+  using M = __m128d;
+  static V load(const double* p) { return _mm_loadu_pd(p); }
+  static void store(double* p, V v) { _mm_storeu_pd(p, v); }
+  static V set1(double x) { return _mm_set1_pd(x); }
+  static V sqrt(V x) { return _mm_sqrt_pd(x); }
+  static M gt(V a, V b) { return _mm_cmpgt_pd(a, b); }
+  static M nonzero(V a) { return _mm_cmpneq_pd(a, _mm_setzero_pd()); }
+  static M mask(const std::uint64_t* p) {
+    return _mm_castsi128_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+  }
+  static M both(M a, M b) { return _mm_and_pd(a, b); }
+  static V keep(M m, V a) { return _mm_and_pd(m, a); }
+  static V drop(M m, V a) { return _mm_andnot_pd(m, a); }
+  static void spill(V v, double* out) { _mm_store_pd(out, v); }
+  using Count = __m128i;  // two 64-bit counts; a true mask is -1
+  static Count count_zero() { return _mm_setzero_si128(); }
+  static Count count(Count c, M m) { return _mm_sub_epi64(c, _mm_castpd_si128(m)); }
+  static int total(Count c) {
+    alignas(16) long long x[2];
+    _mm_store_si128(reinterpret_cast<__m128i*>(x), c);
+    return static_cast<int>(x[0] + x[1]);
+  }
+  static M lt(V a, V b) { return _mm_cmplt_pd(a, b); }
+  static M le(V a, V b) { return _mm_cmple_pd(a, b); }
+  static M ge(V a, V b) { return _mm_cmpge_pd(a, b); }
+  static M unordered(V a) { return _mm_cmpunord_pd(a, a); }
+  static M no() { return _mm_setzero_pd(); }
+  static M either(M a, M b) { return _mm_or_pd(a, b); }
+  static bool any(M m) { return _mm_movemask_pd(m) != 0; }
+  static unsigned bits(M m) { return static_cast<unsigned>(_mm_movemask_pd(m)); }
+};
+#endif
+
+}  // namespace
+
+namespace base {
+#if defined(__SSE2__)
+using Wide = Vec2;
+#else
+using Wide = Scalar;
+#endif
+#include "curv/estimators/robust_kernels_impl.h"
+}  // namespace base
+
+#if CURV_ROBUST_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+struct Vec4 {
+  // Quadruples of sums: (a00, a01, a11, a22), (b0, b1, b2, c).
+  struct Acc {
+    __m256d a, b;
+  };
+  static Acc zero() { return {_mm256_setzero_pd(), _mm256_setzero_pd()}; }
+  static Sums sums(const Acc& x) {
+    alignas(32) double v[8];
+    _mm256_store_pd(v, x.a);
+    _mm256_store_pd(v + 4, x.b);
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+  }
+  // Transposes four term vectors (one per sum, four samples each) into four sample vectors (the
+  // four sums' terms of one sample) and adds those in sample order.
+  static __m256d add4(__m256d acc, __m256d t0, __m256d t1, __m256d t2, __m256d t3) {
+    const __m256d l01 = _mm256_unpacklo_pd(t0, t1), h01 = _mm256_unpackhi_pd(t0, t1);
+    const __m256d l23 = _mm256_unpacklo_pd(t2, t3), h23 = _mm256_unpackhi_pd(t2, t3);
+    acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(l01, l23, 0x20));  // sample 0
+    acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(h01, h23, 0x20));  // sample 1
+    acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(l01, l23, 0x31));  // sample 2
+    acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(h01, h23, 0x31));  // sample 3
+    return acc;
+  }
+  static void add(Acc& x, const __m256d* t) {
+    x.a = add4(x.a, t[0], t[1], t[2], t[3]);
+    x.b = add4(x.b, t[4], t[5], t[6], t[7]);
+  }
+  static constexpr int W = 4;
+  using V = __m256d;
+  using M = __m256d;
+  static V load(const double* p) { return _mm256_loadu_pd(p); }
+  static void store(double* p, V v) { _mm256_storeu_pd(p, v); }
+  static V set1(double x) { return _mm256_set1_pd(x); }
+  static V sqrt(V x) { return _mm256_sqrt_pd(x); }
+  static M gt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
+  static M nonzero(V a) { return _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_NEQ_UQ); }
+  static M mask(const std::uint64_t* p) {
+    return _mm256_castsi256_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+  }
+  static M both(M a, M b) { return _mm256_and_pd(a, b); }
+  static V keep(M m, V a) { return _mm256_and_pd(m, a); }
+  static V drop(M m, V a) { return _mm256_andnot_pd(m, a); }
+  static void spill(V v, double* out) { _mm256_store_pd(out, v); }
+  using Count = __m256i;  // four 64-bit counts; a true mask is -1
+  static Count count_zero() { return _mm256_setzero_si256(); }
+  static Count count(Count c, M m) { return _mm256_sub_epi64(c, _mm256_castpd_si256(m)); }
+  static int total(Count c) {
+    alignas(32) long long x[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(x), c);
+    return static_cast<int>(x[0] + x[1] + x[2] + x[3]);
+  }
+  static M lt(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
+  static M le(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
+  static M ge(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GE_OQ); }
+  static M unordered(V a) { return _mm256_cmp_pd(a, a, _CMP_UNORD_Q); }
+  static M no() { return _mm256_setzero_pd(); }
+  static M either(M a, M b) { return _mm256_or_pd(a, b); }
+  static bool any(M m) { return _mm256_movemask_pd(m) != 0; }
+  static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+};
+using Wide = Vec4;
+#include "curv/estimators/robust_kernels_impl.h"
+}  // namespace avx2
+#pragma GCC pop_options
+#endif
+
+namespace {
+
+std::atomic<int> g_isa{static_cast<int>(KernelIsa::automatic)};
+
+bool avx2_supported() {
+#if CURV_ROBUST_AVX2
+  static const bool supported = __builtin_cpu_supports("avx2");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+bool wide() {
+  const auto isa = static_cast<KernelIsa>(g_isa.load(std::memory_order_relaxed));
+  return isa != KernelIsa::baseline && avx2_supported();
+}
+
+void grow(std::vector<double>& v, int n) {
+  if (v.size() < static_cast<size_t>(n)) v.resize(static_cast<size_t>(n));
+}
+
+}  // namespace
+
+void set_kernel_isa(KernelIsa isa) { g_isa.store(static_cast<int>(isa), std::memory_order_relaxed); }
+
+const char* kernel_isa_name() { return wide() ? "avx2" : "sse2"; }
+
+#if CURV_ROBUST_AVX2
+#define CURV_DISPATCH(call) (wide() ? avx2::call : base::call)
+#else
+#define CURV_DISPATCH(call) (base::call)
+#endif
+
+NormalEquations accumulate(const SampleView& s, const double* w, bool scale) {
+  return CURV_DISPATCH(accumulate_impl(s, w, scale));
+}
+
+double weigh(const SampleView& s, const double* r, double sigma, double cutoff, double* w,
+             NormalEquations& eq) {
+  return CURV_DISPATCH(weigh_impl<true>(s, r, sigma, cutoff, w, &eq));
+}
+
+void weights(const SampleView& s, const double* r, double sigma, double cutoff, double* w) {
+  CURV_DISPATCH(weigh_impl<false>(s, r, sigma, cutoff, w, nullptr));
+}
+
+void residuals(const SampleView& s, double e, double f, double g, double* r) {
+  CURV_DISPATCH(residuals_impl<false>(s, e, f, g, 0.0, r));
+}
+
+double residuals_cost(const SampleView& s, double e, double f, double g, double sigma, double* r) {
+  return CURV_DISPATCH(residuals_impl<true>(s, e, f, g, sigma, r));
+}
+
+double median_exact(const double* x, int n, std::vector<double>& tmp) {
+  tmp.assign(x, x + n);
+  if (n == 0) return 0.0;
+  const auto mid = tmp.begin() + n / 2;
+  std::nth_element(tmp.begin(), mid, tmp.end());
+  if (n % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(tmp.begin(), mid));
+}
+
+double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp) {
+  // The window [lo, hi] around the hint is cut into four bins; one counting pass finds the bin
+  // holding the middle value, a second gathers that bin's few values, which are then sorted.
+  constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
+  constexpr int kCrowded = 48, kAttempts = 6, kSmall = 32;
+  if (n < kSmall || !(hint > 0.0) || !std::isfinite(hint)) return median_exact(x, n, tmp);
+  const int k = n / 2;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
+    double t[5] = {lo, 0.0, 0.0, 0.0, hi};
+    for (int j = 1; j < 4; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + 0.25 * j * (hi - lo)));
+    int c[6];
+    if (CURV_DISPATCH(count_impl(x, n, t, c))) break;  // a NaN: as nth_element would
+    if (c[0] > k || c[5] <= k) {                         // the middle lies outside the window
+      width = std::min(kMaxWidth, 2.0 * width);
+      continue;
+    }
+    if (c[5] - c[0] > kCrowded) width = std::max(kMinWidth, 0.5 * width);
+    int j = 4;
+    while (c[j] > k) --j;  // c[j] <= k < c[j + 1] (c[5] for j = 4)
+    const int kk = k - c[j];
+    double vk, prev = -std::numeric_limits<double>::infinity();
+    double below_limit = t[j];
+    if (j == 4) {  // every value in the bin equals hi
+      vk = hi;
+      if (kk > 0) prev = hi;
+    } else {
+      const int m = c[j + 1] - c[j];
+      grow(tmp, m);
+      double* buf = tmp.data();
+      CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
+      for (int a = 1; a < m; ++a) {  // insertion sort of the few
+        const double v = buf[a];
+        int b = a;
+        for (; b > 0 && buf[b - 1] > v; --b) buf[b] = buf[b - 1];
+        buf[b] = v;
+      }
+      vk = buf[kk];
+      if (kk > 0) prev = buf[kk - 1];
+    }
+    if (n % 2 == 1) return vk;
+    if (kk == 0)  // the largest value below the bin
+      for (int i = 0; i < n; ++i)
+        if (x[i] < below_limit && x[i] > prev) prev = x[i];
+    return 0.5 * (vk + prev);
+  }
+  return median_exact(x, n, tmp);
+}
+
+}  // namespace curv::robust_detail

@@ -1,0 +1,73 @@
+#pragma once
+// Private to the robust estimator (robust.cpp): the per-sample inner loops of the IRLS.
+//
+// Every floating-point operation is the one the straightforward loops perform, on the same
+// operands and, for the sums, in the same order (sample order, one accumulator per quantity), so
+// the results are bit-identical to them. What changes is the layout of the work: the element-wise
+// part (divisions, square roots, products) runs two samples at a time (SSE2; IEEE operations
+// round the same in a vector lane as in a scalar register), the order-dependent sums run in a
+// separate sequential loop, and the weights, the cost and the normal equations of one scale are
+// made in one pass instead of four.
+#include <cstdint>
+#include <vector>
+
+namespace curv::robust_detail {
+
+//! The samples of one vertex in structure-of-arrays form; all pointers address `n` values.
+struct SampleView {
+  int n = 0;
+  const double* dpu = nullptr;  //!< dp in the tangent frame
+  const double* dpv = nullptr;
+  const double* dnu = nullptr;  //!< dn in the tangent frame
+  const double* dnv = nullptr;
+  const double* prior = nullptr;   //!< prior weight
+  const double* prior2 = nullptr;  //!< prior * 2 (exact)
+  const double* lscale = nullptr;  //!< residual scaling 1 / |dp|^2; null when it is 1
+  //! All bits set for samples subject to the leverage cutoff (not one-ring samples), else 0.
+  const std::uint64_t* cutmask = nullptr;
+};
+
+//! Normal equations of the weighted fit of the symmetric tensor (e, f, g): rows [u v 0], [0 u v]
+//! against (du, dv). The (0, 1) and (1, 2) entries are the same sum.
+struct NormalEquations {
+  double a00 = 0, a01 = 0, a11 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0;
+};
+
+//! Normal equations for the least-squares weights w x lscale, or w itself when `scale` is false
+//! (samples of zero weight skipped).
+NormalEquations accumulate(const SampleView& s, const double* w, bool scale);
+
+//! The IRLS step at scale sigma from residuals r: w = prior x 2 / (1 + (r / sigma)^2)^2 (0 for
+//! samples subject to the cutoff with r > cutoff x sigma when cutoff > 0), the normal equations
+//! of w x lscale into `eq`; returns the cost sum prior x r^2 / (sigma^2 + r^2).
+double weigh(const SampleView& s, const double* r, double sigma, double cutoff, double* w,
+             NormalEquations& eq);
+
+//! Weights only (as weigh).
+void weights(const SampleView& s, const double* r, double sigma, double cutoff, double* w);
+
+//! Residuals r = sqrt(|S dp - dn|^2 x lscale) of the tensor (e, f, g).
+void residuals(const SampleView& s, double e, double f, double g, double* r);
+
+//! Residuals as `residuals`; returns their cost at scale sigma.
+double residuals_cost(const SampleView& s, double e, double f, double g, double sigma, double* r);
+
+//! Which vector width the kernels use: the widest the processor has (automatic), or SSE2 only.
+//! The results are the same (this exists to check that); process-wide, for tests and benchmarks.
+enum class KernelIsa : int { automatic, baseline };
+void set_kernel_isa(KernelIsa isa);
+//! "avx2" or "sse2": the kernels in use.
+const char* kernel_isa_name();
+
+//! The median of x[0..n) exactly as nth_element on a copy computes it (the middle element, or
+//! for even n the mean of the two middle ones); 0 for n = 0. `tmp` receives the copy.
+double median_exact(const double* x, int n, std::vector<double>& tmp);
+
+//! The same value, found by selecting only among the values within a window around `hint` (a
+//! previous median): one branch-free pass counts the values below the window and gathers those in
+//! it; when the median falls in the window, nth_element runs on those few. Otherwise (or with a
+//! NaN among the values) it falls back to median_exact. `width` is the window's relative
+//! half-width, adapted in place: halved after a hit with a crowded window, doubled after a miss.
+double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp);
+
+}  // namespace curv::robust_detail

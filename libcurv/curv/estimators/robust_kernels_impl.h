@@ -1,0 +1,177 @@
+// Private to robust_kernels.cpp, which includes this file twice (no include guard): once in
+// namespace `base` with the SSE2 traits (x86-64's baseline), once in namespace `avx2` compiled for
+// AVX2. `Wide` names the vector traits of the inclusion; `Scalar` (one sample) serves the tails.
+//
+// Every kernel performs, per sample, the operations of the straightforward scalar loop on the same
+// operands (IEEE additions, multiplications, divisions and square roots round the same in every
+// lane as in a scalar register; no fused multiply-add is enabled), and adds each sum's terms in
+// sample order into one accumulator, so the results do not depend on the vector width.
+
+// The normal-equation terms of W samples with least-squares weights lw (zero terms where lw = 0:
+// such a sample is skipped, and adding +0 to a sum that started at +0 changes nothing), and the
+// cost terms ct, added sample after sample into the accumulators (T::add keeps that order).
+template <class T>
+inline void add_terms(const SampleView& s, int i, typename T::V lw, typename T::V ct,
+                      typename T::Acc& acc) {
+  using V = typename T::V;
+  const V u = T::load(s.dpu + i), v = T::load(s.dpv + i);
+  const V du = T::load(s.dnu + i), dv = T::load(s.dnv + i);
+  const typename T::M k = T::nonzero(lw);
+  const V wu = lw * u, wv = lw * v;
+  const V wuu = wu * u, wuv = wu * v, wvv = wv * v;
+  const V t[8] = {T::keep(k, wuu),     T::keep(k, wuv),
+                  T::keep(k, wuu + wvv), T::keep(k, wvv),
+                  T::keep(k, wu * du), T::keep(k, wv * du + wu * dv),
+                  T::keep(k, wv * dv), ct};
+  T::add(acc, t);
+}
+
+template <class T>
+inline void accumulate_block(const SampleView& s, int i, const double* w, bool scale,
+                             typename T::Acc& acc) {
+  typename T::V lw = T::load(w + i);
+  if (scale && s.lscale) lw = lw * T::load(s.lscale + i);
+  add_terms<T>(s, i, lw, T::set1(0.0), acc);
+}
+
+inline NormalEquations equations_of(const Sums& a) {
+  return {a.a00, a.a01, a.a11, a.a22, a.b0, a.b1, a.b2};
+}
+
+inline NormalEquations accumulate_impl(const SampleView& sv, const double* w, bool scale) {
+  const SampleView s = sv;
+  typename Wide::Acc wacc = Wide::zero();
+  int i = 0;
+  for (; i + Wide::W <= s.n; i += Wide::W) accumulate_block<Wide>(s, i, w, scale, wacc);
+  Scalar::Acc acc = Wide::sums(wacc);
+  for (; i < s.n; ++i) accumulate_block<Scalar>(s, i, w, scale, acc);
+  return equations_of(acc);
+}
+
+// Weights w = prior2 q^2 with q = sigma^2 / (sigma^2 + r^2) (0 beyond the cutoff), and when
+// `sums` is given, the cost and the normal equations of w x lscale.
+template <class T, bool with_sums>
+inline void weigh_block(const SampleView& s, int i, const double* r, typename T::V S2,
+                        typename T::V LIM, bool cut, double* w, typename T::Acc& acc) {
+  using V = typename T::V;
+  const V ri = T::load(r + i);
+  const V r2 = ri * ri;
+  const V d = S2 + r2;
+  const V q = S2 / d;
+  V wi = T::load(s.prior2 + i) * q * q;
+  if (cut) wi = T::drop(T::both(T::gt(ri, LIM), T::mask(s.cutmask + i)), wi);
+  T::store(w + i, wi);
+  if (with_sums) {
+    const V ct = T::load(s.prior + i) * (r2 / d);
+    V lw = wi;
+    if (s.lscale) lw = lw * T::load(s.lscale + i);
+    add_terms<T>(s, i, lw, ct, acc);
+  }
+}
+
+template <bool with_sums>
+inline double weigh_impl(const SampleView& sv, const double* r, double sigma, double cutoff,
+                         double* w, NormalEquations* eq) {
+  const SampleView s = sv;
+  const double s2 = sigma * sigma, lim = cutoff * sigma;
+  const bool cut = cutoff > 0.0;
+  int i = 0;
+  typename Wide::Acc wacc = Wide::zero();
+  {
+    const typename Wide::V S2 = Wide::set1(s2), LIM = Wide::set1(lim);
+    for (; i + Wide::W <= s.n; i += Wide::W) weigh_block<Wide, with_sums>(s, i, r, S2, LIM, cut, w, wacc);
+  }
+  Scalar::Acc acc = Wide::sums(wacc);
+  for (; i < s.n; ++i) weigh_block<Scalar, with_sums>(s, i, r, s2, lim, cut, w, acc);
+  if (eq) *eq = equations_of(acc);
+  return acc.c;
+}
+
+// Residuals r = sqrt(|S dp - dn|^2 lscale), and when `with_cost` their cost at scale sigma.
+template <class T, bool with_cost>
+inline void residual_block(const SampleView& s, int i, typename T::V E, typename T::V F,
+                           typename T::V G, typename T::V S2, double* r, double& c) {
+  using V = typename T::V;
+  const V u = T::load(s.dpu + i), v = T::load(s.dpv + i);
+  const V ru = E * u + F * v - T::load(s.dnu + i);
+  const V rv = F * u + G * v - T::load(s.dnv + i);
+  V x = ru * ru + rv * rv;
+  if (s.lscale) x = x * T::load(s.lscale + i);
+  const V ri = T::sqrt(x);
+  T::store(r + i, ri);
+  if (with_cost) {
+    const V r2 = ri * ri;
+    alignas(64) double t[T::W];
+    T::spill(T::load(s.prior + i) * (r2 / (S2 + r2)), t);
+    for (int j = 0; j < T::W; ++j) c += t[j];
+  }
+}
+
+template <bool with_cost>
+inline double residuals_impl(const SampleView& sv, double e, double f, double g, double sigma,
+                             double* r) {
+  const SampleView s = sv;
+  const double s2 = sigma * sigma;
+  double c = 0.0;
+  int i = 0;
+  {
+    const typename Wide::V E = Wide::set1(e), F = Wide::set1(f), G = Wide::set1(g),
+                           S2 = Wide::set1(s2);
+    for (; i + Wide::W <= s.n; i += Wide::W) residual_block<Wide, with_cost>(s, i, E, F, G, S2, r, c);
+  }
+  for (; i < s.n; ++i) residual_block<Scalar, with_cost>(s, i, e, f, g, s2, r, c);
+  return c;
+}
+
+// One branch-free pass over x[0..n): counts[j] = the number of values below t[j] (j < 5, t
+// increasing) and counts[5] = the number of values <= t[4]; returns whether a NaN occurs.
+inline bool count_impl(const double* x, int n, const double* t, int* counts) {
+  using C = typename Wide::Count;
+  C c0 = Wide::count_zero(), c1 = c0, c2 = c0, c3 = c0, c4 = c0, c5 = c0;
+  typename Wide::M un = Wide::no();
+  const typename Wide::V t0 = Wide::set1(t[0]), t1 = Wide::set1(t[1]), t2 = Wide::set1(t[2]),
+                         t3 = Wide::set1(t[3]), t4 = Wide::set1(t[4]);
+  int i = 0;
+  for (; i + Wide::W <= n; i += Wide::W) {
+    const typename Wide::V v = Wide::load(x + i);
+    c0 = Wide::count(c0, Wide::lt(v, t0));
+    c1 = Wide::count(c1, Wide::lt(v, t1));
+    c2 = Wide::count(c2, Wide::lt(v, t2));
+    c3 = Wide::count(c3, Wide::lt(v, t3));
+    c4 = Wide::count(c4, Wide::lt(v, t4));
+    c5 = Wide::count(c5, Wide::le(v, t4));
+    un = Wide::either(un, Wide::unordered(v));
+  }
+  counts[0] = Wide::total(c0);
+  counts[1] = Wide::total(c1);
+  counts[2] = Wide::total(c2);
+  counts[3] = Wide::total(c3);
+  counts[4] = Wide::total(c4);
+  counts[5] = Wide::total(c5);
+  bool nan = Wide::any(un);
+  for (; i < n; ++i) {
+    const double v = x[i];
+    for (int j = 0; j < 5; ++j) counts[j] += v < t[j];
+    counts[5] += v <= t[4];
+    nan |= v != v;
+  }
+  return nan;
+}
+
+// The values of x[0..n) in [lo, hi) into `out`, in order (few: it branches on them).
+inline int gather_impl(const double* x, int n, double lo, double hi, double* out) {
+  int m = 0, i = 0;
+  const typename Wide::V LO = Wide::set1(lo), HI = Wide::set1(hi);
+  for (; i + Wide::W <= n; i += Wide::W) {
+    const typename Wide::V v = Wide::load(x + i);
+    unsigned in = Wide::bits(Wide::both(Wide::ge(v, LO), Wide::lt(v, HI)));
+    while (in) {
+      const int j = __builtin_ctz(in);
+      out[m++] = x[i + j];
+      in &= in - 1;
+    }
+  }
+  for (; i < n; ++i)
+    if (x[i] >= lo && x[i] < hi) out[m++] = x[i];
+  return m;
+}

@@ -1,5 +1,6 @@
 #include "curv/estimators/robust.h"
 #include "curv/estimators/robust_kernels.h"
+#include "curv/estimators/robust_region.h"
 
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
@@ -93,6 +94,7 @@ struct Context {
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
   std::optional<PointIndex> index;             // clouds: radius queries
+  std::optional<robust_detail::EdgeLengths> lengths;  // meshes: for the bounded Dijkstra
   // Per point: mean distance to its 6 nearest other points (the scale of the operating region),
   // and for clouds those neighbours (-1 padded). Computed once instead of once per pass.
   std::vector<double> spacing;
@@ -103,6 +105,7 @@ struct Context {
     if (s.is_mesh()) {
       corners = corner_areas(s);
       face_normals = curv::face_normals(s);
+      lengths.emplace(s, *t, o.threads);
     }
     const int n = s.num_vertices();
     const bool cloud = !s.is_mesh();
@@ -139,7 +142,7 @@ void grow(std::vector<T>& v, int n) {
 // vertex to vertex, so a warm workspace allocates nothing. The sample arrays hold at least
 // samples() entries; only the first samples() are meaningful.
 struct Workspace {
-  std::optional<GeodesicBall> ball;
+  std::optional<robust_detail::RegionBall> ball;
   std::vector<Neighbor> region;
   std::vector<int> local_of;  // vertex -> local point index, -1 elsewhere (reset after use)
 
@@ -194,6 +197,7 @@ struct Workspace {
     s.dpv = dpv.data();
     s.dnu = dnu.data();
     s.dnv = dnv.data();
+    s.dnw = dnw.data();
     s.prior = prior.data();
     s.prior2 = prior2.data();
     s.lscale = scaled ? lscale.data() : nullptr;
@@ -247,7 +251,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   if (!(rho > 0.0) || !std::isfinite(rho)) return Gather::too_few;
 
   if (ctx.mesh())
-    ws.ball->gather(s, *ctx.topology, c, rho, ws.region);
+    ws.ball->gather(*ctx.topology, *ctx.lengths, c, rho, ws.region);
   else
     ctx.index->radius(pos[c], rho, ws.region);
 
@@ -554,19 +558,10 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   const int n = ws.samples(), m = ws.points();
   // Equation (4): the normal difference (u, v, w components) as a linear function of dp, three
   // rows sharing one 2x2 least-squares matrix.
-  double a00 = 0, a01 = 0, a11 = 0;
-  Eigen::Vector2d bu(0, 0), bv(0, 0), bw(0, 0);
-  for (int i = 0; i < n; ++i) {
-    const double wi = ws.w[i] * ws.lscale[i];
-    if (wi == 0.0) continue;
-    const Eigen::Vector2d d(ws.dpu[i], ws.dpv[i]);
-    a00 += wi * d.x() * d.x();
-    a01 += wi * d.x() * d.y();
-    a11 += wi * d.y() * d.y();
-    bu += wi * ws.dnu[i] * d;
-    bv += wi * ws.dnv[i] * d;
-    bw += wi * ws.dnw[i] * d;
-  }
+  double sums[9];
+  robust_detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(), sums);
+  const double a00 = sums[0], a01 = sums[1], a11 = sums[2];
+  const Eigen::Vector2d bu(sums[3], sums[4]), bv(sums[5], sums[6]), bw(sums[7], sums[8]);
   const double tr = a00 + a11;
   if (!(tr > 0.0) || !std::isfinite(tr)) return nc;
   Eigen::Matrix2d A;
@@ -581,12 +576,27 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   wsum.assign(static_cast<size_t>(m), 0.0);
   wcount.assign(static_cast<size_t>(m), 0.0);
   const bool robust_only = o.normal_weight == RobustNormalWeight::point_robust;
-  for (int i = 0; i < n; ++i) {
-    const double wi = robust_only ? ws.w[i] / ws.prior[i] : ws.w[i];
-    wsum[ws.sa[i]] += wi;
-    wsum[ws.sb[i]] += wi;
-    wcount[ws.sa[i]] += 1.0;
-    wcount[ws.sb[i]] += 1.0;
+  const double* wt = ws.w.data();
+  if (robust_only) {
+    grow(ws.r_new, n);
+    robust_detail::divide(ws.w.data(), ws.prior.data(), n, ws.r_new.data());
+    wt = ws.r_new.data();
+  }
+  // Each point's sum in sample order. The samples come in runs of equal a (< b): the run's own
+  // sum stays in a register (no other sample of the run touches it).
+  for (int i = 0; i < n;) {
+    const int a = ws.sa[i];
+    double acc = wsum[a];
+    int count = 0;
+    for (; i < n && ws.sa[i] == a; ++i) {
+      const int b = ws.sb[i];
+      acc += wt[i];
+      wsum[b] += wt[i];
+      wcount[b] += 1.0;
+      ++count;
+    }
+    wsum[a] = acc;
+    wcount[a] += count;
   }
   // Predictions y_p = n_p + dn_pc in the (u, v, w) frame, and their weights (kept in wsum).
   auto& py = ws.tmp;  // 3 per point
@@ -701,9 +711,10 @@ VertexStatus status_of(Gather g) {
   return VertexStatus::ok;
 }
 
-// Gathers and fits vertex c. `new_normal` (optional) receives the section 3 normal.
+// Gathers and fits vertex c. `new_normal` (optional) receives the section 3 normal. The
+// principal curvatures are made only when `curvature` (a refinement pass needs only the normal).
 VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
-                     Vec3* new_normal, IrlsTrace* trace) {
+                     Vec3* new_normal, IrlsTrace* trace, bool curvature = true) {
   VertexFit out;
   const Vec3& nc = normals[c];
   out.vc.normal = nc;
@@ -743,16 +754,18 @@ VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector
     return out;
   }
   out.S = fit.S;
-  set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
+  if (curvature) set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
   out.vc.status = fit.status;
-  double wsum = 0.0;
-  int wn = 0;
-  for (int i = 0; i < ws.samples(); ++i)
-    if (ws.sa[i] == 0) {
-      wsum += ws.w[i] / ws.prior[i];
-      ++wn;
-    }
-  out.mean_weight = wn > 0 ? wsum / wn : 0.0;
+  if (ctx.options.diagnostics) {
+    double wsum = 0.0;
+    int wn = 0;
+    for (int i = 0; i < ws.samples(); ++i)
+      if (ws.sa[i] == 0) {
+        wsum += ws.w[i] / ws.prior[i];
+        ++wn;
+      }
+    out.mean_weight = wn > 0 ? wsum / wn : 0.0;
+  }
   if (new_normal) *new_normal = reestimate_normal(ctx.options, ws, normals, u, v, nc);
   return out;
 }
@@ -797,17 +810,38 @@ ProgressFn sub_progress(const ProgressFn& p, double lo, double hi) {
   return [p, lo, hi](double x) { p(lo + (hi - lo) * x); };
 }
 
-// One pass over all vertices; new normals when `next` is given, and per-vertex fits.
+// What a pass keeps of each vertex's fit: the re-estimated normals (refinement passes), or the
+// curvature with the diagnostics and, for the derivative pass, each tensor and scale (final pass).
+struct PassOutput {
+  std::vector<Vec3>* next = nullptr;
+  CurvatureField* field = nullptr;
+  std::vector<Tensor2>* tensors = nullptr;
+  std::vector<double>* sigmas = nullptr;
+};
+
+// One pass over all vertices.
 void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
-              std::vector<VertexFit>& fits, std::vector<Vec3>* next, const ProgressFn& progress) {
+              const PassOutput& out, const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
-  fits.assign(static_cast<size_t>(n), VertexFit{});
-  if (next) next->assign(normals.begin(), normals.end());
+  if (out.next) out.next->resize(static_cast<size_t>(n));
+  const bool diagnostics = out.field && ctx.options.diagnostics;
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     for (int c = begin; c < end; ++c) {
-      Vec3* nn = next ? &(*next)[c] : nullptr;
-      fits[c] = fit_vertex(ctx, *ws, c, normals, nn, nullptr);
+      Vec3* nn = out.next ? &(*out.next)[c] : nullptr;
+      const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, out.field != nullptr);
+      if (out.field) out.field->vertices[c] = f.vc;
+      if (diagnostics) {
+        auto& d = out.field->diagnostics;
+        d.iterations[c] = f.iterations;
+        d.sigma[c] = f.sigma;
+        d.mean_weight[c] = f.mean_weight;
+        d.samples[c] = f.samples;
+      }
+      if (out.tensors) {
+        (*out.tensors)[c] = f.S;
+        (*out.sigmas)[c] = f.sigma;
+      }
     }
     pool.release(std::move(ws));
   }, progress);
@@ -815,19 +849,20 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
 
 // Derivative tensors of every estimated vertex (second pass, needs every final tensor).
 void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
-                     std::vector<VertexFit>& fits, const ProgressFn& progress) {
+                     CurvatureField& field, const std::vector<Tensor2>& tensors,
+                     const std::vector<double>& sigmas, const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
+  auto& vertices = field.vertices;
   std::vector<Vec3> fu(static_cast<size_t>(n), Vec3::Zero()), fv(static_cast<size_t>(n), Vec3::Zero());
   for (int i = 0; i < n; ++i)
-    if (status_has_estimate(fits[i].vc.status)) tangent_frame(normals[i], fu[i], fv[i]);
-  std::vector<std::array<double, 4>> dc(static_cast<size_t>(n), {0, 0, 0, 0});
+    if (status_has_estimate(vertices[i].status)) tangent_frame(normals[i], fu[i], fv[i]);
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     auto& local = ws->local_tensor;
     auto& valid = ws->local_valid;
     for (int c = begin; c < end; ++c) {
-      const VertexFit& fc = fits[c];
-      if (!status_has_estimate(fc.vc.status)) continue;
+      if (!status_has_estimate(vertices[c].status)) continue;
+      const Tensor2& Sc = tensors[c];
       const Vec3 &u = fu[c], &v = fv[c];
       if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
       // The final weights, recomputed exactly as the first pass left them.
@@ -835,16 +870,16 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
         const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
         grow(ws->r, sv.n);
         grow(ws->w, sv.n);
-        robust_detail::residuals(sv, fc.S.e, fc.S.f, fc.S.g, ws->r.data());
-        robust_detail::weights(sv, ws->r.data(), fc.sigma, ctx.options.leverage_cutoff, ws->w.data());
+        robust_detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
+        robust_detail::weights(sv, ws->r.data(), sigmas[c], ctx.options.leverage_cutoff, ws->w.data());
       }
       const int m = ws->points();
       local.resize(static_cast<size_t>(m));
       valid.assign(static_cast<size_t>(m), 0);
       for (int p = 0; p < m; ++p) {
         const int q = ws->pid[p];
-        if (!status_has_estimate(fits[q].vc.status)) continue;
-        local[p] = q == c ? fc.S : project_tensor(fits[q].S, fu[q], fv[q], u, v);
+        if (!status_has_estimate(vertices[q].status)) continue;
+        local[p] = q == c ? Sc : project_tensor(tensors[q], fu[q], fv[q], u, v);
         valid[p] = 1;
       }
       Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
@@ -881,11 +916,11 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       const Eigen::Vector4d x = ldlt.solve(b);
       if (!x.allFinite()) continue;
       const Tensor3 C{x(0), x(1), x(2), x(3)};
-      dc[c] = rotate_tensor(C, fc.vc.d1.dot(u), fc.vc.d1.dot(v));
+      // Only this vertex's dcurv is written; other threads read statuses and tensors.
+      vertices[c].dcurv = rotate_tensor(C, vertices[c].d1.dot(u), vertices[c].d1.dot(v));
     }
     pool.release(std::move(ws));
   }, progress);
-  for (int i = 0; i < n; ++i) fits[i].vc.dcurv = dc[i];
 }
 
 }  // namespace
@@ -897,36 +932,42 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   WorkspacePool pool(ctx);
   const int passes = options.refine_normals + 1 + (options.derivatives ? 1 : 0);
   const double step = 1.0 / passes;
+  const int n = surface.num_vertices();
 
   std::vector<Vec3> current = unit_normals(normals), next;
-  std::vector<VertexFit> fits;
   for (int pass = 0; pass < options.refine_normals; ++pass) {
-    run_pass(ctx, pool, current, fits, &next, sub_progress(options.progress, pass * step, (pass + 1) * step));
+    PassOutput out;
+    out.next = &next;
+    run_pass(ctx, pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
     std::swap(current, next);
   }
-  const int r = options.refine_normals;
-  run_pass(ctx, pool, current, fits, nullptr, sub_progress(options.progress, r * step, (r + 1) * step));
-  if (options.derivatives)
-    derivative_pass(ctx, pool, current, fits, sub_progress(options.progress, (r + 1) * step, 1.0));
+  std::vector<Vec3>().swap(next);
 
   CurvatureField field;
   field.has_derivatives = options.derivatives;
-  const int n = surface.num_vertices();
   field.vertices.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) field.vertices[i] = fits[i].vc;
   if (options.diagnostics) {
     auto& d = field.diagnostics;
     d.iterations.resize(static_cast<size_t>(n));
     d.sigma.resize(static_cast<size_t>(n));
     d.mean_weight.resize(static_cast<size_t>(n));
     d.samples.resize(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      d.iterations[i] = fits[i].iterations;
-      d.sigma[i] = fits[i].sigma;
-      d.mean_weight[i] = fits[i].mean_weight;
-      d.samples[i] = fits[i].samples;
-    }
   }
+  std::vector<Tensor2> tensors;
+  std::vector<double> sigmas;
+  PassOutput out;
+  out.field = &field;
+  if (options.derivatives) {
+    tensors.resize(static_cast<size_t>(n));
+    sigmas.resize(static_cast<size_t>(n));
+    out.tensors = &tensors;
+    out.sigmas = &sigmas;
+  }
+  const int r = options.refine_normals;
+  run_pass(ctx, pool, current, out, sub_progress(options.progress, r * step, (r + 1) * step));
+  if (options.derivatives)
+    derivative_pass(ctx, pool, current, field, tensors, sigmas,
+                    sub_progress(options.progress, (r + 1) * step, 1.0));
   return field;
 }
 
@@ -937,9 +978,10 @@ std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* top
   WorkspacePool pool(ctx);
   const int passes = std::max(1, options.refine_normals);
   std::vector<Vec3> current = unit_normals(normals), next;
-  std::vector<VertexFit> fits;
   for (int pass = 0; pass < passes; ++pass) {
-    run_pass(ctx, pool, current, fits, &next,
+    PassOutput out;
+    out.next = &next;
+    run_pass(ctx, pool, current, out,
              sub_progress(options.progress, static_cast<double>(pass) / passes,
                           static_cast<double>(pass + 1) / passes));
     std::swap(current, next);

@@ -68,6 +68,8 @@ struct Scalar {
   static M either(M a, M b) { return a || b; }
   static bool any(M m) { return m; }
   static unsigned bits(M m) { return m ? 1u : 0u; }
+  static V max(V a, V b) { return std::max(a, b); }
+  static V pick(M m, V a, V b) { return m ? a : b; }
 };
 
 #if defined(__SSE2__)
@@ -120,10 +122,15 @@ struct Vec2 {
   static M either(M a, M b) { return _mm_or_pd(a, b); }
   static bool any(M m) { return _mm_movemask_pd(m) != 0; }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm_movemask_pd(m)); }
+  static V max(V a, V b) { return _mm_max_pd(a, b); }
+  static V pick(M m, V a, V b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
 };
 #endif
 
 }  // namespace
+
+// Bins of the median's window (median_near).
+constexpr int kBins = 8;
 
 namespace base {
 #if defined(__SSE2__)
@@ -197,6 +204,8 @@ struct Vec4 {
   static M either(M a, M b) { return _mm256_or_pd(a, b); }
   static bool any(M m) { return _mm256_movemask_pd(m) != 0; }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+  static V max(V a, V b) { return _mm256_max_pd(a, b); }
+  static V pick(M m, V a, V b) { return _mm256_blendv_pd(b, a, m); }
 };
 using Wide = Vec4;
 #include "curv/estimators/robust_kernels_impl.h"
@@ -259,6 +268,14 @@ double residuals_cost(const SampleView& s, double e, double f, double g, double 
   return CURV_DISPATCH(residuals_impl<true>(s, e, f, g, sigma, r));
 }
 
+void model_sums(const SampleView& s, const double* w, double out[9]) {
+  CURV_DISPATCH(model_sums_impl(s, w, out));
+}
+
+void divide(const double* a, const double* b, int n, double* out) {
+  CURV_DISPATCH(divide_impl(a, b, n, out));
+}
+
 double median_exact(const double* x, int n, std::vector<double>& tmp) {
   tmp.assign(x, x + n);
   if (n == 0) return 0.0;
@@ -269,29 +286,32 @@ double median_exact(const double* x, int n, std::vector<double>& tmp) {
 }
 
 double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp) {
-  // The window [lo, hi] around the hint is cut into four bins; one counting pass finds the bin
+  // The window [lo, hi] around the hint is cut into kBins bins; one counting pass finds the bin
   // holding the middle value, a second gathers that bin's few values, which are then sorted.
   constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
-  constexpr int kCrowded = 48, kAttempts = 6, kSmall = 32;
+  constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32;
   if (n < kSmall || !(hint > 0.0) || !std::isfinite(hint)) return median_exact(x, n, tmp);
   const int k = n / 2;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
-    double t[5] = {lo, 0.0, 0.0, 0.0, hi};
-    for (int j = 1; j < 4; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + 0.25 * j * (hi - lo)));
-    int c[6];
+    double t[kBins + 1];
+    t[0] = lo;
+    t[kBins] = hi;
+    for (int j = 1; j < kBins; ++j)
+      t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
+    int c[kBins + 2];
     if (CURV_DISPATCH(count_impl(x, n, t, c))) break;  // a NaN: as nth_element would
-    if (c[0] > k || c[5] <= k) {                         // the middle lies outside the window
+    if (c[0] > k || c[kBins + 1] <= k) {                         // the middle lies outside the window
       width = std::min(kMaxWidth, 2.0 * width);
       continue;
     }
-    if (c[5] - c[0] > kCrowded) width = std::max(kMinWidth, 0.5 * width);
-    int j = 4;
-    while (c[j] > k) --j;  // c[j] <= k < c[j + 1] (c[5] for j = 4)
+    if (c[kBins + 1] - c[0] > kCrowded) width = std::max(kMinWidth, 0.5 * width);
+    int j = kBins;
+    while (c[j] > k) --j;  // c[j] <= k < c[j + 1]
     const int kk = k - c[j];
     double vk, prev = -std::numeric_limits<double>::infinity();
     double below_limit = t[j];
-    if (j == 4) {  // every value in the bin equals hi
+    if (j == kBins) {  // every value in the bin equals hi
       vk = hi;
       if (kk > 0) prev = hi;
     } else {
@@ -309,9 +329,7 @@ double median_near(const double* x, int n, double hint, double& width, std::vect
       if (kk > 0) prev = buf[kk - 1];
     }
     if (n % 2 == 1) return vk;
-    if (kk == 0)  // the largest value below the bin
-      for (int i = 0; i < n; ++i)
-        if (x[i] < below_limit && x[i] > prev) prev = x[i];
+    if (kk == 0) prev = CURV_DISPATCH(max_below_impl(x, n, below_limit));  // below the bin
     return 0.5 * (vk + prev);
   }
   return median_exact(x, n, tmp);

@@ -20,6 +20,7 @@ struct SampleView {
   const double* dpv = nullptr;
   const double* dnu = nullptr;  //!< dn in the tangent frame
   const double* dnv = nullptr;
+  const double* dnw = nullptr;  //!< dn along the centre's normal
   const double* prior = nullptr;   //!< prior weight
   const double* prior2 = nullptr;  //!< prior * 2 (exact)
   const double* lscale = nullptr;  //!< residual scaling 1 / |dp|^2; null when it is 1
@@ -51,6 +52,14 @@ void residuals(const SampleView& s, double e, double f, double g, double* r);
 
 //! Residuals as `residuals`; returns their cost at scale sigma.
 double residuals_cost(const SampleView& s, double e, double f, double g, double sigma, double* r);
+
+//! Sums of the section 3 fit of equation (4) with least-squares weights w x lscale (samples of
+//! zero weight skipped): out = (sum w du du, sum w du dv, sum w dv dv, then for each normal
+//! component n in (u, v, w) the pair (sum w dn du, sum w dn dv)), where (du, dv) is dp.
+void model_sums(const SampleView& s, const double* w, double out[9]);
+
+//! out[i] = a[i] / b[i] for i < n.
+void divide(const double* a, const double* b, int n, double* out);
 
 //! Which vector width the kernels use: the widest the processor has (automatic), or SSE2 only.
 //! The results are the same (this exists to check that); process-wide, for tests and benchmarks.

@@ -123,36 +123,27 @@ inline double residuals_impl(const SampleView& sv, double e, double f, double g,
   return c;
 }
 
-// One branch-free pass over x[0..n): counts[j] = the number of values below t[j] (j < 5, t
-// increasing) and counts[5] = the number of values <= t[4]; returns whether a NaN occurs.
+// One branch-free pass over x[0..n): counts[j] = the number of values below t[j] (j <= kBins, t
+// increasing) and counts[kBins + 1] = the number of values <= t[kBins]; returns whether a NaN
+// occurs.
 inline bool count_impl(const double* x, int n, const double* t, int* counts) {
   using C = typename Wide::Count;
-  C c0 = Wide::count_zero(), c1 = c0, c2 = c0, c3 = c0, c4 = c0, c5 = c0;
+  C c[kBins + 2];
+  for (auto& q : c) q = Wide::count_zero();
   typename Wide::M un = Wide::no();
-  const typename Wide::V t0 = Wide::set1(t[0]), t1 = Wide::set1(t[1]), t2 = Wide::set1(t[2]),
-                         t3 = Wide::set1(t[3]), t4 = Wide::set1(t[4]);
   int i = 0;
   for (; i + Wide::W <= n; i += Wide::W) {
     const typename Wide::V v = Wide::load(x + i);
-    c0 = Wide::count(c0, Wide::lt(v, t0));
-    c1 = Wide::count(c1, Wide::lt(v, t1));
-    c2 = Wide::count(c2, Wide::lt(v, t2));
-    c3 = Wide::count(c3, Wide::lt(v, t3));
-    c4 = Wide::count(c4, Wide::lt(v, t4));
-    c5 = Wide::count(c5, Wide::le(v, t4));
+    for (int j = 0; j <= kBins; ++j) c[j] = Wide::count(c[j], Wide::lt(v, Wide::set1(t[j])));
+    c[kBins + 1] = Wide::count(c[kBins + 1], Wide::le(v, Wide::set1(t[kBins])));
     un = Wide::either(un, Wide::unordered(v));
   }
-  counts[0] = Wide::total(c0);
-  counts[1] = Wide::total(c1);
-  counts[2] = Wide::total(c2);
-  counts[3] = Wide::total(c3);
-  counts[4] = Wide::total(c4);
-  counts[5] = Wide::total(c5);
+  for (int j = 0; j < kBins + 2; ++j) counts[j] = Wide::total(c[j]);
   bool nan = Wide::any(un);
   for (; i < n; ++i) {
     const double v = x[i];
-    for (int j = 0; j < 5; ++j) counts[j] += v < t[j];
-    counts[5] += v <= t[4];
+    for (int j = 0; j <= kBins; ++j) counts[j] += v < t[j];
+    counts[kBins + 1] += v <= t[kBins];
     nan |= v != v;
   }
   return nan;
@@ -173,5 +164,62 @@ inline int gather_impl(const double* x, int n, double lo, double hi, double* out
   }
   for (; i < n; ++i)
     if (x[i] >= lo && x[i] < hi) out[m++] = x[i];
+  return m;
+}
+
+// The section 3 model sums (robust_kernels.h, model_sums): the terms in the order the scalar loop
+// forms them, (w dx) dx, (w dx) dy, (w dy) dy, (w dn) dx, (w dn) dy; the ninth sum rides alone.
+template <class T>
+inline void model_block(const SampleView& s, int i, const double* w, typename T::Acc& acc,
+                        double& last) {
+  using V = typename T::V;
+  V lw = T::load(w + i);
+  if (s.lscale) lw = lw * T::load(s.lscale + i);
+  const typename T::M k = T::nonzero(lw);
+  const V x = T::load(s.dpu + i), y = T::load(s.dpv + i);
+  const V wx = lw * x, wy = lw * y;
+  const V cu = lw * T::load(s.dnu + i), cv = lw * T::load(s.dnv + i), cw = lw * T::load(s.dnw + i);
+  const V t[8] = {T::keep(k, wx * x), T::keep(k, wx * y), T::keep(k, wy * y), T::keep(k, cu * x),
+                  T::keep(k, cu * y), T::keep(k, cv * x), T::keep(k, cv * y), T::keep(k, cw * x)};
+  T::add(acc, t);
+  alignas(64) double l[T::W];
+  T::spill(T::keep(k, cw * y), l);
+  for (int j = 0; j < T::W; ++j) last += l[j];
+}
+
+inline void model_sums_impl(const SampleView& sv, const double* w, double* out) {
+  const SampleView s = sv;
+  typename Wide::Acc wacc = Wide::zero();
+  double last = 0.0;
+  int i = 0;
+  for (; i + Wide::W <= s.n; i += Wide::W) model_block<Wide>(s, i, w, wacc, last);
+  Scalar::Acc acc = Wide::sums(wacc);
+  for (; i < s.n; ++i) model_block<Scalar>(s, i, w, acc, last);
+  const double r[9] = {acc.a00, acc.a01, acc.a11, acc.a22, acc.b0, acc.b1, acc.b2, acc.c, last};
+  for (int j = 0; j < 9; ++j) out[j] = r[j];
+}
+
+inline void divide_impl(const double* a, const double* b, int n, double* out) {
+  int i = 0;
+  for (; i + Wide::W <= n; i += Wide::W) Wide::store(out + i, Wide::load(a + i) / Wide::load(b + i));
+  for (; i < n; ++i) out[i] = a[i] / b[i];
+}
+
+// The largest value of x[0..n) below `limit` (-inf when none); x holds no NaN.
+inline double max_below_impl(const double* x, int n, double limit) {
+  const double none = -std::numeric_limits<double>::infinity();
+  typename Wide::V best = Wide::set1(none);
+  const typename Wide::V L = Wide::set1(limit), NONE = Wide::set1(none);
+  int i = 0;
+  for (; i + Wide::W <= n; i += Wide::W) {
+    const typename Wide::V v = Wide::load(x + i);
+    best = Wide::max(best, Wide::pick(Wide::lt(v, L), v, NONE));
+  }
+  alignas(64) double b[Wide::W];
+  Wide::spill(best, b);
+  double m = none;
+  for (int j = 0; j < Wide::W; ++j) m = std::max(m, b[j]);
+  for (; i < n; ++i)
+    if (x[i] < limit) m = std::max(m, x[i]);
   return m;
 }

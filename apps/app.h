@@ -23,6 +23,8 @@ Runner register_eval(CLI::App& sub, Globals& g);
 Runner register_compare(CLI::App& sub, Globals& g);
 Runner register_trace(CLI::App& sub, Globals& g);
 Runner register_methods(CLI::App& sub, Globals& g);
+Runner register_segment(CLI::App& sub, Globals& g);
+Runner register_segeval(CLI::App& sub, Globals& g);
 Runner register_render(CLI::App& sub, Globals& g);
 
 //! Prints to stderr unless quiet.

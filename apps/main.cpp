@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   add("trace", "Follow the robust IRLS at one vertex (cost per iteration, final weights)",
       register_trace);
   add("methods", "List the curvature estimators", register_methods);
+  add("segment", "Segment a mesh by curvature clustering; write .seg labels, coloured PLY, JSON",
+      register_segment);
+  add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
+      register_segeval);
   add("render", "Line drawing (contours, suggestive contours, ridges) of a mesh to PNG/SVG",
       register_render);
 

@@ -1,0 +1,195 @@
+// curv segment: curvature-clustering segmentation of a mesh (Lavoue, Dupont & Baskurt 2005 style),
+// written as a Princeton Segmentation Benchmark .seg file, optionally a coloured PLY and a JSON summary.
+#include "app.h"
+
+#include "curv/core/error.h"
+#include "curv/estimators/estimate.h"
+#include "curv/io/atomic_file.h"
+#include "curv/io/read.h"
+#include "curv/io/write.h"
+#include "curv/segment/seg_file.h"
+#include "curv/segment/segment.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace curv::app {
+
+namespace {
+struct SegmentArgs {
+  std::string input, output, ply, json, curvature_csv, method;
+  segment::SegmentOptions opt;
+  double merge_threshold = segment::SegmentOptions{}.merge_threshold;
+  bool no_rectify = false, ascii = false;
+  int threads = 0;
+};
+
+//! `robust` when the suite has it, else `rusinkiewicz`.
+std::string default_method() {
+  for (const auto& m : available_methods())
+    if (m.name == "robust") return "robust";
+  return "rusinkiewicz";
+}
+
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+int run_segment(SegmentArgs& a, const Globals& g) {
+  if (a.output.empty() && a.ply.empty() && a.json.empty())
+    throw UsageError("nothing to write: give -o LABELS.seg, --ply and/or --json");
+  const auto t0 = std::chrono::steady_clock::now();
+  ReadOptions ro;
+  ro.require_mesh = true;
+  ReadReport report;
+  const Surface surface = read_surface(a.input, ro, &report);
+  if (!surface.is_mesh()) throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
+  const double t_read = seconds_since(t0);
+  {
+    std::ostringstream s;
+    s << a.input << ": " << surface.num_vertices() << " vertices, " << surface.num_faces() << " triangles";
+    if (surface.input_face_count != surface.num_faces()) s << " from " << surface.input_face_count << " polygons";
+    s << " (read in " << t_read << " s)";
+    info(g, s.str());
+  }
+
+  const auto t1 = std::chrono::steady_clock::now();
+  CurvatureField field;
+  std::string method = a.method;
+  if (!a.curvature_csv.empty()) {
+    if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
+    field = read_curvature_csv(a.curvature_csv);
+    if (field.size() != surface.num_vertices())
+      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
+                       std::to_string(surface.num_vertices()) + " vertices");
+    method = "file:" + a.curvature_csv;
+  } else {
+    if (method.empty()) method = default_method();
+    EstimateOptions eo;
+    eo.method = method;
+    eo.threads = a.threads;
+    Progress progress(g, "curvature " + method);
+    eo.progress = progress.fn();
+    field = estimate_curvature(surface, eo);
+  }
+  const double t_curv = seconds_since(t1);
+  info(g, "curvature (" + method + "): " + std::to_string(t_curv) + " s");
+
+  segment::SegmentOptions opt = a.opt;
+  opt.merge_threshold = a.merge_threshold;
+  opt.rectify = !a.no_rectify;
+  opt.threads = a.threads;
+  segment::Segmentation seg;
+  {
+    Progress progress(g, "segment");
+    opt.progress = progress.fn();
+    seg = segment::segment_mesh(surface, field, opt);
+  }
+  {
+    std::ostringstream s;
+    s << "segment: " << seg.num_regions() << " regions (" << seg.initial_regions << " before merging, "
+      << seg.cluster_centers.size() << " clusters) in " << seg.timings.total << " s";
+    if (opt.regions > 0 && seg.num_regions() != opt.regions)
+      s << "; note: " << opt.regions << " regions were asked for (the mesh's connected pieces allow no fewer)";
+    info(g, s.str());
+  }
+
+  const auto t2 = std::chrono::steady_clock::now();
+  if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
+  if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
+  const double t_write = seconds_since(t2);
+  if (!a.json.empty()) {
+    nlohmann::json j;
+    j["input"] = a.input;
+    j["vertices"] = surface.num_vertices();
+    j["triangles"] = surface.num_faces();
+    j["input_faces"] = surface.input_face_count;
+    j["curvature"] = method;
+    j["options"] = {{"clusters", opt.clusters},
+                    {"regions", opt.regions},
+                    {"merge_threshold", opt.merge_threshold},
+                    {"sharp_angle", opt.sharp_angle},
+                    {"curvature_scale", opt.curvature_scale},
+                    {"rectify", opt.rectify},
+                    {"seed", opt.seed}};
+    j["length_scale"] = seg.length_scale;
+    j["num_regions"] = seg.num_regions();
+    j["initial_regions"] = seg.initial_regions;
+    j["sharp_exclusion_rings"] = seg.sharp_exclusion_rings;
+    j["merges"] = seg.merges;
+    j["sharp_merges"] = seg.sharp_merges;
+    j["relaxed_faces"] = seg.relaxed_faces;
+    j["rectified_faces"] = seg.rectified_faces;
+    int sharp = 0;
+    for (unsigned char s : seg.sharp_edge) sharp += s;
+    j["sharp_edges"] = sharp;
+    nlohmann::json centers = nlohmann::json::array();
+    for (const auto& c : seg.cluster_centers) centers.push_back({c.x(), c.y()});
+    j["cluster_centers"] = centers;
+    nlohmann::json regions = nlohmann::json::array();
+    for (int l = 0; l < seg.num_regions(); ++l) {
+      const auto& r = seg.regions[l];
+      regions.push_back({{"label", l},
+                         {"faces", r.input_faces},
+                         {"triangles", r.triangles},
+                         {"area", r.area},
+                         {"mean_k1", finite_or_null(r.mean_k1)},
+                         {"mean_k2", finite_or_null(r.mean_k2)},
+                         {"cluster", r.cluster}});
+    }
+    j["regions"] = regions;
+    const auto& t = seg.timings;
+    j["timings"] = {{"read", t_read},
+                    {"curvature", t_curv},
+                    {"sharp_edges", t.sharp_edges},
+                    {"clustering", t.clustering},
+                    {"regions", t.regions},
+                    {"merging", t.merging},
+                    {"relaxation", t.relaxation},
+                    {"rectification", t.rectification},
+                    {"segmentation", t.total},
+                    {"write", t_write}};
+    write_file_atomically(a.json, j.dump(2) + "\n");
+  }
+  return kOk;
+}
+}  // namespace
+
+Runner register_segment(CLI::App& sub, Globals& g) {
+  auto a = std::make_shared<SegmentArgs>();
+  sub.footer(
+      "Pipeline: sharp edges -> K-means of per-vertex (tanh(k1 L/s), tanh(k2 L/s)), L = sqrt(area) ->\n"
+      "triangle labels and connected regions -> greedy merging (to R regions, or while the cost is\n"
+      "below the threshold) -> border relaxation -> rectification along principal directions.\n"
+      "LABELS.seg: one label per input face (Princeton Segmentation Benchmark format), 0..n-1.\n"
+      "Same input, options and seed give byte-identical outputs for any thread count.");
+  sub.add_option("input", a->input, "Mesh (OFF, OBJ, PLY, STL)")->required();
+  sub.add_option("-o,--output", a->output, "Output labels, one per input face (.seg)");
+  sub.add_option("-m,--method", a->method,
+                 "Curvature estimator (default: robust when available, else rusinkiewicz)");
+  sub.add_option("--curvature", a->curvature_csv, "Use this curvature CSV (from `curv estimate --csv`) instead of estimating");
+  sub.add_option("-k,--clusters", a->opt.clusters, "K-means clusters K")->capture_default_str()->check(CLI::PositiveNumber);
+  auto* regions = sub.add_option("-r,--regions", a->opt.regions, "Merge down to R regions (default: by threshold)")
+                      ->check(CLI::PositiveNumber);
+  auto* thr = sub.add_option("-t,--merge-threshold", a->merge_threshold, "Merge while the cheapest pair costs less")
+                  ->capture_default_str()
+                  ->check(CLI::NonNegativeNumber);
+  regions->excludes(thr);
+  sub.add_option("--sharp-angle", a->opt.sharp_angle, "Dihedral angle (degrees) above which an edge is sharp")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 180.0));
+  sub.add_option("--curvature-scale", a->opt.curvature_scale, "s of the descriptor tanh(k L / s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--no-rectify", a->no_rectify, "Skip boundary rectification");
+  sub.add_option("--seed", a->opt.seed, "Seed of the k-means++ draws")->capture_default_str();
+  sub.add_option("--ply", a->ply, "Also write a PLY with one colour per region (face colours)");
+  sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
+  sub.add_option("--json", a->json, "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
+  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  return [a, &g] { return run_segment(*a, g); };
+}
+
+}  // namespace curv::app

@@ -414,7 +414,10 @@ void write_report(const ReportInput& in, const ReportOptions& o, const Globals& 
         "(so that it is reproducible byte for byte); `curv compare` prints them.");
     HtmlTable t;
     t.header = {"method", "estimated", "no estimate", "mean k1", "mean k2", "differs %"};
-    if (has_truth) t.header.insert(t.header.end(), {"RMS k1", "RMS k2", "RMS H", "gross %", "failed", "normal error (deg)"});
+    // push_back, not insert(end, {...}): g++ 12 reports a false -Wuse-after-free on the latter.
+    if (has_truth)
+      for (const char* h : {"RMS k1", "RMS k2", "RMS H", "gross %", "failed", "normal error (deg)"})
+        t.header.emplace_back(h);
     for (size_t i = 0; i < c.methods.size(); ++i) {
       const auto& m = c.methods[i];
       std::vector<std::string> row{m.method, std::to_string(m.estimated),
@@ -422,8 +425,9 @@ void write_report(const ReportInput& in, const ReportOptions& o, const Globals& 
                                    fmt(m.k2.mean), percent(m.differs_fraction)};
       if (has_truth) {
         const AccuracyStats& a = in.accuracy[i];
-        row.insert(row.end(), {fmt(a.rms_k1), fmt(a.rms_k2), fmt(a.rms_mean), percent(a.gross_fraction),
-                               std::to_string(a.failed), fmt(a.normal_error_mean_deg, "%.3f")});
+        for (std::string cell : {fmt(a.rms_k1), fmt(a.rms_k2), fmt(a.rms_mean), percent(a.gross_fraction),
+                                 std::to_string(a.failed), fmt(a.normal_error_mean_deg, "%.3f")})
+          row.push_back(std::move(cell));
       }
       t.rows.push_back(row);
     }

@@ -7,8 +7,14 @@
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
 #include "curv/io/write.h"
+#include "curv/segment/palette.h"
 #include "curv/segment/seg_file.h"
 #include "curv/segment/segment.h"
+
+#include "curv/core/topology.h"
+#include "curv/normals/normals.h"
+#include "curv/render/image.h"
+#include "curv/render/render.h"
 
 #include <nlohmann/json.hpp>
 
@@ -20,12 +26,43 @@ namespace curv::app {
 
 namespace {
 struct SegmentArgs {
-  std::string input, output, ply, json, curvature_csv, method;
+  std::string input, output, ply, json, curvature_csv, method, png, view = "-90,90", size = "800x800";
   segment::SegmentOptions opt;
   double merge_threshold = segment::SegmentOptions{}.merge_threshold;
   bool no_rectify = false, ascii = false;
   int threads = 0;
 };
+
+//! The segmentation as a picture: each region flat-shaded in its palette colour (the render
+//! library is given per-face colours), with contours and boundaries drawn over it.
+void render_segmentation(const SegmentArgs& a, const Surface& surface, const std::vector<int>& labels) {
+  const auto view = split_list(a.view);
+  const auto size = a.size.find('x');
+  if (view.size() < 2 || view.size() > 3 || size == std::string::npos)
+    throw UsageError("--view takes AZ,EL[,DIST] and --size WxH");
+  const int width = std::stoi(a.size.substr(0, size)), height = std::stoi(a.size.substr(size + 1));
+  const MeshTopology topology(surface);
+  NormalOptions no;
+  no.method = NormalMethod::max1999;
+  const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
+  render::RenderSettings settings;
+  settings.lines.enabled = {};
+  settings.lines.enabled[static_cast<int>(render::LineType::contour)] = true;
+  settings.lines.enabled[static_cast<int>(render::LineType::boundary)] = true;
+  settings.draw.shading = render::Shading::lambert;
+  settings.draw.flat_shading = true;
+  for (const auto& c : segment::face_colors(labels))
+    settings.draw.face_colors.push_back(render::Rgb{c[0] / 255.0, c[1] / 255.0, c[2] / 255.0});
+  CurvatureField flat;  // contours need only n.v: zero curvature keeps every contour segment
+  flat.vertices.resize(surface.positions.size());
+  const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
+  const render::Camera camera = render::orbit_camera(sphere, std::stod(view[0]), std::stod(view[1]),
+                                                     view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0,
+                                                     width, height);
+  render::Renderer renderer;
+  const auto out = render::render_lines(renderer, surface, topology, normals, flat, camera, settings);
+  render::write_png(a.png, out.draw.image);
+}
 
 //! `robust` when the suite has it, else `rusinkiewicz`.
 std::string default_method() {
@@ -37,8 +74,8 @@ std::string default_method() {
 nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 int run_segment(SegmentArgs& a, const Globals& g) {
-  if (a.output.empty() && a.ply.empty() && a.json.empty())
-    throw UsageError("nothing to write: give -o LABELS.seg, --ply and/or --json");
+  if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
+    throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
   ro.require_mesh = true;
@@ -98,6 +135,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t2 = std::chrono::steady_clock::now();
   if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
   if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
+  if (!a.png.empty()) render_segmentation(a, surface, seg.face_label);
   const double t_write = seconds_since(t2);
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -185,6 +223,10 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   sub.add_flag("--no-rectify", a->no_rectify, "Skip boundary rectification");
   sub.add_option("--seed", a->opt.seed, "Seed of the k-means++ draws")->capture_default_str();
   sub.add_option("--ply", a->ply, "Also write a PLY with one colour per region (face colours)");
+  sub.add_option("--png", a->png, "Also write a picture of the regions (flat-shaded, one colour each)");
+  sub.add_option("--view", a->view, "--png camera: AZ,EL[,DIST] (degrees; DIST in bounding-sphere radii)")
+      ->capture_default_str();
+  sub.add_option("--size", a->size, "--png size WxH")->capture_default_str();
   sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
   sub.add_option("--json", a->json, "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
   sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")

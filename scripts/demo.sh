@@ -23,6 +23,10 @@ done
 "$curv" render "$bust" --compare robust,rusinkiewicz,cubic -o "$out/nefertiti_compare.png" \
   --stats "$out/nefertiti_compare.json"
 
+echo "== the fandisk segmented into regions of near-constant curvature (labels, coloured PLY, picture)"
+"$curv" segment "$example" -o "$out/fandisk.seg" --ply "$out/fandisk_segments.ply" \
+  --png "$out/fandisk_segments.png" --view 150,-40 --json "$out/fandisk_segments.json"
+
 echo "== the estimators compared on the fandisk: a report (open out/report/index.html)"
 "$curv" compare "$example" --methods robust,rusinkiewicz,normal-cycle,cubic --view 150,-40 -o "$out/report" -q
 

@@ -173,6 +173,18 @@ TEST(Cli, CompareTableAndCsv) {
   EXPECT_EQ(count_lines(read_text(dir / "c.csv")), 4);
 }
 
+TEST(Cli, SegmentWritesLabelsAndAPicture) {
+  const fs::path dir = temp_dir();
+  const auto r = run_curv("segment " + q(torus().mesh) + " --method rusinkiewicz -o " + q(dir / "t.seg") +
+                          " --png " + q(dir / "t.png") + " --size 200x150 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count_lines(read_text(dir / "t.seg")), read_surface(torus().mesh.string()).num_faces());
+  const std::string png = read_text(dir / "t.png");
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(run_curv("segment " + q(torus().mesh) + " --png " + q(dir / "x.png") + " --size 200").exit_code, 1);
+}
+
 TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
   const fs::path dir = temp_dir();
   const fs::path xyz = dir / "c.xyz";

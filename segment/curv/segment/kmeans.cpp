@@ -1,6 +1,7 @@
 #include "curv/segment/kmeans.h"
 
 #include "curv/core/error.h"
+#include "curv/core/parallel.h"
 #include "curv/segment/detail/random.h"
 
 #include <algorithm>
@@ -94,15 +95,13 @@ KMeansResult kmeans(const std::vector<Vec2>& points, const std::vector<double>& 
   // Lloyd iterations.
   const int k = static_cast<int>(centers.size());
   std::vector<int> assign(n, -1);
+  std::vector<int> fresh(n);
   for (int it = 0; it < options.max_iterations; ++it) {
-    bool changed = false;
-    for (int i = 0; i < n; ++i) {
-      const int c = nearest(centers, p[i]);
-      if (c != assign[i]) {
-        assign[i] = c;
-        changed = true;
-      }
-    }
+    parallel_for(n, options.threads, 16384, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) fresh[i] = nearest(centers, p[i]);
+    });
+    const bool changed = fresh != assign;
+    assign.swap(fresh);
     result.iterations = it + 1;
     if (!changed) {
       result.converged = true;

@@ -296,6 +296,15 @@ Plateaus region_plateaus(const Context& c, const std::vector<int>& region, int n
   std::vector<std::vector<int>> members(n);
   for (int f = 0; f < nf; ++f)
     if (has_desc[f]) members[region[f]].push_back(f);
+  // Percentiles of large regions from an even subsample (every k-th face, at most 20000).
+  constexpr std::size_t kSample = 20000;
+  for (auto& m : members)
+    if (m.size() > kSample) {
+      const std::size_t stride = (m.size() + kSample - 1) / kSample;
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < m.size(); i += stride) m[w++] = m[i];
+      m.resize(w);
+    }
   Plateaus p;
   p.median.assign(n, Vec2::Zero());
   std::vector<std::pair<double, double>> vals;
@@ -508,6 +517,7 @@ Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature, 
   ko.clusters = opt.clusters;
   ko.max_iterations = opt.kmeans_iterations;
   ko.seed = opt.seed;
+  ko.threads = opt.threads;
   const KMeansResult km = kmeans(points, weights, ko);
   out.cluster_centers = km.centers;
   out.vertex_cluster.assign(nv, -1);

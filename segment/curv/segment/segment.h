@@ -58,16 +58,20 @@ struct SegmentOptions {
   //! border). With a threshold, borders more than half sharp are never merged across.
   double sharp_merge_penalty = 100.0;
   //! Convex sharp edges count this much of a concave one in the penalty (parts meet at concave
-  //! creases; convex creases are mostly edges within a part).
+  //! creases; convex creases are mostly edges within a part). Chosen on the benchmark models 321
+  //! and 341 of ../shared/data/psb (1 - RI 0.18 -> 0.07 and 0.045 -> 0.028 with robust curvature,
+  //! from 1.0), so scores on those models are not held out.
   double convex_sharp_weight = 0.1;
   //! Interior edges whose face normals differ by more than this many degrees are sharp.
   double sharp_angle = 30.0;
   //! Sharp feature lines with fewer edges are ignored (noise). See SharpEdgeOptions.
   int min_sharp_line_edges = 4;
   //! Vertices up to this many rings from a sharp edge are not clustered either (estimators smear
-  //! a crease over their support). -1: automatic, from how the median |descriptor| decays with the
-  //! ring distance (the rings before its excess over the far field halves; 0 when it does not
-  //! decay within six rings, as along genuine fillets). Vertices on sharp edges never are.
+  //! a crease over their support). -1: automatic, from how the 90th percentile of |descriptor|
+  //! over the vertices d rings away decays with d (the rings before its excess over the far field
+  //! halves; 0 when it does not decay within six rings, as along genuine fillets); up to twice as
+  //! far plus one ring, vertices still above that halfway level are left out too (where creases
+  //! meet, a support sees two of them). Vertices on sharp edges are never clustered.
   int sharp_exclusion_rings = -1;
   //! s of the descriptor tanh(k L / s): |k| L well above s saturates (a fillet whatever its radius,
   //! one type); |k| L well below s reads as flat.
@@ -75,7 +79,9 @@ struct SegmentOptions {
   //! Opening of the cluster labels before regions are formed: triangles next to another cluster
   //! are set aside and grow back into the regions, which breaks thin bridges and strips.
   bool open_labels = true;
-  int relax_iterations = 8;  //!< sweeps of border relaxation (each moves a border by one triangle at most); 0 disables
+  //! Sweeps of border relaxation (each moves a border by one triangle at most); 0 disables. Eight
+  //! cover the wide blur of the robust estimator (three rings each side) on the test shapes.
+  int relax_iterations = 8;
   bool rectify = true;       //!< boundary rectification along principal directions (step 6)
   RectifyOptions rectification;
   int kmeans_iterations = 100;
@@ -104,7 +110,7 @@ struct SegmentTimings {
 struct Segmentation {
   std::vector<int> face_label;        //!< per triangle of the Surface, 0..n-1
   std::vector<int> input_face_label;  //!< per input polygon (the .seg file), 0..n-1
-  std::vector<RegionInfo> regions;    //!< n regions, indexed by label; each one connected
+  std::vector<RegionInfo> regions;    //!< n regions, indexed by label; each one edge-connected
   std::vector<Eigen::Vector2d> cluster_centers;  //!< K-means centres, descriptor units
   std::vector<int> vertex_cluster;    //!< per vertex, -1 where not clustered (sharp, no estimate)
   std::vector<unsigned char> sharp_edge;  //!< per MeshTopology edge

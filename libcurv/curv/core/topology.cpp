@@ -2,12 +2,40 @@
 
 #include "curv/core/error.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 namespace curv {
 
 namespace {
+
+// Transparent huge pages for a large buffer not yet touched (a hint; a no-op where THP is off):
+// on virtual machines a 4 KiB first-touch page fault can cost tens of microseconds, which made
+// the page faults of a 1M-vertex mesh's topology cost more than building it.
+void advise_huge(const void* p, size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes < 2 * kHuge) return;
+  const auto b = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+// v = n copies of x, on huge pages where possible.
+template <class T>
+void assign_huge(std::vector<T>& v, size_t n, const T& x) {
+  std::vector<T>().swap(v);
+  v.reserve(n);
+  advise_huge(v.data(), n * sizeof(T));
+  v.assign(n, x);
+}
 // Union-find over the faces around one vertex, to tell one fan from several.
 int find_root(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
@@ -28,7 +56,7 @@ MeshTopology::MeshTopology(const Surface& mesh) {
   for (const auto& f : mesh.faces)
     for (int i = 0; i < 3; ++i) ++vf_offset_[f[i] + 1];
   std::partial_sum(vf_offset_.begin(), vf_offset_.end(), vf_offset_.begin());
-  vf_.resize(vf_offset_.back());
+  assign_huge(vf_, static_cast<size_t>(vf_offset_.back()), 0);
   {
     std::vector<int> fill(vf_offset_.begin(), vf_offset_.end() - 1);
     for (int fi = 0; fi < nf; ++fi) {
@@ -52,44 +80,42 @@ MeshTopology::MeshTopology(const Surface& mesh) {
     vf_offset_ = std::move(compact_offset);
   }
 
-  // Unique edges: bucket the half-edges by their smaller vertex (counting sort), then sort each
-  // small bucket by (other vertex, face). Edges come out ordered by (v0, v1).
+  // Unique edges, ordered by (v0, v1). The half-edges whose smaller end is a (the edge opposite
+  // each corner of a's faces, degenerate corners excluded) are collected per vertex from the
+  // vertex -> face lists and sorted by (other end, face): no mesh-sized half-edge array.
   struct HalfEdge {
     int b, face, corner;
   };
-  std::vector<int> he_offset(nv + 1, 0);
   for (int fi = 0; fi < nf; ++fi) {
     const auto& f = mesh.faces[fi];
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) ++degenerate_faces_;
-    for (int i = 0; i < 3; ++i) {
-      const int a = f[(i + 1) % 3], b = f[(i + 2) % 3];  // edge opposite corner i
-      if (a != b) ++he_offset[std::min(a, b) + 1];
-    }
   }
-  std::partial_sum(he_offset.begin(), he_offset.end(), he_offset.begin());
-  std::vector<HalfEdge> half(he_offset.back());
+  assign_huge(fe_, static_cast<size_t>(nf), std::array<int, 3>{-1, -1, -1});
   {
-    std::vector<int> fill(he_offset.begin(), he_offset.end() - 1);
-    for (int fi = 0; fi < nf; ++fi) {
+    // At most three edges per face; untouched capacity costs no memory.
+    const size_t cap = 3 * static_cast<size_t>(nf) + 1;
+    edges_.reserve(cap);
+    advise_huge(edges_.data(), cap * sizeof(Edge));
+  }
+  std::vector<HalfEdge> half;
+  for (int a = 0; a < nv; ++a) {
+    half.clear();
+    for (int k = vf_offset_[a]; k < vf_offset_[a + 1]; ++k) {
+      const int fi = vf_[k];
       const auto& f = mesh.faces[fi];
       for (int i = 0; i < 3; ++i) {
-        const int a = f[(i + 1) % 3], b = f[(i + 2) % 3];
-        if (a != b) half[fill[std::min(a, b)]++] = {std::max(a, b), fi, i};
+        const int x = f[(i + 1) % 3], y = f[(i + 2) % 3];  // edge opposite corner i
+        if (x != y && std::min(x, y) == a) half.push_back({std::max(x, y), fi, i});
       }
     }
-  }
-  fe_.assign(nf, {-1, -1, -1});
-  edges_.reserve(half.size() / 2 + 1);
-  for (int a = 0; a < nv; ++a) {
-    const auto first = half.begin() + he_offset[a], last = half.begin() + he_offset[a + 1];
-    std::sort(first, last, [](const HalfEdge& x, const HalfEdge& y) {
+    std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
       return x.b != y.b ? x.b < y.b : x.face < y.face;
     });
-    for (auto it = first; it != last;) {
+    for (auto it = half.begin(); it != half.end();) {
       Edge e;
       e.v0 = a;
       e.v1 = it->b;
-      for (; it != last && it->b == e.v1; ++it) {
+      for (; it != half.end() && it->b == e.v1; ++it) {
         if (e.face_count == 0) e.f0 = it->face;
         else if (e.face_count == 1) e.f1 = it->face;
         ++e.face_count;
@@ -107,8 +133,8 @@ MeshTopology::MeshTopology(const Surface& mesh) {
     ++vv_offset_[e.v1 + 1];
   }
   std::partial_sum(vv_offset_.begin(), vv_offset_.end(), vv_offset_.begin());
-  vv_.resize(vv_offset_.back());
-  ve_.resize(vv_offset_.back());
+  assign_huge(vv_, static_cast<size_t>(vv_offset_.back()), 0);
+  assign_huge(ve_, static_cast<size_t>(vv_offset_.back()), 0);
   {
     std::vector<int> fill(vv_offset_.begin(), vv_offset_.end() - 1);
     for (int ei = 0; ei < num_edges(); ++ei) {

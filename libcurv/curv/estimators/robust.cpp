@@ -1,5 +1,6 @@
 #include "curv/estimators/robust.h"
 #include "curv/estimators/robust_kernels.h"
+#include "curv/estimators/robust_memory.h"
 #include "curv/estimators/robust_region.h"
 
 #include "curv/core/areas.h"
@@ -109,7 +110,7 @@ struct Context {
     }
     const int n = s.num_vertices();
     const bool cloud = !s.is_mesh();
-    spacing.assign(static_cast<size_t>(n), 0.0);
+    robust_detail::assign_huge(spacing, static_cast<size_t>(n), 0.0);
     if (cloud) nearest.assign(static_cast<size_t>(n), {-1, -1, -1, -1, -1, -1});
     {
       PointIndex kd(s.positions);
@@ -361,51 +362,82 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   auto add_row = [&](int a, const int* bs, int count) {
     const double pua = pu[a], pva = pv[a], nua = pn_u[a], nva = pn_v[a], nwa = pn_w[a];
     const double da2 = pd[a] * pd[a];
-    double *du = ws.dpu.data() + k, *dv = ws.dpv.data() + k, *ndu = ws.dnu.data() + k,
-           *ndv = ws.dnv.data() + k, *ndw = ws.dnw.data() + k, *l2 = ws.len2.data() + k,
-           *dd = ws.d2.data() + k;
-    int* sb = ws.sb.data() + k;
-    for (int j = 0; j < count; ++j) {
-      const int b = bs ? bs[j] : a + 1 + j;
-      sb[j] = b;
-      const double x = pu[b] - pua, y = pv[b] - pva;
-      du[j] = x;
-      dv[j] = y;
-      l2[j] = x * x + y * y;
-      dd[j] = da2 + pd[b] * pd[b];
-      ndu[j] = pn_u[b] - nua;
-      ndv[j] = pn_v[b] - nva;
-      ndw[j] = pn_w[b] - nwa;
-    }
-    int kept = 0;
-    for (int j = 0; j < count; ++j) {
-      const bool ok = l2[j] > 0.0 && dd[j] > 0.0;
-      if (ok && kept != j) {
-        sb[kept] = sb[j];
-        du[kept] = du[j];
-        dv[kept] = dv[j];
-        l2[kept] = l2[j];
-        dd[kept] = dd[j];
-        ndu[kept] = ndu[j];
-        ndv[kept] = ndv[j];
-        ndw[kept] = ndw[j];
+    double* __restrict du = ws.dpu.data() + k;
+    double* __restrict dv = ws.dpv.data() + k;
+    double* __restrict ndu = ws.dnu.data() + k;
+    double* __restrict ndv = ws.dnv.data() + k;
+    double* __restrict ndw = ws.dnw.data() + k;
+    double* __restrict l2 = ws.len2.data() + k;
+    double* __restrict dd = ws.d2.data() + k;
+    int* __restrict sb = ws.sb.data() + k;
+    int bad = 0;
+    if (!bs) {  // all pairs: b = a + 1 + j, contiguous
+      const double *qu = pu + a + 1, *qv = pv + a + 1, *qnu = pn_u + a + 1, *qnv = pn_v + a + 1,
+                   *qnw = pn_w + a + 1, *qd = pd + a + 1;
+      for (int j = 0; j < count; ++j) {
+        sb[j] = a + 1 + j;
+        const double x = qu[j] - pua, y = qv[j] - pva;
+        du[j] = x;
+        dv[j] = y;
+        l2[j] = x * x + y * y;
+        dd[j] = da2 + qd[j] * qd[j];
+        ndu[j] = qnu[j] - nua;
+        ndv[j] = qnv[j] - nva;
+        ndw[j] = qnw[j] - nwa;
+        bad += !(l2[j] > 0.0) | !(dd[j] > 0.0);
       }
-      kept += ok;
+    } else {
+      for (int j = 0; j < count; ++j) {
+        const int b = bs[j];
+        sb[j] = b;
+        const double x = pu[b] - pua, y = pv[b] - pva;
+        du[j] = x;
+        dv[j] = y;
+        l2[j] = x * x + y * y;
+        dd[j] = da2 + pd[b] * pd[b];
+        ndu[j] = pn_u[b] - nua;
+        ndv[j] = pn_v[b] - nva;
+        ndw[j] = pn_w[b] - nwa;
+        bad += !(l2[j] > 0.0) | !(dd[j] > 0.0);
+      }
     }
-    double *pr = ws.prior.data() + k, *pr2 = ws.prior2.data() + k, *ls = ws.lscale.data() + k,
-           *iw = ws.init_w.data() + k;
-    int* sa = ws.sa.data() + k;
-    unsigned char* rg = ws.ring.data() + k;
-    std::uint64_t* cm = ws.cutmask.data() + k;
+    int kept = count;
+    if (bad) {  // drop the pairs without a sample, keeping the order
+      kept = 0;
+      for (int j = 0; j < count; ++j) {
+        const bool ok = l2[j] > 0.0 && dd[j] > 0.0;
+        if (ok && kept != j) {
+          sb[kept] = sb[j];
+          du[kept] = du[j];
+          dv[kept] = dv[j];
+          l2[kept] = l2[j];
+          dd[kept] = dd[j];
+          ndu[kept] = ndu[j];
+          ndv[kept] = ndv[j];
+          ndw[kept] = ndw[j];
+        }
+        kept += ok;
+      }
+    }
+    double* __restrict pr = ws.prior.data() + k;
+    double* __restrict pr2 = ws.prior2.data() + k;
+    double* __restrict ls = ws.lscale.data() + k;
+    double* __restrict iw = ws.init_w.data() + k;
+    int* __restrict sa = ws.sa.data() + k;
+    unsigned char* __restrict rg = ws.ring.data() + k;
+    std::uint64_t* __restrict cm = ws.cutmask.data() + k;
     for (int j = 0; j < kept; ++j) {
       sa[j] = a;
       pr[j] = 2.0 / (dd[j] + offset);
       pr2[j] = pr[j] * 2.0;
-      ls[j] = scale ? 1.0 / l2[j] : 1.0;
       rg[j] = 0;
       cm[j] = ~std::uint64_t{0};
       iw[j] = 0.0;
     }
+    if (scale)
+      for (int j = 0; j < kept; ++j) ls[j] = 1.0 / l2[j];
+    else
+      for (int j = 0; j < kept; ++j) ls[j] = 1.0;
     if (a == 0)
       for (int j = 0; j < kept; ++j) {
         const int b = sb[j];
@@ -533,15 +565,20 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
     }
     fit.S = S;
     std::swap(ws.r, ws.r_new);
-    // Then re-estimate the scale, and the cost (with the next weights) at the new scale.
+    // Then re-estimate the scale, and the cost (with the next weights) at the new scale. After
+    // the last iteration only the weights are needed (the final weights).
     med = rd::median_near(ws.r.data(), n, med, width, ws.tmp);
     const double sigma = std::max(kMad * med, sigma_floor);
-    const double c = rd::weigh(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data(), eq);
+    const bool done = cost - c_same <= o.tolerance * cost;
+    double c = 0.0;
+    if ((done || it == o.max_iterations) && !trace)
+      rd::weights(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data());
+    else
+      c = rd::weigh(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data(), eq);
     if (trace) {
       trace->cost.push_back(c);
       trace->k.push_back(principal(S));
     }
-    const bool done = cost - c_same <= o.tolerance * cost;
     fit.sigma = sigma;
     cost = c;
     if (done) {
@@ -797,7 +834,8 @@ constexpr int kChunk = 32;
 
 // Unit copies of the normals (zero stays zero; non-finite becomes zero).
 std::vector<Vec3> unit_normals(const std::vector<Vec3>& normals) {
-  std::vector<Vec3> out(normals.size());
+  std::vector<Vec3> out;
+  robust_detail::resize_huge(out, normals.size());
   for (size_t i = 0; i < normals.size(); ++i) {
     const double len = normals[i].norm();
     out[i] = (len > 0.0 && std::isfinite(len)) ? Vec3(normals[i] / len) : Vec3::Zero();
@@ -814,23 +852,28 @@ ProgressFn sub_progress(const ProgressFn& p, double lo, double hi) {
 // curvature with the diagnostics and, for the derivative pass, each tensor and scale (final pass).
 struct PassOutput {
   std::vector<Vec3>* next = nullptr;
-  CurvatureField* field = nullptr;
+  CurvatureField* field = nullptr;  // diagnostics, and the curvature when `curvature`
+  bool curvature = true;
   std::vector<Tensor2>* tensors = nullptr;
   std::vector<double>* sigmas = nullptr;
+  std::vector<VertexStatus>* statuses = nullptr;
 };
 
 // One pass over all vertices.
 void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
               const PassOutput& out, const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
-  if (out.next) out.next->resize(static_cast<size_t>(n));
+  if (out.next && out.next->size() != static_cast<size_t>(n))
+    robust_detail::resize_huge(*out.next, static_cast<size_t>(n));
   const bool diagnostics = out.field && ctx.options.diagnostics;
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     for (int c = begin; c < end; ++c) {
       Vec3* nn = out.next ? &(*out.next)[c] : nullptr;
-      const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, out.field != nullptr);
-      if (out.field) out.field->vertices[c] = f.vc;
+      const bool curvature = out.field && out.curvature;
+      const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, curvature);
+      if (curvature) out.field->vertices[c] = f.vc;
+      if (out.statuses) (*out.statuses)[c] = f.vc.status;
       if (diagnostics) {
         auto& d = out.field->diagnostics;
         d.iterations[c] = f.iterations;
@@ -838,10 +881,8 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
         d.mean_weight[c] = f.mean_weight;
         d.samples[c] = f.samples;
       }
-      if (out.tensors) {
-        (*out.tensors)[c] = f.S;
-        (*out.sigmas)[c] = f.sigma;
-      }
+      if (out.tensors) (*out.tensors)[c] = f.S;
+      if (out.sigmas) (*out.sigmas)[c] = f.sigma;
     }
     pool.release(std::move(ws));
   }, progress);
@@ -928,8 +969,8 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
 CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
                                 const std::vector<Vec3>& normals, const RobustOptions& options) {
   check_inputs(surface, topology, normals, options);
-  const Context ctx(surface, topology, options);
-  WorkspacePool pool(ctx);
+  auto ctx = std::make_unique<const Context>(surface, topology, options);
+  auto pool = std::make_unique<WorkspacePool>(*ctx);
   const int passes = options.refine_normals + 1 + (options.derivatives ? 1 : 0);
   const double step = 1.0 / passes;
   const int n = surface.num_vertices();
@@ -938,14 +979,13 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   for (int pass = 0; pass < options.refine_normals; ++pass) {
     PassOutput out;
     out.next = &next;
-    run_pass(ctx, pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
+    run_pass(*ctx, *pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
     std::swap(current, next);
   }
   std::vector<Vec3>().swap(next);
 
   CurvatureField field;
   field.has_derivatives = options.derivatives;
-  field.vertices.resize(static_cast<size_t>(n));
   if (options.diagnostics) {
     auto& d = field.diagnostics;
     d.iterations.resize(static_cast<size_t>(n));
@@ -954,20 +994,46 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
     d.samples.resize(static_cast<size_t>(n));
   }
   std::vector<Tensor2> tensors;
-  std::vector<double> sigmas;
+  robust_detail::resize_huge(tensors, static_cast<size_t>(n));
   PassOutput out;
   out.field = &field;
-  if (options.derivatives) {
-    tensors.resize(static_cast<size_t>(n));
-    sigmas.resize(static_cast<size_t>(n));
-    out.tensors = &tensors;
-    out.sigmas = &sigmas;
-  }
+  out.tensors = &tensors;
   const int r = options.refine_normals;
-  run_pass(ctx, pool, current, out, sub_progress(options.progress, r * step, (r + 1) * step));
-  if (options.derivatives)
-    derivative_pass(ctx, pool, current, field, tensors, sigmas,
+  const ProgressFn final_progress = sub_progress(options.progress, r * step, (r + 1) * step);
+  if (options.derivatives) {
+    // The derivative pass needs every vertex's curvature, tensor and scale, and the context.
+    std::vector<double> sigmas(static_cast<size_t>(n));
+    out.sigmas = &sigmas;
+    robust_detail::resize_huge(field.vertices, static_cast<size_t>(n));
+    run_pass(*ctx, *pool, current, out, final_progress);
+    derivative_pass(*ctx, *pool, current, field, tensors, sigmas,
                     sub_progress(options.progress, (r + 1) * step, 1.0));
+    return field;
+  }
+  // Otherwise the final pass keeps each tensor and status (25 bytes a vertex), and the curvature
+  // (128 bytes a vertex) is made from them once the context's arrays are freed: the same
+  // function of the same tensor, frame and normal as in fit_vertex, so the same values.
+  std::vector<VertexStatus> statuses(static_cast<size_t>(n), VertexStatus::ok);
+  out.curvature = false;
+  out.statuses = &statuses;
+  run_pass(*ctx, *pool, current, out, final_progress);
+  const int threads = options.threads;
+  pool.reset();
+  ctx.reset();
+  robust_detail::resize_huge(field.vertices, static_cast<size_t>(n));
+  parallel_for(n, threads, 4096, [&](int begin, int end) {
+    for (int c = begin; c < end; ++c) {
+      VertexCurvature& vc = field.vertices[c];
+      const Vec3& nc = current[c];
+      vc.normal = nc;
+      vc.status = statuses[c];
+      if (!status_has_estimate(vc.status)) continue;
+      Vec3 u, v;
+      tangent_frame(nc, u, v);
+      const Tensor2& S = tensors[c];
+      set_principal_from_tensor(S.e, S.f, S.g, u, v, nc, vc);
+    }
+  });
   return field;
 }
 

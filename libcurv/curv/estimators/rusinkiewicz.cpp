@@ -3,6 +3,7 @@
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
 #include "curv/core/tensor_frames.h"
+#include "curv/estimators/robust_memory.h"
 
 #include <Eigen/Dense>
 
@@ -47,8 +48,11 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   const auto corners = corner_areas(mesh);
   const auto areas = vertex_areas(mesh, corners);
 
-  std::vector<FaceFrame> frames(nf);
-  std::vector<Tensor2> face_tensor(nf);
+  // Face frames are recomputed where needed (the same function of the positions: the same
+  // values) instead of being kept: 48 bytes per face.
+  using robust_detail::resize_huge;
+  std::vector<Tensor2> face_tensor;
+  resize_huge(face_tensor, static_cast<size_t>(nf));
   std::vector<unsigned char> face_ok(nf, 0);
   const bool two_passes = options.derivatives;
   auto progress_part = [&](double lo, double hi) -> ProgressFn {
@@ -88,20 +92,27 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       const Eigen::Vector3d x = ldlt.solve(atb);
       if (!x.allFinite()) continue;
       face_tensor[fi] = {x(0), x(1), x(2)};
-      frames[fi] = fr;
       face_ok[fi] = 1;
     }
   }, progress_part(0.0, pass));
 
   // 2. Vertex tensors: face tensors in the vertex frame, weighted by corner area / vertex area.
   CurvatureField field;
-  field.vertices.resize(nv);
+  resize_huge(field.vertices, static_cast<size_t>(nv));
   field.has_derivatives = options.derivatives;
-  std::vector<Vec3> frame_u(nv), frame_v(nv);
-  std::vector<Tensor2> vertex_tensor(nv);
+  // Vertex frames and tensors are kept only for the derivative passes.
+  std::vector<Vec3> frame_u, frame_v;
+  std::vector<Tensor2> vertex_tensor;
+  if (options.derivatives) {
+    resize_huge(frame_u, static_cast<size_t>(nv));
+    resize_huge(frame_v, static_cast<size_t>(nv));
+    resize_huge(vertex_tensor, static_cast<size_t>(nv));
+  }
   parallel_for(nv, options.threads, 4096, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
+      Vec3 fu, fv;
+      Tensor2 tv;
       const Vec3& n = normals[v];
       if (!topology.is_referenced(v)) {
         out.status = VertexStatus::unreferenced;
@@ -112,7 +123,7 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         out.status = VertexStatus::degenerate;
         continue;
       }
-      tangent_frame(n, frame_u[v], frame_v[v]);
+      tangent_frame(n, fu, fv);
       Tensor2 sum;
       double weight = 0.0;
       for (int fi : topology.vertex_faces(v)) {
@@ -120,8 +131,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const Face& f = mesh.faces[fi];
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
-        const Tensor2 t =
-            project_tensor(face_tensor[fi], frames[fi].t, frames[fi].b, frame_u[v], frame_v[v]);
+        const FaceFrame fr = face_frame(mesh, f);
+        const Tensor2 t = project_tensor(face_tensor[fi], fr.t, fr.b, fu, fv);
         sum.e += w * t.e;
         sum.f += w * t.f;
         sum.g += w * t.g;
@@ -132,10 +143,14 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         out.normal = n;
         continue;
       }
-      vertex_tensor[v] = {sum.e / weight, sum.f / weight, sum.g / weight};
-      set_principal_from_tensor(vertex_tensor[v].e, vertex_tensor[v].f, vertex_tensor[v].g,
-                                frame_u[v], frame_v[v], n, out);
+      tv = {sum.e / weight, sum.f / weight, sum.g / weight};
+      set_principal_from_tensor(tv.e, tv.f, tv.g, fu, fv, n, out);
       out.status = VertexStatus::ok;
+      if (options.derivatives) {
+        frame_u[v] = fu;
+        frame_v[v] = fv;
+        vertex_tensor[v] = tv;
+      }
     }
   }, progress_part(pass, 2 * pass));
   if (!options.derivatives) return field;
@@ -150,7 +165,7 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       bool usable = true;
       for (int i = 0; i < 3; ++i) usable = usable && status_has_estimate(field.vertices[f[i]].status);
       if (!usable) continue;
-      const FaceFrame& fr = frames[fi];
+      const FaceFrame fr = face_frame(mesh, f);
       Tensor2 local[3];
       for (int i = 0; i < 3; ++i)
         local[i] = project_tensor(vertex_tensor[f[i]], frame_u[f[i]], frame_v[f[i]], fr.t, fr.b);
@@ -188,8 +203,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const Face& f = mesh.faces[fi];
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
-        const Tensor3 c =
-            project_tensor(face_dcurv[fi], frames[fi].t, frames[fi].b, frame_u[v], frame_v[v]);
+        const FaceFrame fr = face_frame(mesh, f);
+        const Tensor3 c = project_tensor(face_dcurv[fi], fr.t, fr.b, frame_u[v], frame_v[v]);
         for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
         weight += w;
       }

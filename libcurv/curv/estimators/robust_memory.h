@@ -1,0 +1,48 @@
+#pragma once
+// Private to the estimators (robust.cpp, rusinkiewicz.cpp): large result and work arrays on
+// transparent huge pages. A hint only (a no-op where THP is off or unsupported); it changes no
+// value. Measured reason: on the project's virtual machines a first-touch 4 KiB page fault costs
+// ~20 us (5 s per GB), so the page faults of the mesh-sized arrays of a 1M-vertex estimate cost
+// more than the arithmetic of the fast estimators; with 2 MiB pages they cost about half as much.
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace curv::robust_detail {
+
+//! Asks for huge pages on the 2 MiB-aligned part of [p, p + bytes) (memory not yet touched).
+inline void advise_huge(const void* p, std::size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes < 2 * kHuge) return;
+  const auto b = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+//! v = n value-initialised elements in a fresh buffer advised for huge pages before the first
+//! touch.
+template <class T>
+void resize_huge(std::vector<T>& v, std::size_t n) {
+  std::vector<T>().swap(v);
+  v.reserve(n);
+  advise_huge(v.data(), n * sizeof(T));
+  v.resize(n);
+}
+
+//! v = n copies of x, as resize_huge.
+template <class T>
+void assign_huge(std::vector<T>& v, std::size_t n, const T& x) {
+  std::vector<T>().swap(v);
+  v.reserve(n);
+  advise_huge(v.data(), n * sizeof(T));
+  v.assign(n, x);
+}
+
+}  // namespace curv::robust_detail

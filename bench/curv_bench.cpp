@@ -6,7 +6,8 @@
 // Each (input, method, repetition) runs in a fresh child process (this executable with --run),
 // which loads the mesh and runs the whole estimate (topology, input normals, estimator), as
 // `curv estimate` does without writing outputs; the parent reads the child's wall times for the
-// load and the estimate from a pipe, and its CPU time and peak resident memory from wait4().
+// load and the estimate and its peak resident memory (VmHWM) from a pipe, and its CPU time from
+// wait4().
 // Timings are medians over the repetitions. Benchmarks are not tests: nothing here has a timing
 // threshold.
 #include "curv/core/curvature.h"
@@ -99,8 +100,16 @@ int run_child(const std::string& input, const std::string& method, int threads) 
   }
   int ok = 0;
   for (const auto& v : field.vertices) ok += curv::status_has_estimate(v.status) ? 1 : 0;
-  std::printf("RESULT load=%.6f estimate=%.6f vertices=%d estimated=%d irls=%.3f\n", t_load, t_est,
-              surface.num_vertices(), ok, iterations);
+  // Peak resident memory of this process since its exec (wait4's ru_maxrss would include the
+  // parent's, inherited through the spawn).
+  long hwm_kb = 0;
+  {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("VmHWM:", 0) == 0) hwm_kb = std::atol(line.c_str() + 6);
+  }
+  std::printf("RESULT load=%.6f estimate=%.6f vertices=%d estimated=%d irls=%.3f peak_kb=%ld\n",
+              t_load, t_est, surface.num_vertices(), ok, iterations, hwm_kb);
   return 0;
 }
 
@@ -150,12 +159,12 @@ Sample spawn_child(const std::string& exe, const std::string& input, const std::
   const auto pos = out.find("RESULT ");
   if (pos == std::string::npos) return s;
   int estimated = 0;
-  if (std::sscanf(out.c_str() + pos, "RESULT load=%lf estimate=%lf vertices=%d estimated=%d irls=%lf",
-                  &s.load, &s.estimate, &s.vertices, &estimated, &s.irls) != 5)
+  if (std::sscanf(out.c_str() + pos,
+                  "RESULT load=%lf estimate=%lf vertices=%d estimated=%d irls=%lf peak_kb=%ld",
+                  &s.load, &s.estimate, &s.vertices, &estimated, &s.irls, &s.peak_kb) != 6)
     return s;
   s.cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  s.peak_kb = ru.ru_maxrss;
   s.ok = true;
   return s;
 }

@@ -285,52 +285,72 @@ double median_exact(const double* x, int n, std::vector<double>& tmp) {
   return 0.5 * (*mid + *std::max_element(tmp.begin(), mid));
 }
 
+namespace {
+
+constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
+constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32;
+
+void thresholds(double hint, double width, double* t) {
+  const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
+  t[0] = lo;
+  t[kBins] = hi;
+  for (int j = 1; j < kBins; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
+}
+
+// The median of x[0..n) from the counts of its window's bins (c[j] = #(x < t[j]) for j <=
+// kBins, c[kBins + 1] = #(x <= t[kBins]), no NaN) when it lies in the window: the bin holding it
+// is gathered and sorted. False when it lies outside (the width then doubles).
+bool median_from_counts(const double* x, int n, const double* t, const int* c, double& width,
+                        std::vector<double>& tmp, double& out) {
+  const int k = n / 2;
+  if (c[0] > k || c[kBins + 1] <= k) {  // the middle lies outside the window
+    width = std::min(kMaxWidth, 2.0 * width);
+    return false;
+  }
+  if (c[kBins + 1] - c[0] > kCrowded) width = std::max(kMinWidth, 0.5 * width);
+  int j = kBins;
+  while (c[j] > k) --j;  // c[j] <= k < c[j + 1]
+  const int kk = k - c[j];
+  double vk, prev = -std::numeric_limits<double>::infinity();
+  if (j == kBins) {  // every value in the bin equals the window's top
+    vk = t[kBins];
+    if (kk > 0) prev = vk;
+  } else {
+    const int m = c[j + 1] - c[j];
+    grow(tmp, m);
+    double* buf = tmp.data();
+    CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
+    for (int a = 1; a < m; ++a) {  // insertion sort of the few
+      const double v = buf[a];
+      int b = a;
+      for (; b > 0 && buf[b - 1] > v; --b) buf[b] = buf[b - 1];
+      buf[b] = v;
+    }
+    vk = buf[kk];
+    if (kk > 0) prev = buf[kk - 1];
+  }
+  if (n % 2 == 1) {
+    out = vk;
+    return true;
+  }
+  if (kk == 0) prev = CURV_DISPATCH(max_below_impl(x, n, t[j]));  // below the bin
+  out = 0.5 * (vk + prev);
+  return true;
+}
+
+}  // namespace
+
 double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp) {
   // The window [lo, hi] around the hint is cut into kBins bins; one counting pass finds the bin
   // holding the middle value, a second gathers that bin's few values, which are then sorted.
-  constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
-  constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32;
   if (n < kSmall || !(hint > 0.0) || !std::isfinite(hint)) return median_exact(x, n, tmp);
-  const int k = n / 2;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
     double t[kBins + 1];
-    t[0] = lo;
-    t[kBins] = hi;
-    for (int j = 1; j < kBins; ++j)
-      t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
+    thresholds(hint, width, t);
     int c[kBins + 2];
     if (CURV_DISPATCH(count_impl(x, n, t, c))) break;  // a NaN: as nth_element would
-    if (c[0] > k || c[kBins + 1] <= k) {                         // the middle lies outside the window
-      width = std::min(kMaxWidth, 2.0 * width);
-      continue;
-    }
-    if (c[kBins + 1] - c[0] > kCrowded) width = std::max(kMinWidth, 0.5 * width);
-    int j = kBins;
-    while (c[j] > k) --j;  // c[j] <= k < c[j + 1]
-    const int kk = k - c[j];
-    double vk, prev = -std::numeric_limits<double>::infinity();
-    double below_limit = t[j];
-    if (j == kBins) {  // every value in the bin equals hi
-      vk = hi;
-      if (kk > 0) prev = hi;
-    } else {
-      const int m = c[j + 1] - c[j];
-      grow(tmp, m);
-      double* buf = tmp.data();
-      CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
-      for (int a = 1; a < m; ++a) {  // insertion sort of the few
-        const double v = buf[a];
-        int b = a;
-        for (; b > 0 && buf[b - 1] > v; --b) buf[b] = buf[b - 1];
-        buf[b] = v;
-      }
-      vk = buf[kk];
-      if (kk > 0) prev = buf[kk - 1];
-    }
-    if (n % 2 == 1) return vk;
-    if (kk == 0) prev = CURV_DISPATCH(max_below_impl(x, n, below_limit));  // below the bin
-    return 0.5 * (vk + prev);
+    double out;
+    if (median_from_counts(x, n, t, c, width, tmp, out)) return out;
   }
   return median_exact(x, n, tmp);
 }

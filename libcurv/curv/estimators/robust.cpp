@@ -2,6 +2,7 @@
 #include "curv/estimators/robust_kernels.h"
 #include "curv/estimators/robust_memory.h"
 #include "curv/estimators/robust_region.h"
+#include "curv/estimators/robust_solve.h"
 
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
@@ -479,31 +480,6 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   return Gather::ok;
 }
 
-// Whether an LDLT's reciprocal condition estimate exceeds `limit`, without computing the estimate
-// where that is sure (it costs more than the factorisation and the solve). For a symmetric
-// positive definite n x n matrix, rcond_1 = 1 / (|A|_1 |A^-1|_1) >= lambda_min / (n lambda_max)
-// >= det / (n trace^n) (lambda_max <= trace, lambda_min >= det / lambda_max^(n - 1)), and Eigen's
-// estimate of |A^-1|_1 is a lower bound of it (Hager-Higham), so Eigen's rcond() >= rcond_1. When
-// the bound (from the factorisation's pivots) exceeds the limit by a factor of 1e4, rounding
-// cannot change the answer, which is then `true` exactly as rcond() > limit would have been;
-// otherwise rcond() decides. The results are the same either way.
-template <class Ldlt>
-bool rcond_above(const Ldlt& ldlt, double trace, double limit) {
-  const auto d = ldlt.vectorD();
-  const int n = static_cast<int>(d.size());
-  double det = 1.0, tn = 1.0;
-  bool positive = true;
-  for (int i = 0; i < n; ++i) {
-    positive = positive && d(i) > 0.0;
-    det *= d(i);
-    tn *= trace;
-  }
-  if (positive && std::isfinite(det) && std::isfinite(tn) && tn > 0.0 &&
-      det > 1e4 * limit * n * tn)
-    return true;
-  return ldlt.rcond() > limit;
-}
-
 // Weighted least squares for the symmetric tensor (e, f, g) from its normal equations. False when
 // they are singular.
 bool solve_tensor(const robust_detail::NormalEquations& q, Tensor2& out) {
@@ -513,7 +489,8 @@ bool solve_tensor(const robust_detail::NormalEquations& q, Tensor2& out) {
   Eigen::Matrix3d A;
   A << q.a00 + ridge, q.a01, 0.0, q.a01, q.a11 + ridge, q.a01, 0.0, q.a01, q.a22 + ridge;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !rcond_above(ldlt, A.trace(), kSingular)) return false;
+  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+    return false;
   const Eigen::Vector3d x = ldlt.solve(Eigen::Vector3d(q.b0, q.b1, q.b2));
   if (!x.allFinite()) return false;
   out = {x(0), x(1), x(2)};
@@ -629,7 +606,8 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   Eigen::Matrix2d A;
   A << a00 + kRidge * tr, a01, a01, a11 + kRidge * tr;
   const Eigen::LDLT<Eigen::Matrix2d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !rcond_above(ldlt, A.trace(), kSingular)) return nc;
+  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+    return nc;
   const Eigen::Vector2d mu = ldlt.solve(bu), mv = ldlt.solve(bv), mw = ldlt.solve(bw);
 
   // w_pc: per the option, the final weight of (c, p) or a mean over the samples containing p.
@@ -703,7 +681,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
       if (wsum[p] > 0.0) X.selfadjointView<Eigen::Lower>().rankUpdate(basis(p), wsum[p]);
     X = X.selfadjointView<Eigen::Lower>();
     const Eigen::LDLT<Mat6> xl(X);
-    if (xl.info() == Eigen::Success && rcond_above(xl, X.trace(), 1e-12)) {
+    if (xl.info() == Eigen::Success && robust_detail::rcond_above(xl, X.trace(), 1e-12)) {
       // Intercept functional: b0 = g^T sum_p w_p f_p y_p with g = X^-1 e_0.
       const Vec6 g = xl.solve(Vec6::Unit(0));
       Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), rss = Eigen::Vector3d::Zero();
@@ -978,7 +956,8 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       A(3, 2) = A(2, 3);
       A.diagonal().array() += kRidge * tr;
       const Eigen::LDLT<Eigen::Matrix4d> ldlt(A);
-      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kSingular)) continue;
+      if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+        continue;
       const Eigen::Vector4d x = ldlt.solve(b);
       if (!x.allFinite()) continue;
       const Tensor3 C{x(0), x(1), x(2), x(3)};

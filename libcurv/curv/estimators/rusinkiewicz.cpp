@@ -4,6 +4,7 @@
 #include "curv/core/error.h"
 #include "curv/core/tensor_frames.h"
 #include "curv/estimators/robust_memory.h"
+#include "curv/estimators/robust_solve.h"
 
 #include <Eigen/Dense>
 
@@ -88,7 +89,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       ata(1, 0) = ata(0, 1);
       ata(2, 1) = ata(1, 2);
       const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
-      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) continue;
+      if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, ata.trace(), 1e-12))
+        continue;
       const Eigen::Vector3d x = ldlt.solve(atb);
       if (!x.allFinite()) continue;
       face_tensor[fi] = {x(0), x(1), x(2)};
@@ -183,7 +185,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         atb += de * r0 + df * r1 + dg * r2;
       }
       const Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
-      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) continue;
+      if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, ata.trace(), 1e-12))
+        continue;
       const Eigen::Vector4d x = ldlt.solve(atb);
       if (!x.allFinite()) continue;
       face_dcurv[fi] = {x(0), x(1), x(2), x(3)};

@@ -48,6 +48,8 @@ constexpr std::size_t kBytesPerTriangle = sizeof(Face) + sizeof(int);
 //! A token made printable and short for a one-line message: quoted, control bytes as '?',
 //! cut after 24 characters.
 std::string quote(std::string_view token);
+//! The same without the quotes (for names the messages show bare, such as PLY element names).
+std::string printable(std::string_view token);
 
 //! Parses the whole token as a decimal floating-point number (a leading '+' is accepted;
 //! "nan"/"inf" parse to non-finite values, overflow to +-inf, underflow to 0 or a subnormal).

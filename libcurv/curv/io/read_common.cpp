@@ -30,7 +30,7 @@ void Context::fail_element(std::string_view element, std::uint64_t index,
                            std::string_view reason) const {
   std::string msg(name);
   msg += ": ";
-  msg += element;
+  msg += printable(element);  // a PLY element name: any bytes but blanks
   msg += ' ';
   msg += std::to_string(index);
   msg += ": ";
@@ -51,17 +51,18 @@ void Context::require_memory(long line, long double bytes, std::string_view what
   fail(reason);
 }
 
-std::string quote(std::string_view token) {
+std::string printable(std::string_view token) {
   constexpr std::size_t kMax = 24;
-  std::string out = "'";
+  std::string out;
   for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
     const unsigned char c = static_cast<unsigned char>(token[i]);
     out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
   }
   if (token.size() > kMax) out += "...";
-  out += "'";
   return out;
 }
+
+std::string quote(std::string_view token) { return "'" + printable(token) + "'"; }
 
 bool parse_double(std::string_view token, double& out) {
   if (!token.empty() && token[0] == '+') {

@@ -186,8 +186,8 @@ Header parse_header(const Context& ctx) {
       no_more("property name");
       p.name = std::string(name);
       for (const auto& q : h.elements.back().props)
-        if (q.name == p.name) ctx.fail_line(ln, "second property " + quote(name) + " in element '" +
-                                                    h.elements.back().name + "'");
+        if (q.name == p.name) ctx.fail_line(ln, "second property " + quote(name) + " in element " +
+                                                    quote(h.elements.back().name));
       h.elements.back().props.push_back(std::move(p));
     } else if (tok == "end_header") {
       no_more("end_header");
@@ -251,7 +251,7 @@ Header parse_header(const Context& ctx) {
   long double need = 0;
   for (Element& e : h.elements) {
     if (e.props.empty() && e.count > 0)
-      ctx.fail_line(e.line, "element '" + e.name + "' has entries but no properties");
+      ctx.fail_line(e.line, "element " + quote(e.name) + " has entries but no properties");
     std::size_t per = 0;
     for (const Property& p : e.props)
       per += h.encoding == Encoding::ascii ? 2 : (p.list ? type_size(p.count_type) : type_size(p.type));
@@ -262,7 +262,7 @@ Header parse_header(const Context& ctx) {
     e.cap = e.count;
     need += static_cast<long double>(e.count) * static_cast<long double>(per);
     if (need > static_cast<long double>(available))
-      ctx.fail_line(e.line, "element '" + e.name + "' declares " + std::to_string(e.count) +
+      ctx.fail_line(e.line, "element " + quote(e.name) + " declares " + std::to_string(e.count) +
                                 " entries: the elements need at least " +
                                 std::to_string(static_cast<unsigned long long>(need)) +
                                 " bytes but only " + std::to_string(available) +
@@ -371,16 +371,16 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
     for (std::uint64_t i = 0; i < e.count; ++i) {
       if (!lines.next_content(line, false))
         ctx.fail_line(base + lines.line(), "file ends after " + std::to_string(i) + " of " +
-                                               std::to_string(e.count) + " '" + e.name +
-                                               "' entries");
+                                               std::to_string(e.count) + " " + quote(e.name) +
+                                               " entries");
       const long ln = base + lines.line();
       rest = line;
       double v[6] = {0, 0, 0, 0, 0, 0};
       std::string_view vtok[6];
       auto next_value = [&](const Property& p) {
         if (!next_token(rest, tok))
-          ctx.fail_line(ln, "too few values for " + e.name + " " + std::to_string(i) +
-                                " (property '" + p.name + "' missing)");
+          ctx.fail_line(ln, "too few values for " + printable(e.name) + " " + std::to_string(i) +
+                                " (property " + quote(p.name) + " missing)");
         return tok;
       };
       for (std::size_t k = 0; k < e.props.size(); ++k) {
@@ -407,7 +407,7 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
         }
         for (long long q = 0; q < n; ++q) {
           if (!next_token(rest, tok))
-            ctx.fail_line(ln, "list '" + p.name + "' declares " + std::to_string(n) +
+            ctx.fail_line(ln, "list " + quote(p.name) + " declares " + std::to_string(n) +
                                   " items but the line ends after " + std::to_string(q));
           if (role != pindices) {
             double x = 0;
@@ -432,7 +432,7 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
       }
       if (next_token(rest, tok))
         ctx.fail_line(ln, "unexpected " + quote(tok) + " after the " +
-                              std::to_string(e.props.size()) + " properties of " + e.name + " " +
+                              std::to_string(e.props.size()) + " properties of " + printable(e.name) + " " +
                               std::to_string(i));
       if (is_vertex) {
         for (int r = 0; r < 3; ++r)

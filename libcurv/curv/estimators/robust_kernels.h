@@ -4,10 +4,11 @@
 // Every floating-point operation is the one the straightforward loops perform, on the same
 // operands and, for the sums, in the same order (sample order, one accumulator per quantity), so
 // the results are bit-identical to them. What changes is the layout of the work: the element-wise
-// part (divisions, square roots, products) runs two samples at a time (SSE2; IEEE operations
-// round the same in a vector lane as in a scalar register), the order-dependent sums run in a
-// separate sequential loop, and the weights, the cost and the normal equations of one scale are
-// made in one pass instead of four.
+// part (divisions, square roots, products) runs four samples at a time (AVX2, chosen at run time;
+// else two with SSE2: IEEE operations round the same in a vector lane as in a scalar register,
+// and no fused multiply-add is enabled), the sums are spread over vector lanes but each still
+// takes its terms sample after sample, and the weights, the cost and the normal equations of one
+// scale are made in one pass instead of four. See docs/performance.md.
 #include <cstdint>
 #include <vector>
 
@@ -72,11 +73,12 @@ const char* kernel_isa_name();
 //! for even n the mean of the two middle ones); 0 for n = 0. `tmp` receives the copy.
 double median_exact(const double* x, int n, std::vector<double>& tmp);
 
-//! The same value, found by selecting only among the values within a window around `hint` (a
-//! previous median): one branch-free pass counts the values below the window and gathers those in
-//! it; when the median falls in the window, nth_element runs on those few. Otherwise (or with a
-//! NaN among the values) it falls back to median_exact. `width` is the window's relative
-//! half-width, adapted in place: halved after a hit with a crowded window, doubled after a miss.
+//! The same value, found by selecting only among the values near `hint` (a previous median): the
+//! window hint (1 -+ width) is cut into bins, one branch-free pass counts the values below each
+//! bin's edge, and the few values of the bin holding the middle are gathered and sorted. A miss
+//! doubles the width and retries; a NaN among the values, or repeated misses, fall back to
+//! median_exact. `width` is adapted in place (halved after a hit with a crowded window). The
+//! result never depends on the hint or the width, only the time does.
 double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp);
 
 }  // namespace curv::robust_detail

@@ -39,9 +39,9 @@ inline std::string check_seg_input(const std::string& bytes) {
       if (l < 0) return "negative label accepted";
     return "";
   } catch (const InputError& e) {
-    // One line, naming the file. Not checked here (reported to segment/'s owner instead): the
-    // reader echoes the offending token verbatim, so control bytes and long tokens pass through.
-    return check_message(e.what(), name, /*printable=*/false, /*max_length=*/std::string::npos);
+    // One line, naming the file, printable and short (the offending token is shown cut to 40
+    // bytes, control bytes as \xNN).
+    return check_message(e.what(), name, /*printable=*/true);
   } catch (const std::exception& e) {
     return std::string("unexpected exception (not InputError): ") + e.what();
   } catch (...) {

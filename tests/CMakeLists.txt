@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(CURV_TEST_EXTRA_LIBS_io curv_openmesh)  # io: OpenMesh as an oracle for the readers
+set(CURV_TEST_EXTRA_LIBS_io curv_openmesh curv::segment)  # io: OpenMesh as an oracle for the readers; segment for the .seg reader
 set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
 set(CURV_TEST_EXTRA_LIBS_segment curv::segment)  # segment: the segmentation library
 set(CURV_TEST_EXTRA_LIBS_report curv::render)  # report: colour maps, sheets, PNG reading

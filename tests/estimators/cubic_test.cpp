@@ -9,6 +9,7 @@
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
+#include "field_checks.h"
 
 #include <gtest/gtest.h>
 
@@ -280,21 +281,8 @@ TEST(Cubic, RotationAndScaleCovariance) {
     const Surface base_s = cloud ? as_cloud(g.mesh) : g.mesh;
     const auto base = cubic(base_s, normals);
     for (double scale : {1e-3, 1e3}) {
-      Surface m = base_s;
-      std::vector<Vec3> n = normals;
-      for (auto& p : m.positions) p = scale * (q * p);
-      for (auto& v : n) v = q * v;
-      const auto moved = cubic(m, n);
-      for (int i = 0; i < m.num_vertices(); ++i) {
-        const auto& a = base.vertices[i];
-        const auto& b = moved.vertices[i];
-        ASSERT_EQ(b.status, a.status);
-        EXPECT_NEAR(b.k1 * scale, a.k1, kCovariance * (1 + std::abs(a.k1)));
-        EXPECT_NEAR(b.k2 * scale, a.k2, kCovariance * (1 + std::abs(a.k2)));
-        if (a.k1 - a.k2 > 1e-3) {
-          EXPECT_NEAR(std::abs(b.d1.dot(q * a.d1)), 1.0, 1e-6);
-        }
-      }
+      const test::MovedInput m = test::moved(base_s, normals, scale, q);
+      test::expect_covariant(base, cubic(m.surface, m.normals), scale, q, kCovariance);
     }
   }
 }
@@ -306,15 +294,7 @@ TEST(Cubic, DeterministicAcrossThreadCounts) {
     const Surface s = cloud ? as_cloud(g.mesh) : g.mesh;
     CubicOptions o;
     o.derivatives = true;
-    const auto a = cubic(s, normals, 1, o);
-    const auto b = cubic(s, normals, 2, o);
-    for (int i = 0; i < s.num_vertices(); ++i) {
-      ASSERT_EQ(a.vertices[i].k1, b.vertices[i].k1);
-      ASSERT_EQ(a.vertices[i].k2, b.vertices[i].k2);
-      ASSERT_EQ(a.vertices[i].d1, b.vertices[i].d1);
-      ASSERT_EQ(a.vertices[i].dcurv, b.vertices[i].dcurv);
-      ASSERT_EQ(a.vertices[i].status, b.vertices[i].status);
-    }
+    test::expect_identical_fields(cubic(s, normals, 1, o), cubic(s, normals, 2, o));
   }
 }
 

@@ -8,6 +8,7 @@
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
+#include "field_checks.h"
 
 #include <gtest/gtest.h>
 
@@ -251,21 +252,8 @@ TEST(NormalCycle, RotationAndScaleCovariance) {
   for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
     const auto base = nc(g.mesh, normals, region);
     for (double scale : {1e-3, 1e3}) {
-      Surface m = g.mesh;
-      std::vector<Vec3> n = normals;
-      for (auto& p : m.positions) p = scale * (q * p);
-      for (auto& v : n) v = q * v;
-      const auto moved = nc(m, n, region);
-      for (int i = 0; i < m.num_vertices(); ++i) {
-        const auto& a = base.vertices[i];
-        const auto& b = moved.vertices[i];
-        ASSERT_EQ(b.status, a.status);
-        EXPECT_NEAR(b.k1 * scale, a.k1, kCovariance * (1 + std::abs(a.k1)));
-        EXPECT_NEAR(b.k2 * scale, a.k2, kCovariance * (1 + std::abs(a.k2)));
-        if (a.k1 - a.k2 > 1e-3) {
-          EXPECT_NEAR(std::abs(b.d1.dot(q * a.d1)), 1.0, 1e-6);
-        }
-      }
+      const test::MovedInput m = test::moved(g.mesh, normals, scale, q);
+      test::expect_covariant(base, nc(m.surface, m.normals, region), scale, q, kCovariance);
     }
   }
 }
@@ -274,14 +262,7 @@ TEST(NormalCycle, DeterministicAcrossThreadCounts) {
   const auto g = make(AnalyticSurface::torus, 10000, 0.1);
   const auto normals = max_normals(g.mesh);
   for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
-    const auto a = nc(g.mesh, normals, region, 1);
-    const auto b = nc(g.mesh, normals, region, 2);
-    for (int i = 0; i < g.mesh.num_vertices(); ++i) {
-      ASSERT_EQ(a.vertices[i].k1, b.vertices[i].k1);
-      ASSERT_EQ(a.vertices[i].k2, b.vertices[i].k2);
-      ASSERT_EQ(a.vertices[i].d1, b.vertices[i].d1);
-      ASSERT_EQ(a.vertices[i].status, b.vertices[i].status);
-    }
+    test::expect_identical_fields(nc(g.mesh, normals, region, 1), nc(g.mesh, normals, region, 2));
   }
 }
 

@@ -10,6 +10,7 @@
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
+#include "field_checks.h"
 
 #include <gtest/gtest.h>
 
@@ -358,13 +359,8 @@ TEST(Robust, ThreadCountDoesNotChangeResults) {
       const auto a = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o);
       o.threads = 2;
       const auto b = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o);
+      test::expect_identical_fields(a, b);
       for (int i = 0; i < a.size(); ++i) {
-        ASSERT_EQ(a.vertices[i].status, b.vertices[i].status);
-        ASSERT_EQ(a.vertices[i].k1, b.vertices[i].k1);
-        ASSERT_EQ(a.vertices[i].k2, b.vertices[i].k2);
-        ASSERT_EQ(a.vertices[i].d1, b.vertices[i].d1);
-        ASSERT_EQ(a.vertices[i].normal, b.vertices[i].normal);
-        ASSERT_EQ(a.vertices[i].dcurv, b.vertices[i].dcurv);
         ASSERT_EQ(a.diagnostics.iterations[i], b.diagnostics.iterations[i]);
         ASSERT_EQ(a.diagnostics.sigma[i], b.diagnostics.sigma[i]);
       }

@@ -5,6 +5,7 @@
 #include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
 #include "curv/surfaces/ground_truth.h"
+#include "field_checks.h"
 
 #include <gtest/gtest.h>
 
@@ -166,14 +167,7 @@ TEST(Rusinkiewicz, DerivativesAgainstTorusTruthAndConvergence) {
 
 TEST(Rusinkiewicz, ThreadCountDoesNotChangeResults) {
   const auto g = make(AnalyticSurface::helicoid, Tessellation::irregular, 6000, 0.05);
-  const auto a = rusinkiewicz(g.mesh, true, 1);
-  const auto b = rusinkiewicz(g.mesh, true, 2);
-  for (int i = 0; i < g.mesh.num_vertices(); ++i) {
-    ASSERT_EQ(a.vertices[i].k1, b.vertices[i].k1);
-    ASSERT_EQ(a.vertices[i].k2, b.vertices[i].k2);
-    ASSERT_EQ(a.vertices[i].d1, b.vertices[i].d1);
-    ASSERT_EQ(a.vertices[i].dcurv, b.vertices[i].dcurv);
-  }
+  test::expect_identical_fields(rusinkiewicz(g.mesh, true, 1), rusinkiewicz(g.mesh, true, 2));
 }
 
 TEST(Rusinkiewicz, StatusesForDegenerateInput) {

@@ -166,6 +166,30 @@ Param sphere_param(AnalyticSurface s, double turn, double psi) {
   return p;
 }
 
+//! The ring count (within 3 of `m0`, at least 1) and the density factor kappa = 1 + k
+//! `kappa_step` (|k| <= 20) whose vertex total `total(rings, kappa)` is nearest `n`; among equal
+//! totals the kappa nearest 1, then the fewest rings.
+struct RingFit {
+  int rings = 1;
+  double kappa = 1.0;
+};
+template <class Total>
+RingFit fit_rings(int m0, int n, double kappa_step, Total total) {
+  RingFit best;
+  long best_err = -1;
+  for (int m = std::max(1, m0 - 3); m <= m0 + 3; ++m)
+    for (int ik = -20; ik <= 20; ++ik) {
+      const double kappa = 1.0 + kappa_step * ik;
+      const long err = std::labs(total(m, kappa) - n);
+      if (best_err < 0 || err < best_err ||
+          (err == best_err && std::abs(kappa - 1.0) < std::abs(best.kappa - 1.0))) {
+        best_err = err;
+        best = {m, kappa};
+      }
+    }
+  return best;
+}
+
 ParamMesh from_sphere_rings(AnalyticSurface s, const RingStack& rs) {
   ParamMesh pm;
   for (const auto& [turn, psi] : rs.nodes) pm.params.push_back(sphere_param(s, turn, psi));
@@ -176,31 +200,20 @@ ParamMesh from_sphere_rings(AnalyticSurface s, const RingStack& rs) {
 //! Latitude rings equally spaced in polar angle, vertex counts proportional to the circumference
 //! (about 6 at the first ring), alternate rings offset by half a step; single pole vertices.
 ParamMesh sphere_regular(AnalyticSurface s, int n) {
-  int best_m = 0;
-  double best_kappa = 1.0;
-  long best_err = -1;
+  auto count = [](int m, int i, double kappa) {
+    return std::max(3, round_int(2.0 * kappa * (m + 1) * std::sin(kPi * i / (m + 1))));
+  };
   const int m0 = std::max(1, round_int(std::sqrt(n * kPi / 4.0) - 1.0));
-  for (int m = std::max(1, m0 - 3); m <= m0 + 3; ++m)
-    for (int ik = -20; ik <= 20; ++ik) {
-      const double kappa = 1.0 + 0.005 * ik;
-      long total = 2;
-      for (int i = 1; i <= m; ++i)
-        total += std::max(3, round_int(2.0 * kappa * (m + 1) * std::sin(kPi * i / (m + 1))));
-      const long err = std::labs(total - n);
-      if (best_err < 0 || err < best_err ||
-          (err == best_err && std::abs(kappa - 1.0) < std::abs(best_kappa - 1.0))) {
-        best_err = err;
-        best_m = m;
-        best_kappa = kappa;
-      }
-    }
+  const RingFit fit = fit_rings(m0, n, 0.005, [&](int m, double kappa) {
+    long total = 2;
+    for (int i = 1; i <= m; ++i) total += count(m, i, kappa);
+    return total;
+  });
   std::vector<double> heights;
   std::vector<std::vector<double>> turns;
-  for (int i = 1; i <= best_m; ++i) {
-    const double psi = kPi * i / (best_m + 1);
-    heights.push_back(psi);
-    turns.push_back(even_turns(
-        std::max(3, round_int(2.0 * best_kappa * (best_m + 1) * std::sin(psi))), 0.5 * (i % 2)));
+  for (int i = 1; i <= fit.rings; ++i) {
+    heights.push_back(kPi * i / (fit.rings + 1));
+    turns.push_back(even_turns(count(fit.rings, i, fit.kappa), 0.5 * (i % 2)));
   }
   return from_sphere_rings(s, build_rings(heights, turns, true, 0.0, true, kPi));
 }
@@ -240,28 +253,18 @@ ParamMesh from_disc_rings(const RingStack& rs) {
 
 //! Unit disc: a centre vertex and rings equally spaced in radius, counts ~ 6 i.
 ParamMesh disc_regular(int n) {
+  auto count = [](int i, double kappa) { return std::max(3, round_int(kappa * kTwoPi * i)); };
   const int m0 = std::max(1, round_int(std::sqrt(n / kPi)));
-  int best_m = 1;
-  double best_kappa = 1.0;
-  long best_err = -1;
-  for (int m = std::max(1, m0 - 3); m <= m0 + 3; ++m)
-    for (int ik = -20; ik <= 20; ++ik) {
-      const double kappa = 1.0 + 0.005 * ik;
-      long total = 1;
-      for (int i = 1; i <= m; ++i) total += std::max(3, round_int(kappa * kTwoPi * i));
-      const long err = std::labs(total - n);
-      if (best_err < 0 || err < best_err ||
-          (err == best_err && std::abs(kappa - 1.0) < std::abs(best_kappa - 1.0))) {
-        best_err = err;
-        best_m = m;
-        best_kappa = kappa;
-      }
-    }
+  const RingFit fit = fit_rings(m0, n, 0.005, [&](int m, double kappa) {
+    long total = 1;
+    for (int i = 1; i <= m; ++i) total += count(i, kappa);
+    return total;
+  });
   std::vector<double> heights;
   std::vector<std::vector<double>> turns;
-  for (int i = 1; i <= best_m; ++i) {
-    heights.push_back(static_cast<double>(i) / best_m);
-    turns.push_back(even_turns(std::max(3, round_int(best_kappa * kTwoPi * i)), 0.5 * (i % 2)));
+  for (int i = 1; i <= fit.rings; ++i) {
+    heights.push_back(static_cast<double>(i) / fit.rings);
+    turns.push_back(even_turns(count(i, fit.kappa), 0.5 * (i % 2)));
   }
   return from_disc_rings(build_rings(heights, turns, true, 0.0, false, 0.0));
 }
@@ -332,23 +335,11 @@ ParamMesh cylinder_cone_regular(int n) {
   };
   const double area = 2.0 * kPi * -kConeSMin + kPi * (1.0 + kConeTopRadius) * kConeSMax;
   const int nc0 = std::max(1, round_int(-kConeSMin / std::sqrt(area * 0.866 / n)));
-  int best_nc = nc0;
-  double best_kappa = 1.0;
-  long best_err = -1;
-  for (int nc = std::max(1, nc0 - 3); nc <= nc0 + 3; ++nc)
-    for (int ik = -20; ik <= 20; ++ik) {
-      const double kappa = 1.0 + 0.01 * ik;
-      const long err = std::labs(layout(nc, kappa, nullptr, nullptr) - n);
-      if (best_err < 0 || err < best_err ||
-          (err == best_err && std::abs(kappa - 1.0) < std::abs(best_kappa - 1.0))) {
-        best_err = err;
-        best_nc = nc;
-        best_kappa = kappa;
-      }
-    }
+  const RingFit fit =
+      fit_rings(nc0, n, 0.01, [&](int nc, double kappa) { return layout(nc, kappa, nullptr, nullptr); });
   std::vector<double> heights;
   std::vector<std::vector<double>> turns;
-  layout(best_nc, best_kappa, &heights, &turns);
+  layout(fit.rings, fit.kappa, &heights, &turns);
   const RingStack rs = build_rings(heights, turns, false, 0.0, false, 0.0);
   ParamMesh pm;
   for (const auto& [turn, s] : rs.nodes) pm.params.emplace_back(kTwoPi * turn, s, 0.0);

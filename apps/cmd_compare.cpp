@@ -146,36 +146,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   }
   std::fflush(stdout);
 
-  if (!a.csv.empty()) {
-    std::string s = "method,seconds,estimated,differs_fraction";
-    for (const char* q : {"k1", "k2", "mean"}) {
-      for (double p : kComparePercentiles) s += std::string(",") + q + "_p" + std::to_string(static_cast<int>(p));
-      s += std::string(",") + q + "_mean";
-    }
-    for (const auto& m : methods) s += ",spearman_" + m;
-    s += "\n";
-    for (size_t i = 0; i < c.methods.size(); ++i) {
-      const auto& m = c.methods[i];
-      s += m.method + ",";
-      append_number(s, m.seconds);
-      s += "," + std::to_string(m.estimated) + ",";
-      append_number(s, m.differs_fraction);
-      for (const Distribution* d : {&m.k1, &m.k2, &m.mean}) {
-        for (double v : d->percentile) {
-          s += ',';
-          append_number(s, v);
-        }
-        s += ',';
-        append_number(s, d->mean);
-      }
-      for (double r : c.rank_correlation[i]) {
-        s += ',';
-        append_number(s, r);
-      }
-      s += "\n";
-    }
-    write_file_atomically(a.csv, s);
-  }
+  if (!a.csv.empty()) write_file_atomically(a.csv, comparison_csv(c, /*seconds=*/true));
   if (!a.output.empty()) {
     ReportInput ri;
     ri.input = a.input;

@@ -274,44 +274,7 @@ HtmlTable percentile_table(const std::string& title, const Comparison& c, Distri
 }
 
 std::string stats_csv(const ReportInput& in) {
-  const Comparison& c = *in.comparison;
-  const bool truth = in.truth != nullptr;
-  std::string s = "method,estimated,differs_fraction";
-  for (const char* q : {"k1", "k2", "mean"}) {
-    for (double p : kComparePercentiles) s += std::string(",") + q + "_p" + std::to_string(static_cast<int>(p));
-    s += std::string(",") + q + "_mean";
-  }
-  for (const auto& m : in.methods) s += ",spearman_" + m;
-  if (truth) s += ",rms_k1,rms_k2,rms_mean,gross_fraction,failed,normal_error_mean_deg";
-  s += "\n";
-  for (size_t i = 0; i < c.methods.size(); ++i) {
-    const auto& m = c.methods[i];
-    s += m.method + "," + std::to_string(m.estimated) + ",";
-    append_number(s, m.differs_fraction);
-    for (const Distribution* d : {&m.k1, &m.k2, &m.mean}) {
-      for (double v : d->percentile) {
-        s += ',';
-        append_number(s, v);
-      }
-      s += ',';
-      append_number(s, d->mean);
-    }
-    for (double r : c.rank_correlation[i]) {
-      s += ',';
-      append_number(s, r);
-    }
-    if (truth) {
-      const AccuracyStats& a = in.accuracy[i];
-      for (double x : {a.rms_k1, a.rms_k2, a.rms_mean, a.gross_fraction}) {
-        s += ',';
-        append_number(s, x);
-      }
-      s += "," + std::to_string(a.failed) + ",";
-      append_number(s, a.normal_error_mean_deg);
-    }
-    s += "\n";
-  }
-  return s;
+  return comparison_csv(*in.comparison, /*seconds=*/false, in.truth ? &in.accuracy : nullptr);
 }
 
 }  // namespace

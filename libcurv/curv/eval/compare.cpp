@@ -1,6 +1,7 @@
 #include "curv/eval/compare.h"
 
 #include "curv/core/error.h"
+#include "curv/io/write.h"
 
 #include <algorithm>
 #include <cmath>
@@ -123,6 +124,43 @@ Comparison compare_fields(const std::vector<std::string>& names,
       c.rank_correlation[a][b] = c.rank_correlation[b][a] = spearman(x, y);
     }
   return c;
+}
+
+std::string comparison_csv(const Comparison& c, bool seconds, const std::vector<AccuracyStats>* accuracy) {
+  if (accuracy && accuracy->size() != c.methods.size())
+    throw UsageError("comparison_csv: one accuracy entry per method is needed");
+  std::string s = seconds ? "method,seconds,estimated,differs_fraction" : "method,estimated,differs_fraction";
+  for (const char* q : {"k1", "k2", "mean"}) {
+    for (double p : kComparePercentiles) s += std::string(",") + q + "_p" + std::to_string(static_cast<int>(p));
+    s += std::string(",") + q + "_mean";
+  }
+  for (const auto& m : c.methods) s += ",spearman_" + m.method;
+  if (accuracy) s += ",rms_k1,rms_k2,rms_mean,gross_fraction,failed,normal_error_mean_deg";
+  s += "\n";
+  auto add = [&s](double x) {
+    s += ',';
+    append_number(s, x);
+  };
+  for (size_t i = 0; i < c.methods.size(); ++i) {
+    const MethodSummary& m = c.methods[i];
+    s += m.method;
+    if (seconds) add(m.seconds);
+    s += "," + std::to_string(m.estimated);
+    add(m.differs_fraction);
+    for (const Distribution* d : {&m.k1, &m.k2, &m.mean}) {
+      for (double v : d->percentile) add(v);
+      add(d->mean);
+    }
+    for (double r : c.rank_correlation[i]) add(r);
+    if (accuracy) {
+      const AccuracyStats& a = (*accuracy)[i];
+      for (double x : {a.rms_k1, a.rms_k2, a.rms_mean, a.gross_fraction}) add(x);
+      s += "," + std::to_string(a.failed);
+      add(a.normal_error_mean_deg);
+    }
+    s += "\n";
+  }
+  return s;
 }
 
 }  // namespace curv

@@ -2,6 +2,7 @@
 //! \file Comparing estimators on a real surface without ground truth (`curv compare`):
 //! distributions, disagreement with a reference estimate, rank correlations.
 #include "curv/core/curvature.h"
+#include "curv/eval/accuracy.h"
 
 #include <array>
 #include <string>
@@ -44,6 +45,13 @@ struct Comparison {
 Comparison compare_fields(const std::vector<std::string>& names,
                           const std::vector<CurvatureField>& fields,
                           const std::vector<double>& seconds, const ComparisonOptions& options = {});
+
+//! The comparison as CSV, one row per method: method[,seconds],estimated,differs_fraction, the
+//! percentiles and mean of k1, k2 and the mean curvature (k1_p1 ... mean_mean), spearman_<m> for
+//! every method, and with `accuracy` (one entry per method) rms_k1, rms_k2, rms_mean,
+//! gross_fraction, failed, normal_error_mean_deg. Numbers as append_number writes them (shortest
+//! round-trip form). Leave `seconds` out for output that must not change from run to run.
+std::string comparison_csv(const Comparison& c, bool seconds, const std::vector<AccuracyStats>* accuracy = nullptr);
 
 //! Spearman rank correlation of two equally long samples (average ranks for ties); 0 when either
 //! sample is constant.

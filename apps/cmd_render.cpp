@@ -1,5 +1,5 @@
 // curv render: a line drawing of a mesh (contours, suggestive contours, ridges, valleys,
-// boundaries) from estimated curvature, rendered headless on OSMesa; or a comparison sheet of
+// apparent ridges, boundaries) from estimated curvature, rendered headless on OSMesa; or a comparison sheet of
 // several estimators drawn with the same camera, normals, thresholds and feature size.
 #include "app.h"
 
@@ -30,7 +30,7 @@ struct RenderArgs {
   std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,
                          lines = "contours,suggestive,boundaries", feature = "auto", shade = "none",
                          svg, stats, normals = "auto";
-  double sc_threshold = 0.01, line_width = 2.5, fov = render::kDefaultFovY;
+  double sc_threshold = 0.01, ar_threshold = 0.1, line_width = 2.5, fov = render::kDefaultFovY;
   bool no_fade = false, colored = false;
   int supersample = 1, threads = 0;
 };
@@ -79,6 +79,8 @@ nlohmann::json stats_json(const render::RenderStats& st) {
   j["sc_test_threshold"] = st.sc_test_threshold;
   j["sc_fade"] = st.sc_fade;
   j["rv_threshold"] = st.rv_threshold;
+  j["ar_threshold"] = st.ar_threshold;
+  j["ar_fade"] = st.ar_fade;
   nlohmann::json lines = nlohmann::json::object();
   for (int t = 0; t < render::kLineTypeCount; ++t) {
     const auto& s = st.types[t];
@@ -113,17 +115,16 @@ int run_render(const RenderArgs& a, const Globals& g) {
   if (a.supersample < 1 || a.supersample > 4) throw UsageError("--supersample must be in 1..4");
   if (!(a.line_width > 0.0) || a.line_width > 100.0) throw UsageError("--line-width must be in (0, 100]");
   if (!(a.sc_threshold >= 0.0)) throw UsageError("--sc-threshold must be non-negative");
+  if (!(a.ar_threshold >= 0.0) || !std::isfinite(a.ar_threshold))
+    throw UsageError("--ar-threshold must be non-negative");
   if (!(a.fov > 1.0 && a.fov < 170.0)) throw UsageError("--fov must be in (1, 170) degrees");
 
   render::RenderSettings settings;
   settings.lines.enabled.fill(false);
-  for (const std::string& name : split_list(a.lines)) {
-    const render::LineType t = render::parse_line_type(name);
-    if (t == render::LineType::apparent)
-      throw UsageError("apparent ridges are not implemented in this version");
-    settings.lines.enabled[static_cast<int>(t)] = true;
-  }
+  for (const std::string& name : split_list(a.lines))
+    settings.lines.enabled[static_cast<int>(render::parse_line_type(name))] = true;
   settings.lines.sc_threshold = a.sc_threshold;
+  settings.lines.ar_threshold = a.ar_threshold;
   settings.lines.fade = !a.no_fade;
   settings.lines.threads = a.threads;
   settings.draw.shading = render::parse_shading(a.shade);
@@ -286,7 +287,9 @@ Runner register_render(CLI::App& sub, Globals& g) {
   sub.footer(
       "Lines: contours (n.v = 0, kept where the radial curvature is >= 0), suggestive (DeCarlo et\n"
       "al. 2003, as rtsc draws them: kr = 0 where D/(n.v) > T/fs^2, faded), ridges, valleys\n"
-      "(Ohtake 2004), boundaries. Apparent ridges are not implemented.\n"
+      "(Ohtake 2004), apparent (Judd et al. 2007: maxima of the view-dependent curvature q1\n"
+      "along its direction, kept where q1 > AR/fs, faded; needs no curvature derivatives),\n"
+      "boundaries.\n"
       "Views: --view AZ,EL[,DIST] orbits the bounding sphere's centre about the z axis (degrees;\n"
       "DIST in bounding-sphere radii, default: the sphere fills 90% of the smaller side). The\n"
       "default view is AZ,EL = -90,90: from +z with +y up, as rtsc starts.\n"
@@ -302,10 +305,13 @@ Runner register_render(CLI::App& sub, Globals& g) {
   sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] (degrees, bounding-sphere radii)");
   sub.add_option("--lookat", a->lookat, "Look-at view EX,EY,EZ,CX,CY,CZ (world units)");
   sub.add_option("--fov", a->fov, "Vertical field of view (degrees)")->capture_default_str();
-  sub.add_option("--lines", a->lines, "contours,suggestive,ridges,valleys,boundaries")->capture_default_str();
+  sub.add_option("--lines", a->lines, "contours,suggestive,ridges,valleys,apparent,boundaries")
+      ->capture_default_str();
   sub.add_option("--sc-threshold", a->sc_threshold, "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)")
       ->capture_default_str();
-  sub.add_flag("--no-fade", a->no_fade, "Draw suggestive contours and ridges without fading");
+  sub.add_option("--ar-threshold", a->ar_threshold, "Apparent-ridge threshold AR (keep q1 > AR/fs)")
+      ->capture_default_str();
+  sub.add_flag("--no-fade", a->no_fade, "Draw suggestive contours, ridges and apparent ridges without fading");
   sub.add_option("--feature-size", a->feature, "auto (rtsc's 1%/k10 rule) or a length in world units")
       ->capture_default_str();
   sub.add_option("--shade", a->shade, "Surface shading: none, lambert, toon")->capture_default_str();

@@ -93,7 +93,7 @@ TEST(RenderCli, ExitCodes) {
   EXPECT_EQ(run_curv("render " + in + out + " --size 30").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --size 0x10").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --lines contours,bogus").exit_code, 1);
-  EXPECT_EQ(run_curv("render " + in + out + " --lines apparent").exit_code, 1);
+  EXPECT_EQ(run_curv("render " + in + out + " --ar-threshold -1").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --method nosuch").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --view 1,2 --lookat 0,0,5,0,0,0").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --feature-size -1").exit_code, 1);

@@ -86,6 +86,94 @@ ViewFields view_fields(const std::vector<Vec3>& positions, const std::vector<Vec
   return f;
 }
 
+ApparentVertex apparent_curvature(const Vec3& p, const VertexCurvature& c, const Vec3& eye) {
+  ApparentVertex out;
+  Vec3 v = eye - p;
+  const double len = v.norm();
+  if (!(len > 0.0)) return out;
+  v /= len;
+  double u = v.dot(c.d1), w = v.dot(c.d2);
+  double s2 = u * u + w * w;
+  // At the contour P^-1 is singular: shorten (u, w) so that cos^2 theta >= kApparentMinCos^2,
+  // which keeps G = I - (u, w)^T (u, w) consistent with det G = cos^2 theta.
+  const double smax = 1.0 - kApparentMinCos * kApparentMinCos;
+  if (s2 > smax) {
+    const double scale = std::sqrt(smax / s2);
+    u *= scale;
+    w *= scale;
+    s2 = smax;
+  }
+  const double c2 = 1.0 - s2;
+  out.cos_theta = std::sqrt(c2);
+  const double a = c.k1 * c.k1, b = c.k2 * c.k2;  // S^2 = diag(k1^2, k2^2)
+  const double g11 = 1.0 - u * u, g12 = -u * w, g22 = 1.0 - w * w;
+  // det(S^2 - l G) = a b - l (a g22 + b g11) + l^2 c2: the largest root.
+  const double B = a * g22 + b * g11;
+  const double disc = std::max(B * B - 4.0 * c2 * a * b, 0.0);
+  const double lam = (B + std::sqrt(disc)) / (2.0 * c2);
+  out.q1 = std::sqrt(lam);
+  // Null vector of S^2 - lam G from whichever row is better conditioned.
+  const Eigen::Vector2d x1(lam * g12, a - lam * g11), x2(b - lam * g22, lam * g12);
+  Eigen::Vector2d x = x1.squaredNorm() >= x2.squaredNorm() ? x1 : x2;
+  const double scale = lam + a + b;
+  if (!(x.squaredNorm() > 1e-20 * scale * scale)) x = Eigen::Vector2d(1.0, 0.0);  // isotropic
+  const double gx = g11 * x.x() * x.x() + 2.0 * g12 * x.x() * x.y() + g22 * x.y() * x.y();
+  x /= std::sqrt(gx);  // unit length in the image
+  out.t1 = x.x() * c.d1 + x.y() * c.d2;
+  return out;
+}
+
+ApparentFields apparent_fields(const Surface& mesh, const MeshTopology& topology,
+                               const ViewFields& fields, const CurvatureField& field,
+                               const Vec3& eye, int threads) {
+  const int n = mesh.num_vertices();
+  if (field.size() != n || topology.num_vertices() != n || static_cast<int>(fields.valid.size()) != n)
+    throw UsageError("apparent_fields: mesh, topology, view fields and curvature must match");
+  ApparentFields af;
+  af.q1.assign(n, 0.0);
+  af.t1.assign(n, Vec3::Zero());
+  af.Dt1q1.assign(n, 0.0);
+  af.valid.assign(n, 0);
+  std::vector<std::uint8_t> have_q(n, 0);
+  const auto& P = mesh.positions;
+  parallel_for(n, threads, 8192, [&](int b, int e) {
+    for (int i = b; i < e; ++i) {
+      if (!fields.valid[i]) continue;
+      const ApparentVertex av = apparent_curvature(P[i], field.vertices[i], eye);
+      if (!std::isfinite(av.q1) || !av.t1.allFinite()) continue;
+      af.q1[i] = av.q1;
+      af.t1[i] = av.t1;
+      have_q[i] = 1;
+    }
+  });
+  parallel_for(n, threads, 8192, [&](int b, int e) {
+    for (int i = b; i < e; ++i) {
+      if (!have_q[i]) continue;
+      const Vec3& d1 = field.vertices[i].d1;
+      const Vec3& d2 = field.vertices[i].d2;
+      double m00 = 0, m01 = 0, m11 = 0, r0 = 0, r1 = 0;
+      for (int j : topology.vertex_neighbors(i)) {
+        if (!have_q[j]) continue;
+        const Vec3 d = P[j] - P[i];
+        const double x = d.dot(d1), y = d.dot(d2), dq = af.q1[j] - af.q1[i];
+        m00 += x * x;
+        m01 += x * y;
+        m11 += y * y;
+        r0 += x * dq;
+        r1 += y * dq;
+      }
+      const double det = m00 * m11 - m01 * m01, tr = m00 + m11;
+      if (!(det > 1e-10 * tr * tr)) continue;  // fewer than two independent directions
+      const double g0 = (m11 * r0 - m01 * r1) / det, g1 = (m00 * r1 - m01 * r0) / det;
+      const double D = g0 * af.t1[i].dot(d1) + g1 * af.t1[i].dot(d2);
+      if (!std::isfinite(D)) continue;
+      af.Dt1q1[i] = D;
+      af.valid[i] = 1;
+    }
+  });
+  return af;
+}
+
 double feature_size(const CurvatureField& field, const BoundingSphere& sphere) {
   if (!(sphere.radius > 0.0) || !std::isfinite(sphere.radius))
     throw UsageError("feature size: the bounding sphere's radius must be positive");
@@ -123,7 +211,7 @@ struct Ctx {
   const CurvatureField& field;
   const LineOptions& opt;
   std::int64_t nedges, nfaces;
-  double T = 0, F = 0, rv = 0;
+  double T = 0, F = 0, rv = 0, ar = 0, A = 0;
 };
 
 inline Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return (1.0 - t) * a + t * b; }
@@ -138,42 +226,42 @@ inline double test_alpha(double num, double den, double fade, bool faded) {
   return std::clamp(std::isfinite(a) ? a : 1.0, 0.0, 1.0);
 }
 
-// Zero set of `val` on face f (corners c), where the test num/den >= 0 (den null: 1), clipped
-// where the interpolated numerator or denominator changes sign. rtsc's draw_face_isoline(2).
-void face_isoline(const Ctx& ctx, int f, const Face& c, const std::vector<double>& val,
-                  const std::vector<double>* num, const std::vector<double>* den, double fade,
-                  bool faded, LineType type, std::vector<Segment>& out) {
-  const double f0 = val[c[0]], f1 = val[c[1]], f2 = val[c[2]];
+// Zero set of the corner values `val` on face f (corners c), where the test num/den >= 0 (den
+// null: 1), clipped where the interpolated numerator or denominator changes sign. rtsc's
+// draw_face_isoline(2).
+using Corners = std::array<double, 3>;
+void face_isoline(const Ctx& ctx, int f, const Face& c, const Corners& val, const Corners* num,
+                  const Corners* den, double fade, bool faded, LineType type,
+                  std::vector<Segment>& out) {
+  const double f0 = val[0], f1 = val[1], f2 = val[2];
   if (!((f0 > 0.0 || f1 > 0.0 || f2 > 0.0) && (f0 < 0.0 || f1 < 0.0 || f2 < 0.0))) return;
   if (num) {  // quick reject: the test fails at all three vertices
     const auto& N = *num;
     if (!den) {
-      if (N[c[0]] <= 0.0 && N[c[1]] <= 0.0 && N[c[2]] <= 0.0) return;
+      if (N[0] <= 0.0 && N[1] <= 0.0 && N[2] <= 0.0) return;
     } else {
       const auto& Dn = *den;
-      if (N[c[0]] <= 0.0 && Dn[c[0]] >= 0.0 && N[c[1]] <= 0.0 && Dn[c[1]] >= 0.0 &&
-          N[c[2]] <= 0.0 && Dn[c[2]] >= 0.0)
+      if (N[0] <= 0.0 && Dn[0] >= 0.0 && N[1] <= 0.0 && Dn[1] >= 0.0 && N[2] <= 0.0 && Dn[2] >= 0.0)
         return;
-      if (N[c[0]] >= 0.0 && Dn[c[0]] <= 0.0 && N[c[1]] >= 0.0 && Dn[c[1]] <= 0.0 &&
-          N[c[2]] >= 0.0 && Dn[c[2]] <= 0.0)
+      if (N[0] >= 0.0 && Dn[0] <= 0.0 && N[1] >= 0.0 && Dn[1] <= 0.0 && N[2] >= 0.0 && Dn[2] <= 0.0)
         return;
     }
   }
   // The corner whose value has the sign the other two do not.
   int lone = -1;
   for (int i = 0; i < 3 && lone < 0; ++i) {
-    const double a = val[c[i]], b = val[c[(i + 1) % 3]], d = val[c[(i + 2) % 3]];
+    const double a = val[i], b = val[(i + 1) % 3], d = val[(i + 2) % 3];
     if ((a < 0.0 && b >= 0.0 && d >= 0.0) || (a > 0.0 && b <= 0.0 && d <= 0.0)) lone = i;
   }
   if (lone < 0) return;
-  const int v0 = c[lone], v1 = c[(lone + 1) % 3], v2 = c[(lone + 2) % 3];
+  const int i0 = lone, i1 = (lone + 1) % 3, i2 = (lone + 2) % 3;
   const auto& fe = ctx.topo.face_edges(f);
-  const std::int64_t key1 = fe[(lone + 2) % 3];  // edge (v0, v1)
-  const std::int64_t key2 = fe[(lone + 1) % 3];  // edge (v0, v2)
-  const double w10 = val[v0] / (val[v0] - val[v1]);
-  const double w20 = val[v0] / (val[v0] - val[v2]);
+  const std::int64_t key1 = fe[i2];  // edge (v0, v1)
+  const std::int64_t key2 = fe[i1];  // edge (v0, v2)
+  const double w10 = val[i0] / (val[i0] - val[i1]);
+  const double w20 = val[i0] / (val[i0] - val[i2]);
   const auto& P = ctx.mesh.positions;
-  const Vec3 p1 = lerp(P[v0], P[v1], w10), p2 = lerp(P[v0], P[v2], w20);
+  const Vec3 p1 = lerp(P[c[i0]], P[c[i1]], w10), p2 = lerp(P[c[i0]], P[c[i2]], w20);
 
   Segment s;
   s.face = f;
@@ -184,9 +272,9 @@ void face_isoline(const Ctx& ctx, int f, const Face& c, const std::vector<double
     out.push_back(s);
     return;
   }
-  const double n1 = lerp((*num)[v0], (*num)[v1], w10), n2 = lerp((*num)[v0], (*num)[v2], w20);
-  const double d1 = den ? lerp((*den)[v0], (*den)[v1], w10) : 1.0;
-  const double d2 = den ? lerp((*den)[v0], (*den)[v2], w20) : 1.0;
+  const double n1 = lerp((*num)[i0], (*num)[i1], w10), n2 = lerp((*num)[i0], (*num)[i2], w20);
+  const double d1 = den ? lerp((*den)[i0], (*den)[i1], w10) : 1.0;
+  const double d2 = den ? lerp((*den)[i0], (*den)[i2], w20) : 1.0;
   // Break points: the ends and the zeros of the numerator and of the denominator.
   double t[4] = {0.0, 0.0, 0.0, 1.0};
   int nt = 1;
@@ -207,6 +295,51 @@ void face_isoline(const Ctx& ctx, int f, const Face& c, const std::vector<double
     piece.key = {ta == 0.0 ? key1 : -1, tb == 1.0 ? key2 : -1};
     out.push_back(piece);
   }
+}
+
+// The same on per-vertex fields.
+void face_isoline(const Ctx& ctx, int f, const Face& c, const std::vector<double>& val,
+                  const std::vector<double>* num, const std::vector<double>* den, double fade,
+                  bool faded, LineType type, std::vector<Segment>& out) {
+  const auto at = [&](const std::vector<double>& x) { return Corners{x[c[0]], x[c[1]], x[c[2]]}; };
+  const Corners v = at(val);
+  Corners n{}, d{};
+  if (num) n = at(*num);
+  if (den) d = at(*den);
+  face_isoline(ctx, f, c, v, num ? &n : nullptr, den ? &d : nullptr, fade, faded, type, out);
+}
+
+// Apparent ridges on face f (see extract_lines()).
+void face_apparent(const Ctx& ctx, int f, const Face& c, const ApparentFields& af,
+                   std::vector<Segment>& out) {
+  const auto& nv = ctx.f.ndotv;
+  if (nv[c[0]] <= 0.0 && nv[c[1]] <= 0.0 && nv[c[2]] <= 0.0) return;
+  if (!af.valid[c[0]] || !af.valid[c[1]] || !af.valid[c[2]]) return;
+  // Quick reject: q1 below the threshold at all three corners.
+  if (af.q1[c[0]] <= ctx.ar && af.q1[c[1]] <= ctx.ar && af.q1[c[2]] <= ctx.ar) return;
+  std::array<Vec3, 3> t;
+  Corners D, num;
+  for (int i = 0; i < 3; ++i) {
+    t[i] = af.t1[c[i]];
+    D[i] = af.Dt1q1[c[i]];
+    num[i] = af.q1[c[i]] - ctx.ar;
+    if (i > 0 && t[i].dot(t[0]) < 0.0) {  // orient along the first corner's t1
+      t[i] = -t[i];
+      D[i] = -D[i];
+    }
+  }
+  if (!((D[0] > 0.0 || D[1] > 0.0 || D[2] > 0.0) && (D[0] < 0.0 || D[1] < 0.0 || D[2] < 0.0))) return;
+  if (ctx.opt.ridge_test) {
+    // A maximum of q1 along t1: Dt1 q1 decreases along t1. The gradient of the linear
+    // interpolant of D on the face: sum D_i (n x e_i) / (2 area), e_i the edge opposite corner i
+    // (counter-clockwise); the factor 1 / (2 area) does not change the sign.
+    const auto& P = ctx.mesh.positions;
+    const Vec3 nf = (P[c[1]] - P[c[0]]).cross(P[c[2]] - P[c[0]]);
+    Vec3 g = Vec3::Zero();
+    for (int i = 0; i < 3; ++i) g += D[i] * nf.cross(P[c[(i + 2) % 3]] - P[c[(i + 1) % 3]]);
+    if (!(g.dot(t[0] + t[1] + t[2]) < 0.0)) return;
+  }
+  face_isoline(ctx, f, c, D, &num, nullptr, ctx.A, ctx.opt.fade, LineType::apparent, out);
 }
 
 // Per-vertex data of the largest-magnitude curvature for ridges (k1 > 0) and valleys (k2 < 0).
@@ -304,7 +437,8 @@ void face_ridges(const Ctx& ctx, int f, const Face& c, bool ridge, std::vector<S
 }  // namespace
 
 LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const ViewFields& fields,
-                      const CurvatureField& field, const LineOptions& opt) {
+                      const CurvatureField& field, const LineOptions& opt,
+                      const ApparentFields* apparent) {
   const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   if (!mesh.is_mesh()) throw UsageError("line drawings need a triangle mesh");
   if (static_cast<int>(fields.ndotv.size()) != nv || static_cast<int>(fields.kr.size()) != nv ||
@@ -314,11 +448,20 @@ LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const V
   const bool want_sc = opt.enabled[static_cast<int>(LineType::suggestive)];
   const bool want_r = opt.enabled[static_cast<int>(LineType::ridge)];
   const bool want_v = opt.enabled[static_cast<int>(LineType::valley)];
-  if ((want_sc || want_r || want_v) && !(opt.feature_size > 0.0 && std::isfinite(opt.feature_size)))
-    throw UsageError("suggestive contours, ridges and valleys need a positive feature size");
+  const bool want_ar = opt.enabled[static_cast<int>(LineType::apparent)];
+  if ((want_sc || want_r || want_v || want_ar) &&
+      !(opt.feature_size > 0.0 && std::isfinite(opt.feature_size)))
+    throw UsageError("suggestive contours, ridges, valleys and apparent ridges need a positive feature size");
+  if (want_ar) {
+    if (!apparent) throw UsageError("apparent ridges need the apparent-ridge fields");
+    if (static_cast<int>(apparent->q1.size()) != nv || static_cast<int>(apparent->t1.size()) != nv ||
+        static_cast<int>(apparent->Dt1q1.size()) != nv || static_cast<int>(apparent->valid.size()) != nv)
+      throw UsageError("extract_lines: the apparent-ridge fields must match the mesh");
+  }
   if ((want_sc || want_r || want_v) && !field.has_derivatives)
     throw UsageError("suggestive contours, ridges and valleys need the curvature derivatives");
-  if (opt.sc_threshold < 0.0 || opt.sc_fade < 0.0 || opt.rv_threshold < 0.0)
+  if (!(opt.sc_threshold >= 0.0) || !(opt.sc_fade >= 0.0) || !(opt.rv_threshold >= 0.0) ||
+      !(opt.ar_threshold >= 0.0) || !(opt.ar_fade >= 0.0))
     throw UsageError("line thresholds must be non-negative");
 
   Ctx ctx{mesh, topology, fields, field, opt, topology.num_edges(), nf};
@@ -328,6 +471,10 @@ LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const V
     ctx.F = opt.sc_fade / fs2;
   }
   if (want_r || want_v) ctx.rv = opt.rv_threshold / opt.feature_size;
+  if (want_ar) {
+    ctx.ar = opt.ar_threshold / opt.feature_size;
+    ctx.A = opt.ar_fade / opt.feature_size;
+  }
 
   // The suggestive-contour test numerator D - T n.v (rtsc's sctest_num).
   std::vector<double> scnum;
@@ -378,6 +525,7 @@ LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const V
       }
       if (want_r) face_ridges(ctx, f, c, true, out[static_cast<int>(LineType::ridge)]);
       if (want_v) face_ridges(ctx, f, c, false, out[static_cast<int>(LineType::valley)]);
+      if (want_ar) face_apparent(ctx, f, c, *apparent, out[static_cast<int>(LineType::apparent)]);
     }
   });
 

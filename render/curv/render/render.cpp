@@ -24,11 +24,16 @@ RenderOutput render_lines(Renderer& renderer, const Surface& mesh, const MeshTop
   out.stats.sc_test_threshold = lo.sc_threshold / fs2;
   out.stats.sc_fade = lo.fade ? lo.sc_fade / fs2 : 0.0;
   out.stats.rv_threshold = lo.rv_threshold / lo.feature_size;
+  out.stats.ar_threshold = lo.ar_threshold / lo.feature_size;
+  out.stats.ar_fade = lo.fade ? lo.ar_fade / lo.feature_size : 0.0;
 
   const auto t0 = clock::now();
   const ViewFields vf = view_fields(mesh.positions, normals, field, camera.eye, lo.threads);
+  ApparentFields af;
+  const bool want_ar = lo.enabled[static_cast<int>(LineType::apparent)];
+  if (want_ar) af = apparent_fields(mesh, topology, vf, field, camera.eye, lo.threads);
   const auto t1 = clock::now();
-  out.lines = extract_lines(mesh, topology, vf, field, lo);
+  out.lines = extract_lines(mesh, topology, vf, field, lo, want_ar ? &af : nullptr);
   const auto t2 = clock::now();
   out.draw = renderer.draw(mesh, normals, out.lines, camera, settings.draw);
   out.stats.fields_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -34,6 +34,8 @@ struct RenderStats {
   double sc_test_threshold = 0.0;  //!< T = t / fs^2
   double sc_fade = 0.0;            //!< F = 0.03 / fs^2 (0 without fading)
   double rv_threshold = 0.0;       //!< ridges/valleys: 0.1 / fs
+  double ar_threshold = 0.0;       //!< apparent ridges: q1 > ar / fs (1 / world units)
+  double ar_fade = 0.0;            //!< A / fs (0 without fading)
   std::array<LineTypeStats, kLineTypeCount> types;
   double fields_seconds = 0.0, lines_seconds = 0.0, draw_seconds = 0.0, compose_seconds = 0.0;
 };
@@ -45,7 +47,8 @@ struct RenderOutput {
 };
 
 //! Renders a line drawing of `mesh` with the curvature `field` (derivatives needed for
-//! suggestive contours, ridges and valleys) and the rendering `normals` (unit, one per vertex:
+//! suggestive contours, ridges and valleys; apparent ridges need only k1, k2, d1, d2) and the
+//! rendering `normals` (unit, one per vertex:
 //! they give n.v and the shading). The camera's width x height is the image size.
 //! \throw UsageError as extract_lines() and Renderer::draw() do.
 RenderOutput render_lines(Renderer& renderer, const Surface& mesh, const MeshTopology& topology,

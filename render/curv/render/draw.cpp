@@ -143,10 +143,15 @@ void main() {
   vec2 nrm = vec2(-dir.y, dir.x);
   float e = u_extent;
   vec2 alpha = vec2(a0, a1);
-  corner(p0 - dir * e - nrm * e, n0.z, vec2(-e, -e), len, alpha);
-  corner(p0 - dir * e + nrm * e, n0.z, vec2(-e, e), len, alpha);
-  corner(p1 + dir * e - nrm * e, n1.z, vec2(len + e, -e), len, alpha);
-  corner(p1 + dir * e + nrm * e, n1.z, vec2(len + e, e), len, alpha);
+  // Window depth is affine along the projected line: extrapolate it to the extruded ends, so that
+  // a pixel gets the same depth from a segment and from any piece of it (the depth test does not
+  // depend on where a line was clipped).
+  float dz = len > 1e-6 ? (n1.z - n0.z) * e / len : 0.0;
+  float z0 = clamp(n0.z - dz, -1.0, 1.0), z1 = clamp(n1.z + dz, -1.0, 1.0);  // end-on: no clipping
+  corner(p0 - dir * e - nrm * e, z0, vec2(-e, -e), len, alpha);
+  corner(p0 - dir * e + nrm * e, z0, vec2(-e, e), len, alpha);
+  corner(p1 + dir * e - nrm * e, z1, vec2(len + e, -e), len, alpha);
+  corner(p1 + dir * e + nrm * e, z1, vec2(len + e, e), len, alpha);
   EndPrimitive();
 }
 )";

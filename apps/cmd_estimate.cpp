@@ -31,7 +31,9 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     throw UsageError("--diagnostics is recorded by the robust methods only");
   const auto t0 = std::chrono::steady_clock::now();
   ReadReport report;
-  const Surface surface = read_surface(a.input, {}, &report);
+  ReadOptions read_options;
+  read_options.keep_topology = true;  // built once, for the report and the estimate
+  const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
   {
     std::ostringstream s;
@@ -62,8 +64,9 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   Progress progress(g, "estimate " + a.method);
   opt.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();
-  const CurvatureField field = estimate_curvature(surface, opt);
+  const CurvatureField field = estimate_curvature(surface, report.topology.get(), opt);
   const double t_est = seconds_since(t1);
+  report.topology.reset();
 
   if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
   if (!a.csv.empty()) write_curvature_csv(a.csv, field);

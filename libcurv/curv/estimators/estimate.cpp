@@ -35,6 +35,11 @@ const MethodInfo& method_info(std::string_view name) {
 }
 
 CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options) {
+  return estimate_curvature(surface, nullptr, options);
+}
+
+CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* given,
+                                  const EstimateOptions& options) {
   const MethodInfo& info = method_info(options.method);
   if (surface.is_mesh() && !info.meshes)
     throw UsageError("method '" + options.method + "' does not handle triangle meshes");
@@ -44,9 +49,14 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
   if (options.derivatives && !info.derivatives)
     throw UsageError("method '" + options.method + "' does not estimate curvature derivatives");
 
-  std::optional<MeshTopology> topology;
-  if (surface.is_mesh()) topology.emplace(surface);
-  std::vector<Vec3> normals = vertex_normals(surface, topology ? &*topology : nullptr, options.normals);
+  std::optional<MeshTopology> built;
+  const MeshTopology* topology = nullptr;
+  if (surface.is_mesh()) {
+    if (given != nullptr && given->num_vertices() != surface.num_vertices())
+      throw UsageError("estimate_curvature: the topology given is not this mesh's");
+    topology = given != nullptr ? given : &built.emplace(surface);
+  }
+  std::vector<Vec3> normals = vertex_normals(surface, topology, options.normals);
   const bool is_robust = options.method == "robust" || options.method == "robust-edge";
   if (options.robust_normal_passes > 0 && !is_robust) {
     RobustOptions ro = options.robust;
@@ -54,7 +64,7 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     ro.derivatives = false;
     ro.diagnostics = false;
     ro.threads = options.threads;
-    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, ro);
+    normals = robust_normals(surface, topology, normals, ro);
   }
 
   if (options.method == "rusinkiewicz") {
@@ -76,7 +86,7 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     co.derivatives = options.derivatives;
     co.threads = options.threads;
     co.progress = options.progress;
-    return cubic_curvature(surface, topology ? &*topology : nullptr, normals, co);
+    return cubic_curvature(surface, topology, normals, co);
   }
   if (is_robust) {
     RobustOptions ro = options.robust;
@@ -85,7 +95,7 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     ro.derivatives = options.derivatives;
     ro.threads = options.threads;
     ro.progress = options.progress;
-    return robust_curvature(surface, topology ? &*topology : nullptr, normals, ro);
+    return robust_curvature(surface, topology, normals, ro);
   }
   throw UsageError("method '" + options.method + "' is not implemented");
 }

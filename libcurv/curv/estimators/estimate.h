@@ -57,5 +57,9 @@ const MethodInfo& method_info(std::string_view name);
 //! \throw UsageError for an unknown method, a method that cannot handle this kind of surface, or
 //! `--normals input` on a surface without normals.
 CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options = {});
+//! The same with the mesh's topology already built (`MeshTopology(surface)`, e.g. the reader's),
+//! so it is not built again; null for point clouds or to build it here.
+CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* topology,
+                                  const EstimateOptions& options);
 
 }  // namespace curv

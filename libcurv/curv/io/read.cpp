@@ -12,10 +12,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <new>
 #include <numeric>
 #include <stdexcept>
@@ -50,25 +52,30 @@ std::string lower_extension(const std::string& name) {
   return ext;
 }
 
-// Vertices whose exact position repeats an earlier vertex (-0 and +0 are the same position).
+// Vertices whose exact position repeats an earlier vertex (-0 and +0 are the same position): the
+// number of positions equal to their predecessor in sorted order. A sorted copy of the positions,
+// not of their indices: the indirect comparisons' cache misses cost more than the copy.
 int count_duplicate_positions(const std::vector<Vec3>& p) {
-  std::vector<int> order(p.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto less = [&](int a, int b) {
-    const Vec3 &u = p[a], &v = p[b];
-    if (u.x() != v.x()) return u.x() < v.x();
-    if (u.y() != v.y()) return u.y() < v.y();
-    return u.z() < v.z();
+  std::vector<std::array<double, 3>> sorted(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) sorted[i] = {p[i].x(), p[i].y(), p[i].z()};
+  auto less = [](const std::array<double, 3>& u, const std::array<double, 3>& v) {
+    if (u[0] != v[0]) return u[0] < v[0];
+    if (u[1] != v[1]) return u[1] < v[1];
+    return u[2] < v[2];
   };
-  std::sort(order.begin(), order.end(), less);
+  std::sort(sorted.begin(), sorted.end(), less);
   int dup = 0;
-  for (std::size_t i = 1; i < order.size(); ++i)
-    if (p[order[i]] == p[order[i - 1]]) ++dup;
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i][0] == sorted[i - 1][0] && sorted[i][1] == sorted[i - 1][1] &&
+        sorted[i][2] == sorted[i - 1][2])
+      ++dup;
   return dup;
 }
 
+// Parses and checks `bytes`; the report is made by make_report, after the caller may have
+// released the bytes (so the topology of a large mesh can reuse the file's memory).
 Surface read_checked(const std::string& name, std::string_view bytes, const ReadOptions& options,
-                     ReadReport* report) {
+                     Parsed& parsed) {
   if (options.require_mesh && options.require_point_cloud)
     throw UsageError("read_surface: require_mesh and require_point_cloud exclude each other");
   Context ctx;
@@ -89,7 +96,6 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
              " (expected .off, .obj, .ply, .stl or .xyz)");
   if (bytes.empty()) ctx.fail("empty file");
 
-  Parsed parsed;
   parse(ctx, parsed);
   Surface& s = parsed.surface;
   if (s.positions.empty()) ctx.fail("no vertices");
@@ -99,7 +105,11 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
   if (options.require_point_cloud && s.is_mesh())
     ctx.fail("a mesh, but a point cloud is required");
   s.source = name;
+  return std::move(s);
+}
 
+void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& options,
+                 ReadReport* report) {
   if (report != nullptr) {
     ReadReport r;
     r.format = parsed.format;
@@ -108,22 +118,28 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
     r.normals_read = s.has_normals();
     r.duplicate_positions = count_duplicate_positions(s.positions);
     if (s.is_mesh()) {
-      const MeshTopology topo(s);
-      r.unreferenced_vertices = topo.num_unreferenced_vertices();
-      r.degenerate_faces = topo.num_degenerate_faces();
-      r.nonmanifold_edges = topo.num_nonmanifold_edges();
-      r.nonmanifold_vertices = topo.num_nonmanifold_vertices();
-      r.boundary_edges = topo.num_boundary_edges();
+      auto topo = std::make_shared<const MeshTopology>(s);
+      r.unreferenced_vertices = topo->num_unreferenced_vertices();
+      r.degenerate_faces = topo->num_degenerate_faces();
+      r.nonmanifold_edges = topo->num_nonmanifold_edges();
+      r.nonmanifold_vertices = topo->num_nonmanifold_vertices();
+      r.boundary_edges = topo->num_boundary_edges();
+      if (options.keep_topology) r.topology = std::move(topo);
     }
     *report = std::move(r);
   }
-  return std::move(s);
 }
 
+// Reads the surface from `bytes`, calls `release()` (which may free them), then makes the report.
+template <class Release>
 Surface read_guarded(const std::string& name, std::string_view bytes, const ReadOptions& options,
-                     ReadReport* report) {
+                     ReadReport* report, Release release) {
   try {
-    return read_checked(name, bytes, options, report);
+    Parsed parsed;
+    Surface s = read_checked(name, bytes, options, parsed);
+    release();
+    make_report(parsed, s, options, report);
+    return s;
   } catch (const std::bad_alloc&) {
     throw InputError(name + ": out of memory while reading");
   } catch (const std::length_error&) {
@@ -131,9 +147,17 @@ Surface read_guarded(const std::string& name, std::string_view bytes, const Read
   }
 }
 
-// The whole file in memory. Non-regular files (pipes, devices) are read up to the memory limit
-// only, so an endless stream cannot exhaust the machine.
-std::string load_file(const std::string& path, std::size_t limit) {
+// The whole file in memory, read straight into one buffer of the file's size (no copies through
+// a chunk, no growth: for a 100 MB mesh those cost more than parsing it). Non-regular files
+// (pipes, devices) are read up to the memory limit only, so an endless stream cannot exhaust the
+// machine.
+struct FileBytes {
+  std::unique_ptr<char[]> data;
+  std::size_t size = 0;
+  std::string_view view() const { return {data.get(), size}; }
+};
+
+FileBytes load_file(const std::string& path, std::size_t limit) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
   struct Closer {
@@ -143,26 +167,36 @@ std::string load_file(const std::string& path, std::size_t limit) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) throw InputError(path + ": cannot stat (" + std::strerror(errno) + ")");
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory");
-  std::string data;
+  const bool regular = S_ISREG(st.st_mode);
+  FileBytes out;
   try {
-    if (S_ISREG(st.st_mode)) data.reserve(static_cast<std::size_t>(st.st_size));
-    char chunk[1 << 16];
+    // One byte more than a regular file's size, so its end is seen without a second buffer.
+    std::size_t cap = regular ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{1} << 16;
+    out.data.reset(new char[cap]);
     for (;;) {
-      const ssize_t got = ::read(fd, chunk, sizeof chunk);
+      if (out.size == cap) {  // a stream, or a file that grew while read
+        // A stream's buffer never exceeds the limit by more than a byte (more is refused below).
+        const std::size_t grown = regular ? 2 * cap : std::min(2 * cap, std::max(limit, cap) + 1);
+        std::unique_ptr<char[]> bigger(new char[grown]);
+        std::memcpy(bigger.get(), out.data.get(), out.size);
+        out.data = std::move(bigger);
+        cap = grown;
+      }
+      const ssize_t got = ::read(fd, out.data.get() + out.size, cap - out.size);
       if (got < 0) {
         if (errno == EINTR) continue;
         throw InputError(path + ": read error (" + std::strerror(errno) + ")");
       }
       if (got == 0) break;
-      if (!S_ISREG(st.st_mode) && data.size() + static_cast<std::size_t>(got) > limit)
+      out.size += static_cast<std::size_t>(got);
+      if (!regular && out.size > limit)
         throw InputError(path + ": file larger than the memory limit of " + std::to_string(limit) +
                          " bytes");
-      data.append(chunk, static_cast<std::size_t>(got));
     }
   } catch (const std::bad_alloc&) {
     throw InputError(path + ": out of memory while loading the file");
   }
-  return data;
+  return out;
 }
 
 }  // namespace
@@ -172,14 +206,14 @@ Surface read_surface(const std::string& path, const ReadOptions& options, ReadRe
   // Refuse unknown extensions before reading anything.
   const std::string ext = lower_extension(path);
   if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".xyz")
-    return read_guarded(path, {}, options, report);  // throws the extension error
-  const std::string data = load_file(path, limit);
-  return read_guarded(path, data, options, report);
+    return read_guarded(path, {}, options, report, [] {});  // throws the extension error
+  FileBytes data = load_file(path, limit);
+  return read_guarded(path, data.view(), options, report, [&data] { data = FileBytes{}; });
 }
 
 Surface read_surface_from_memory(const std::string& name, const std::string& bytes,
                                  const ReadOptions& options, ReadReport* report) {
-  return read_guarded(name, bytes, options, report);
+  return read_guarded(name, bytes, options, report, [] {});
 }
 
 }  // namespace curv

@@ -15,9 +15,12 @@
 #include "curv/core/surface.h"
 
 #include <cstddef>
+#include <memory>
 #include <string>
 
 namespace curv {
+
+class MeshTopology;
 
 struct ReadOptions {
   //! Refuse inputs whose declared element counts would need more memory than this many bytes
@@ -27,6 +30,9 @@ struct ReadOptions {
   bool require_mesh = false;
   //! Refuse meshes (read only point clouds).
   bool require_point_cloud = false;
+  //! Keep the MeshTopology the report's counts come from in ReadReport::topology, so the caller
+  //! need not build it again (meshes, with a report only).
+  bool keep_topology = false;
 };
 
 //! What the reader saw besides the surface itself.
@@ -41,6 +47,8 @@ struct ReadReport {
   int boundary_edges = 0;
   int duplicate_positions = 0;       //!< vertices whose exact position repeats an earlier vertex
   bool normals_read = false;
+  //! The mesh's topology, with ReadOptions::keep_topology (otherwise null).
+  std::shared_ptr<const MeshTopology> topology;
 };
 
 //! Reads a mesh or a point cloud, choosing the format by extension (.off .obj .ply .stl .xyz,

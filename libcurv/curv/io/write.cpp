@@ -48,9 +48,37 @@ void append_ply_face_header(std::string& s, const Surface& surface) {
   s += "\nproperty list uchar int vertex_indices\n";
 }
 
+// An output file written in chunks of about 1 MiB through a reused buffer, so a large file needs
+// no file-sized string: on the project's machines the fresh pages of a 150 MB string (and the
+// copies of its growth) cost more than formatting it. The bytes written are the same.
+class ChunkedFile {
+ public:
+  explicit ChunkedFile(const std::string& path) : file_(path) { buf_.reserve(kChunk + 4096); }
+  std::string& buf() { return buf_; }
+  //! Hands the buffer to the file once it holds a chunk.
+  void spill() {
+    if (buf_.size() >= kChunk) {
+      file_.write(buf_);
+      buf_.clear();
+    }
+  }
+  void commit() {
+    file_.write(buf_);
+    buf_.clear();
+    file_.commit();
+  }
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 20;
+  AtomicFile file_;
+  std::string buf_;
+};
+
 // The faces of a PLY body, ascii or binary little-endian.
-void append_ply_faces(std::string& s, const Surface& surface, bool ascii) {
+void append_ply_faces(ChunkedFile& out, const Surface& surface, bool ascii) {
+  std::string& s = out.buf();
   for (const auto& f : surface.faces) {
+    out.spill();
     if (ascii) {
       s += "3 ";
       for (int k = 0; k < 3; ++k) {
@@ -90,25 +118,29 @@ std::array<unsigned char, 3> diverging_color(double h, double limit) {
 }
 
 void write_off(const std::string& path, const Surface& mesh) {
-  std::string s = "OFF\n";
+  ChunkedFile out(path);
+  std::string& s = out.buf();
+  s += "OFF\n";
   append_int(s, mesh.num_vertices());
   s += ' ';
   append_int(s, mesh.num_faces());
   s += " 0\n";
   for (const auto& p : mesh.positions) {
+    out.spill();
     for (int k = 0; k < 3; ++k) {
       append_number(s, p[k]);
       s += k < 2 ? ' ' : '\n';
     }
   }
   for (const auto& f : mesh.faces) {
+    out.spill();
     s += "3 ";
     for (int k = 0; k < 3; ++k) {
       append_int(s, f[k]);
       s += k < 2 ? ' ' : '\n';
     }
   }
-  write_file_atomically(path, s);
+  out.commit();
 }
 
 void write_curvature_ply(const std::string& path, const Surface& surface,
@@ -118,7 +150,9 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   const bool deriv = options.derivatives && field.has_derivatives;
   static const char* kNames[] = {"x",   "y",   "z",   "nx",  "ny",  "nz",  "k1",  "k2",
                                  "d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
-  std::string s = "ply\nformat ";
+  ChunkedFile out(path);
+  std::string& s = out.buf();
+  s += "ply\nformat ";
   s += options.ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
   s += "comment curv curvature: k1 >= k2 signed, outward normals, quality = mean curvature\n";
   s += "element vertex ";
@@ -134,6 +168,7 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   std::vector<double> row;
   row.reserve(19);
   for (int i = 0; i < surface.num_vertices(); ++i) {
+    out.spill();
     const auto& v = field.vertices[i];
     const bool has = status_has_estimate(v.status);
     const Vec3& p = surface.positions[i];
@@ -164,15 +199,18 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
       s.append(reinterpret_cast<const char*>(rgb.data()), 3);
     }
   }
-  append_ply_faces(s, surface, options.ascii);
-  write_file_atomically(path, s);
+  append_ply_faces(out, surface, options.ascii);
+  out.commit();
 }
 
 void write_curvature_csv(const std::string& path, const CurvatureField& field) {
   const bool deriv = field.has_derivatives;
-  std::string s = "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz";
+  ChunkedFile out(path);
+  std::string& s = out.buf();
+  s += "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz";
   s += deriv ? ",a,b,c,d,status\n" : ",status\n";
   for (const auto& v : field.vertices) {
+    out.spill();
     const bool has = status_has_estimate(v.status);
     const double vals[11] = {v.k1,       v.k2,       v.d1.x(),   v.d1.y(),   v.d1.z(),  v.d2.x(),
                              v.d2.y(),   v.d2.z(),   v.normal.x(), v.normal.y(), v.normal.z()};
@@ -188,7 +226,7 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
     s += status_name(v.status);
     s += '\n';
   }
-  write_file_atomically(path, s);
+  out.commit();
 }
 
 void write_diagnostics_csv(const std::string& path, const CurvatureField& field) {
@@ -216,7 +254,9 @@ void write_normals_ply(const std::string& path, const Surface& surface,
                        const std::vector<Vec3>& normals, bool ascii) {
   if (normals.size() != surface.positions.size())
     throw UsageError("write_normals_ply: one normal per vertex is required");
-  std::string s = "ply\nformat ";
+  ChunkedFile out(path);
+  std::string& s = out.buf();
+  s += "ply\nformat ";
   s += ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
   s += "element vertex ";
   append_int(s, surface.num_vertices());
@@ -225,6 +265,7 @@ void write_normals_ply(const std::string& path, const Surface& surface,
   append_ply_face_header(s, surface);
   s += "end_header\n";
   for (int i = 0; i < surface.num_vertices(); ++i) {
+    out.spill();
     const double row[6] = {surface.positions[i].x(), surface.positions[i].y(), surface.positions[i].z(),
                            finite_or_zero(normals[i].x()), finite_or_zero(normals[i].y()),
                            finite_or_zero(normals[i].z())};
@@ -237,15 +278,17 @@ void write_normals_ply(const std::string& path, const Surface& surface,
       }
     }
   }
-  append_ply_faces(s, surface, ascii);
-  write_file_atomically(path, s);
+  append_ply_faces(out, surface, ascii);
+  out.commit();
 }
 
 void write_scalar_ply(const std::string& path, const Surface& surface,
                       const std::vector<double>& values, double lo, double hi) {
   if (values.size() != surface.positions.size())
     throw UsageError("write_scalar_ply: one value per vertex is required");
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex ";
+  ChunkedFile out(path);
+  std::string& s = out.buf();
+  s += "ply\nformat binary_little_endian 1.0\nelement vertex ";
   append_int(s, surface.num_vertices());
   s += "\nproperty double x\nproperty double y\nproperty double z\nproperty double quality\n"
        "property uchar red\nproperty uchar green\nproperty uchar blue\n";
@@ -253,6 +296,7 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
   s += "end_header\n";
   const double span = hi > lo ? hi - lo : 1.0;
   for (int i = 0; i < surface.num_vertices(); ++i) {
+    out.spill();
     for (int k = 0; k < 3; ++k) append_binary(s, surface.positions[i][k]);
     const double v = values[i];
     unsigned char rgb[3] = {128, 128, 128};
@@ -268,8 +312,8 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
     append_binary(s, std::isfinite(v) ? v : 0.0);
     s.append(reinterpret_cast<const char*>(rgb), 3);
   }
-  append_ply_faces(s, surface, false);
-  write_file_atomically(path, s);
+  append_ply_faces(out, surface, false);
+  out.commit();
 }
 
 namespace {

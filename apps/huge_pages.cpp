@@ -1,0 +1,33 @@
+// Every large C++ allocation of the `curv` process (the mesh, its topology, the curvature field,
+// the reader's and writers' buffers) is advised onto transparent huge pages before its first
+// touch. A hint only: no value changes, a no-op where THP is off. Measured reason: on the
+// project's virtual machines a first-touch 4 KiB page fault costs ~20 us, so on a 1M-vertex mesh
+// the page faults of a fast estimator's run cost about as much as its arithmetic
+// (docs/performance.md). The memory is malloc's, so the library's default operator delete frees
+// it; the matching deletes are defined here too. The aligned and nothrow forms are left to the
+// C++ library (they allocate with malloc-compatible functions of their own).
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+
+void* operator new(std::size_t bytes) {
+  void* p = std::malloc(bytes == 0 ? 1 : bytes);
+  if (p == nullptr) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes >= 2 * kHuge) {
+    const auto b = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+    const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+  }
+#endif
+  return p;
+}
+void* operator new[](std::size_t bytes) { return ::operator new(bytes); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }

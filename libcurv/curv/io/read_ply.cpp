@@ -261,10 +261,12 @@ Header parse_header(const Context& ctx) {
     }
     e.cap = e.count;
     need += static_cast<long double>(e.count) * static_cast<long double>(per);
+    // (Counts up to 2^64 - 1 times a few bytes can pass 2^64: such a need is shown as 10^19.)
+    const std::string need_text = need < 1e19L ? std::to_string(static_cast<unsigned long long>(need))
+                                               : "10^19";
     if (need > static_cast<long double>(available))
       ctx.fail_line(e.line, "element " + quote(e.name) + " declares " + std::to_string(e.count) +
-                                " entries: the elements need at least " +
-                                std::to_string(static_cast<unsigned long long>(need)) +
+                                " entries: the elements need at least " + need_text +
                                 " bytes but only " + std::to_string(available) +
                                 " follow the header (truncated file or wrong count)");
   }

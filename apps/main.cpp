@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
       register_segment);
   add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
       register_segeval);
-  add("render", "Line drawing (contours, suggestive contours, ridges) of a mesh to PNG/SVG",
+  add("render", "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
       register_render);
 
   try {

@@ -157,6 +157,7 @@ struct Workspace {
 
   // Samples (a, b), a < b local indices.
   int ns = 0;
+  int centre_samples = 0;  // samples (0, b): the first ones
   std::vector<int> sa, sb;
   std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, prior2, lscale, init_w, len2, d2;
   std::vector<unsigned char> ring;
@@ -180,6 +181,7 @@ struct Workspace {
     pid.clear(); pdist.clear(); pu.clear(); pv.clear(); nu.clear(); nv.clear(); nw.clear();
     ring_weight.clear(); pring.clear(); pc_sample.clear(); pruned.clear();
     ns = 0;
+    centre_samples = 0;
     irls_ran = false;
     dn_max = 0.0;
   }
@@ -439,6 +441,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
       for (int j = 0; j < kept; ++j) ls[j] = 1.0 / l2[j];
     else
       for (int j = 0; j < kept; ++j) ls[j] = 1.0;
+    if (a == 0) ws.centre_samples = kept;
     if (a == 0)
       for (int j = 0; j < kept; ++j) {
         const int b = sb[j];
@@ -526,7 +529,11 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
   grow(ws.w, n);
   ws.irls_ran = true;
   // Initial guess: the one-ring samples with their area weights; else all samples with priors.
-  if (!solve_tensor(rd::accumulate(sv, ws.init_w.data(), false), fit.S)) {
+  // Only samples (c, q) can have an initial weight, and they come first (the rows of a = 0):
+  // the zero weights of the others would be skipped anyway.
+  rd::SampleView first = sv;
+  first.n = ws.centre_samples;
+  if (!solve_tensor(rd::accumulate(first, ws.init_w.data(), false), fit.S)) {
     if (!solve_tensor(rd::accumulate(sv, ws.prior.data(), true), fit.S)) {
       fit.status = VertexStatus::ill_conditioned;
       ws.irls_ran = false;

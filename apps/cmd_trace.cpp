@@ -27,6 +27,7 @@ struct TraceArgs {
   double noise = 0.2;
   std::uint64_t seed = 1;
   std::shared_ptr<MethodFlags> flags;
+  CLI::Option* normals_option = nullptr;  // --normals, to tell its default from a given value
 };
 
 int run_trace(const TraceArgs& a, const Globals& g) {
@@ -58,7 +59,11 @@ int run_trace(const TraceArgs& a, const Globals& g) {
     throw UsageError("--vertex " + std::to_string(vertex) + " is out of range");
 
   EstimateOptions eo;
-  apply_method_flags(*a.flags, eo);
+  MethodFlags flags = *a.flags;
+  // The default normals are Max's (meshes); a point cloud has no faces for them: its own normals
+  // when the file has them, else PCA, as everywhere else.
+  if (!surface.is_mesh() && a.normals_option->count() == 0) flags.normals = "auto";
+  apply_method_flags(flags, eo);
   RobustOptions ro = eo.robust;
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
   if (a.method != "robust" && a.method != "robust-edge") throw UsageError("trace follows robust or robust-edge");
@@ -124,6 +129,7 @@ Runner register_trace(CLI::App& sub, Globals& g) {
   sub.add_option("--weights", a->weights, "Write the final weights around the vertex as a coloured PLY");
   a->flags = add_method_flags(sub);
   a->flags->normals = "max";
+  a->normals_option = sub.get_option("--normals");
   return [a, &g] { return run_trace(*a, g); };
 }
 

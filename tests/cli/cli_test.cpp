@@ -224,22 +224,7 @@ TEST(Cli, MalformedCorpusFailsFastWithExitTwo) {
   EXPECT_GE(n, 20);
 }
 
-TEST(Cli, EveryMeshInSharedDataEstimatesOrFailsCleanly) {
-  CURV_REQUIRE_SHARED_DATA();
-  for (const auto& entry : fs::directory_iterator(shared_data_dir() / "meshes")) {
-    const fs::path out = temp_dir() / "o.csv";
-    // The default (robust) method on the small meshes; the cheap one on the big scans (the robust
-    // estimator's speed on those is measured by the benchmark, not here).
-    const bool big = fs::file_size(entry.path()) > 4'000'000;
-    const auto r = run_curv("estimate " + q(entry.path()) + " --csv " + q(out) + " -q" +
-                            (big ? " --method rusinkiewicz" : ""));
-    // Either a result or a clear error: never a crash (exit >= 3 or a signal).
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << entry.path() << ": " << r.exit_code << " " << r.err;
-    if (r.exit_code == 0) {
-      EXPECT_EQ(count_lines(read_text(out)), read_surface(entry.path().string()).num_vertices() + 1);
-    }
-  }
-}
+// Every command on every file of ../shared/data: tests/reliability/stress_shared_data_test.cpp.
 
 }  // namespace
 }  // namespace curv::test

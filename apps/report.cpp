@@ -31,6 +31,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 
 namespace curv::app {
 
@@ -325,7 +326,36 @@ void parse_report_size(const std::string& s, ReportOptions& o) {
   o.height = num(s.substr(x + 1));
 }
 
+namespace {
+void write_report_files(const ReportInput& in, const ReportOptions& o, const Globals& g);
+}  // namespace
+
+// A failure part-way (e.g. a surface the segmenter refuses) must not leave a partial report: the
+// files written so far are removed, and the directory too when this run created it.
 void write_report(const ReportInput& in, const ReportOptions& o, const Globals& g) {
+  const fs::path dir = o.dir;
+  std::error_code ec;
+  const bool existed = fs::exists(dir, ec);
+  std::set<fs::path> before;
+  if (existed && fs::is_directory(dir, ec))
+    for (const auto& e : fs::directory_iterator(dir, ec)) before.insert(e.path());
+  try {
+    write_report_files(in, o, g);
+  } catch (...) {
+    if (!existed) {
+      fs::remove_all(dir, ec);
+    } else if (fs::is_directory(dir, ec)) {
+      std::vector<fs::path> added;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (!before.count(e.path())) added.push_back(e.path());
+      for (const auto& p : added) fs::remove_all(p, ec);
+    }
+    throw;
+  }
+}
+
+namespace {
+void write_report_files(const ReportInput& in, const ReportOptions& o, const Globals& g) {
   const Surface& surface = *in.surface;
   const std::vector<CurvatureField>& fields = *in.fields;
   const Comparison& c = *in.comparison;
@@ -713,5 +743,6 @@ void write_report(const ReportInput& in, const ReportOptions& o, const Globals& 
   write_file_atomically((dir / "index.html").string(), render_html(page));
   info(g, "report: " + (dir / "index.html").string());
 }
+}  // namespace
 
 }  // namespace curv::app

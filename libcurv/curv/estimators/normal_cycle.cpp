@@ -222,8 +222,10 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
         }
         for (int fi : topology.vertex_faces(v)) {
           const Face& f = mesh.faces[fi];
+          // A face repeating an index has no area and no opposite edge (its edge index is -1
+          // when the repeat is away from v).
+          if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
           const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
-          if (f[(corner + 1) % 3] == v || f[(corner + 2) % 3] == v) continue;  // repeated index
           const int ei = topology.face_edges(fi)[corner];
           const Edge& e = edges[ei];
           add_edge(ei, 0.5 * (pos[e.v1] - pos[e.v0]).norm());

@@ -106,7 +106,8 @@ double framing_distance(const BoundingSphere& sphere, int width, int height, dou
                         double framing) {
   check_size(width, height);
   if (!(sphere.radius > 0.0) || !std::isfinite(sphere.radius))
-    throw UsageError("cannot frame an empty or degenerate surface (bounding sphere radius 0)");
+    // The surface's extent comes from the input (every vertex at one point): bad input, exit 2.
+    throw InputError("cannot frame a surface of zero extent (bounding sphere radius 0)");
   if (!(framing > 0.0) || !(fov_y_degrees > 0.0 && fov_y_degrees < 179.0))
     throw UsageError("framing and field of view must be positive (fov below 179 degrees)");
   // Silhouette of a sphere of radius R at distance d: radius f R / sqrt(d^2 - R^2) pixels.
@@ -121,7 +122,7 @@ Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double
   if (!std::isfinite(azimuth_degrees) || !std::isfinite(elevation_degrees) || !std::isfinite(distance))
     throw UsageError("view angles and distance must be finite");
   if (distance <= 0.0) distance = framing_distance(sphere, width, height, fov_y_degrees);
-  if (!(sphere.radius > 0.0)) throw UsageError("cannot frame an empty surface");
+  if (!(sphere.radius > 0.0)) throw InputError("cannot frame a surface of zero extent");
   const double az = azimuth_degrees * kDeg, el = elevation_degrees * kDeg;
   const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   Camera cam;

@@ -60,13 +60,15 @@ inline constexpr double kDefaultElevation = 90.0;
 
 //! Distance from the sphere's centre at which its silhouette circle has radius
 //! `framing x min(width, height)` pixels with the given field of view.
-//! \throw UsageError on a degenerate sphere, size or framing.
+//! \throw InputError on a sphere of radius 0 (a surface of zero extent); UsageError on a
+//! degenerate size or framing.
 double framing_distance(const BoundingSphere& sphere, int width, int height, double fov_y_degrees,
                         double framing = kDefaultFraming);
 
 //! Orbit camera about `sphere.center`: eye = center + distance x (cos el cos az, cos el sin az,
 //! sin el) (degrees); `distance` <= 0 picks framing_distance(). Near and far planes bracket the
-//! sphere. \throw UsageError on a degenerate sphere or size, or an eye inside the sphere's centre.
+//! sphere. \throw InputError on a sphere of radius 0; UsageError on a degenerate size, or an eye
+//! inside the sphere's centre.
 Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double elevation_degrees,
                     double distance, int width, int height, double fov_y_degrees = kDefaultFovY);
 

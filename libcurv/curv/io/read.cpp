@@ -168,6 +168,10 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
   if (::fstat(fd, &st) != 0) throw InputError(path + ": cannot stat (" + std::strerror(errno) + ")");
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory");
   const bool regular = S_ISREG(st.st_mode);
+  // The whole file is held in memory: refuse one larger than the limit before allocating.
+  if (regular && static_cast<std::uintmax_t>(st.st_size) > limit)
+    throw InputError(path + ": file of " + std::to_string(st.st_size) +
+                     " bytes is larger than the memory limit of " + std::to_string(limit) + " bytes");
   FileBytes out;
   try {
     // One byte more than a regular file's size, so its end is seen without a second buffer.

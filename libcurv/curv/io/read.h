@@ -23,8 +23,9 @@ namespace curv {
 class MeshTopology;
 
 struct ReadOptions {
-  //! Refuse inputs whose declared element counts would need more memory than this many bytes
-  //! (0: the machine's available memory). Checked before allocation.
+  //! Refuse inputs whose file size or declared element counts would need more memory than this
+  //! many bytes (0: the machine's available memory, MemAvailable of /proc/meminfo). Checked
+  //! before allocation.
   std::size_t memory_limit = 0;
   //! A PLY without faces is a point cloud; with `require_mesh` it is an error instead.
   bool require_mesh = false;

@@ -37,6 +37,8 @@ namespace fs = std::filesystem;
 const long kAllMethodsVertices = kSanitizedBuild ? 3'000 : 10'000;
 const long kFastMethodsVertices = kSanitizedBuild ? 12'000 : 50'000;
 const bool kLargeMeshes = !kSanitizedBuild;
+// Files at least this big hold the large meshes and clouds (the tiers above them).
+const std::uintmax_t kLargeFileBytes = 4'000'000;
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
@@ -121,7 +123,12 @@ std::vector<fs::path> all_meshes() {
   return out;
 }
 
+// Files left out by the tiers: named in the output; none in a release build.
 void note_skipped(const std::vector<std::string>& skipped) {
+  if (!kSanitizedBuild) {
+    EXPECT_TRUE(skipped.empty()) << "a file fits no tier: " << skipped.front();
+    return;
+  }
   if (skipped.empty()) return;
   std::cout << "[ lean     ] AddressSanitizer build: skipped";
   for (const auto& s : skipped) std::cout << " " << s;
@@ -155,10 +162,14 @@ void every_command_on_mesh(const Input& in, const std::vector<std::string>& meth
 TEST(StressSharedData, EveryCommandOnEverySmallAndMediumMesh) {
   CURV_REQUIRE_SHARED_DATA();
   int small = 0, medium = 0;
+  std::vector<std::string> skipped;
   for (const fs::path& p : all_meshes()) {
     const Input in = load(p);
     SCOPED_TRACE(p.string());
-    if (in.readable && in.vertices > kFastMethodsVertices) continue;  // the next test
+    if (in.readable && in.vertices > kFastMethodsVertices) {  // the next test, if large
+      if (fs::file_size(p) < kLargeFileBytes) skipped.push_back(p.filename().string());
+      continue;
+    }
     const std::vector<std::string> fast = {"rusinkiewicz", "normal-cycle", "cubic"};
     if (!in.readable || in.vertices <= kAllMethodsVertices) {
       const std::vector<std::string> all = {"robust", "robust-edge", "rusinkiewicz", "normal-cycle",
@@ -173,6 +184,7 @@ TEST(StressSharedData, EveryCommandOnEverySmallAndMediumMesh) {
       ++medium;
     }
   }
+  note_skipped(skipped);
   std::cout << "[ stress   ] " << small << " meshes with every method, " << medium
             << " with the fast ones\n";
   EXPECT_GE(small + medium, 3);
@@ -185,7 +197,7 @@ TEST(StressSharedData, LargeMeshesAndCloudsWithTheFastMethod) {
   std::vector<fs::path> files = all_meshes();
   for (const fs::path& p : files_in("clouds")) files.push_back(p);
   for (const fs::path& p : files) {
-    if (fs::file_size(p) < 4'000'000) continue;  // cheap pre-filter: the small files are above
+    if (fs::file_size(p) < kLargeFileBytes) continue;  // cheap pre-filter: the small files are above
     const Input in = load(p);
     if (!in.readable || in.vertices <= kFastMethodsVertices) continue;
     if (!kLargeMeshes) {
@@ -206,11 +218,15 @@ TEST(StressSharedData, LargeMeshesAndCloudsWithTheFastMethod) {
 
 TEST(StressSharedData, EveryCommandOnEveryPointCloud) {
   CURV_REQUIRE_SHARED_DATA();
+  std::vector<std::string> skipped;
   int n = 0;
   for (const fs::path& p : files_in("clouds")) {
     const Input in = load(p);
     SCOPED_TRACE(p.string());
-    if (in.readable && in.vertices > kFastMethodsVertices) continue;  // the previous test
+    if (in.readable && in.vertices > kFastMethodsVertices) {  // the previous test, if large
+      if (fs::file_size(p) < kLargeFileBytes) skipped.push_back(p.filename().string());
+      continue;
+    }
     // robust on the small clouds only: on the 362K registered bunny scans it needs far more
     // memory than its neighbourhoods should (reported with this test), cubic is the fast one.
     std::vector<std::string> methods = {"cubic"};
@@ -225,6 +241,7 @@ TEST(StressSharedData, EveryCommandOnEveryPointCloud) {
                   {{"c.csv", static_cast<long>(methods.size())}});
     ++n;
   }
+  note_skipped(skipped);
   EXPECT_GE(n, 1);
 }
 
@@ -232,12 +249,16 @@ TEST(StressSharedData, EveryCommandOnEveryPointCloud) {
 TEST(StressSharedData, SegevalOnThePrincetonModels) {
   CURV_REQUIRE_SHARED_DATA();
   int n = 0;
+  std::vector<std::string> skipped;
   for (const auto& e : fs::directory_iterator(shared_data_dir() / "psb")) {
     if (!e.is_directory()) continue;
     const std::string id = e.path().filename().string();
     const Input in = load(e.path() / (id + ".off"));
     ASSERT_TRUE(in.readable) << in.error;
-    if (kSanitizedBuild && in.vertices > kFastMethodsVertices) continue;
+    if (kSanitizedBuild && in.vertices > kFastMethodsVertices) {
+      skipped.push_back("psb/" + id);
+      continue;
+    }
     std::string refs;
     for (const auto& s : fs::directory_iterator(e.path()))
       if (s.path().extension() == ".seg") refs += " " + q(s.path());
@@ -246,6 +267,7 @@ TEST(StressSharedData, SegevalOnThePrincetonModels) {
     run_and_check(in, "segeval " + q(in.path) + " " + q(seg) + refs + " --json @e.json", {{"e.json", -1}});
     ++n;
   }
+  note_skipped(skipped);
   EXPECT_GE(n, 1);
 }
 

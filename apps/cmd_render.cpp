@@ -8,6 +8,7 @@
 #include "curv/estimators/estimate.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
+#include "curv/io/write.h"
 #include "curv/normals/normals.h"
 #include "curv/render/render.h"
 #include "curv/render/svg.h"
@@ -29,10 +30,11 @@ constexpr const char* kDefaultRenderMethod = "robust";
 struct RenderArgs {
   std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,
                          lines = "contours,suggestive,boundaries", feature = "auto", shade = "none",
-                         svg, stats, normals = "auto";
+                         svg, stats, normals = "auto", curvature_csv;
   double sc_threshold = 0.01, ar_threshold = 0.1, line_width = 2.5, fov = render::kDefaultFovY;
   bool no_fade = false, colored = false;
   int supersample = 1, threads = 0;
+  const CLI::Option* method_option = nullptr;  // to tell a given -m from its default
 };
 
 std::vector<double> parse_numbers(const std::string& s, const char* what) {
@@ -137,13 +139,17 @@ int run_render(const RenderArgs& a, const Globals& g) {
     if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--feature-size: 'auto' or a positive number");
     fixed_fs = v[0];
   }
-  const std::vector<std::string> methods = a.compare.empty() ? std::vector<std::string>{a.method}
-                                                              : split_list(a.compare);
+  const bool from_file = !a.curvature_csv.empty();
+  if (from_file && !a.compare.empty()) throw UsageError("--curvature and --compare exclude each other");
+  if (from_file && a.method_option->count() > 0) throw UsageError("--curvature and --method exclude each other");
+  const std::vector<std::string> methods = from_file            ? std::vector<std::string>{"file:" + a.curvature_csv}
+                                           : a.compare.empty() ? std::vector<std::string>{a.method}
+                                                               : split_list(a.compare);
   if (!a.compare.empty() && !a.svg.empty()) throw UsageError("--svg is for single renders, not --compare");
   const bool derivs = settings.lines.enabled[static_cast<int>(render::LineType::suggestive)] ||
                       settings.lines.enabled[static_cast<int>(render::LineType::ridge)] ||
                       settings.lines.enabled[static_cast<int>(render::LineType::valley)];
-  for (const auto& m : methods) {
+  for (const auto& m : from_file ? std::vector<std::string>{} : methods) {
     const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
     if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
     if (derivs && !mi.derivatives)
@@ -207,7 +213,15 @@ int run_render(const RenderArgs& a, const Globals& g) {
     eo.threads = a.threads;
     const auto te = clock::now();
     CurvatureField field;
-    {
+    if (from_file) {
+      field = read_curvature_csv(a.curvature_csv);
+      if (field.size() != surface.num_vertices())
+        throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
+                         std::to_string(surface.num_vertices()) + " vertices");
+      if (derivs && !field.has_derivatives)
+        throw InputError(a.curvature_csv + ": no derivative columns (a,b,c,d), which suggestive contours, "
+                         "ridges and valleys need (write it with curv estimate --derivatives --csv)");
+    } else {
       Progress progress(g, "estimate " + m);
       eo.progress = progress.fn();
       field = estimate_curvature(surface, eo);
@@ -299,8 +313,10 @@ Runner register_render(CLI::App& sub, Globals& g) {
       "ink (sum of coverage x alpha), pixels (coverage > 0.5/255); timings.");
   sub.add_option("input", a->input, "Triangle mesh (OFF, OBJ, PLY, STL)")->required();
   sub.add_option("-o,--output", a->output, "Output PNG (the sheet with --compare)")->required();
-  sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
+  a->method_option = sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
   sub.add_option("--compare", a->compare, "Comma-separated estimators drawn side by side");
+  sub.add_option("--curvature", a->curvature_csv,
+                 "Use this curvature CSV (from `curv estimate --derivatives --csv`) instead of estimating");
   sub.add_option("--size", a->size, "Image size WxH")->capture_default_str();
   sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] (degrees, bounding-sphere radii)");
   sub.add_option("--lookat", a->lookat, "Look-at view EX,EY,EZ,CX,CY,CZ (world units)");

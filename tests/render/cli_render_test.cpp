@@ -103,5 +103,48 @@ TEST(RenderCli, ExitCodes) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));  // nothing written by failed runs
 }
 
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// `curv render --curvature` draws from `curv estimate --derivatives --csv` output: the same
+// picture as estimating in render (the CSV holds every double exactly), and clear refusals.
+TEST(RenderCli, CurvatureFromAFileDrawsTheSamePicture) {
+  if (!std::filesystem::exists(curv_exe())) GTEST_SKIP() << "curv executable not built";
+  const auto dir = temp_dir();
+  const std::string mesh = quoted(torus_file());
+  const std::string draw = " --size 240x180 --view -90,15 -q";
+  ASSERT_EQ(run_curv("estimate " + mesh + " -m rusinkiewicz --derivatives --csv " + quoted(dir / "d.csv") + " -q")
+                .exit_code, 0);
+  ASSERT_EQ(run_curv("estimate " + mesh + " -m rusinkiewicz --csv " + quoted(dir / "k.csv") + " -q").exit_code, 0);
+  const auto est = run_curv("render " + mesh + " -m rusinkiewicz -o " + quoted(dir / "est.png") + draw);
+  ASSERT_EQ(est.exit_code, 0) << est.err;
+  const auto file = run_curv("render " + mesh + " --curvature " + quoted(dir / "d.csv") + " -o " +
+                             quoted(dir / "file.png") + " --stats " + quoted(dir / "file.json") + draw);
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(file_bytes(dir / "est.png"), file_bytes(dir / "file.png"));
+  EXPECT_EQ(read_json(dir / "file.json")["method"], "file:" + (dir / "d.csv").string());
+  // Suggestive contours need the derivative columns; contours alone do not.
+  const auto no_d = run_curv("render " + mesh + " --curvature " + quoted(dir / "k.csv") + " -o " +
+                             quoted(dir / "x.png") + draw);
+  EXPECT_EQ(no_d.exit_code, 2);
+  EXPECT_NE(no_d.err.find("no derivative columns"), std::string::npos) << no_d.err;
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + quoted(dir / "k.csv") + " --lines contours -o " +
+                     quoted(dir / "c.png") + draw).exit_code, 0);
+  // A CSV of another mesh, and options that contradict the file.
+  const auto other = temp_dir() / "other.off";
+  write_off(other.string(), generate(AnalyticSurface::sphere, 500).mesh);
+  const auto rows = run_curv("render " + quoted(other) + " --curvature " + quoted(dir / "d.csv") + " -o " +
+                             quoted(dir / "x.png") + draw);
+  EXPECT_EQ(rows.exit_code, 2);
+  EXPECT_NE(rows.err.find("rows, the mesh has"), std::string::npos) << rows.err;
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + quoted(dir / "d.csv") + " -m robust -o " +
+                     quoted(dir / "x.png") + draw).exit_code, 1);
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + quoted(dir / "d.csv") + " --compare robust,cubic -o " +
+                     quoted(dir / "x.png") + draw).exit_code, 1);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
 }  // namespace
 }  // namespace curv::test

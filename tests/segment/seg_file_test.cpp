@@ -42,6 +42,8 @@ TEST(SegFile, StrictErrorsNameFileAndLine) {
   EXPECT_EQ(message_of("0\n\n1\n", 2), "x.seg:2: empty line (expected one integer label per face)");
   EXPECT_EQ(message_of("99999999999\n", 1), "x.seg:1: label out of range: 99999999999");
   EXPECT_EQ(message_of("0\n+\n", 2), "x.seg:2: not an integer: '+'");
+  EXPECT_EQ(message_of("+-4", 1), "x.seg:1: not an integer: '+-4'");  // a sign after the '+' (fuzzer finding)
+  EXPECT_EQ(message_of("++4", 1), "x.seg:1: not an integer: '++4'");
   // Messages stay one printable line.
   EXPECT_EQ(message_of(std::string("0\n1\x01\n"), 2), "x.seg:2: not an integer: '1\\x01'");
   EXPECT_EQ(message_of(std::string(60, 'a') + "\n", 1), "x.seg:1: not an integer: '" + std::string(40, 'a') + "...'");

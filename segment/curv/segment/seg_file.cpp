@@ -71,6 +71,9 @@ std::vector<int> parse_seg(const std::string& name, const std::string& text, int
     }
     int v = 0;
     const char* first = token.data() + (token[0] == '+' ? 1 : 0);
+    // from_chars would take a sign after the '+' ("+-4" as -4): a digit must follow it.
+    if (first == token.data() + token.size() || *first < '0' || *first > '9')
+      throw InputError(where(name, line) + "not an integer: '" + shown(token) + "'");
     const auto r = std::from_chars(first, token.data() + token.size(), v);
     if (r.ec == std::errc::result_out_of_range)
       throw InputError(where(name, line) + "label out of range: " + shown(token));

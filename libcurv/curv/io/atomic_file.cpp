@@ -46,9 +46,14 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   name += '.';
   name += std::to_string(g_counter.fetch_add(1));
   temp_ = (dir / name).string();
-  file_ = std::fopen(temp_.c_str(), "wb");
-  if (!file_) throw OutputError(path_ + ": cannot create output file: " + errno_text());
+  // Registered before it exists, so a signal arriving just after its creation still removes it.
   register_temp(temp_.c_str());
+  file_ = std::fopen(temp_.c_str(), "wb");
+  if (!file_) {
+    const std::string why = errno_text();
+    unregister_temp(temp_.c_str());
+    throw OutputError(path_ + ": cannot create output file: " + why);
+  }
 }
 
 AtomicFile::~AtomicFile() {

@@ -387,26 +387,15 @@ TEST(RenderApparent, RaisingTheThresholdNeverAddsInk) {
     const auto cam = default_camera(sc->mesh, kW, kH, 30.0, 25.0);
     render::RenderSettings s = only({LineType::apparent});
     s.lines.feature_size = render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
-    std::vector<float> prev;
-    double prev_ink = 1e300, prev_len = 1e300;
+    NoInkAdded check(LineType::apparent);
     for (double t : {0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 3.0}) {
       s.lines.ar_threshold = t;
       const auto out = render_scene(r, *sc, cam, s);
-      const auto& cov = coverage(out, LineType::apparent);
       SCOPED_TRACE("ar = " + std::to_string(t));
       if (t == 0.0) {
         EXPECT_GT(ink(out, LineType::apparent), 0.0);
       }
-      EXPECT_LE(ink(out, LineType::apparent), prev_ink);
-      EXPECT_LE(out.lines.length[static_cast<int>(LineType::apparent)], prev_len + 1e-12);
-      if (!prev.empty()) {
-        int worse = 0;
-        for (size_t i = 0; i < cov.size(); ++i) worse += cov[i] > prev[i] + 1e-3f;
-        EXPECT_EQ(worse, 0);
-      }
-      prev = cov;
-      prev_ink = ink(out, LineType::apparent);
-      prev_len = out.lines.length[static_cast<int>(LineType::apparent)];
+      check.next(out);
     }
   }
 }

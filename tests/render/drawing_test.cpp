@@ -351,23 +351,11 @@ TEST(RenderDrawing, RaisingTheThresholdNeverAddsSuggestiveInk) {
     const auto cam = default_camera(sc->mesh, kW, kH, render::kDefaultAzimuth, sc == &torus ? 15.0 : 90.0);
     render::RenderSettings s = only({LineType::suggestive});
     s.lines.feature_size = render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
-    std::vector<float> prev;
-    double prev_ink = 1e300, prev_len = 1e300;
+    NoInkAdded check(LineType::suggestive);
     for (double t : {0.0, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3}) {
       s.lines.sc_threshold = t;
-      const auto out = render_scene(r, *sc, cam, s);
-      const auto& cov = coverage(out, LineType::suggestive);
       SCOPED_TRACE("t = " + std::to_string(t));
-      EXPECT_LE(ink(out, LineType::suggestive), prev_ink);
-      EXPECT_LE(out.lines.length[static_cast<int>(LineType::suggestive)], prev_len + 1e-12);
-      if (!prev.empty()) {
-        int worse = 0;
-        for (size_t i = 0; i < cov.size(); ++i) worse += cov[i] > prev[i] + 1e-3f;
-        EXPECT_EQ(worse, 0);
-      }
-      prev = cov;
-      prev_ink = ink(out, LineType::suggestive);
-      prev_len = out.lines.length[static_cast<int>(LineType::suggestive)];
+      check.next(render_scene(r, *sc, cam, s));
     }
     EXPECT_GT(render_scene(r, *sc, cam, [&] {
                 auto z = s;

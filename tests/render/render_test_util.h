@@ -7,6 +7,8 @@
 #include "curv/render/render.h"
 #include "curv/surfaces/ground_truth.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
 
@@ -125,5 +127,31 @@ inline RadialStats radial(const std::vector<float>& cov, int w, int h, double cx
   }
   return s;
 }
+
+//! Follows renders made with a rising threshold and fails where one adds ink of `type` to the
+//! previous one: in total, in line length, or at any pixel (coverage up by more than 1e-3).
+class NoInkAdded {
+ public:
+  explicit NoInkAdded(render::LineType type) : type_(type) {}
+  void next(const render::RenderOutput& out) {
+    const int t = static_cast<int>(type_);
+    const std::vector<float>& cov = out.draw.coverage[t];
+    EXPECT_LE(out.draw.ink[t], ink_);
+    EXPECT_LE(out.lines.length[t], length_ + 1e-12);
+    if (!coverage_.empty()) {
+      int added = 0;
+      for (size_t i = 0; i < cov.size(); ++i) added += cov[i] > coverage_[i] + 1e-3f;
+      EXPECT_EQ(added, 0) << "pixels with more ink than at the lower threshold";
+    }
+    coverage_ = cov;
+    ink_ = out.draw.ink[t];
+    length_ = out.lines.length[t];
+  }
+
+ private:
+  render::LineType type_;
+  std::vector<float> coverage_;
+  double ink_ = 1e300, length_ = 1e300;
+};
 
 }  // namespace curv::test

@@ -4,8 +4,10 @@
 // project's virtual machines a first-touch 4 KiB page fault costs ~20 us, so on a 1M-vertex mesh
 // the page faults of a fast estimator's run cost about as much as its arithmetic
 // (docs/performance.md). The memory is malloc's, so the library's default operator delete frees
-// it; the matching deletes are defined here too. The aligned and nothrow forms are left to the
-// C++ library (they allocate with malloc-compatible functions of their own).
+// it; the matching deletes are defined here too, and the nothrow forms (left to the C++ library,
+// under AddressSanitizer they are the sanitizer's operator new, whose blocks it then sees freed by
+// the free() below: alloc-dealloc-mismatch, in std::stable_sort's buffer and in libLLVM). The
+// aligned forms are left to the C++ library with their own deletes.
 #include <sys/mman.h>
 
 #include <cstddef>
@@ -31,3 +33,9 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new(std::size_t bytes, const std::nothrow_t&) noexcept {
+  return std::malloc(bytes == 0 ? 1 : bytes);
+}
+void* operator new[](std::size_t bytes, const std::nothrow_t& t) noexcept { return ::operator new(bytes, t); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }

@@ -42,7 +42,10 @@ export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 status=0
 # install_and_find_package is left out: it builds a downstream project without -fsanitize against
 # the instrumented libcurv.so, which then cannot start (the ASan runtime must be loaded first); it
-# tests packaging, which the normal suite covers.
+# tests packaging, which the normal suite covers. Leaner, not left out: under the sanitizers (about
+# 10x slower) the stress test over ../shared/data (tests/reliability/stress_shared_data_test.cpp)
+# keeps to its smaller files and fewer methods, and names each file it leaves out in a "[ lean ]"
+# line of the log; the release suite (scripts/test.sh) runs them all.
 (cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 1800 -E '^install_and_find_package$' "$@") 2>&1 |
   tee "$build/ctest.log" || status=$?
 tested=$SECONDS

@@ -192,7 +192,9 @@ TEST(ReadSharedData, FactsStatedInTheReadme) {
   EXPECT_FALSE(r.normals_read);
 }
 
-TEST(ReadSharedData, LoadTimeOfTheLargestMeshes) {
+// The largest meshes read the same with and without the report. Their load times are printed for
+// the reader, not tested (speed is measured by bench/curv_bench, which reports load_s per input).
+TEST(ReadSharedData, LargestMeshesReadTheSameWithTheReport) {
   CURV_REQUIRE_SHARED_DATA();
   const fs::path root = curv::test::shared_data_dir();
   for (const char* rel : {"meshes/armadillo_cc2_synthetic.ply", "meshes/stanford_dragon_vrip.ply"}) {
@@ -208,7 +210,6 @@ TEST(ReadSharedData, LoadTimeOfTheLargestMeshes) {
                 s.num_vertices(), s.num_faces(), plain, with_report);
     EXPECT_EQ(s.positions, t.positions);
     EXPECT_EQ(s.faces, t.faces);
-    constexpr double kReadBudgetSeconds = 2.0;  // "well under a second or two"; measured ~0.2 s
-    EXPECT_LT(plain, kReadBudgetSeconds) << rel;
+    EXPECT_GT(s.num_faces(), 800000) << rel;
   }
 }

@@ -340,6 +340,30 @@ TEST(Robust, DerivativeTensorAgainstTruthAndConvergence) {
   }
 }
 
+// A point far from the rest of a cloud has a huge 6-NN spacing, so its operating radius takes in
+// the whole cloud; its region keeps the nearest 512 points (all pairs: 130,816 samples) instead of
+// all of them, so memory stays bounded on scans with outliers. The other points are unaffected.
+TEST(Robust, FarOutlierRegionIsBounded) {
+  const auto g = make(AnalyticSurface::sphere, Tessellation::irregular, 3000);
+  Surface cloud;
+  cloud.kind = SurfaceKind::point_cloud;
+  cloud.positions = g.mesh.positions;
+  cloud.positions.push_back(Vec3(0.0, 0.0, 40.0));  // the outlier, 39 radii above the pole
+  const MeshTopology* none = nullptr;
+  std::vector<Vec3> normals;
+  for (const auto& p : cloud.positions) normals.push_back(p.normalized());
+  RobustOptions o;
+  o.diagnostics = true;
+  const auto f = robust_curvature(cloud, none, normals, o);
+  const int outlier = cloud.num_vertices() - 1;
+  constexpr int kMaxSamples = 512 * 511 / 2;
+  EXPECT_LE(f.diagnostics.samples[outlier], kMaxSamples);
+  EXPECT_GT(f.diagnostics.samples[outlier], 1000);  // it did gather a (capped) region
+  int good = 0;
+  for (int i = 0; i < outlier; ++i) good += std::abs(f.vertices[i].k1 - 1.0) < 0.05 && std::abs(f.vertices[i].k2 - 1.0) < 0.05;
+  EXPECT_GT(good, 2900);
+}
+
 TEST(Robust, ThreadCountDoesNotChangeResults) {
   const auto g = make(AnalyticSurface::helicoid, Tessellation::irregular, 3000, 0.05);
   const MeshTopology topo(g.mesh);

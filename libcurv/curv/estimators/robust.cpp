@@ -75,6 +75,11 @@ std::string_view name_of(RobustNormalModel m) {
 namespace {
 
 constexpr int kNearest = 6;              // the paper's 6 nearest neighbours
+// Points an operating region keeps at most: the nearest (see gather). The defaults' regions hold
+// ~30 points, so ordinary inputs never reach it; a point far from the rest of a cloud (a scan's
+// outlier) has a large 6-NN spacing and its radius can take in most of the cloud, whose all pairs
+// would need memory quadratic in it (the 362K-point registered bunny scans: > 22 GB).
+constexpr std::size_t kMaxRegionPoints = 512;
 constexpr double kMad = 1.4826;          // median absolute residual -> Gaussian sigma
 constexpr double kRidge = 1e-12;         // x trace, added to the normal equations' diagonal
 constexpr double kSingular = 1e-10;      // reciprocal condition below which a fit is singular
@@ -258,6 +263,8 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
     ws.ball->gather(*ctx.topology, *ctx.lengths, c, rho, ws.region);
   else
     ctx.index->radius(pos[c], rho, ws.region);
+  // Both come centre first, then by increasing distance (ties by index): keep the nearest.
+  if (ws.region.size() > kMaxRegionPoints) ws.region.resize(kMaxRegionPoints);
 
   // Mark the region, then add the one-ring (clouds: the 6 nearest) where it lies beyond rho.
   // local_of holds -2 for "in region, not yet placed".

@@ -2,6 +2,9 @@
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${CURV_BUILD_DIR:-$root/build}"
 jobs="${CURV_JOBS:-$(nproc)}"
+# ccache (on in CMakeLists.txt) keyed on paths relative to the checkout, so a fresh clone anywhere
+# reuses what an earlier build of the same sources compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 configure_and_build() {
   local type="$1"; shift

@@ -12,6 +12,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${CURV_ASAN_BUILD_DIR:-$root/build-asan}"
 jobs="${CURV_JOBS:-$(nproc)}"
+# ccache (on in CMakeLists.txt) keyed on paths relative to the checkout, so a fresh clone anywhere
+# reuses what an earlier build of the same sources compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 "$root/scripts/install-deps.sh"
 

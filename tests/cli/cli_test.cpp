@@ -16,19 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
 }
 
 // A small generated torus with its truth, shared by the tests below.
@@ -39,7 +31,7 @@ struct Torus {
     mesh = dir / "torus.off";
     truth = dir / "torus_truth.csv";
     const auto r = run_curv("generate --surface torus --tessellation regular --vertices 2000 -o " +
-                            q(mesh) + " --truth " + q(truth) + " --quiet");
+                            shell_quoted(mesh) + " --truth " + shell_quoted(truth) + " --quiet");
     if (r.exit_code != 0) throw std::runtime_error("generate failed: " + r.err);
   }
 };
@@ -60,15 +52,15 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(run_curv("").exit_code, 1);
   EXPECT_EQ(run_curv("no-such-command").exit_code, 1);
   EXPECT_EQ(run_curv("estimate").exit_code, 1);  // missing input
-  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " -o x.ply --method no-such").exit_code, 1);
-  EXPECT_EQ(run_curv("estimate " + q(torus().mesh)).exit_code, 1);  // nothing to write
+  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " -o x.ply --method no-such").exit_code, 1);
+  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh)).exit_code, 1);  // nothing to write
   EXPECT_EQ(run_curv("generate --surface klein-bottle -o x.off").exit_code, 1);
 }
 
 TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
   const fs::path dir = temp_dir();
   const fs::path ply = dir / "t.ply", csv = dir / "t.csv";
-  const auto r = run_curv("estimate " + q(torus().mesh) + " -o " + q(ply) + " --csv " + q(csv) +
+  const auto r = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(ply) + " --csv " + shell_quoted(csv) +
                           " --method rusinkiewicz --derivatives --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet must silence stderr: " << r.err;
@@ -100,12 +92,12 @@ TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
 
 TEST(Cli, AsciiPlyAndThreadsGiveIdenticalResults) {
   const fs::path dir = temp_dir();
-  const auto a = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "1.csv") + " -j 1 -q");
-  const auto b = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "2.csv") + " -j 2 -q");
+  const auto a = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "1.csv") + " -j 1 -q");
+  const auto b = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "2.csv") + " -j 2 -q");
   ASSERT_EQ(a.exit_code, 0);
   ASSERT_EQ(b.exit_code, 0);
   EXPECT_EQ(read_text(dir / "1.csv"), read_text(dir / "2.csv"));
-  const auto c = run_curv("estimate " + q(torus().mesh) + " -o " + q(dir / "a.ply") + " --ascii -q");
+  const auto c = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(dir / "a.ply") + " --ascii -q");
   ASSERT_EQ(c.exit_code, 0);
   EXPECT_NE(read_text(dir / "a.ply").find("format ascii 1.0"), std::string::npos);
   EXPECT_EQ(read_surface((dir / "a.ply").string()).num_vertices(),
@@ -116,8 +108,8 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
   const fs::path dir = temp_dir();
   for (const char* name : {"a", "b"}) {
     const auto r = run_curv("generate --surface helicoid --tessellation irregular --vertices 1500 "
-                            "--noise 0.02 --seed 5 -q -o " + q(dir / (std::string(name) + ".off")) +
-                            " --truth " + q(dir / (std::string(name) + ".csv")));
+                            "--noise 0.02 --seed 5 -q -o " + shell_quoted(dir / (std::string(name) + ".off")) +
+                            " --truth " + shell_quoted(dir / (std::string(name) + ".csv")));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(read_text(dir / "a.off"), read_text(dir / "b.off"));
@@ -126,7 +118,7 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
             std::string("k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n").substr(0, 60));
 
   const auto e = run_curv("eval --surface torus --tessellation regular --vertices 2000 --noise 0,0.1 "
-                          "--methods rusinkiewicz -q --csv " + q(dir / "eval.csv"));
+                          "--methods rusinkiewicz -q --csv " + shell_quoted(dir / "eval.csv"));
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("rms_k1"), std::string::npos);
   const std::string csv = read_text(dir / "eval.csv");
@@ -136,9 +128,9 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
 
 TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "r.csv") +
-                          " --diagnostics " + q(dir / "d.csv") + " --refine-normals " +
-                          q(dir / "n.ply") + " --region-scale 4 -q");
+  const auto r = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "r.csv") +
+                          " --diagnostics " + shell_quoted(dir / "d.csv") + " --refine-normals " +
+                          shell_quoted(dir / "n.ply") + " --region-scale 4 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string diag = read_text(dir / "d.csv");
   EXPECT_EQ(diag.substr(0, diag.find('\n')), "iterations,sigma,mean_weight,samples,status");
@@ -148,12 +140,12 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
   const CurvatureField field = read_curvature_csv((dir / "r.csv").string());
   for (int i = 0; i < field.size(); ++i) EXPECT_NEAR((refined.normals[i] - field.vertices[i].normal).norm(), 0.0, 1e-12);
   // Diagnostics belong to the robust methods only.
-  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "x.csv") +
-                     " --method rusinkiewicz --diagnostics " + q(dir / "y.csv")).exit_code, 1);
-  EXPECT_EQ(run_curv("estimate " + q(torus().mesh) + " --csv " + q(dir / "x.csv") + " --normals robust:x").exit_code, 1);
+  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "x.csv") +
+                     " --method rusinkiewicz --diagnostics " + shell_quoted(dir / "y.csv")).exit_code, 1);
+  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "x.csv") + " --normals robust:x").exit_code, 1);
   // The paper's Fig. 8: IRLS converges at the outer-equator vertex of a noisy torus.
-  const auto t = run_curv("trace -s torus -n 4000 --noise 0.2 --csv " + q(dir / "t.csv") +
-                          " --weights " + q(dir / "w.ply") + " -q");
+  const auto t = run_curv("trace -s torus -n 4000 --noise 0.2 --csv " + shell_quoted(dir / "t.csv") +
+                          " --weights " + shell_quoted(dir / "w.ply") + " -q");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("iteration"), std::string::npos);
   EXPECT_GT(count_lines(read_text(dir / "t.csv")), 2);
@@ -165,8 +157,8 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
 
 TEST(Cli, CompareTableAndCsv) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("compare " + q(torus().mesh) + " --methods robust,rusinkiewicz,normal-cycle -q --csv " +
-                          q(dir / "c.csv"));
+  const auto r = run_curv("compare " + shell_quoted(torus().mesh) + " --methods robust,rusinkiewicz,normal-cycle -q --csv " +
+                          shell_quoted(dir / "c.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Spearman"), std::string::npos);
   EXPECT_NE(r.out.find("reference robust"), std::string::npos);
@@ -175,14 +167,14 @@ TEST(Cli, CompareTableAndCsv) {
 
 TEST(Cli, SegmentWritesLabelsAndAPicture) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("segment " + q(torus().mesh) + " --method rusinkiewicz -o " + q(dir / "t.seg") +
-                          " --png " + q(dir / "t.png") + " --size 200x150 -q");
+  const auto r = run_curv("segment " + shell_quoted(torus().mesh) + " --method rusinkiewicz -o " + shell_quoted(dir / "t.seg") +
+                          " --png " + shell_quoted(dir / "t.png") + " --size 200x150 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(count_lines(read_text(dir / "t.seg")), read_surface(torus().mesh.string()).num_faces());
   const std::string png = read_text(dir / "t.png");
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(run_curv("segment " + q(torus().mesh) + " --png " + q(dir / "x.png") + " --size 200").exit_code, 1);
+  EXPECT_EQ(run_curv("segment " + shell_quoted(torus().mesh) + " --png " + shell_quoted(dir / "x.png") + " --size 200").exit_code, 1);
 }
 
 TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
@@ -192,7 +184,7 @@ TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
     std::ofstream out(xyz);
     for (int i = 0; i < 50; ++i) out << i * 0.1 << " " << (i % 7) * 0.1 << " 0\n";
   }
-  const auto r = run_curv("estimate " + q(xyz) + " -o " + q(dir / "c.ply") + " --method rusinkiewicz");
+  const auto r = run_curv("estimate " + shell_quoted(xyz) + " -o " + shell_quoted(dir / "c.ply") + " --method rusinkiewicz");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("point cloud"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "c.ply"));
@@ -211,7 +203,7 @@ TEST(Cli, MalformedCorpusFailsFastWithExitTwo) {
     const std::string name = line.substr(0, line.find('\t'));
     const fs::path out = temp_dir() / "out.ply";
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_curv("estimate " + q(corpus / name) + " -o " + q(out) + " -q");
+    const auto r = run_curv("estimate " + shell_quoted(corpus / name) + " -o " + shell_quoted(out) + " -q");
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << name << ": " << r.err;

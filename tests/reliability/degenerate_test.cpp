@@ -25,14 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 const std::vector<std::string> kMeshMethods = {"robust", "robust-edge", "rusinkiewicz",
                                                "normal-cycle", "normal-cycle-ball", "cubic"};
 const std::vector<std::string> kCloudMethods = {"robust", "cubic"};
@@ -279,7 +271,7 @@ void run_everything(const fs::path& input, const Case& c, bool mesh) {
     return dir;
   };
   for (const std::string& m : mesh ? kMeshMethods : kCloudMethods) {
-    const fs::path dir = run("estimate " + q(input) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", nv}, {"k.csv", nv}});
+    const fs::path dir = run("estimate " + shell_quoted(input) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", nv}, {"k.csv", nv}});
     if (fs::exists(dir / "k.csv") && !c.unreferenced.empty()) {
       std::ifstream csv(dir / "k.csv");
       std::string line;
@@ -290,18 +282,18 @@ void run_everything(const fs::path& input, const Case& c, bool mesh) {
             << c.name << " " << m << " vertex " << u;
     }
   }
-  run("trace " + q(input) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", nv}});
-  run("compare " + q(input) + " --csv @c.csv", {{"c.csv", -1}});
+  run("trace " + shell_quoted(input) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", nv}});
+  run("compare " + shell_quoted(input) + " --csv @c.csv", {{"c.csv", -1}});
   if (!mesh) return;
   const long nf = c.surface.num_faces();
-  run("segment " + q(input) + " -m rusinkiewicz -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
+  run("segment " + shell_quoted(input) + " -m rusinkiewicz -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
       {{"s.seg", nf}, {"s.ply", nv}, {"s.json", -1}, {"s.png", -1}});
-  run("segment " + q(input) + " -m robust -k 3 -o @s.seg", {{"s.seg", nf}});
-  run("render " + q(input) + " -m rusinkiewicz --size 96x80 --lines contours,suggestive,ridges,valleys,boundaries "
+  run("segment " + shell_quoted(input) + " -m robust -k 3 -o @s.seg", {{"s.seg", nf}});
+  run("render " + shell_quoted(input) + " -m rusinkiewicz --size 96x80 --lines contours,suggestive,ridges,valleys,boundaries "
       "-o @r.png --svg @r.svg --stats @r.json",
       {{"r.png", -1}, {"r.svg", -1}, {"r.json", -1}});
-  run("render " + q(input) + " --size 96x80 --shade lambert -o @r.png", {{"r.png", -1}});
-  run("compare " + q(input) + " --methods robust,rusinkiewicz -o @rep --size 200x170",
+  run("render " + shell_quoted(input) + " --size 96x80 --shade lambert -o @r.png", {{"r.png", -1}});
+  run("compare " + shell_quoted(input) + " --methods robust,rusinkiewicz -o @rep --size 200x170",
       {{"rep", -1}});
 }
 

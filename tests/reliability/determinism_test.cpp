@@ -21,8 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
 // Small inputs shared by the tests: a noisy irregular torus (mesh, with truth), its vertices as an
 // XYZ point cloud, and a segmentation of the torus to score.
 struct Inputs {
@@ -32,8 +30,8 @@ struct Inputs {
     mesh = dir / "torus.off";
     truth = dir / "truth.csv";
     cloud = dir / "torus.xyz";
-    const auto r = run_curv("generate -s torus -t irregular -n 2500 --noise 0.1 --seed 3 -o " + q(mesh) +
-                            " --truth " + q(truth) + " -q");
+    const auto r = run_curv("generate -s torus -t irregular -n 2500 --noise 0.1 --seed 3 -o " + shell_quoted(mesh) +
+                            " --truth " + shell_quoted(truth) + " -q");
     if (r.exit_code != 0) throw std::runtime_error("generate failed: " + r.err);
     const Surface s = read_surface(mesh.string());
     std::ofstream xyz(cloud);
@@ -141,9 +139,9 @@ TEST(Determinism, EstimateEveryMethodOnAMesh) {
   const auto& in = inputs();
   for (const char* m : {"robust", "robust-edge", "rusinkiewicz", "normal-cycle", "normal-cycle-ball", "cubic"}) {
     SCOPED_TRACE(m);
-    expect_deterministic("estimate " + q(in.mesh) + " -m " + m + " -o @k.ply --csv @k.csv", true, 2);
+    expect_deterministic("estimate " + shell_quoted(in.mesh) + " -m " + m + " -o @k.ply --csv @k.csv", true, 2);
   }
-  expect_deterministic("estimate " + q(in.mesh) + " --derivatives --ascii -o @k.ply --csv @k.csv --diagnostics @d.csv "
+  expect_deterministic("estimate " + shell_quoted(in.mesh) + " --derivatives --ascii -o @k.ply --csv @k.csv --diagnostics @d.csv "
                        "--refine-normals @n.ply --normals robust:1", true, 4);
 }
 
@@ -151,7 +149,7 @@ TEST(Determinism, EstimateOnAPointCloud) {
   const auto& in = inputs();
   for (const char* m : {"robust", "cubic"}) {
     SCOPED_TRACE(m);
-    expect_deterministic("estimate " + q(in.cloud) + " -m " + m + " -o @k.ply --csv @k.csv --derivatives", true, 2);
+    expect_deterministic("estimate " + shell_quoted(in.cloud) + " -m " + m + " -o @k.ply --csv @k.csv --derivatives", true, 2);
   }
 }
 
@@ -163,35 +161,35 @@ TEST(Determinism, EvalTable) {
 TEST(Determinism, CompareTableAndReport) {
   const auto& in = inputs();
   // The report: sheets (PNG), stats.csv, report.json, index.html.
-  expect_deterministic("compare " + q(in.mesh) + " --methods robust,rusinkiewicz,cubic --truth " + q(in.truth) +
+  expect_deterministic("compare " + shell_quoted(in.mesh) + " --methods robust,rusinkiewicz,cubic --truth " + shell_quoted(in.truth) +
                            " --csv @c.csv -o @report --size 200x170",
                        true, 5);
 }
 
 TEST(Determinism, SegmentAndSegeval) {
   const auto& in = inputs();
-  expect_deterministic("segment " + q(in.mesh) + " -m robust -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 96x96",
+  expect_deterministic("segment " + shell_quoted(in.mesh) + " -m robust -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 96x96",
                        true, 4);
   // segeval has no thread flag: three runs.
   const fs::path dir = temp_dir();
-  ASSERT_EQ(run_curv("segment " + q(in.mesh) + " -m rusinkiewicz -k 4 -o " + q(dir / "a.seg") + " -q").exit_code, 0);
-  ASSERT_EQ(run_curv("segment " + q(in.mesh) + " -m cubic -k 5 -o " + q(dir / "b.seg") + " -q").exit_code, 0);
-  expect_deterministic("segeval " + q(in.mesh) + " " + q(dir / "a.seg") + " " + q(dir / "b.seg") + " --json @e.json", false);
+  ASSERT_EQ(run_curv("segment " + shell_quoted(in.mesh) + " -m rusinkiewicz -k 4 -o " + shell_quoted(dir / "a.seg") + " -q").exit_code, 0);
+  ASSERT_EQ(run_curv("segment " + shell_quoted(in.mesh) + " -m cubic -k 5 -o " + shell_quoted(dir / "b.seg") + " -q").exit_code, 0);
+  expect_deterministic("segeval " + shell_quoted(in.mesh) + " " + shell_quoted(dir / "a.seg") + " " + shell_quoted(dir / "b.seg") + " --json @e.json", false);
 }
 
 TEST(Determinism, RenderDrawingAndSheet) {
   const auto& in = inputs();
-  expect_deterministic("render " + q(in.mesh) + " --size 160x120 --lines contours,suggestive,ridges,valleys,boundaries "
+  expect_deterministic("render " + shell_quoted(in.mesh) + " --size 160x120 --lines contours,suggestive,ridges,valleys,boundaries "
                        "-o @r.png --svg @r.svg --stats @r.json",
                        true, 3);
-  expect_deterministic("render " + q(in.mesh) + " --compare robust,rusinkiewicz --size 120x100 -o @c.png --stats @c.json",
+  expect_deterministic("render " + shell_quoted(in.mesh) + " --compare robust,rusinkiewicz --size 120x100 -o @c.png --stats @c.json",
                        true, 2);
 }
 
 TEST(Determinism, TraceOnAMeshAndACloud) {
   const auto& in = inputs();
-  expect_deterministic("trace " + q(in.mesh) + " --vertex 10 --csv @t.csv --weights @w.ply", true, 2);
-  expect_deterministic("trace " + q(in.cloud) + " --vertex 10 --csv @t.csv --weights @w.ply", true, 2);
+  expect_deterministic("trace " + shell_quoted(in.mesh) + " --vertex 10 --csv @t.csv --weights @w.ply", true, 2);
+  expect_deterministic("trace " + shell_quoted(in.cloud) + " --vertex 10 --csv @t.csv --weights @w.ply", true, 2);
 }
 
 }  // namespace

@@ -29,14 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 void write_bytes(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary);
   out << bytes;
@@ -82,7 +74,7 @@ TEST(MemoryGuard, TinyFilesDeclaringHugeCountsAreRefusedByTheCommand) {
     write_bytes(dir / name, bytes);
     const fs::path out = temp_dir();
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_curv("estimate " + q(dir / name) + " -o " + q(out / "k.ply") + " -q");
+    const auto r = run_curv("estimate " + shell_quoted(dir / name) + " -o " + shell_quoted(out / "k.ply") + " -q");
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << name << ": " << r.err;
@@ -128,7 +120,7 @@ TEST(MemoryGuard, FileLargerThanTheAvailableMemoryIsRefusedBeforeReading) {
   if (ec) GTEST_SKIP() << "cannot make a sparse file of " << size << " bytes here: " << ec.message();
   const fs::path out = temp_dir();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = run_curv("estimate " + q(p) + " -m rusinkiewicz -o " + q(out / "k.ply") + " -q");
+  const auto r = run_curv("estimate " + shell_quoted(p) + " -m rusinkiewicz -o " + shell_quoted(out / "k.ply") + " -q");
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fs::remove(p, ec);
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -166,7 +158,7 @@ bool has_temp_file(const fs::path& dir) {
 void expect_clean_interrupt(int sig) {
   static const fs::path mesh = [] {
     const fs::path m = temp_dir() / "big.off";
-    const auto r = run_curv("generate -s torus -n 400000 -o " + q(m) + " -q");
+    const auto r = run_curv("generate -s torus -n 400000 -o " + shell_quoted(m) + " -q");
     if (r.exit_code != 0) throw std::runtime_error("generate failed: " + r.err);
     return m;
   }();

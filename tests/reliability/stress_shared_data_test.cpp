@@ -40,14 +40,6 @@ const bool kLargeMeshes = !kSanitizedBuild;
 // Files at least this big hold the large meshes and clouds (the tiers above them).
 const std::uintmax_t kLargeFileBytes = 4'000'000;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 struct Input {
   fs::path path;
   bool readable = false;  // read_surface accepts it
@@ -82,7 +74,7 @@ fs::path run_and_check(const Input& in, const std::string& args,
   for (const auto& [name, rows] : outputs) {
     const std::string marker = "@" + name;
     const std::size_t at = cmd.find(marker);
-    if (at != std::string::npos) cmd.replace(at, marker.size(), q(dir / name));
+    if (at != std::string::npos) cmd.replace(at, marker.size(), shell_quoted(dir / name));
   }
   const auto r = run_curv(cmd + " -q");
   const std::string what = in.path.filename().string() + ": curv " + args;
@@ -142,20 +134,20 @@ void every_command_on_mesh(const Input& in, const std::vector<std::string>& meth
   const long v = in.vertices, f = in.faces;
   fs::path first_csv;
   for (const auto& m : methods) {
-    const fs::path dir = run_and_check(in, "estimate " + q(in.path) + " -m " + m + " -o @k.ply --csv @k.csv",
+    const fs::path dir = run_and_check(in, "estimate " + shell_quoted(in.path) + " -m " + m + " -o @k.ply --csv @k.csv",
                                        {{"k.ply", v}, {"k.csv", v}});
     if (first_csv.empty()) first_csv = dir / "k.csv";
   }
   if (!in.readable) return;
-  run_and_check(in, "segment " + q(in.path) + " --curvature " + q(first_csv) +
+  run_and_check(in, "segment " + shell_quoted(in.path) + " --curvature " + shell_quoted(first_csv) +
                         " -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
                 {{"s.seg", f}, {"s.ply", v}, {"s.json", -1}, {"s.png", -1}});
-  run_and_check(in, "render " + q(in.path) + " -m rusinkiewicz --size 128x96 -o @r.png --svg @r.svg --stats @r.json",
+  run_and_check(in, "render " + shell_quoted(in.path) + " -m rusinkiewicz --size 128x96 -o @r.png --svg @r.svg --stats @r.json",
                 {{"r.png", -1}, {"r.svg", -1}, {"r.json", -1}});
-  run_and_check(in, "trace " + q(in.path) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
+  run_and_check(in, "trace " + shell_quoted(in.path) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
   std::string list;
   for (const auto& m : compared) list += (list.empty() ? "" : ",") + m;
-  run_and_check(in, "compare " + q(in.path) + " --methods " + list + " --csv @c.csv",
+  run_and_check(in, "compare " + shell_quoted(in.path) + " --methods " + list + " --csv @c.csv",
                 {{"c.csv", static_cast<long>(compared.size())}});
 }
 
@@ -206,7 +198,7 @@ TEST(StressSharedData, LargeMeshesAndCloudsWithTheFastMethod) {
     }
     SCOPED_TRACE(p.string());
     // The PLY only: the CSV of a million vertices costs more to write and scan than to estimate.
-    run_and_check(in, "estimate " + q(p) + " -m " + (in.mesh ? "rusinkiewicz" : "cubic") + " -o @k.ply",
+    run_and_check(in, "estimate " + shell_quoted(p) + " -m " + (in.mesh ? "rusinkiewicz" : "cubic") + " -o @k.ply",
                   {{"k.ply", in.vertices}});
     ++n;
   }
@@ -233,11 +225,11 @@ TEST(StressSharedData, EveryCommandOnEveryPointCloud) {
     if (!in.readable || in.vertices <= kAllMethodsVertices * 2) methods.insert(methods.begin(), "robust");
     const long v = in.vertices;
     for (const auto& m : methods)
-      run_and_check(in, "estimate " + q(p) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", v}, {"k.csv", v}});
+      run_and_check(in, "estimate " + shell_quoted(p) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", v}, {"k.csv", v}});
     if (!in.readable) continue;
-    run_and_check(in, "trace " + q(p) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
+    run_and_check(in, "trace " + shell_quoted(p) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
     std::string list = methods[0] + (methods.size() > 1 ? "," + methods[1] : "");
-    run_and_check(in, "compare " + q(p) + " --methods " + list + " --csv @c.csv",
+    run_and_check(in, "compare " + shell_quoted(p) + " --methods " + list + " --csv @c.csv",
                   {{"c.csv", static_cast<long>(methods.size())}});
     ++n;
   }
@@ -261,10 +253,10 @@ TEST(StressSharedData, SegevalOnThePrincetonModels) {
     }
     std::string refs;
     for (const auto& s : fs::directory_iterator(e.path()))
-      if (s.path().extension() == ".seg") refs += " " + q(s.path());
+      if (s.path().extension() == ".seg") refs += " " + shell_quoted(s.path());
     ASSERT_FALSE(refs.empty()) << e.path();
-    const fs::path seg = run_and_check(in, "segment " + q(in.path) + " -m rusinkiewicz -o @s.seg", {{"s.seg", in.faces}}) / "s.seg";
-    run_and_check(in, "segeval " + q(in.path) + " " + q(seg) + refs + " --json @e.json", {{"e.json", -1}});
+    const fs::path seg = run_and_check(in, "segment " + shell_quoted(in.path) + " -m rusinkiewicz -o @s.seg", {{"s.seg", in.faces}}) / "s.seg";
+    run_and_check(in, "segeval " + shell_quoted(in.path) + " " + shell_quoted(seg) + refs + " --json @e.json", {{"e.json", -1}});
     ++n;
   }
   note_skipped(skipped);

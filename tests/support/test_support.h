@@ -21,6 +21,15 @@ struct CommandResult {
 //! Runs `curv` with the given argument string (shell-quoted by the caller), capturing output.
 CommandResult run_curv(const std::string& args);
 
+//! A path in single quotes, for run_curv's argument string (test paths hold no quote).
+inline std::string shell_quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+//! The number of newline characters in s (a one-line message has exactly one).
+inline int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
 }  // namespace curv::test
 
 //! Skips the current test with a clear message when ../shared/data is missing.

@@ -8,24 +8,16 @@
 // under AddressSanitizer they are the sanitizer's operator new, whose blocks it then sees freed by
 // the free() below: alloc-dealloc-mismatch, in std::stable_sort's buffer and in libLLVM). The
 // aligned forms are left to the C++ library with their own deletes.
-#include <sys/mman.h>
+#include "curv/core/huge_pages.h"
 
 #include <cstddef>
-#include <cstdint>
 #include <cstdlib>
 #include <new>
 
 void* operator new(std::size_t bytes) {
   void* p = std::malloc(bytes == 0 ? 1 : bytes);
   if (p == nullptr) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (bytes >= 2 * kHuge) {
-    const auto b = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-    const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-  }
-#endif
+  curv::detail::advise_huge(p, bytes);
   return p;
 }
 void* operator new[](std::size_t bytes) { return ::operator new(bytes); }

@@ -1,8 +1,7 @@
 #include "curv/core/topology.h"
 
 #include "curv/core/error.h"
-
-#include <sys/mman.h>
+#include "curv/core/huge_pages.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -12,30 +11,9 @@ namespace curv {
 
 namespace {
 
-// Transparent huge pages for a large buffer not yet touched (a hint; a no-op where THP is off):
-// on virtual machines a 4 KiB first-touch page fault can cost tens of microseconds, which made
-// the page faults of a 1M-vertex mesh's topology cost more than building it.
-void advise_huge(const void* p, size_t bytes) {
-#if defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (bytes < 2 * kHuge) return;
-  const auto b = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
+using detail::advise_huge;
+using detail::assign_huge;
 
-// v = n copies of x, on huge pages where possible.
-template <class T>
-void assign_huge(std::vector<T>& v, size_t n, const T& x) {
-  std::vector<T>().swap(v);
-  v.reserve(n);
-  advise_huge(v.data(), n * sizeof(T));
-  v.assign(n, x);
-}
 // Union-find over the faces around one vertex, to tell one fan from several.
 int find_root(std::vector<int>& parent, int i) {
   while (parent[i] != i) {

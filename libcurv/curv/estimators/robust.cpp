@@ -1,6 +1,6 @@
 #include "curv/estimators/robust.h"
 #include "curv/estimators/robust_kernels.h"
-#include "curv/estimators/robust_memory.h"
+#include "curv/core/huge_pages.h"
 #include "curv/estimators/robust_region.h"
 #include "curv/estimators/robust_solve.h"
 
@@ -116,7 +116,7 @@ struct Context {
     }
     const int n = s.num_vertices();
     const bool cloud = !s.is_mesh();
-    robust_detail::assign_huge(spacing, static_cast<size_t>(n), 0.0);
+    detail::assign_huge(spacing, static_cast<size_t>(n), 0.0);
     if (cloud) nearest.assign(static_cast<size_t>(n), {-1, -1, -1, -1, -1, -1});
     {
       PointIndex kd(s.positions);
@@ -852,7 +852,7 @@ constexpr int kChunk = 32;
 // Unit copies of the normals (zero stays zero; non-finite becomes zero).
 std::vector<Vec3> unit_normals(const std::vector<Vec3>& normals) {
   std::vector<Vec3> out;
-  robust_detail::resize_huge(out, normals.size());
+  detail::resize_huge(out, normals.size());
   for (size_t i = 0; i < normals.size(); ++i) {
     const double len = normals[i].norm();
     out[i] = (len > 0.0 && std::isfinite(len)) ? Vec3(normals[i] / len) : Vec3::Zero();
@@ -881,7 +881,7 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
               const PassOutput& out, const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
   if (out.next && out.next->size() != static_cast<size_t>(n))
-    robust_detail::resize_huge(*out.next, static_cast<size_t>(n));
+    detail::resize_huge(*out.next, static_cast<size_t>(n));
   const bool diagnostics = out.field && ctx.options.diagnostics;
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
@@ -1012,7 +1012,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
     d.samples.resize(static_cast<size_t>(n));
   }
   std::vector<Tensor2> tensors;
-  robust_detail::resize_huge(tensors, static_cast<size_t>(n));
+  detail::resize_huge(tensors, static_cast<size_t>(n));
   PassOutput out;
   out.field = &field;
   out.tensors = &tensors;
@@ -1022,7 +1022,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
     // The derivative pass needs every vertex's curvature, tensor and scale, and the context.
     std::vector<double> sigmas(static_cast<size_t>(n));
     out.sigmas = &sigmas;
-    robust_detail::resize_huge(field.vertices, static_cast<size_t>(n));
+    detail::resize_huge(field.vertices, static_cast<size_t>(n));
     run_pass(*ctx, *pool, current, out, final_progress);
     derivative_pass(*ctx, *pool, current, field, tensors, sigmas,
                     sub_progress(options.progress, (r + 1) * step, 1.0));
@@ -1038,7 +1038,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   const int threads = options.threads;
   pool.reset();
   ctx.reset();
-  robust_detail::resize_huge(field.vertices, static_cast<size_t>(n));
+  detail::resize_huge(field.vertices, static_cast<size_t>(n));
   parallel_for(n, threads, 4096, [&](int begin, int end) {
     for (int c = begin; c < end; ++c) {
       VertexCurvature& vc = field.vertices[c];

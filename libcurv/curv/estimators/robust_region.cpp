@@ -1,7 +1,7 @@
 #include "curv/estimators/robust_region.h"
 
 #include "curv/core/parallel.h"
-#include "curv/estimators/robust_memory.h"
+#include "curv/core/huge_pages.h"
 
 #include <algorithm>
 #include <functional>
@@ -25,7 +25,7 @@ EdgeLengths::EdgeLengths(const Surface& mesh, const MeshTopology& topology, int 
       n > 0 ? static_cast<size_t>(topology.vertex_neighbors(n - 1).data() +
                                   topology.vertex_neighbors(n - 1).size() - base_)
             : 0;
-  resize_huge(len_, slots);
+  detail::resize_huge(len_, slots);
   const auto& pos = mesh.positions;
   parallel_for(n, threads, 4096, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {

@@ -3,7 +3,7 @@
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
 #include "curv/core/tensor_frames.h"
-#include "curv/estimators/robust_memory.h"
+#include "curv/core/huge_pages.h"
 #include "curv/estimators/robust_solve.h"
 
 #include <Eigen/Dense>
@@ -51,7 +51,7 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
 
   // Face frames are recomputed where needed (the same function of the positions: the same
   // values) instead of being kept: 48 bytes per face.
-  using robust_detail::resize_huge;
+  using detail::resize_huge;
   std::vector<Tensor2> face_tensor;
   resize_huge(face_tensor, static_cast<size_t>(nf));
   std::vector<unsigned char> face_ok(nf, 0);

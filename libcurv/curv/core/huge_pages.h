@@ -1,5 +1,5 @@
 #pragma once
-// Private to the estimators (robust.cpp, rusinkiewicz.cpp): large result and work arrays on
+// Internal to curv (topology, estimators, the curv command's allocator): large arrays on
 // transparent huge pages. A hint only (a no-op where THP is off or unsupported); it changes no
 // value. Measured reason: on the project's virtual machines a first-touch 4 KiB page fault costs
 // ~20 us (5 s per GB), so the page faults of the mesh-sized arrays of a 1M-vertex estimate cost
@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 //! Asks for huge pages on the 2 MiB-aligned part of [p, p + bytes) (memory not yet touched).
 inline void advise_huge(const void* p, std::size_t bytes) {
@@ -45,4 +45,4 @@ void assign_huge(std::vector<T>& v, std::size_t n, const T& x) {
   v.assign(n, x);
 }
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

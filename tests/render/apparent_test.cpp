@@ -293,14 +293,7 @@ TEST(RenderApparent, RoundedBoxInkOnEdgesNotOnFlatFaces) {
   edge /= static_cast<double>(g.mesh.faces.size());
   for (int est = 0; est < 2; ++est) {
     SCOPED_TRACE(est ? "rusinkiewicz" : "truth");
-    Scene sc;
-    if (est) {
-      sc = estimated_scene(g.mesh);
-    } else {
-      sc.mesh = g.mesh;
-      sc.field = truth_field(g);
-      for (const auto& t : g.truth) sc.normals.push_back(t.normal);
-    }
+    const Scene sc = est ? estimated_scene(g.mesh) : truth_scene(g);
     const auto cam = default_camera(sc.mesh, kW, kH, 30.0, 25.0);
     const auto out = render_scene(r, sc, cam, only({LineType::apparent}));
     EXPECT_GT(pixels(out, LineType::apparent), 500);

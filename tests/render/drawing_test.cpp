@@ -41,14 +41,7 @@ TEST(RenderDrawing, ConvexAlongTheViewMeansNoSuggestiveContours) {
   for (const Case& c : cases) {
     const GeneratedSurface g = generate(c.s, 10000);
     for (int est = 0; est < 2; ++est) {
-      Scene sc;
-      if (est) {
-        sc = estimated_scene(g.mesh);
-      } else {
-        sc.mesh = g.mesh;
-        sc.field = truth_field(g);
-        for (const auto& t : g.truth) sc.normals.push_back(t.normal);
-      }
+      const Scene sc = est ? estimated_scene(g.mesh) : truth_scene(g);
       const auto cam = default_camera(sc.mesh, kW, kH, c.az, c.el);
       const auto out = render_scene(r, sc, cam, render::RenderSettings{});
       SCOPED_TRACE(std::string(name_of(c.s)) + " az " + std::to_string(c.az) + " el " +
@@ -133,14 +126,7 @@ TEST(RenderDrawing, GaussianBumpHasOneSuggestiveCircleAtSigma) {
   const GeneratedSurface g = generate(AnalyticSurface::gaussian_bump, 20000);
   for (int est = 0; est < 2; ++est) {
     SCOPED_TRACE(est ? "rusinkiewicz" : "truth");
-    Scene sc;
-    if (est) {
-      sc = estimated_scene(g.mesh);
-    } else {
-      sc.mesh = g.mesh;
-      sc.field = truth_field(g);
-      for (const auto& t : g.truth) sc.normals.push_back(t.normal);
-    }
+    const Scene sc = est ? estimated_scene(g.mesh) : truth_scene(g);
     const auto cam = default_camera(sc.mesh, kW, kH);
     const auto out = render_scene(r, sc, cam, only({LineType::suggestive}));
     int n = 0;
@@ -174,14 +160,7 @@ TEST(RenderDrawing, TorusAt15DegreesHasSuggestiveContoursOnlyNearInnerContourEnd
   const GeneratedSurface g = generate(AnalyticSurface::torus, 20000);
   for (int est = 0; est < 2; ++est) {
     SCOPED_TRACE(est ? "rusinkiewicz" : "truth");
-    Scene sc;
-    if (est) {
-      sc = estimated_scene(g.mesh);
-    } else {
-      sc.mesh = g.mesh;
-      sc.field = truth_field(g);
-      for (const auto& t : g.truth) sc.normals.push_back(t.normal);
-    }
+    const Scene sc = est ? estimated_scene(g.mesh) : truth_scene(g);
     const auto cam = default_camera(sc.mesh, kW, kH, render::kDefaultAzimuth, 15.0);
     const auto out = render_scene(r, sc, cam, render::RenderSettings{});
     EXPECT_GT(pixels(out, LineType::suggestive), 50);

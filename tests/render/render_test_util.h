@@ -52,14 +52,14 @@ inline GeneratedSurface generate(AnalyticSurface s, int vertices, double noise =
 }
 
 // Exact geometry: truth curvature and truth normals.
-inline Scene truth_scene(AnalyticSurface s, int vertices) {
-  const GeneratedSurface g = generate(s, vertices);
+inline Scene truth_scene(const GeneratedSurface& g) {
   Scene sc;
   sc.mesh = g.mesh;
   sc.field = truth_field(g);
   for (const auto& t : g.truth) sc.normals.push_back(t.normal);
   return sc;
 }
+inline Scene truth_scene(AnalyticSurface s, int vertices) { return truth_scene(generate(s, vertices)); }
 
 // What `curv render` does: Max (1999) normals and an estimator with derivatives.
 inline Scene estimated_scene(const Surface& mesh, const std::string& method = "rusinkiewicz") {

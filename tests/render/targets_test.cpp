@@ -61,10 +61,7 @@ TEST(RenderTargets, NoisySphereRobustDrawsAtMostATenthOfTheSpuriousSuggestiveCon
 TEST(RenderTargets, DISABLED_MillionTriangleRenderTiming) {
   using clock = std::chrono::steady_clock;
   const GeneratedSurface g = generate(AnalyticSurface::torus, 500000);
-  Scene sc;
-  sc.mesh = g.mesh;
-  sc.field = truth_field(g);
-  for (const auto& t : g.truth) sc.normals.push_back(t.normal);
+  const Scene sc = truth_scene(g);
   const auto t0 = clock::now();
   const MeshTopology topo(sc.mesh);
   const double t_topo = std::chrono::duration<double>(clock::now() - t0).count();

@@ -128,8 +128,8 @@ Runner register_trace(CLI::App& sub, Globals& g) {
   sub.add_option("--csv", a->csv, "Write the per-iteration table as CSV");
   sub.add_option("--weights", a->weights, "Write the final weights around the vertex as a coloured PLY");
   a->flags = add_method_flags(sub);
-  a->flags->normals = "max";
   a->normals_option = sub.get_option("--normals");
+  a->normals_option->default_val("max");  // sets the value and the default --help shows
   return [a, &g] { return run_trace(*a, g); };
 }
 

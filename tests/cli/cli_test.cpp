@@ -48,6 +48,17 @@ TEST(Cli, HelpOnEverySubcommand) {
   }
 }
 
+TEST(Cli, HelpShowsTheDefaultsInUse) {
+  // `curv estimate` takes a file's own normals where it has them (auto); `curv trace` uses Max's
+  // on a mesh: each help must show the default that command really uses.
+  for (const auto& [sub, shown] : {std::pair{"estimate", "--normals TEXT=auto"},
+                                   std::pair{"trace", "--normals TEXT=max"}}) {
+    const auto r = run_curv(std::string(sub) + " --help");
+    ASSERT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find(shown), std::string::npos) << sub << ":\n" << r.out;
+  }
+}
+
 TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(run_curv("").exit_code, 1);
   EXPECT_EQ(run_curv("no-such-command").exit_code, 1);

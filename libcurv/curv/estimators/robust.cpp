@@ -905,23 +905,24 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
   }, progress);
 }
 
-// Derivative tensors of every estimated vertex (second pass, needs every final tensor).
+// Derivative tensors of every estimated vertex (second pass, needs every final tensor, status and
+// scale), into dcurv (zero where none is made). The tangent frames and principal directions are
+// recomputed where needed instead of being kept (48 + 128 bytes a vertex while the context is
+// alive): the same functions of the same normals and tensors as in fit_vertex, so the same values.
 void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
-                     CurvatureField& field, const std::vector<Tensor2>& tensors,
-                     const std::vector<double>& sigmas, const ProgressFn& progress) {
+                     const std::vector<VertexStatus>& statuses, const std::vector<Tensor2>& tensors,
+                     const std::vector<double>& sigmas, std::vector<Tensor3>& dcurv,
+                     const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
-  auto& vertices = field.vertices;
-  std::vector<Vec3> fu(static_cast<size_t>(n), Vec3::Zero()), fv(static_cast<size_t>(n), Vec3::Zero());
-  for (int i = 0; i < n; ++i)
-    if (status_has_estimate(vertices[i].status)) tangent_frame(normals[i], fu[i], fv[i]);
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     auto& local = ws->local_tensor;
     auto& valid = ws->local_valid;
     for (int c = begin; c < end; ++c) {
-      if (!status_has_estimate(vertices[c].status)) continue;
+      if (!status_has_estimate(statuses[c])) continue;
       const Tensor2& Sc = tensors[c];
-      const Vec3 &u = fu[c], &v = fv[c];
+      Vec3 u, v;
+      tangent_frame(normals[c], u, v);
       if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
       // The final weights, recomputed exactly as the first pass left them.
       {
@@ -936,8 +937,14 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       valid.assign(static_cast<size_t>(m), 0);
       for (int p = 0; p < m; ++p) {
         const int q = ws->pid[p];
-        if (!status_has_estimate(vertices[q].status)) continue;
-        local[p] = q == c ? Sc : project_tensor(tensors[q], fu[q], fv[q], u, v);
+        if (!status_has_estimate(statuses[q])) continue;
+        if (q == c) {
+          local[p] = Sc;
+        } else {
+          Vec3 qu, qv;
+          tangent_frame(normals[q], qu, qv);
+          local[p] = project_tensor(tensors[q], qu, qv, u, v);
+        }
         valid[p] = 1;
       }
       Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
@@ -975,8 +982,10 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       const Eigen::Vector4d x = ldlt.solve(b);
       if (!x.allFinite()) continue;
       const Tensor3 C{x(0), x(1), x(2), x(3)};
+      VertexCurvature vc;  // c's principal directions, as the final pass made them
+      set_principal_from_tensor(Sc.e, Sc.f, Sc.g, u, v, normals[c], vc);
       // Only this vertex's dcurv is written; other threads read statuses and tensors.
-      vertices[c].dcurv = rotate_tensor(C, vertices[c].d1.dot(u), vertices[c].d1.dot(v));
+      dcurv[c] = rotate_tensor(C, vc.d1.dot(u), vc.d1.dot(v));
     }
     pool.release(std::move(ws));
   }, progress);
@@ -1018,23 +1027,25 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   out.tensors = &tensors;
   const int r = options.refine_normals;
   const ProgressFn final_progress = sub_progress(options.progress, r * step, (r + 1) * step);
-  if (options.derivatives) {
-    // The derivative pass needs every vertex's curvature, tensor and scale, and the context.
-    std::vector<double> sigmas(static_cast<size_t>(n));
-    out.sigmas = &sigmas;
-    detail::resize_huge(field.vertices, static_cast<size_t>(n));
-    run_pass(*ctx, *pool, current, out, final_progress);
-    derivative_pass(*ctx, *pool, current, field, tensors, sigmas,
-                    sub_progress(options.progress, (r + 1) * step, 1.0));
-    return field;
-  }
-  // Otherwise the final pass keeps each tensor and status (25 bytes a vertex), and the curvature
-  // (128 bytes a vertex) is made from them once the context's arrays are freed: the same
-  // function of the same tensor, frame and normal as in fit_vertex, so the same values.
+  // The final pass keeps each tensor and status (25 bytes a vertex; with derivatives also the
+  // scale, 8 more), and the curvature (128 bytes a vertex) is made from them once the context's
+  // arrays are freed: the same function of the same tensor, frame and normal as in fit_vertex,
+  // so the same values.
   std::vector<VertexStatus> statuses(static_cast<size_t>(n), VertexStatus::ok);
+  std::vector<double> sigmas;
+  if (options.derivatives) detail::resize_huge(sigmas, static_cast<size_t>(n));
   out.curvature = false;
   out.statuses = &statuses;
+  if (options.derivatives) out.sigmas = &sigmas;
   run_pass(*ctx, *pool, current, out, final_progress);
+  std::vector<Tensor3> dcurv;
+  if (options.derivatives) {
+    // The derivative pass needs every vertex's tensor, status and scale, and the context.
+    detail::assign_huge(dcurv, static_cast<size_t>(n), Tensor3{0.0, 0.0, 0.0, 0.0});
+    derivative_pass(*ctx, *pool, current, statuses, tensors, sigmas, dcurv,
+                    sub_progress(options.progress, (r + 1) * step, 1.0));
+    std::vector<double>().swap(sigmas);
+  }
   const int threads = options.threads;
   pool.reset();
   ctx.reset();
@@ -1050,6 +1061,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
       tangent_frame(nc, u, v);
       const Tensor2& S = tensors[c];
       set_principal_from_tensor(S.e, S.f, S.g, u, v, nc, vc);
+      if (!dcurv.empty()) vc.dcurv = dcurv[c];
     }
   });
   return field;

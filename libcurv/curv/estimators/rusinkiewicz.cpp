@@ -52,10 +52,16 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   // Face frames are recomputed where needed (the same function of the positions: the same
   // values) instead of being kept: 48 bytes per face.
   using detail::resize_huge;
-  std::vector<Tensor2> face_tensor;
-  resize_huge(face_tensor, static_cast<size_t>(nf));
-  std::vector<unsigned char> face_ok(nf, 0);
+  // With derivatives the face tensors are kept in the first three entries of a Tensor3 per face,
+  // which step 3 then overwrites with the face derivative tensors (the face tensors are not read
+  // any more by then): one face-sized array instead of two. The `curv` process never returns
+  // freed heap memory, so a second array would not even reuse the first one's place.
   const bool two_passes = options.derivatives;
+  std::vector<Tensor2> face_tensor;
+  std::vector<Tensor3> face_buffer;
+  if (two_passes) resize_huge(face_buffer, static_cast<size_t>(nf));
+  else resize_huge(face_tensor, static_cast<size_t>(nf));
+  std::vector<unsigned char> face_ok(nf, 0);
   auto progress_part = [&](double lo, double hi) -> ProgressFn {
     if (!options.progress) return {};
     return [&, lo, hi](double x) { options.progress(lo + (hi - lo) * x); };
@@ -93,7 +99,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         continue;
       const Eigen::Vector3d x = ldlt.solve(atb);
       if (!x.allFinite()) continue;
-      face_tensor[fi] = {x(0), x(1), x(2)};
+      if (two_passes) face_buffer[fi] = {x(0), x(1), x(2), 0.0};
+      else face_tensor[fi] = {x(0), x(1), x(2)};
       face_ok[fi] = 1;
     }
   }, progress_part(0.0, pass));
@@ -102,14 +109,11 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   CurvatureField field;
   resize_huge(field.vertices, static_cast<size_t>(nv));
   field.has_derivatives = options.derivatives;
-  // Vertex frames and tensors are kept only for the derivative passes.
-  std::vector<Vec3> frame_u, frame_v;
+  // Vertex tensors are kept only for the derivative passes; their frames are recomputed there
+  // (the same function of the same normal: the same values) instead of being kept: 48 bytes per
+  // vertex.
   std::vector<Tensor2> vertex_tensor;
-  if (options.derivatives) {
-    resize_huge(frame_u, static_cast<size_t>(nv));
-    resize_huge(frame_v, static_cast<size_t>(nv));
-    resize_huge(vertex_tensor, static_cast<size_t>(nv));
-  }
+  if (options.derivatives) resize_huge(vertex_tensor, static_cast<size_t>(nv));
   parallel_for(nv, options.threads, 4096, [&](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
@@ -134,7 +138,9 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
         const FaceFrame fr = face_frame(mesh, f);
-        const Tensor2 t = project_tensor(face_tensor[fi], fr.t, fr.b, fu, fv);
+        const Tensor2 ft = two_passes ? Tensor2{face_buffer[fi][0], face_buffer[fi][1], face_buffer[fi][2]}
+                                      : face_tensor[fi];
+        const Tensor2 t = project_tensor(ft, fr.t, fr.b, fu, fv);
         sum.e += w * t.e;
         sum.f += w * t.f;
         sum.g += w * t.g;
@@ -148,17 +154,13 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       tv = {sum.e / weight, sum.f / weight, sum.g / weight};
       set_principal_from_tensor(tv.e, tv.f, tv.g, fu, fv, n, out);
       out.status = VertexStatus::ok;
-      if (options.derivatives) {
-        frame_u[v] = fu;
-        frame_v[v] = fv;
-        vertex_tensor[v] = tv;
-      }
+      if (options.derivatives) vertex_tensor[v] = tv;
     }
   }, progress_part(pass, 2 * pass));
   if (!options.derivatives) return field;
 
   // 3. Derivative tensor per face from the differences of the vertex tensors along the edges.
-  std::vector<Tensor3> face_dcurv(nf);
+  std::vector<Tensor3>& face_dcurv = face_buffer;  // read only where dface_ok
   std::vector<unsigned char> dface_ok(nf, 0);
   parallel_for(nf, options.threads, 4096, [&](int begin, int end) {
     for (int fi = begin; fi < end; ++fi) {
@@ -169,8 +171,11 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       if (!usable) continue;
       const FaceFrame fr = face_frame(mesh, f);
       Tensor2 local[3];
-      for (int i = 0; i < 3; ++i)
-        local[i] = project_tensor(vertex_tensor[f[i]], frame_u[f[i]], frame_v[f[i]], fr.t, fr.b);
+      for (int i = 0; i < 3; ++i) {
+        Vec3 fu, fv;
+        tangent_frame(normals[f[i]], fu, fv);
+        local[i] = project_tensor(vertex_tensor[f[i]], fu, fv, fr.t, fr.b);
+      }
       Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
       Eigen::Vector4d atb = Eigen::Vector4d::Zero();
       for (int i = 0; i < 3; ++i) {
@@ -199,6 +204,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
       if (!status_has_estimate(out.status)) continue;
+      Vec3 fu, fv;
+      tangent_frame(normals[v], fu, fv);
       Tensor3 sum{0, 0, 0, 0};
       double weight = 0.0;
       for (int fi : topology.vertex_faces(v)) {
@@ -207,13 +214,13 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
         const FaceFrame fr = face_frame(mesh, f);
-        const Tensor3 c = project_tensor(face_dcurv[fi], fr.t, fr.b, frame_u[v], frame_v[v]);
+        const Tensor3 c = project_tensor(face_dcurv[fi], fr.t, fr.b, fu, fv);
         for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
         weight += w;
       }
       if (!(weight > 0.0)) continue;  // derivative left at zero: no usable face around
       for (auto& s : sum) s /= weight;
-      out.dcurv = rotate_tensor(sum, out.d1.dot(frame_u[v]), out.d1.dot(frame_v[v]));
+      out.dcurv = rotate_tensor(sum, out.d1.dot(fu), out.d1.dot(fv));
     }
   }, progress_part(0.75, 1.0));
   return field;

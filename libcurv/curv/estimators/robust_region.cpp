@@ -4,7 +4,6 @@
 #include "curv/core/huge_pages.h"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 
 namespace curv::robust_detail {
@@ -39,40 +38,95 @@ EdgeLengths::EdgeLengths(const Surface& mesh, const MeshTopology& topology, int 
 RegionBall::RegionBall(int num_vertices) {
   dist_.assign(static_cast<size_t>(num_vertices), kInf);
   touched_.reserve(64);
-  heap_.reserve(64);
+  queue_.reserve(256);
 }
 
+// GeodesicBall's algorithm (a label-setting Dijkstra: pop the least (distance, index) entry,
+// skip it if stale, relax its edges) with another priority queue. The regions are small (~30
+// settled vertices), so the queue is an array kept sorted by (distance, index) from `head` on,
+// an entry inserted by shifting the larger ones up: the new distances are mostly among the
+// largest, so there are few shifts and the branches are predictable. The entries are distinct (a
+// vertex is queued again only at a smaller distance), so any queue that pops the least entry
+// pops the same sequence: the same vertices, distances and order as GeodesicBall. A frontier
+// beyond kSortedMax entries (a radius of many edge lengths) turns the rest of the queue into a
+// binary heap, so that insertions stay logarithmic. The output is sorted only when the pops came
+// out of (distance, index) order (ties through zero-length or absorbed edges).
 void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths, int center,
                         double radius, std::vector<Neighbor>& out) {
+  constexpr size_t kSortedMax = 64;
   out.clear();
-  // Min-heap on (distance, index), stale entries skipped when popped: GeodesicBall's algorithm.
-  const auto cmp = std::greater<std::pair<double, int>>();
-  heap_.clear();
   touched_.clear();
-  dist_[center] = 0.0;
+  queue_.clear();
+  double* const dist = dist_.data();
+  dist[center] = 0.0;
   touched_.push_back(center);
-  heap_.emplace_back(0.0, center);
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [d, v] = heap_.back();
-    heap_.pop_back();
-    if (d > dist_[v]) continue;  // stale
-    out.push_back({v, d});
-    const auto nb = topology.vertex_neighbors(v);
-    const double* len = lengths.of(v);
+  queue_.push_back({0.0, center});
+  size_t head = 0;
+  bool sorted = true;  // out[1..] in (distance, index) order so far
+  auto before = [](double d, int v, const Entry& e) { return d < e.d || (d == e.d && v < e.v); };
+  auto settle = [&](const Entry& e) {
+    if (out.size() > 1) {
+      const Neighbor& last = out.back();
+      if (e.d < last.distance || (e.d == last.distance && e.v < last.index)) sorted = false;
+    }
+    out.push_back({e.v, e.d});
+  };
+  // Sorted-array phase.
+  bool heap = false;
+  while (head < queue_.size()) {
+    const Entry e = queue_[head++];
+    if (e.d > dist[e.v]) continue;  // stale
+    settle(e);
+    const auto nb = topology.vertex_neighbors(e.v);
+    const double* len = lengths.of(e.v);
     for (size_t k = 0; k < nb.size(); ++k) {
       const int w = nb[k];
-      const double nd = d + len[k];
-      if (nd > radius || !(nd < dist_[w])) continue;
-      if (dist_[w] == kInf) touched_.push_back(w);
-      dist_[w] = nd;
-      heap_.emplace_back(nd, w);
-      std::push_heap(heap_.begin(), heap_.end(), cmp);
+      const double nd = e.d + len[k];
+      if (nd > radius || !(nd < dist[w])) continue;
+      if (dist[w] == kInf) touched_.push_back(w);
+      dist[w] = nd;
+      size_t i = queue_.size();
+      queue_.push_back({nd, w});
+      Entry* q = queue_.data();
+      while (i > head && before(nd, w, q[i - 1])) {
+        q[i] = q[i - 1];
+        --i;
+      }
+      q[i] = {nd, w};
+    }
+    if (queue_.size() - head > kSortedMax) {
+      heap = true;
+      break;
     }
   }
-  if (!std::is_sorted(out.begin() + 1, out.end(), by_distance_then_index))
-    std::sort(out.begin() + 1, out.end(), by_distance_then_index);
-  for (int v : touched_) dist_[v] = kInf;
+  if (heap) {
+    // Binary-heap phase on the remaining entries: a min-heap on (distance, index).
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head));
+    const auto greater = [](const Entry& a, const Entry& b) {
+      return a.d != b.d ? a.d > b.d : a.v > b.v;
+    };
+    std::make_heap(queue_.begin(), queue_.end(), greater);
+    while (!queue_.empty()) {
+      std::pop_heap(queue_.begin(), queue_.end(), greater);
+      const Entry e = queue_.back();
+      queue_.pop_back();
+      if (e.d > dist[e.v]) continue;  // stale
+      settle(e);
+      const auto nb = topology.vertex_neighbors(e.v);
+      const double* len = lengths.of(e.v);
+      for (size_t k = 0; k < nb.size(); ++k) {
+        const int w = nb[k];
+        const double nd = e.d + len[k];
+        if (nd > radius || !(nd < dist[w])) continue;
+        if (dist[w] == kInf) touched_.push_back(w);
+        dist[w] = nd;
+        queue_.push_back({nd, w});
+        std::push_heap(queue_.begin(), queue_.end(), greater);
+      }
+    }
+  }
+  if (!sorted) std::sort(out.begin() + 1, out.end(), by_distance_then_index);
+  for (int v : touched_) dist[v] = kInf;
   touched_.clear();
 }
 

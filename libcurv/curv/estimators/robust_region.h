@@ -9,7 +9,6 @@
 #include "curv/core/topology.h"
 #include "curv/neighborhoods/neighborhoods.h"
 
-#include <utility>
 #include <vector>
 
 namespace curv::robust_detail {
@@ -38,9 +37,13 @@ class RegionBall {
               std::vector<Neighbor>& out);
 
  private:
+  struct Entry {
+    double d;
+    int v;
+  };
   std::vector<double> dist_;
   std::vector<int> touched_;
-  std::vector<std::pair<double, int>> heap_;
+  std::vector<Entry> queue_;
 };
 
 }  // namespace curv::robust_detail

@@ -64,19 +64,15 @@ void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths
   size_t head = 0;
   bool sorted = true;  // out[1..] in (distance, index) order so far
   auto before = [](double d, int v, const Entry& e) { return d < e.d || (d == e.d && v < e.v); };
-  auto settle = [&](const Entry& e) {
+  // Settles a popped entry unless it is stale, and relaxes its edges: `queue` takes each entry
+  // that improves a distance.
+  auto settle = [&](const Entry e, auto&& queue) {  // e by value: queue may reallocate
+    if (e.d > dist[e.v]) return;  // stale
     if (out.size() > 1) {
       const Neighbor& last = out.back();
       if (e.d < last.distance || (e.d == last.distance && e.v < last.index)) sorted = false;
     }
     out.push_back({e.v, e.d});
-  };
-  // Sorted-array phase.
-  bool heap = false;
-  while (head < queue_.size()) {
-    const Entry e = queue_[head++];
-    if (e.d > dist[e.v]) continue;  // stale
-    settle(e);
     const auto nb = topology.vertex_neighbors(e.v);
     const double* len = lengths.of(e.v);
     for (size_t k = 0; k < nb.size(); ++k) {
@@ -85,15 +81,23 @@ void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths
       if (nd > radius || !(nd < dist[w])) continue;
       if (dist[w] == kInf) touched_.push_back(w);
       dist[w] = nd;
-      size_t i = queue_.size();
-      queue_.push_back({nd, w});
-      Entry* q = queue_.data();
-      while (i > head && before(nd, w, q[i - 1])) {
-        q[i] = q[i - 1];
-        --i;
-      }
-      q[i] = {nd, w};
+      queue(Entry{nd, w});
     }
+  };
+  // Sorted-array phase: insertion by shifting the larger entries up.
+  auto insert_sorted = [&](const Entry& x) {
+    size_t i = queue_.size();
+    queue_.push_back(x);
+    Entry* q = queue_.data();
+    while (i > head && before(x.d, x.v, q[i - 1])) {
+      q[i] = q[i - 1];
+      --i;
+    }
+    q[i] = x;
+  };
+  bool heap = false;
+  while (head < queue_.size()) {
+    settle(queue_[head++], insert_sorted);
     if (queue_.size() - head > kSortedMax) {
       heap = true;
       break;
@@ -105,24 +109,16 @@ void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths
     const auto greater = [](const Entry& a, const Entry& b) {
       return a.d != b.d ? a.d > b.d : a.v > b.v;
     };
+    auto push_heap = [&](const Entry& x) {
+      queue_.push_back(x);
+      std::push_heap(queue_.begin(), queue_.end(), greater);
+    };
     std::make_heap(queue_.begin(), queue_.end(), greater);
     while (!queue_.empty()) {
       std::pop_heap(queue_.begin(), queue_.end(), greater);
       const Entry e = queue_.back();
       queue_.pop_back();
-      if (e.d > dist[e.v]) continue;  // stale
-      settle(e);
-      const auto nb = topology.vertex_neighbors(e.v);
-      const double* len = lengths.of(e.v);
-      for (size_t k = 0; k < nb.size(); ++k) {
-        const int w = nb[k];
-        const double nd = e.d + len[k];
-        if (nd > radius || !(nd < dist[w])) continue;
-        if (dist[w] == kInf) touched_.push_back(w);
-        dist[w] = nd;
-        queue_.push_back({nd, w});
-        std::push_heap(queue_.begin(), queue_.end(), greater);
-      }
+      settle(e, push_heap);
     }
   }
   if (!sorted) std::sort(out.begin() + 1, out.end(), by_distance_then_index);

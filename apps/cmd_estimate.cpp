@@ -7,11 +7,20 @@
 #include "curv/io/read.h"
 #include "curv/io/write.h"
 
+#include <malloc.h>
+
 #include <sstream>
 
 namespace curv::app {
 
 namespace {
+// Hands the heap's free pages (the topology and the estimator's work arrays, ~300 MB at 1M
+// vertices) back to the kernel before the output is written: the page cache of the new file then
+// reuses those pages instead of fresh ones (on the project's virtual machines a page the guest has
+// not touched recently costs a host fault, ~1.5 ms per MB). main() keeps freed memory in the heap
+// for reuse while estimating (M_TRIM_THRESHOLD); from here on only the output buffer is allocated.
+void release_free_memory() { ::malloc_trim(0); }
+
 struct EstimateArgs {
   std::string input, output, csv, method = EstimateOptions{}.method, diagnostics, refined_normals;
   bool derivatives = false, ascii = false;
@@ -24,6 +33,22 @@ std::string method_list() {
   return s;
 }
 
+// Whether the estimate uses the topology's edges: all but `rusinkiewicz` on the normals of
+// `--normals` (the vertex normals use the vertex -> face lists only; the section 3 re-estimation,
+// `--normals robust` or `--refine-normals`, uses edges). Without edges the reader keeps a smaller
+// topology, whose freed memory the estimate reuses (fewer fresh pages). Decided before reading; a
+// bad flag is reported after reading, as before, by apply_method_flags below.
+bool estimate_needs_edges(const EstimateArgs& a) {
+  if (a.method != "rusinkiewicz" || !a.refined_normals.empty()) return true;
+  try {
+    EstimateOptions o;
+    apply_method_flags(*a.flags, o);
+    return o.robust_normal_passes > 0;
+  } catch (const UsageError&) {
+    return true;
+  }
+}
+
 int run_estimate(const EstimateArgs& a, const Globals& g) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
     throw UsageError("nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
@@ -33,6 +58,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
+  read_options.keep_topology_edges = estimate_needs_edges(a);
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
   {
@@ -67,6 +93,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   const CurvatureField field = estimate_curvature(surface, report.topology.get(), opt);
   const double t_est = seconds_since(t1);
   report.topology.reset();
+  release_free_memory();
 
   if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
   if (!a.csv.empty()) write_curvature_csv(a.csv, field);

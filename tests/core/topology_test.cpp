@@ -77,6 +77,35 @@ TEST(Topology, NonManifoldEdgeAndBowtie) {
   EXPECT_TRUE(b.is_nonmanifold_vertex(0));
 }
 
+TEST(Topology, VertexFacesOnlyKeepsTheListsFlagsAndCounts) {
+  // A fin (non-manifold edge), a bowtie, a degenerate face, a boundary and an unreferenced vertex.
+  const Surface s = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0},
+                               {-1, -1, 0}, {9, 9, 9}},
+                              {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 5, 6}, {5, 6, 6}});
+  const MeshTopology all(s);
+  const MeshTopology lean(s, MeshTopology::Keep::vertex_faces);
+  EXPECT_TRUE(all.has_edges());
+  EXPECT_FALSE(lean.has_edges());
+  EXPECT_EQ(lean.num_vertices(), all.num_vertices());
+  EXPECT_EQ(lean.num_edges(), all.num_edges());
+  EXPECT_EQ(lean.num_boundary_edges(), all.num_boundary_edges());
+  EXPECT_EQ(lean.num_nonmanifold_edges(), all.num_nonmanifold_edges());
+  EXPECT_EQ(lean.num_nonmanifold_vertices(), all.num_nonmanifold_vertices());
+  EXPECT_EQ(lean.num_unreferenced_vertices(), all.num_unreferenced_vertices());
+  EXPECT_EQ(lean.num_degenerate_faces(), all.num_degenerate_faces());
+  EXPECT_GE(all.num_nonmanifold_edges(), 1);
+  EXPECT_GE(all.num_nonmanifold_vertices(), 2);
+  EXPECT_EQ(all.num_unreferenced_vertices(), 1);
+  EXPECT_EQ(all.num_degenerate_faces(), 1);
+  for (int v = 0; v < s.num_vertices(); ++v) {
+    const auto a = all.vertex_faces(v), l = lean.vertex_faces(v);
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), l.begin(), l.end())) << v;
+    EXPECT_EQ(lean.is_referenced(v), all.is_referenced(v));
+    EXPECT_EQ(lean.is_boundary_vertex(v), all.is_boundary_vertex(v));
+    EXPECT_EQ(lean.is_nonmanifold_vertex(v), all.is_nonmanifold_vertex(v));
+  }
+}
+
 TEST(Topology, PointCloudIsRejected) {
   Surface s;
   s.kind = SurfaceKind::point_cloud;

@@ -24,7 +24,7 @@ int find_root(std::vector<int>& parent, int i) {
 }
 }  // namespace
 
-MeshTopology::MeshTopology(const Surface& mesh) {
+MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
   if (!mesh.is_mesh()) throw UsageError("mesh connectivity requested for a point cloud");
   const int nv = mesh.num_vertices();
   const int nf = mesh.num_faces();
@@ -115,7 +115,7 @@ MeshTopology::MeshTopology(const Surface& mesh) {
   assign_huge(ve_, static_cast<size_t>(vv_offset_.back()), 0);
   {
     std::vector<int> fill(vv_offset_.begin(), vv_offset_.end() - 1);
-    for (int ei = 0; ei < num_edges(); ++ei) {
+    for (int ei = 0; ei < static_cast<int>(edges_.size()); ++ei) {
       const auto& e = edges_[ei];
       vv_[fill[e.v0]] = e.v1;
       ve_[fill[e.v0]++] = ei;
@@ -164,6 +164,15 @@ MeshTopology::MeshTopology(const Surface& mesh) {
     if (roots > 1) nonmanifold_vertex_[v] = 1;
   }
   for (int v = 0; v < nv; ++v) nonmanifold_vertices_ += nonmanifold_vertex_[v];
+  num_edges_ = static_cast<int>(edges_.size());
+  if (keep == Keep::vertex_faces) {
+    has_edges_ = false;
+    std::vector<int>().swap(vv_offset_);
+    std::vector<int>().swap(vv_);
+    std::vector<int>().swap(ve_);
+    std::vector<Edge>().swap(edges_);
+    std::vector<std::array<int, 3>>().swap(fe_);
+  }
 }
 
 int MeshTopology::find_edge(int a, int b) const {

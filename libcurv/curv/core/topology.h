@@ -17,11 +17,20 @@ struct Edge {
 
 class MeshTopology {
  public:
+  //! What is kept after construction. `vertex_faces` keeps the vertex -> face lists, the vertex
+  //! flags and the counts (all computed as with `all`) and frees the edge structures (edges,
+  //! vertex neighbours and edges, face edges: ~130 MB of the ~160 MB at 1M vertices), for callers
+  //! that need no more, such as `rusinkiewicz` and the vertex normals.
+  enum class Keep { all, vertex_faces };
+
   //! \throw UsageError if `mesh` is not a mesh.
-  explicit MeshTopology(const Surface& mesh);
+  explicit MeshTopology(const Surface& mesh, Keep keep = Keep::all);
 
   int num_vertices() const { return static_cast<int>(vf_offset_.size()) - 1; }
-  int num_edges() const { return static_cast<int>(edges_.size()); }
+  int num_edges() const { return num_edges_; }
+  //! False when built with Keep::vertex_faces: then edges(), vertex_neighbors(), vertex_edges(),
+  //! find_edge() and face_edges() must not be called.
+  bool has_edges() const { return has_edges_; }
 
   //! Faces incident to vertex v, in increasing face index.
   std::span<const int> vertex_faces(int v) const {
@@ -60,6 +69,8 @@ class MeshTopology {
   std::vector<Edge> edges_;
   std::vector<std::array<int, 3>> fe_;
   std::vector<unsigned char> boundary_vertex_, nonmanifold_vertex_;
+  int num_edges_ = 0;
+  bool has_edges_ = true;
   int boundary_edges_ = 0, nonmanifold_edges_ = 0, nonmanifold_vertices_ = 0, unreferenced_ = 0,
       degenerate_faces_ = 0;
 };

@@ -8,6 +8,7 @@
 #include "curv/io/detail_read.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -118,7 +119,9 @@ void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& opti
     r.normals_read = s.has_normals();
     r.duplicate_positions = count_duplicate_positions(s.positions);
     if (s.is_mesh()) {
-      auto topo = std::make_shared<const MeshTopology>(s);
+      const bool edges = options.keep_topology && options.keep_topology_edges;
+      auto topo = std::make_shared<const MeshTopology>(
+          s, edges ? MeshTopology::Keep::all : MeshTopology::Keep::vertex_faces);
       r.unreferenced_vertices = topo->num_unreferenced_vertices();
       r.degenerate_faces = topo->num_degenerate_faces();
       r.nonmanifold_edges = topo->num_nonmanifold_edges();
@@ -151,11 +154,22 @@ Surface read_guarded(const std::string& name, std::string_view bytes, const Read
 // a chunk, no growth: for a 100 MB mesh those cost more than parsing it). Non-regular files
 // (pipes, devices) are read up to the memory limit only, so an endless stream cannot exhaust the
 // machine.
+//
+// A large regular file is mapped instead: its bytes are then the page cache's own pages, where a
+// buffer would be as many fresh pages (on the project's virtual machines each fresh page costs a
+// host fault, ~1.5 ms per MB, more than parsing it) plus a copy.
+struct Unmap {
+  std::size_t size = 0;
+  void operator()(char* p) const { ::munmap(p, size); }
+};
 struct FileBytes {
   std::unique_ptr<char[]> data;
   std::size_t size = 0;
-  std::string_view view() const { return {data.get(), size}; }
+  std::unique_ptr<char, Unmap> mapped;
+  std::string_view view() const { return {mapped ? mapped.get() : data.get(), size}; }
 };
+
+constexpr std::size_t kMapAtLeast = std::size_t{1} << 20;
 
 FileBytes load_file(const std::string& path, std::size_t limit) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -173,6 +187,17 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
     throw InputError(path + ": file of " + std::to_string(st.st_size) +
                      " bytes is larger than the memory limit of " + std::to_string(limit) + " bytes");
   FileBytes out;
+  if (regular && static_cast<std::uintmax_t>(st.st_size) >= kMapAtLeast) {
+    const auto size = static_cast<std::size_t>(st.st_size);
+    void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (p != MAP_FAILED) {
+      ::madvise(p, size, MADV_SEQUENTIAL);
+      out.mapped = std::unique_ptr<char, Unmap>(static_cast<char*>(p), Unmap{size});
+      out.size = size;
+      return out;
+    }
+    // Not mappable (some file systems): read it as below.
+  }
   try {
     // One byte more than a regular file's size, so its end is seen without a second buffer.
     std::size_t cap = regular ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{1} << 16;

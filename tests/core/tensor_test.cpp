@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace curv {
@@ -69,6 +70,29 @@ TEST(Frames, ProjectTensorPreservesTheQuadraticAndCubicForms) {
   // rotate_tensor is the same map written with the new axis' coordinates.
   const Tensor3 c3 = rotate_tensor(c, u2.dot(u), u2.dot(v));
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(c3[k], c2[k], kTight);
+}
+
+TEST(Frames, PreparedFramesProjectBitForBitAsThePlainOnes) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  const auto bits_equal = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const Tensor2 t{0.4, -0.25, 1.1};
+  const Tensor3 c{0.3, -0.2, 0.5, 0.9};
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    // Near the same normal, anywhere, opposite and nearly opposite (the rotation's special cases).
+    const double scale = i % 4 == 0 ? 1e-3 : i % 4 == 1 ? 1.0 : i % 4 == 2 ? 1e-9 : 1.5e-6;
+    const Vec3 jitter = scale * Vec3(g(rng), g(rng), g(rng));
+    const Vec3 m = ((i % 8 < 4 ? n : -n) + jitter).normalized();
+    Vec3 u, v, u2, v2;
+    tangent_frame(n, u, v);
+    tangent_frame(m, u2, v2);
+    const PreparedFrame from = prepare_frame(u, v), to = prepare_frame(u2, v2);
+    const Tensor2 a = project_tensor(t, u, v, u2, v2), b = project_tensor(t, from, to);
+    EXPECT_TRUE(bits_equal(a.e, b.e) && bits_equal(a.f, b.f) && bits_equal(a.g, b.g)) << i;
+    const Tensor3 a3 = project_tensor(c, u, v, u2, v2), b3 = project_tensor(c, from, to);
+    for (int k = 0; k < 4; ++k) EXPECT_TRUE(bits_equal(a3[k], b3[k])) << i << " " << k;
+  }
 }
 
 TEST(Frames, RotateFrameAlignsNormal) {

@@ -26,6 +26,16 @@ Tensor2 project_tensor(const Tensor2& t, const Vec3& old_u, const Vec3& old_v, c
 Tensor3 project_tensor(const Tensor3& c, const Vec3& old_u, const Vec3& old_v, const Vec3& new_u,
                        const Vec3& new_v);
 
+//! A frame (u, v) with what every projection from or to it computes of it: the normal u x v and
+//! that normal normalised. For a frame used in many projections (a vertex's, against each of its
+//! faces'): the results are those of the functions above, bit for bit.
+struct PreparedFrame {
+  Vec3 u, v, normal, unit_normal;
+};
+PreparedFrame prepare_frame(const Vec3& u, const Vec3& v);
+Tensor2 project_tensor(const Tensor2& t, const PreparedFrame& from, const PreparedFrame& to);
+Tensor3 project_tensor(const Tensor3& c, const PreparedFrame& from, const PreparedFrame& to);
+
 //! The tensor (given in an orthonormal frame (u, v)) re-expressed in the rotated frame whose first
 //! axis has coordinates (cu, cv) in (u, v) and whose second axis is (-cv, cu).
 Tensor3 rotate_tensor(const Tensor3& c, double cu, double cv);

@@ -33,6 +33,38 @@ FaceFrame face_frame(const Surface& mesh, const Face& f) {
   return fr;
 }
 
+// Face frames prepared for projection (prepare_frame), for the per-vertex passes: a vertex's
+// neighbours, processed next to it, share its faces, so a direct-mapped table indexed by the face
+// index's low bits computes most frames once instead of once per corner. The frames are the same
+// function of the positions either way (only the time depends on the hits).
+class FaceFrameCache {
+ public:
+  explicit FaceFrameCache(const Surface& mesh) : mesh_(mesh), slots_(kSlots) {}
+  const PreparedFrame& frame(int fi) {
+    Slot& s = slots_[static_cast<size_t>(fi) & (kSlots - 1)];
+    if (s.face != fi) {
+      const FaceFrame fr = face_frame(mesh_, mesh_.faces[fi]);
+      s.frame = prepare_frame(fr.t, fr.b);
+      s.face = fi;
+    }
+    return s.frame;
+  }
+
+ private:
+  // 8192 slots (~850 KB): the faces of two rings of a 1M-vertex regular torus (~4000) fit.
+  static constexpr size_t kSlots = 8192;
+  struct Slot {
+    int face = -1;
+    PreparedFrame frame;
+  };
+  const Surface& mesh_;
+  std::vector<Slot> slots_;
+};
+
+// Vertices per chunk of the per-vertex passes: large enough that the face frame cache's start-up
+// is cheap against its hits.
+constexpr int kVertexChunk = 16384;
+
 // Edge i of face f runs from corner i+1 to corner i+2 (it is opposite corner i).
 inline int corner_from(int i) { return (i + 1) % 3; }
 inline int corner_to(int i) { return (i + 2) % 3; }
@@ -114,7 +146,8 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   // vertex.
   std::vector<Tensor2> vertex_tensor;
   if (options.derivatives) resize_huge(vertex_tensor, static_cast<size_t>(nv));
-  parallel_for(nv, options.threads, 4096, [&](int begin, int end) {
+  parallel_for(nv, options.threads, kVertexChunk, [&](int begin, int end) {
+    FaceFrameCache face_frames(mesh);
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
       Vec3 fu, fv;
@@ -130,6 +163,7 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         continue;
       }
       tangent_frame(n, fu, fv);
+      const PreparedFrame vertex_frame = prepare_frame(fu, fv);
       Tensor2 sum;
       double weight = 0.0;
       for (int fi : topology.vertex_faces(v)) {
@@ -137,10 +171,9 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const Face& f = mesh.faces[fi];
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
-        const FaceFrame fr = face_frame(mesh, f);
         const Tensor2 ft = two_passes ? Tensor2{face_buffer[fi][0], face_buffer[fi][1], face_buffer[fi][2]}
                                       : face_tensor[fi];
-        const Tensor2 t = project_tensor(ft, fr.t, fr.b, fu, fv);
+        const Tensor2 t = project_tensor(ft, face_frames.frame(fi), vertex_frame);
         sum.e += w * t.e;
         sum.f += w * t.f;
         sum.g += w * t.g;
@@ -170,11 +203,12 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
       for (int i = 0; i < 3; ++i) usable = usable && status_has_estimate(field.vertices[f[i]].status);
       if (!usable) continue;
       const FaceFrame fr = face_frame(mesh, f);
+      const PreparedFrame face = prepare_frame(fr.t, fr.b);
       Tensor2 local[3];
       for (int i = 0; i < 3; ++i) {
         Vec3 fu, fv;
         tangent_frame(normals[f[i]], fu, fv);
-        local[i] = project_tensor(vertex_tensor[f[i]], fu, fv, fr.t, fr.b);
+        local[i] = project_tensor(vertex_tensor[f[i]], prepare_frame(fu, fv), face);
       }
       Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
       Eigen::Vector4d atb = Eigen::Vector4d::Zero();
@@ -200,12 +234,14 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   }, progress_part(0.5, 0.75));
 
   // 4. Vertex derivative tensors, re-expressed in the principal frame (d1, d2).
-  parallel_for(nv, options.threads, 4096, [&](int begin, int end) {
+  parallel_for(nv, options.threads, kVertexChunk, [&](int begin, int end) {
+    FaceFrameCache face_frames(mesh);
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
       if (!status_has_estimate(out.status)) continue;
       Vec3 fu, fv;
       tangent_frame(normals[v], fu, fv);
+      const PreparedFrame vertex_frame = prepare_frame(fu, fv);
       Tensor3 sum{0, 0, 0, 0};
       double weight = 0.0;
       for (int fi : topology.vertex_faces(v)) {
@@ -213,8 +249,7 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
         const Face& f = mesh.faces[fi];
         const int corner = f[0] == v ? 0 : f[1] == v ? 1 : 2;
         const double w = corners[fi][corner];
-        const FaceFrame fr = face_frame(mesh, f);
-        const Tensor3 c = project_tensor(face_dcurv[fi], fr.t, fr.b, fu, fv);
+        const Tensor3 c = project_tensor(face_dcurv[fi], face_frames.frame(fi), vertex_frame);
         for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
         weight += w;
       }

@@ -59,6 +59,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
   read_options.keep_topology_edges = estimate_needs_edges(a);
+  read_options.threads = a.flags->threads;
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
   {

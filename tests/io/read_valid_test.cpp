@@ -577,3 +577,133 @@ TEST(ReadFiles, CommittedValidFilesLoadWithTheirKnownContent) {
   EXPECT_EQ(be.faces, obj.faces);
   EXPECT_EQ(be.positions[6], Vec3(0.5, 1.25, 2.0));
 }
+
+namespace {
+
+// A large OFF (over the 4 MiB from which the body is parsed on several threads): an n x n grid
+// of vertices with irrational-looking coordinates and two triangles per cell.
+std::string big_grid_off(int n, const std::string& vertex_suffix = "",
+                         const std::string& face_suffix = "") {
+  std::string s = "OFF\n" + std::to_string(n * n) + " " + std::to_string(2 * (n - 1) * (n - 1)) + " 0\n";
+  char buf[128];
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g", i / 7.0, j / 3.0, std::sin(i * 0.1 + j));
+      s += buf + vertex_suffix + "\n";
+    }
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      const int a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+      s += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + face_suffix + "\n";
+      s += "3 " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
+    }
+  return s;
+}
+
+void expect_same_surface(const Surface& a, const Surface& b) {
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
+  ASSERT_EQ(a.normals.size(), b.normals.size());
+  if (!a.normals.empty()) {
+    EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)));
+  }
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_EQ(a.face_source, b.face_source);
+  EXPECT_EQ(a.input_face_count, b.input_face_count);
+}
+
+}  // namespace
+
+TEST(ReadValid, LargeOffParsesTheSameOnOneAndSeveralThreads) {
+  ReadOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const int n = 260;  // ~5 MB
+  std::vector<std::string> inputs = {big_grid_off(n), big_grid_off(n, " 0.5 0.5 0.5", " 1 0 0")};
+  inputs[1].replace(0, 3, "COFF");
+  // Comments, blank lines, CR line ends and a quad (that one falls back to the serial parse).
+  std::string odd = big_grid_off(n);
+  odd.insert(odd.find('\n', odd.size() / 3) + 1, "# a comment\n\n   \t\r\n  1e-1 2 3 # mid-vertex\n");
+  {
+    const auto counts = odd.find('\n') + 1;  // one vertex more, declared
+    const auto sp = odd.find(' ', counts);
+    odd.replace(counts, sp - counts, std::to_string(n * n + 1));
+  }
+  inputs.push_back(odd);
+  // Repeated positions (first lines' copies near the end of the vertices, one as -0): counted the
+  // same by the parallel sort.
+  std::string dup = big_grid_off(n);
+  {
+    const size_t v0 = dup.find('\n', dup.find('\n') + 1) + 1;  // first vertex line
+    const std::string first_line = dup.substr(v0, dup.find('\n', v0) + 1 - v0);
+    size_t at = v0;
+    for (int i = 0; i < n * n - 5; ++i) at = dup.find('\n', at) + 1;
+    for (int i = 0; i < 3; ++i) {
+      const size_t e = dup.find('\n', at) + 1;
+      dup.replace(at, e - at, i == 2 ? "-0 0 0\n" : first_line);
+      at = dup.find('\n', at) + 1;
+    }
+  }
+  inputs.push_back(dup);
+  std::string quad = big_grid_off(n);
+  quad.replace(quad.rfind("\n3 ", quad.size() - 2) + 1, 2, "4 0 ");
+  inputs.push_back(quad);
+  for (size_t k = 0; k < inputs.size(); ++k) {
+    SCOPED_TRACE(k);
+    ASSERT_GT(inputs[k].size(), size_t{4} << 20);
+    ReadReport r1, r2;
+    Surface a, b;
+    const std::string e1 = [&] {
+      try {
+        a = read("big.off", inputs[k], &r1, one);
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+      return std::string();
+    }();
+    const std::string e2 = [&] {
+      try {
+        b = read("big.off", inputs[k], &r2, two);
+      } catch (const InputError& e) {
+        return std::string(e.what());
+      }
+      return std::string();
+    }();
+    EXPECT_EQ(e1, e2);
+    EXPECT_TRUE(e1.empty()) << e1;
+    expect_same_surface(a, b);
+    EXPECT_EQ(r1.duplicate_positions, r2.duplicate_positions);
+    EXPECT_EQ(r1.polygons, r2.polygons);
+    EXPECT_EQ(r1.triangulated_polygons, r2.triangulated_polygons);
+  }
+  ReadReport r;
+  read("big.off", inputs[3], &r, two);
+  EXPECT_EQ(r.duplicate_positions, 3);  // two copies of vertex 0 (0, 0, sin 0) and a -0 one
+  EXPECT_EQ(read("big.off", inputs[4], nullptr, two).faces.size(), size_t{2} * (n - 1) * (n - 1) + 1);
+}
+
+TEST(ReadValid, LargeOffErrorsAreTheSerialParsersOnSeveralThreads) {
+  ReadOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const int n = 260;
+  const std::string base = big_grid_off(n);
+  const size_t mid_vertex = base.find('\n', base.size() / 4) + 1;
+  const size_t mid_face = base.find('\n', base.size() * 3 / 4) + 1;
+  std::vector<std::string> bad;
+  bad.push_back(std::string(base).insert(mid_vertex, "1 2\n"));              // short vertex, and one too many lines
+  bad.push_back(std::string(base).replace(mid_vertex, 1, "x"));              // not a number
+  bad.push_back(std::string(base).insert(mid_vertex, "nan "));               // too many numbers
+  bad.push_back(std::string(base).replace(mid_face, 1, "2"));                // face with 2 vertices
+  bad.push_back(std::string(base).insert(mid_face + 2, "99999999 "));        // index out of range
+  bad.push_back(std::string(base).insert(mid_face + 2, "-"));                // negative index
+  bad.push_back(std::string(base).insert(base.size() - 1, " 1 2 3 4 5"));    // 5 colour components
+  bad.push_back(base + "3 0 1 2\n");                                         // data after the faces
+  bad.push_back(base.substr(0, mid_face));                                   // truncated
+  for (size_t k = 0; k < bad.size(); ++k) {
+    SCOPED_TRACE(k);
+    const std::string e1 = error_of("big.off", bad[k], one);
+    EXPECT_NE(e1, "(no error)");
+    EXPECT_EQ(e1, error_of("big.off", bad[k], two));
+  }
+}

@@ -27,6 +27,7 @@ struct Context {
   std::string_view name;   //!< path as given, used verbatim in messages
   std::string_view data;   //!< the whole file
   std::size_t memory_limit = 0;  //!< bytes (already resolved: never 0 here)
+  int threads = 1;               //!< for the parsers that can use several (0: all cores)
 
   //! Throws "<name>: <reason>".
   [[noreturn]] void fail(std::string_view reason) const;

@@ -4,6 +4,7 @@
 #include "curv/io/read.h"
 
 #include "curv/core/error.h"
+#include "curv/core/parallel.h"
 #include "curv/core/topology.h"
 #include "curv/io/detail_read.h"
 
@@ -55,8 +56,10 @@ std::string lower_extension(const std::string& name) {
 
 // Vertices whose exact position repeats an earlier vertex (-0 and +0 are the same position): the
 // number of positions equal to their predecessor in sorted order. A sorted copy of the positions,
-// not of their indices: the indirect comparisons' cache misses cost more than the copy.
-int count_duplicate_positions(const std::vector<Vec3>& p) {
+// not of their indices: the indirect comparisons' cache misses cost more than the copy. Large
+// inputs are sorted in two halves on two threads and merged; any sort gives the same count (the
+// order's equivalence classes are those of ==, and their order is the same).
+int count_duplicate_positions(const std::vector<Vec3>& p, int threads) {
   std::vector<std::array<double, 3>> sorted(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) sorted[i] = {p[i].x(), p[i].y(), p[i].z()};
   auto less = [](const std::array<double, 3>& u, const std::array<double, 3>& v) {
@@ -64,7 +67,16 @@ int count_duplicate_positions(const std::vector<Vec3>& p) {
     if (u[1] != v[1]) return u[1] < v[1];
     return u[2] < v[2];
   };
-  std::sort(sorted.begin(), sorted.end(), less);
+  if (resolve_threads(threads) >= 2 && sorted.size() >= (std::size_t{1} << 16)) {
+    const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+    parallel_for(2, 2, 1, [&](int begin, int) {
+      if (begin == 0) std::sort(sorted.begin(), mid, less);
+      else std::sort(mid, sorted.end(), less);
+    });
+    std::inplace_merge(sorted.begin(), mid, sorted.end(), less);
+  } else {
+    std::sort(sorted.begin(), sorted.end(), less);
+  }
   int dup = 0;
   for (std::size_t i = 1; i < sorted.size(); ++i)
     if (sorted[i][0] == sorted[i - 1][0] && sorted[i][1] == sorted[i - 1][1] &&
@@ -83,6 +95,7 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
   ctx.name = name;
   ctx.data = bytes;
   ctx.memory_limit = options.memory_limit != 0 ? options.memory_limit : available_memory();
+  ctx.threads = options.threads;
 
   const std::string ext = lower_extension(name);
   void (*parse)(const Context&, Parsed&) = nullptr;
@@ -117,7 +130,7 @@ void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& opti
     r.polygons = parsed.polygons;
     r.triangulated_polygons = parsed.triangulated_polygons;
     r.normals_read = s.has_normals();
-    r.duplicate_positions = count_duplicate_positions(s.positions);
+    r.duplicate_positions = count_duplicate_positions(s.positions, options.threads);
     if (s.is_mesh()) {
       const bool edges = options.keep_topology && options.keep_topology_edges;
       auto topo = std::make_shared<const MeshTopology>(

@@ -38,6 +38,8 @@ struct ReadOptions {
   //! MeshTopology::Keep::vertex_faces keeps (the counts are the same), for callers that need no
   //! more; the memory of the rest is reused by what comes next.
   bool keep_topology_edges = true;
+  //! Threads for parsing large OFF files (0: all cores); the result does not depend on it.
+  int threads = 0;
 };
 
 //! What the reader saw besides the surface itself.

@@ -2,12 +2,125 @@
 // blank lines, one vertex per line, one face per line with optional colour components.
 #include "curv/io/detail_read.h"
 
+#include "curv/core/parallel.h"
+
 #include <algorithm>
+#include <atomic>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace curv::io_detail {
+
+namespace {
+
+// Bodies smaller than this are parsed serially.
+constexpr std::size_t kParallelAtLeast = std::size_t{4} << 20;
+
+// The vertex and face lines of an OFF body (`body`: from the first line after the counts) parsed
+// on several threads, for the common case: exactly nv + nf content lines, every face a triangle,
+// nothing wrong. Chunks of whole lines first count their content lines (LineReader::next_content,
+// as the serial loop reads them), which gives each chunk the index of its first line; then each
+// chunk parses its lines as the serial loop does, into their places. Returns false, with `s`
+// emptied, at anything else (a polygon, a wrong count, any error): the serial loop then reads the
+// body again, and so reports what it reports. The values are the same either way: each line is
+// parsed by the same functions.
+bool parse_off_body_parallel(const Context& ctx, std::string_view body, long long nv, long long nf,
+                             bool colours, bool normals, std::size_t cap_v, std::size_t cap_f,
+                             Surface& s) {
+  const int threads = resolve_threads(ctx.threads);
+  if (threads < 2 || body.size() < kParallelAtLeast) return false;
+  if (static_cast<std::size_t>(nv) > cap_v || static_cast<std::size_t>(nf) > cap_f) return false;
+  const int nchunks = 8 * threads;
+  std::vector<std::size_t> start(nchunks + 1, body.size());
+  start[0] = 0;
+  for (int c = 1; c < nchunks; ++c) {
+    const std::size_t from = std::max(start[c - 1], body.size() / nchunks * c);
+    const std::size_t nl = body.find('\n', from);
+    start[c] = nl == std::string_view::npos ? body.size() : nl + 1;
+  }
+  auto chunk = [&](int c) { return body.substr(start[c], start[c + 1] - start[c]); };
+
+  // A line is content (LineReader::next_content) when its first non-blank byte is neither '#' nor
+  // its end: counted with one search per line.
+  std::vector<long long> first(nchunks + 1, 0);
+  parallel_for(nchunks, threads, 1, [&](int begin, int end) {
+    for (int c = begin; c < end; ++c) {
+      const std::string_view text = chunk(c);
+      const char* p = text.data();
+      const char* const stop = p + text.size();
+      long long n = 0;
+      while (p < stop) {
+        while (p < stop && is_blank(*p)) ++p;
+        if (p < stop && *p != '\n' && *p != '#') ++n;
+        const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(stop - p));
+        p = nl == nullptr ? stop : static_cast<const char*>(nl) + 1;
+      }
+      first[c + 1] = n;
+    }
+  });
+  for (int c = 0; c < nchunks; ++c) first[c + 1] += first[c];
+  if (first[nchunks] != nv + nf) return false;
+
+  s.positions.resize(static_cast<std::size_t>(nv));
+  if (normals) s.normals.resize(static_cast<std::size_t>(nv));
+  s.faces.resize(static_cast<std::size_t>(nf));
+  s.face_source.resize(static_cast<std::size_t>(nf));
+  const std::size_t want = 3 + (normals ? 3 : 0);
+  std::atomic<bool> ok{true};
+  parallel_for(nchunks, threads, 1, [&](int begin, int end) {
+    for (int c = begin; c < end && ok.load(std::memory_order_relaxed); ++c) {
+      LineReader lines(chunk(c));
+      std::string_view line, rest, tok;
+      std::string_view vt[12];
+      for (long long i = first[c]; lines.next_content(line); ++i) {
+        if (i < nv) {
+          const std::size_t n = split_tokens(line, vt, 11);
+          const bool count_ok = colours ? (n == want + 3 || n == want + 4) : n == want;
+          if (!count_ok) return ok.store(false);
+          double v[11];
+          for (std::size_t k = 0; k < n; ++k)
+            if (!parse_double(vt[k], v[k])) return ok.store(false);
+          for (std::size_t k = 0; k < want; ++k)
+            if (!std::isfinite(v[k])) return ok.store(false);
+          s.positions[i] = Vec3(v[0], v[1], v[2]);
+          if (normals) s.normals[i] = Vec3(v[3], v[4], v[5]);
+        } else {
+          const long long f = i - nv;
+          rest = line;
+          next_token(rest, tok);
+          long long n = 0;
+          if (!parse_int(tok, n) || n != 3) return ok.store(false);
+          Face face;
+          for (int k = 0; k < 3; ++k) {
+            long long idx = 0;
+            if (!next_token(rest, tok) || !parse_int(tok, idx) || idx < 0 || idx >= nv)
+              return ok.store(false);
+            face[k] = static_cast<int>(idx);
+          }
+          int extra = 0;
+          while (next_token(rest, tok)) {
+            double colour = 0;
+            if (!parse_double(tok, colour) || ++extra > 4) return ok.store(false);
+          }
+          s.faces[f] = face;
+          s.face_source[f] = static_cast<int>(f);
+        }
+      }
+    }
+  });
+  if (!ok) {
+    s.positions.clear();
+    s.normals.clear();
+    s.faces.clear();
+    s.face_source.clear();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 void parse_off(const Context& ctx, Parsed& out) {
   LineReader lines(ctx.data, bom_length(ctx.data));
@@ -73,6 +186,13 @@ void parse_off(const Context& ctx, Parsed& out) {
   if (normals) s.normals.reserve(static_cast<std::size_t>(cap_v));
   s.faces.reserve(static_cast<std::size_t>(cap_f));
   s.face_source.reserve(static_cast<std::size_t>(cap_f));
+
+  if (parse_off_body_parallel(ctx, ctx.data.substr(lines.position()), nv, nf, colours, normals,
+                              static_cast<std::size_t>(cap_v), static_cast<std::size_t>(cap_f), s)) {
+    out.polygons = static_cast<int>(nf);
+    s.input_face_count = out.polygons;
+    return;
+  }
 
   // Vertices.
   const std::size_t want = 3 + (normals ? 3 : 0);

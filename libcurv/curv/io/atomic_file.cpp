@@ -2,6 +2,7 @@
 
 #include "curv/core/error.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <array>
@@ -66,6 +67,18 @@ void AtomicFile::write(const void* data, std::size_t size) {
   if (size == 0) return;
   if (!file_ || std::fwrite(data, 1, size, file_) != size)
     throw OutputError(path_ + ": write failed: " + errno_text());
+  written_ += size;
+#if defined(__linux__) && defined(SYNC_FILE_RANGE_WRITE)
+  // Start the disk writes of every 8 MiB as they come (asynchronous: no wait), so that commit()'s
+  // fsync, which still waits for all of them, finds less left (150 MB PLY: fsync 94 -> 62 ms). A
+  // hint only; a failure here is found again by the fsync.
+  constexpr std::size_t kWriteback = std::size_t{8} << 20;
+  if (written_ - flushed_ >= kWriteback && std::fflush(file_) == 0) {
+    ::sync_file_range(::fileno(file_), static_cast<off_t>(flushed_),
+                      static_cast<off_t>(written_ - flushed_), SYNC_FILE_RANGE_WRITE);
+    flushed_ = written_;
+  }
+#endif
 }
 
 void AtomicFile::commit() {

@@ -29,6 +29,7 @@ class AtomicFile {
  private:
   std::string path_, temp_;
   std::FILE* file_ = nullptr;
+  std::size_t written_ = 0, flushed_ = 0;  //!< bytes written; bytes handed to writeback
   bool committed_ = false;
 };
 

@@ -68,7 +68,10 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
     const auto& f = mesh.faces[fi];
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) ++degenerate_faces_;
   }
-  assign_huge(fe_, static_cast<size_t>(nf), std::array<int, 3>{-1, -1, -1});
+  // Keep::vertex_faces frees the face edges and the vertex neighbours at the end, and no count
+  // uses them: they are not built.
+  const bool all = keep == Keep::all;
+  if (all) assign_huge(fe_, static_cast<size_t>(nf), std::array<int, 3>{-1, -1, -1});
   {
     // At most three edges per face; untouched capacity costs no memory.
     const size_t cap = 3 * static_cast<size_t>(nf) + 1;
@@ -97,7 +100,7 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
         if (e.face_count == 0) e.f0 = it->face;
         else if (e.face_count == 1) e.f1 = it->face;
         ++e.face_count;
-        fe_[it->face][it->corner] = static_cast<int>(edges_.size());
+        if (all) fe_[it->face][it->corner] = static_cast<int>(edges_.size());
       }
       edges_.push_back(e);
     }
@@ -111,15 +114,17 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
     ++vv_offset_[e.v1 + 1];
   }
   std::partial_sum(vv_offset_.begin(), vv_offset_.end(), vv_offset_.begin());
-  assign_huge(vv_, static_cast<size_t>(vv_offset_.back()), 0);
+  if (all) assign_huge(vv_, static_cast<size_t>(vv_offset_.back()), 0);
   assign_huge(ve_, static_cast<size_t>(vv_offset_.back()), 0);
   {
     std::vector<int> fill(vv_offset_.begin(), vv_offset_.end() - 1);
     for (int ei = 0; ei < static_cast<int>(edges_.size()); ++ei) {
       const auto& e = edges_[ei];
-      vv_[fill[e.v0]] = e.v1;
+      if (all) {
+        vv_[fill[e.v0]] = e.v1;
+        vv_[fill[e.v1]] = e.v0;
+      }
       ve_[fill[e.v0]++] = ei;
-      vv_[fill[e.v1]] = e.v0;
       ve_[fill[e.v1]++] = ei;
     }
   }
@@ -165,7 +170,7 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
   }
   for (int v = 0; v < nv; ++v) nonmanifold_vertices_ += nonmanifold_vertex_[v];
   num_edges_ = static_cast<int>(edges_.size());
-  if (keep == Keep::vertex_faces) {
+  if (!all) {
     has_edges_ = false;
     std::vector<int>().swap(vv_offset_);
     std::vector<int>().swap(vv_);

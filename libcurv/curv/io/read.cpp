@@ -9,7 +9,6 @@
 #include "curv/io/detail_read.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -168,21 +167,15 @@ Surface read_guarded(const std::string& name, std::string_view bytes, const Read
 // (pipes, devices) are read up to the memory limit only, so an endless stream cannot exhaust the
 // machine.
 //
-// A large regular file is mapped instead: its bytes are then the page cache's own pages, where a
-// buffer would be as many fresh pages (on the project's virtual machines each fresh page costs a
-// host fault, ~1.5 ms per MB, more than parsing it) plus a copy.
-struct Unmap {
-  std::size_t size = 0;
-  void operator()(char* p) const { ::munmap(p, size); }
-};
+// The file is read, not mapped: a mapping would spare the buffer's fresh pages, but a file that
+// another process truncates while it is parsed would then end the process with SIGBUS instead
+// of an error, and on the 1M torus a mapping measured no faster (1.09 s against 1.06 s wall for
+// the whole `curv estimate -m rusinkiewicz`, 10 pairs).
 struct FileBytes {
   std::unique_ptr<char[]> data;
   std::size_t size = 0;
-  std::unique_ptr<char, Unmap> mapped;
-  std::string_view view() const { return {mapped ? mapped.get() : data.get(), size}; }
+  std::string_view view() const { return {data.get(), size}; }
 };
-
-constexpr std::size_t kMapAtLeast = std::size_t{1} << 20;
 
 FileBytes load_file(const std::string& path, std::size_t limit) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -200,17 +193,6 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
     throw InputError(path + ": file of " + std::to_string(st.st_size) +
                      " bytes is larger than the memory limit of " + std::to_string(limit) + " bytes");
   FileBytes out;
-  if (regular && static_cast<std::uintmax_t>(st.st_size) >= kMapAtLeast) {
-    const auto size = static_cast<std::size_t>(st.st_size);
-    void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-    if (p != MAP_FAILED) {
-      ::madvise(p, size, MADV_SEQUENTIAL);
-      out.mapped = std::unique_ptr<char, Unmap>(static_cast<char*>(p), Unmap{size});
-      out.size = size;
-      return out;
-    }
-    // Not mappable (some file systems): read it as below.
-  }
   try {
     // One byte more than a regular file's size, so its end is seen without a second buffer.
     std::size_t cap = regular ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{1} << 16;

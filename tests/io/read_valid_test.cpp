@@ -653,22 +653,16 @@ TEST(ReadValid, LargeOffParsesTheSameOnOneAndSeveralThreads) {
     ASSERT_GT(inputs[k].size(), size_t{4} << 20);
     ReadReport r1, r2;
     Surface a, b;
-    const std::string e1 = [&] {
+    // The error message, empty when the input reads.
+    auto read_into = [&](Surface& s, ReadReport& r, const ReadOptions& o) {
       try {
-        a = read("big.off", inputs[k], &r1, one);
+        s = read("big.off", inputs[k], &r, o);
       } catch (const InputError& e) {
         return std::string(e.what());
       }
       return std::string();
-    }();
-    const std::string e2 = [&] {
-      try {
-        b = read("big.off", inputs[k], &r2, two);
-      } catch (const InputError& e) {
-        return std::string(e.what());
-      }
-      return std::string();
-    }();
+    };
+    const std::string e1 = read_into(a, r1, one), e2 = read_into(b, r2, two);
     EXPECT_EQ(e1, e2);
     EXPECT_TRUE(e1.empty()) << e1;
     expect_same_surface(a, b);

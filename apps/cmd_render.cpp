@@ -149,12 +149,14 @@ int run_render(const RenderArgs& a, const Globals& g) {
   const bool derivs = settings.lines.enabled[static_cast<int>(render::LineType::suggestive)] ||
                       settings.lines.enabled[static_cast<int>(render::LineType::ridge)] ||
                       settings.lines.enabled[static_cast<int>(render::LineType::valley)];
-  for (const auto& m : from_file ? std::vector<std::string>{} : methods) {
-    const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
-    if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
-    if (derivs && !mi.derivatives)
-      throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
-                       "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+  if (!from_file) {  // the estimators named; a curvature file's columns are checked once read
+    for (const auto& m : methods) {
+      const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
+      if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
+      if (derivs && !mi.derivatives)
+        throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
+                         "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+    }
   }
 
   // Load the PNG codec (OpenImageIO, ~0.5 s) while the mesh is read and its curvature estimated.

@@ -8,8 +8,13 @@
 // under AddressSanitizer they are the sanitizer's operator new, whose blocks it then sees freed by
 // the free() below: alloc-dealloc-mismatch, in std::stable_sort's buffer and in libLLVM). The
 // aligned forms are left to the C++ library with their own deletes.
+#include "huge_pages.h"
+
 #include "curv/core/huge_pages.h"
 
+#include <malloc.h>
+
+#include <climits>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
@@ -31,3 +36,8 @@ void* operator new(std::size_t bytes, const std::nothrow_t&) noexcept {
 void* operator new[](std::size_t bytes, const std::nothrow_t& t) noexcept { return ::operator new(bytes, t); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+
+void curv::app::use_memory_policy() {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, INT_MAX);
+}

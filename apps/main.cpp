@@ -1,14 +1,13 @@
 // curv: robust curvature estimation on discretized surfaces (Kalogerakis et al. 2007) and the
 // tools built on it. One executable, one subcommand per job.
 #include "app.h"
+#include "huge_pages.h"
 
 #include "curv/core/error.h"
 #include "curv/io/atomic_file.h"
 
-#include <malloc.h>
 #include <unistd.h>
 
-#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -27,13 +26,7 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Large blocks from the heap, and freed memory kept for reuse instead of returned to the
-  // system: a 1M-vertex run allocates and frees several hundred MB (file buffer, topology,
-  // work arrays), and on the project's virtual machines every fresh page costs a page fault and
-  // a clear (docs/performance.md). The peak resident memory stays that of the live data plus
-  // the heap's fragmentation (measured +2-4% at 1M vertices).
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, INT_MAX);
+  curv::app::use_memory_policy();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGHUP, on_signal);

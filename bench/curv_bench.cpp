@@ -10,6 +10,7 @@
 // wait4().
 // Timings are medians over the repetitions. Benchmarks are not tests: nothing here has a timing
 // threshold.
+#include "../apps/huge_pages.h"
 #include "curv/core/curvature.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
@@ -21,7 +22,6 @@
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 
-#include <malloc.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -30,7 +30,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -314,10 +313,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && args[0] == "--run") {
     if (args.size() != 4) return 2;
-    // The memory policy of the `curv` command (apps/main.cpp; huge-page hints from
-    // apps/huge_pages.cpp, linked in here too), so a child costs what `curv estimate` costs.
-    mallopt(M_MMAP_MAX, 0);
-    mallopt(M_TRIM_THRESHOLD, INT_MAX);
+    // The memory policy of the `curv` command (apps/huge_pages.cpp, linked in here too), so a
+    // child costs what `curv estimate` costs.
+    curv::app::use_memory_policy();
     try {
       return run_child(args[1], args[2], std::atoi(args[3].c_str()));
     } catch (const std::exception& e) {

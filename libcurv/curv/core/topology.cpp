@@ -172,11 +172,9 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
   num_edges_ = static_cast<int>(edges_.size());
   if (!all) {
     has_edges_ = false;
-    std::vector<int>().swap(vv_offset_);
-    std::vector<int>().swap(vv_);
+    std::vector<int>().swap(vv_offset_);  // vv_ and fe_ were never built
     std::vector<int>().swap(ve_);
     std::vector<Edge>().swap(edges_);
-    std::vector<std::array<int, 3>>().swap(fe_);
   }
 }
 

@@ -33,17 +33,17 @@ std::string method_list() {
   return s;
 }
 
-// Whether the estimate uses the topology's edges: all but `rusinkiewicz` on the normals of
-// `--normals` (the vertex normals use the vertex -> face lists only; the section 3 re-estimation,
-// `--normals robust` or `--refine-normals`, uses edges). Without edges the reader keeps a smaller
-// topology, whose freed memory the estimate reuses (fewer fresh pages). Decided before reading; a
-// bad flag is reported after reading, as before, by apply_method_flags below.
+// Whether the estimate uses the topology's edges (estimate_uses_edges; `--refine-normals` runs
+// the section 3 re-estimation, which does). Without them the reader keeps a smaller topology,
+// whose freed memory the estimate reuses (fewer fresh pages). Decided before reading; a bad flag
+// is reported after reading, as before, by apply_method_flags below.
 bool estimate_needs_edges(const EstimateArgs& a) {
-  if (a.method != "rusinkiewicz" || !a.refined_normals.empty()) return true;
+  if (!a.refined_normals.empty()) return true;
   try {
     EstimateOptions o;
     apply_method_flags(*a.flags, o);
-    return o.robust_normal_passes > 0;
+    o.method = a.method;
+    return estimate_uses_edges(o);
   } catch (const UsageError&) {
     return true;
   }

@@ -1,6 +1,7 @@
 // Rusinkiewicz 2004 against analytic truth: per-vertex accuracy, the torus convention,
 // convergence under refinement, rotation and scale covariance, derivatives, determinism.
 #include "curv/core/error.h"
+#include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
 #include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
@@ -168,6 +169,25 @@ TEST(Rusinkiewicz, DerivativesAgainstTorusTruthAndConvergence) {
 TEST(Rusinkiewicz, ThreadCountDoesNotChangeResults) {
   const auto g = make(AnalyticSurface::helicoid, Tessellation::irregular, 6000, 0.05);
   test::expect_identical_fields(rusinkiewicz(g.mesh, true, 1), rusinkiewicz(g.mesh, true, 2));
+}
+
+TEST(Rusinkiewicz, LeanTopologyServesItAndIsRefusedWhereEdgesAreNeeded) {
+  const auto g = make(AnalyticSurface::torus, Tessellation::irregular, 4000, 0.02);
+  const MeshTopology full(g.mesh), lean(g.mesh, MeshTopology::Keep::vertex_faces);
+  EstimateOptions o;
+  o.method = "rusinkiewicz";
+  o.derivatives = true;
+  EXPECT_FALSE(estimate_uses_edges(o));
+  test::expect_identical_fields(estimate_curvature(g.mesh, &full, o), estimate_curvature(g.mesh, &lean, o));
+  for (const char* m : {"robust", "robust-edge", "normal-cycle", "cubic"}) {
+    EstimateOptions e;
+    e.method = m;
+    EXPECT_TRUE(estimate_uses_edges(e)) << m;
+    EXPECT_THROW(estimate_curvature(g.mesh, &lean, e), UsageError) << m;
+  }
+  o.robust_normal_passes = 1;  // section 3 normals use the edges
+  EXPECT_TRUE(estimate_uses_edges(o));
+  EXPECT_THROW(estimate_curvature(g.mesh, &lean, o), UsageError);
 }
 
 TEST(Rusinkiewicz, StatusesForDegenerateInput) {

@@ -34,6 +34,10 @@ const MethodInfo& method_info(std::string_view name) {
   throw UsageError("unknown method '" + std::string(name) + "' (known: " + known + ")");
 }
 
+bool estimate_uses_edges(const EstimateOptions& options) {
+  return options.method != "rusinkiewicz" || options.robust_normal_passes > 0;
+}
+
 CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options) {
   return estimate_curvature(surface, nullptr, options);
 }
@@ -54,6 +58,9 @@ CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* gi
   if (surface.is_mesh()) {
     if (given != nullptr && given->num_vertices() != surface.num_vertices())
       throw UsageError("estimate_curvature: the topology given is not this mesh's");
+    if (given != nullptr && !given->has_edges() && estimate_uses_edges(options))
+      throw UsageError("estimate_curvature: '" + options.method +
+                       "' needs the topology's edges (MeshTopology::Keep::all)");
     topology = given != nullptr ? given : &built.emplace(surface);
   }
   std::vector<Vec3> normals = vertex_normals(surface, topology, options.normals);

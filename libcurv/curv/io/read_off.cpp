@@ -15,6 +15,73 @@ namespace curv::io_detail {
 
 namespace {
 
+// One vertex line, parsed as both the serial and the parallel loop read it: its tokens into vt
+// (up to 12), its numbers into v. `fault` says what is wrong (the serial loop words the message
+// from it; `token` indexes vt), checked in this order: the count of numbers, each number, the
+// coordinates' finiteness, the normal's.
+enum class VertexFault { none, count, number, coordinate, normal };
+struct VertexLine {
+  VertexFault fault = VertexFault::none;
+  std::size_t n = 0, token = 0;  //!< tokens found (more than 11: 12); the faulty token
+};
+
+VertexLine parse_vertex_line(std::string_view line, bool colours, bool normals, std::string_view* vt,
+                             double* v) {
+  const std::size_t want = 3 + (normals ? 3 : 0);
+  VertexLine r;
+  r.n = split_tokens(line, vt, 11);
+  const bool count_ok = colours ? (r.n == want + 3 || r.n == want + 4) : r.n == want;
+  auto fail = [&](VertexFault f, std::size_t k) {
+    r.fault = f;
+    r.token = k;
+    return r;
+  };
+  if (!count_ok) return fail(VertexFault::count, 0);
+  for (std::size_t k = 0; k < r.n; ++k)
+    if (!parse_double(vt[k], v[k])) return fail(VertexFault::number, k);
+  for (std::size_t k = 0; k < want; ++k)
+    if (!std::isfinite(v[k])) return fail(k < 3 ? VertexFault::coordinate : VertexFault::normal, k);
+  return r;
+}
+
+// One face line, as both loops read it: its vertex indices into `corners`. `fault` says what is
+// wrong, in the order the line is read: the corner count (`tok`), too few corners (`n`), a
+// missing (`k` listed) or bad index (`tok`, `index`), a bad or fifth colour component (`tok`).
+enum class FaceFault { none, count, too_few, missing, index, negative, out_of_range, colour, colours };
+struct FaceLine {
+  FaceFault fault = FaceFault::none;
+  long long n = 0, k = 0, index = 0;
+  std::string_view tok;
+};
+
+FaceLine parse_face_line(std::string_view line, long long nv, std::vector<int>& corners) {
+  FaceLine r;
+  auto fail = [&](FaceFault f) {
+    r.fault = f;
+    return r;
+  };
+  std::string_view rest = line;
+  next_token(rest, r.tok);
+  if (!parse_int(r.tok, r.n)) return fail(FaceFault::count);
+  if (r.n < 3) return fail(FaceFault::too_few);
+  corners.clear();
+  for (r.k = 0; r.k < r.n; ++r.k) {
+    if (!next_token(rest, r.tok)) return fail(FaceFault::missing);
+    if (!parse_int(r.tok, r.index)) return fail(FaceFault::index);
+    if (r.index < 0) return fail(FaceFault::negative);
+    if (r.index >= nv) return fail(FaceFault::out_of_range);
+    corners.push_back(static_cast<int>(r.index));
+  }
+  // Optional colour: at most 4 numbers.
+  int extra = 0;
+  while (next_token(rest, r.tok)) {
+    double c = 0;
+    if (!parse_double(r.tok, c)) return fail(FaceFault::colour);
+    if (++extra > 4) return fail(FaceFault::colours);
+  }
+  return r;
+}
+
 // Bodies smaller than this are parsed serially.
 constexpr std::size_t kParallelAtLeast = std::size_t{4} << 20;
 
@@ -67,44 +134,25 @@ bool parse_off_body_parallel(const Context& ctx, std::string_view body, long lon
   if (normals) s.normals.resize(static_cast<std::size_t>(nv));
   s.faces.resize(static_cast<std::size_t>(nf));
   s.face_source.resize(static_cast<std::size_t>(nf));
-  const std::size_t want = 3 + (normals ? 3 : 0);
   std::atomic<bool> ok{true};
   parallel_for(nchunks, threads, 1, [&](int begin, int end) {
+    std::vector<int> corners;
     for (int c = begin; c < end && ok.load(std::memory_order_relaxed); ++c) {
       LineReader lines(chunk(c));
-      std::string_view line, rest, tok;
+      std::string_view line;
       std::string_view vt[12];
       for (long long i = first[c]; lines.next_content(line); ++i) {
         if (i < nv) {
-          const std::size_t n = split_tokens(line, vt, 11);
-          const bool count_ok = colours ? (n == want + 3 || n == want + 4) : n == want;
-          if (!count_ok) return ok.store(false);
           double v[11];
-          for (std::size_t k = 0; k < n; ++k)
-            if (!parse_double(vt[k], v[k])) return ok.store(false);
-          for (std::size_t k = 0; k < want; ++k)
-            if (!std::isfinite(v[k])) return ok.store(false);
+          if (parse_vertex_line(line, colours, normals, vt, v).fault != VertexFault::none)
+            return ok.store(false);
           s.positions[i] = Vec3(v[0], v[1], v[2]);
           if (normals) s.normals[i] = Vec3(v[3], v[4], v[5]);
         } else {
           const long long f = i - nv;
-          rest = line;
-          next_token(rest, tok);
-          long long n = 0;
-          if (!parse_int(tok, n) || n != 3) return ok.store(false);
-          Face face;
-          for (int k = 0; k < 3; ++k) {
-            long long idx = 0;
-            if (!next_token(rest, tok) || !parse_int(tok, idx) || idx < 0 || idx >= nv)
-              return ok.store(false);
-            face[k] = static_cast<int>(idx);
-          }
-          int extra = 0;
-          while (next_token(rest, tok)) {
-            double colour = 0;
-            if (!parse_double(tok, colour) || ++extra > 4) return ok.store(false);
-          }
-          s.faces[f] = face;
+          if (parse_face_line(line, nv, corners).fault != FaceFault::none || corners.size() != 3)
+            return ok.store(false);
+          s.faces[f] = {corners[0], corners[1], corners[2]};
           s.face_source[f] = static_cast<int>(f);
         }
       }
@@ -203,25 +251,23 @@ void parse_off(const Context& ctx, Parsed& out) {
     if (!lines.next_content(line))
       ctx.fail_line(lines.line(), "file ends after " + std::to_string(i) + " of " +
                                       counted(nv, "vertex", "vertices"));
-    const std::size_t n = split_tokens(line, vt, 11);
-    const bool count_ok = colours ? (n == want + 3 || n == want + 4) : n == want;
-    if (!count_ok)
-      ctx.fail_line(lines.line(), "expected " + expected + " numbers for vertex " +
-                                      std::to_string(i) + ", found " +
-                                      (n > 11 ? std::string("more") : std::to_string(n)));
     double v[11];
-    for (std::size_t k = 0; k < n; ++k)
-      if (!parse_double(vt[k], v[k]))
-        ctx.fail_line(lines.line(), "expected a number, found " + quote(vt[k]));
-    for (std::size_t k = 0; k < 3; ++k)
-      if (!std::isfinite(v[k]))
-        ctx.fail_line(lines.line(), "non-finite coordinate " + quote(vt[k]));
-    s.positions.emplace_back(v[0], v[1], v[2]);
-    if (normals) {
-      for (std::size_t k = 3; k < 6; ++k)
-        if (!std::isfinite(v[k])) ctx.fail_line(lines.line(), "non-finite normal " + quote(vt[k]));
-      s.normals.emplace_back(v[3], v[4], v[5]);
+    const VertexLine r = parse_vertex_line(line, colours, normals, vt, v);
+    switch (r.fault) {
+      case VertexFault::none: break;
+      case VertexFault::count:
+        ctx.fail_line(lines.line(), "expected " + expected + " numbers for vertex " +
+                                        std::to_string(i) + ", found " +
+                                        (r.n > 11 ? std::string("more") : std::to_string(r.n)));
+      case VertexFault::number:
+        ctx.fail_line(lines.line(), "expected a number, found " + quote(vt[r.token]));
+      case VertexFault::coordinate:
+        ctx.fail_line(lines.line(), "non-finite coordinate " + quote(vt[r.token]));
+      case VertexFault::normal:
+        ctx.fail_line(lines.line(), "non-finite normal " + quote(vt[r.token]));
     }
+    s.positions.emplace_back(v[0], v[1], v[2]);
+    if (normals) s.normals.emplace_back(v[3], v[4], v[5]);
   }
 
   // Faces.
@@ -230,42 +276,34 @@ void parse_off(const Context& ctx, Parsed& out) {
     if (!lines.next_content(line))
       ctx.fail_line(lines.line(), "file ends after " + std::to_string(f) + " of " +
                                       counted(nf, "face", "faces"));
-    rest = line;
-    next_token(rest, tok);
-    long long n = 0;
-    if (!parse_int(tok, n))
-      ctx.fail_line(lines.line(), "expected the number of vertices of face " + std::to_string(f) +
-                                      ", found " + quote(tok));
-    if (n < 3)
-      ctx.fail_line(lines.line(), "face with " + counted(n, "vertex", "vertices") + " (at least 3 needed)");
-    corners.clear();
-    for (long long k = 0; k < n; ++k) {
-      if (!next_token(rest, tok))
-        ctx.fail_line(lines.line(), "face declares " + counted(n, "vertex", "vertices") +
-                                        " but lists " + std::to_string(k));
-      long long idx = 0;
-      if (!parse_int(tok, idx))
-        ctx.fail_line(lines.line(), "expected a vertex index, found " + quote(tok));
-      if (idx < 0) ctx.fail_line(lines.line(), "negative vertex index " + std::to_string(idx));
-      if (idx >= nv)
-        ctx.fail_line(lines.line(), "vertex index " + std::to_string(idx) + " out of range (" +
+    const FaceLine r = parse_face_line(line, nv, corners);
+    switch (r.fault) {
+      case FaceFault::none: break;
+      case FaceFault::count:
+        ctx.fail_line(lines.line(), "expected the number of vertices of face " + std::to_string(f) +
+                                        ", found " + quote(r.tok));
+      case FaceFault::too_few:
+        ctx.fail_line(lines.line(), "face with " + counted(r.n, "vertex", "vertices") + " (at least 3 needed)");
+      case FaceFault::missing:
+        ctx.fail_line(lines.line(), "face declares " + counted(r.n, "vertex", "vertices") +
+                                        " but lists " + std::to_string(r.k));
+      case FaceFault::index:
+        ctx.fail_line(lines.line(), "expected a vertex index, found " + quote(r.tok));
+      case FaceFault::negative:
+        ctx.fail_line(lines.line(), "negative vertex index " + std::to_string(r.index));
+      case FaceFault::out_of_range:
+        ctx.fail_line(lines.line(), "vertex index " + std::to_string(r.index) + " out of range (" +
                                         counted(nv, "vertex", "vertices") + ")");
-      corners.push_back(static_cast<int>(idx));
-    }
-    // Optional colour: at most 4 numbers.
-    int extra = 0;
-    while (next_token(rest, tok)) {
-      double c = 0;
-      if (!parse_double(tok, c))
-        ctx.fail_line(lines.line(), "unexpected " + quote(tok) + " after the face's indices");
-      if (++extra > 4)
+      case FaceFault::colour:
+        ctx.fail_line(lines.line(), "unexpected " + quote(r.tok) + " after the face's indices");
+      case FaceFault::colours:
         ctx.fail_line(lines.line(), "more than 4 colour components after the face's indices");
     }
     if (s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
       ctx.fail_line(lines.line(), "too many triangles");
     add_polygon(s, corners.data(), corners.size(), static_cast<int>(f));
     ++out.polygons;
-    if (n > 3) ++out.triangulated_polygons;
+    if (r.n > 3) ++out.triangulated_polygons;
   }
   if (lines.next_content(line))
     ctx.fail_line(lines.line(), "unexpected data after the last of " + counted(nf, "face", "faces"));

@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A small generated torus with its truth, shared by the tests below.
 struct Torus {
   fs::path dir, mesh, truth;
@@ -75,7 +68,7 @@ TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
                           " --method rusinkiewicz --derivatives --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet must silence stderr: " << r.err;
-  const std::string header = read_text(ply).substr(0, 1200);
+  const std::string header = read_file(ply).substr(0, 1200);
   for (const char* prop : {"x", "y", "z", "nx", "ny", "nz", "k1", "k2", "d1x", "d1y", "d1z", "d2x",
                            "d2y", "d2z", "a", "b", "c", "d", "quality"})
     EXPECT_NE(header.find(std::string("property double ") + prop + "\n"), std::string::npos) << prop;
@@ -88,7 +81,7 @@ TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
   ASSERT_EQ(back.num_faces(), orig.num_faces());
   for (int i = 0; i < orig.num_vertices(); ++i) ASSERT_EQ(back.positions[i], orig.positions[i]);
   // The CSV: header contract, one row per vertex, plausible torus values.
-  const std::string text = read_text(csv);
+  const std::string text = read_file(csv);
   EXPECT_EQ(text.substr(0, text.find('\n')), "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz,a,b,c,d,status");
   EXPECT_EQ(count_lines(text), orig.num_vertices() + 1);
   const CurvatureField field = read_curvature_csv(csv.string());
@@ -107,10 +100,10 @@ TEST(Cli, AsciiPlyAndThreadsGiveIdenticalResults) {
   const auto b = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "2.csv") + " -j 2 -q");
   ASSERT_EQ(a.exit_code, 0);
   ASSERT_EQ(b.exit_code, 0);
-  EXPECT_EQ(read_text(dir / "1.csv"), read_text(dir / "2.csv"));
+  EXPECT_EQ(read_file(dir / "1.csv"), read_file(dir / "2.csv"));
   const auto c = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(dir / "a.ply") + " --ascii -q");
   ASSERT_EQ(c.exit_code, 0);
-  EXPECT_NE(read_text(dir / "a.ply").find("format ascii 1.0"), std::string::npos);
+  EXPECT_NE(read_file(dir / "a.ply").find("format ascii 1.0"), std::string::npos);
   EXPECT_EQ(read_surface((dir / "a.ply").string()).num_vertices(),
             read_surface(torus().mesh.string()).num_vertices());
 }
@@ -123,16 +116,16 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
                             " --truth " + shell_quoted(dir / (std::string(name) + ".csv")));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  EXPECT_EQ(read_text(dir / "a.off"), read_text(dir / "b.off"));
-  EXPECT_EQ(read_text(dir / "a.csv"), read_text(dir / "b.csv"));
-  EXPECT_EQ(read_text(dir / "a.csv").substr(0, 60),
+  EXPECT_EQ(read_file(dir / "a.off"), read_file(dir / "b.off"));
+  EXPECT_EQ(read_file(dir / "a.csv"), read_file(dir / "b.csv"));
+  EXPECT_EQ(read_file(dir / "a.csv").substr(0, 60),
             std::string("k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n").substr(0, 60));
 
   const auto e = run_curv("eval --surface torus --tessellation regular --vertices 2000 --noise 0,0.1 "
                           "--methods rusinkiewicz -q --csv " + shell_quoted(dir / "eval.csv"));
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("rms_k1"), std::string::npos);
-  const std::string csv = read_text(dir / "eval.csv");
+  const std::string csv = read_file(dir / "eval.csv");
   EXPECT_EQ(count_lines(csv), 3);  // header + 2 cases
   EXPECT_NE(csv.find("torus,regular,2000"), std::string::npos);
 }
@@ -143,9 +136,9 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
                           " --diagnostics " + shell_quoted(dir / "d.csv") + " --refine-normals " +
                           shell_quoted(dir / "n.ply") + " --region-scale 4 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string diag = read_text(dir / "d.csv");
+  const std::string diag = read_file(dir / "d.csv");
   EXPECT_EQ(diag.substr(0, diag.find('\n')), "iterations,sigma,mean_weight,samples,status");
-  EXPECT_EQ(count_lines(diag), count_lines(read_text(dir / "r.csv")));
+  EXPECT_EQ(count_lines(diag), count_lines(read_file(dir / "r.csv")));
   const Surface refined = read_surface((dir / "n.ply").string());
   ASSERT_TRUE(refined.has_normals());
   const CurvatureField field = read_curvature_csv((dir / "r.csv").string());
@@ -159,7 +152,7 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
                           " --weights " + shell_quoted(dir / "w.ply") + " -q");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("iteration"), std::string::npos);
-  EXPECT_GT(count_lines(read_text(dir / "t.csv")), 2);
+  EXPECT_GT(count_lines(read_file(dir / "t.csv")), 2);
   EXPECT_EQ(read_surface((dir / "w.ply").string()).num_vertices(), 4000);
   const auto m = run_curv("methods --cloud");
   EXPECT_EQ(m.exit_code, 0);
@@ -173,7 +166,7 @@ TEST(Cli, CompareTableAndCsv) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Spearman"), std::string::npos);
   EXPECT_NE(r.out.find("reference robust"), std::string::npos);
-  EXPECT_EQ(count_lines(read_text(dir / "c.csv")), 4);
+  EXPECT_EQ(count_lines(read_file(dir / "c.csv")), 4);
 }
 
 TEST(Cli, SegmentWritesLabelsAndAPicture) {
@@ -181,8 +174,8 @@ TEST(Cli, SegmentWritesLabelsAndAPicture) {
   const auto r = run_curv("segment " + shell_quoted(torus().mesh) + " --method rusinkiewicz -o " + shell_quoted(dir / "t.seg") +
                           " --png " + shell_quoted(dir / "t.png") + " --size 200x150 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(count_lines(read_text(dir / "t.seg")), read_surface(torus().mesh.string()).num_faces());
-  const std::string png = read_text(dir / "t.png");
+  EXPECT_EQ(count_lines(read_file(dir / "t.seg")), read_surface(torus().mesh.string()).num_faces());
+  const std::string png = read_file(dir / "t.png");
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   EXPECT_EQ(run_curv("segment " + shell_quoted(torus().mesh) + " --png " + shell_quoted(dir / "x.png") + " --size 200").exit_code, 1);

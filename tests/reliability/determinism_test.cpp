@@ -64,7 +64,7 @@ std::string comparable(const fs::path& p) {
     }
     return j.dump(1);
   }
-  std::string bytes = slurp_file(p);
+  std::string bytes = read_file(p);
   if (ext == ".csv") {
     // Drop the timing columns by the header's names.
     std::istringstream in(bytes);

@@ -16,13 +16,6 @@ namespace curv::test {
 
 namespace fs = std::filesystem;
 
-std::string slurp_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 namespace {
 
 std::vector<std::string> split(const std::string& line, char sep) {
@@ -170,7 +163,7 @@ std::string check_csv(const fs::path& p, long rows) {
 }
 
 std::string check_ply(const fs::path& p, long vertices, long faces) {
-  const std::string data = slurp_file(p);
+  const std::string data = read_file(p);
   const std::size_t end = data.find("end_header\n");
   if (data.rfind("ply\n", 0) != 0 || end == std::string::npos) return "no PLY header";
   std::istringstream header(data.substr(0, end));
@@ -254,7 +247,7 @@ std::string check_json(const fs::path& p) {
 }
 
 std::string check_png(const fs::path& p) {
-  const std::string d = slurp_file(p);
+  const std::string d = read_file(p);
   static const char kSig[] = "\x89PNG\r\n\x1a\n";
   if (d.size() < 8 || d.compare(0, 8, kSig, 8) != 0) return "no PNG signature";
   std::size_t at = 8;
@@ -274,7 +267,7 @@ std::string check_png(const fs::path& p) {
 }
 
 std::string check_markup(const fs::path& p, const std::string& closing_tag) {
-  const std::string t = slurp_file(p);
+  const std::string t = read_file(p);
   if (t.find(closing_tag) == std::string::npos) return "no " + closing_tag;
   if (has_non_finite_word(t)) return "a nan or inf word";
   return "";

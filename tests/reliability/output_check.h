@@ -35,9 +35,6 @@ std::set<std::string> unexpected_entries(const std::filesystem::path& dir,
 //! for CSV and .seg, the vertex count for PLY (-1: unchecked). A directory (a report): each file.
 std::string check_output(const std::filesystem::path& p, long rows = -1);
 
-//! The whole file (binary).
-std::string slurp_file(const std::filesystem::path& p);
-
 //! Whether this build runs under AddressSanitizer (tests that run many commands on large inputs
 //! then keep to the small ones, and say so).
 constexpr bool kSanitizedBuild =

@@ -393,8 +393,6 @@ TEST(RenderApparent, RaisingTheThresholdNeverAddsInk) {
   }
 }
 
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
-
 // `curv render --lines apparent` draws them (in their own colour with --colors), lists them in
 // the stats with their threshold, and needs no curvature derivatives (normal-cycle has none).
 TEST(RenderApparent, CommandLineDrawsApparentRidges) {
@@ -405,9 +403,9 @@ TEST(RenderApparent, CommandLineDrawsApparentRidges) {
   for (const char* method : {"rusinkiewicz", "normal-cycle"}) {
     SCOPED_TRACE(method);
     const auto png = dir / (std::string(method) + ".png"), js = dir / (std::string(method) + ".json");
-    const auto r = run_curv("render " + quoted(mesh) + " -o " + quoted(png) + " -m " + method +
+    const auto r = run_curv("render " + shell_quoted(mesh) + " -o " + shell_quoted(png) + " -m " + method +
                             " --lines contours,apparent --colors --view 30,25 --size 300x240 --stats " +
-                            quoted(js) + " --svg " + quoted(dir / "a.svg") + " -q");
+                            shell_quoted(js) + " --svg " + shell_quoted(dir / "a.svg") + " -q");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const render::Image img = render::read_png(png.string());
     const render::Rgb col = render::line_color(LineType::apparent);
@@ -433,9 +431,9 @@ TEST(RenderApparent, CommandLineDrawsApparentRidges) {
     EXPECT_NE(text.find("<g id=\"apparent\""), std::string::npos);
   }
   // A higher threshold from the command line: fewer segments.
-  const auto r2 = run_curv("render " + quoted(mesh) + " -o " + quoted(dir / "hi.png") +
+  const auto r2 = run_curv("render " + shell_quoted(mesh) + " -o " + shell_quoted(dir / "hi.png") +
                            " -m rusinkiewicz --lines apparent --ar-threshold 0.5 --view 30,25 --size 300x240 --stats " +
-                           quoted(dir / "hi.json") + " -q");
+                           shell_quoted(dir / "hi.json") + " -q");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   std::ifstream a(dir / "rusinkiewicz.json"), b(dir / "hi.json");
   const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);

@@ -49,15 +49,6 @@ std::string render_upper(std::string s) {
   return s;
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -93,8 +84,8 @@ struct Inputs {
     truth = dir / "torus_truth.csv";
     sphere = dir / "sphere.off";
     cloud = dir / "torus.xyz";
-    const auto t = run_curv("generate -s torus -n 1200 -o " + q(torus) + " --truth " + q(truth) + " -q");
-    const auto s = run_curv("generate -s sphere -n 1000 -o " + q(sphere) + " -q");
+    const auto t = run_curv("generate -s torus -n 1200 -o " + shell_quoted(torus) + " --truth " + shell_quoted(truth) + " -q");
+    const auto s = run_curv("generate -s sphere -n 1000 -o " + shell_quoted(sphere) + " -q");
     if (t.exit_code != 0 || s.exit_code != 0) return;
     std::ofstream out(cloud);
     for (const auto& p : read_surface(torus.string()).positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
@@ -115,8 +106,8 @@ const Report& torus_report() {
   static const Report r = [] {
     Report rep;
     rep.dir = temp_dir() / "report";
-    rep.run = run_curv("compare " + q(inputs().torus) + " --truth " + q(inputs().truth) + kReportOptions + " -o " +
-                       q(rep.dir));
+    rep.run = run_curv("compare " + shell_quoted(inputs().torus) + " --truth " + shell_quoted(inputs().truth) + kReportOptions + " -o " +
+                       shell_quoted(rep.dir));
     return rep;
   }();
   return r;
@@ -172,7 +163,7 @@ TEST(ReportCli, CompleteWithCaptionsAndRelativeLinks) {
   for (const auto& f : j["files"]) listed.insert(f.get<std::string>());
   EXPECT_EQ(listed, want);
 
-  const std::string html = read_text(rep.dir / "index.html");
+  const std::string html = read_file(rep.dir / "index.html");
   EXPECT_EQ(html.find("<script"), std::string::npos) << "no scripts";
   EXPECT_EQ(html.find("http:"), std::string::npos);
   EXPECT_EQ(html.find("https:"), std::string::npos);
@@ -215,7 +206,7 @@ TEST(ReportCli, CompleteWithCaptionsAndRelativeLinks) {
     for (const auto& p : j[kind]["panels"]) EXPECT_FALSE(p["label"].get<std::string>().empty());
   }
   // stats.csv: a header and one row per method, with the accuracy columns.
-  const std::string csv = read_text(rep.dir / "stats.csv");
+  const std::string csv = read_file(rep.dir / "stats.csv");
   EXPECT_EQ(count_of(csv, "\n"), 5);
   EXPECT_NE(csv.find("rms_k1"), std::string::npos);
 }
@@ -225,12 +216,12 @@ TEST(ReportCli, ByteIdenticalForAnyThreadCount) {
   const Report& rep = torus_report();
   ASSERT_EQ(rep.run.exit_code, 0) << rep.run.err;
   const fs::path again = temp_dir() / "again";
-  const auto r = run_curv("compare " + q(inputs().torus) + " --truth " + q(inputs().truth) + kReportOptions +
-                          " -j 1 -o " + q(again));
+  const auto r = run_curv("compare " + shell_quoted(inputs().torus) + " --truth " + shell_quoted(inputs().truth) + kReportOptions +
+                          " -j 1 -o " + shell_quoted(again));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_EQ(listing(again), listing(rep.dir));
   for (const auto& name : listing(rep.dir))
-    EXPECT_TRUE(read_text(rep.dir / name) == read_text(again / name)) << name << " differs between runs";
+    EXPECT_TRUE(read_file(rep.dir / name) == read_file(again / name)) << name << " differs between runs";
 }
 
 // The curvature scale is the reference's 95th percentile of |H|, recomputed here; every map
@@ -300,8 +291,8 @@ TEST(ReportCli, OneClampForEveryMethodOnTheSphere) {
     if ((mesh.positions[i] - Vec3(1, 0, 0)).norm() < (mesh.positions[mid] - Vec3(1, 0, 0)).norm()) mid = i;
   for (double clamp : {2.0, 0.0}) {
     const fs::path dir = temp_dir() / "sphere";
-    const auto r = run_curv("compare " + q(inputs().sphere) + " --methods " + kMethodList +
-                            " --what curvature --view 0,0 --size 160x136 -q -o " + q(dir) +
+    const auto r = run_curv("compare " + shell_quoted(inputs().sphere) + " --methods " + kMethodList +
+                            " --what curvature --view 0,0 --size 160x136 -q -o " + shell_quoted(dir) +
                             (clamp > 0 ? " --clamp 2" : ""));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = read_json(dir / "report.json");
@@ -360,7 +351,7 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
   for (const auto& p : j["segments"]["panels"]) {
     const std::string m = p["method"];
     const fs::path out = temp_dir() / "seg.json";
-    const auto r = run_curv("segment " + q(inputs().torus) + " -m " + m + " --clusters 4 --regions 3 -q --json " + q(out));
+    const auto r = run_curv("segment " + shell_quoted(inputs().torus) + " -m " + m + " --clusters 4 --regions 3 -q --json " + shell_quoted(out));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json s = read_json(out);
     EXPECT_EQ(p["regions"], s["num_regions"]) << m;
@@ -373,10 +364,10 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
 TEST(ReportCli, PointCloudGetsTheTablesAndTheReasonForNoPictures) {
   REQUIRE_CURV();
   const fs::path dir = temp_dir() / "cloud";
-  const auto r = run_curv("compare " + q(inputs().cloud) + " --methods robust,cubic -q -o " + q(dir));
+  const auto r = run_curv("compare " + shell_quoted(inputs().cloud) + " --methods robust,cubic -q -o " + shell_quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(listing(dir), (std::set<std::string>{"index.html", "report.json", "stats.csv"}));
-  const std::string html = read_text(dir / "index.html");
+  const std::string html = read_file(dir / "index.html");
   EXPECT_EQ(count_of(html, "the input is a point cloud and the pictures need a triangle mesh"),
             has_segments(read_json(dir / "report.json")) ? 3 : 2);
   EXPECT_NE(html.find("<td>cubic</td>"), std::string::npos);
@@ -385,17 +376,17 @@ TEST(ReportCli, PointCloudGetsTheTablesAndTheReasonForNoPictures) {
 TEST(ReportCli, BadReportOptionsAreUsageErrors) {
   REQUIRE_CURV();
   const fs::path dir = temp_dir() / "bad";
-  const std::string base = "compare " + q(inputs().torus) + " --methods rusinkiewicz -q ";
-  EXPECT_EQ(run_curv(base + "-o " + q(dir) + " --what curvature,pictures").exit_code, 1);
-  EXPECT_EQ(run_curv(base + "-o " + q(dir) + " --view 10").exit_code, 1);
-  EXPECT_EQ(run_curv(base + "-o " + q(dir) + " --size 10x10").exit_code, 1);
-  EXPECT_EQ(run_curv(base + "-o " + q(dir) + " --clamp -1").exit_code, 1);
+  const std::string base = "compare " + shell_quoted(inputs().torus) + " --methods rusinkiewicz -q ";
+  EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --what curvature,pictures").exit_code, 1);
+  EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --view 10").exit_code, 1);
+  EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --size 10x10").exit_code, 1);
+  EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --clamp -1").exit_code, 1);
   EXPECT_EQ(run_curv(base + "--view 0,30").exit_code, 1) << "report options need -o";
   EXPECT_FALSE(fs::exists(dir)) << "nothing is written before the options are checked";
   // A truth file of the wrong size is bad input.
   const fs::path wrong = temp_dir() / "sphere_truth.csv";
-  ASSERT_EQ(run_curv("generate -s sphere -n 500 -o " + q(temp_dir() / "s.off") + " --truth " + q(wrong)).exit_code, 0);
-  EXPECT_EQ(run_curv(base + "--truth " + q(wrong)).exit_code, 2);
+  ASSERT_EQ(run_curv("generate -s sphere -n 500 -o " + shell_quoted(temp_dir() / "s.off") + " --truth " + shell_quoted(wrong)).exit_code, 0);
+  EXPECT_EQ(run_curv(base + "--truth " + shell_quoted(wrong)).exit_code, 2);
 }
 
 // --- Headless Chromium -------------------------------------------------------------------------
@@ -421,17 +412,17 @@ struct Browser {
 Browser run_chromium(const fs::path& exe, const std::string& args, const fs::path& page) {
   const fs::path work = temp_dir();
   const fs::path out = work / "out.txt", err = work / "err.txt";
-  const std::string cmd = "timeout 120 " + q(exe) +
+  const std::string cmd = "timeout 120 " + shell_quoted(exe) +
                           " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
                           " --disable-background-networking --disable-component-update --disable-sync"
-                          " --enable-logging=stderr --v=0 --user-data-dir=" + q(work / "profile") + " " + args +
-                          " " + q("file://" + fs::absolute(page).string()) + " >" + q(out) + " 2>" + q(err) +
+                          " --enable-logging=stderr --v=0 --user-data-dir=" + shell_quoted(work / "profile") + " " + args +
+                          " " + shell_quoted("file://" + fs::absolute(page).string()) + " >" + shell_quoted(out) + " 2>" + shell_quoted(err) +
                           " </dev/null";
   const int status = std::system(cmd.c_str());
   Browser b;
   b.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  b.out = read_text(out);
-  b.err = read_text(err);
+  b.out = read_file(out);
+  b.err = read_file(err);
   return b;
 }
 
@@ -458,7 +449,7 @@ TEST(ReportPage, OpensInHeadlessChromium) {
   const Report& rep = torus_report();
   ASSERT_EQ(rep.run.exit_code, 0) << rep.run.err;
   const fs::path shot = temp_dir() / "page.png";
-  const Browser b = run_chromium(chromium, "--window-size=1280,900 --screenshot=" + q(shot), rep.dir / "index.html");
+  const Browser b = run_chromium(chromium, "--window-size=1280,900 --screenshot=" + shell_quoted(shot), rep.dir / "index.html");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_TRUE(console_lines(b.err).empty()) << "console messages:\n" << b.err;
   ASSERT_TRUE(fs::exists(shot)) << b.err;
@@ -476,7 +467,7 @@ TEST(ReportPage, OpensInHeadlessChromium) {
   EXPECT_GT(red, 200) << "the curvature maps are in the screenshot";
 
   // Every image decoded at its declared size; a missing one is reported.
-  std::string html = read_text(rep.dir / "index.html");
+  std::string html = read_file(rep.dir / "index.html");
   const std::string check = R"(<img src="no-such-picture.png" width="10" height="10" alt="">
 <script>
 window.addEventListener('load', function () {

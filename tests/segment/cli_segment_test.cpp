@@ -17,14 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 #define CURV_REQUIRE_EXE()                                                                       \
   do {                                                                                           \
     if (!fs::exists(curv_exe())) GTEST_SKIP() << "the curv executable is not built (target curv_app)"; \
@@ -46,20 +38,20 @@ const fs::path& rounded_box_off() {
 TEST(CliSegment, WritesSegPlyJsonDeterministically) {
   CURV_REQUIRE_EXE();
   const fs::path dir = temp_dir();
-  const std::string in = q(rounded_box_off());
+  const std::string in = shell_quoted(rounded_box_off());
   for (const char* j : {"1", "2"}) {
-    const auto r = run_curv("segment " + in + " -m rusinkiewicz -o " + q(dir / (std::string("a") + j + ".seg")) +
-                            " --ply " + q(dir / (std::string("a") + j + ".ply")) + " --json " +
-                            q(dir / (std::string("a") + j + ".json")) + " -j " + j + " --quiet");
+    const auto r = run_curv("segment " + in + " -m rusinkiewicz -o " + shell_quoted(dir / (std::string("a") + j + ".seg")) +
+                            " --ply " + shell_quoted(dir / (std::string("a") + j + ".ply")) + " --json " +
+                            shell_quoted(dir / (std::string("a") + j + ".json")) + " -j " + j + " --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.err, "");
   }
-  EXPECT_EQ(slurp(dir / "a1.seg"), slurp(dir / "a2.seg"));
-  EXPECT_EQ(slurp(dir / "a1.ply"), slurp(dir / "a2.ply"));
-  const std::string seg = slurp(dir / "a1.seg");
+  EXPECT_EQ(read_file(dir / "a1.seg"), read_file(dir / "a2.seg"));
+  EXPECT_EQ(read_file(dir / "a1.ply"), read_file(dir / "a2.ply"));
+  const std::string seg = read_file(dir / "a1.seg");
   int lines = 0;
   for (char c : seg) lines += c == '\n';
-  const auto j = nlohmann::json::parse(slurp(dir / "a1.json"));
+  const auto j = nlohmann::json::parse(read_file(dir / "a1.json"));
   EXPECT_EQ(lines, j["input_faces"].get<int>());
   EXPECT_EQ(j["num_regions"].get<int>(), 26);
   EXPECT_EQ(j["regions"].size(), 26u);
@@ -71,43 +63,43 @@ TEST(CliSegment, WritesSegPlyJsonDeterministically) {
   }
   EXPECT_EQ(faces, lines);
   for (const char* t : {"read", "curvature", "segmentation", "merging"}) EXPECT_TRUE(j["timings"].contains(t)) << t;
-  EXPECT_EQ(slurp(dir / "a1.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_EQ(read_file(dir / "a1.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
 }
 
 TEST(CliSegment, RegionCountAndUsageErrors) {
   CURV_REQUIRE_EXE();
   const fs::path dir = temp_dir();
-  const std::string in = q(rounded_box_off());
-  auto r = run_curv("segment " + in + " -m rusinkiewicz -r 6 -o " + q(dir / "r6.seg") + " --json " + q(dir / "r6.json") + " -q");
+  const std::string in = shell_quoted(rounded_box_off());
+  auto r = run_curv("segment " + in + " -m rusinkiewicz -r 6 -o " + shell_quoted(dir / "r6.seg") + " --json " + shell_quoted(dir / "r6.json") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "r6.json"))["num_regions"].get<int>(), 6);
-  EXPECT_EQ(run_curv("segment " + in + " -r 6 -t 0.1 -o " + q(dir / "x.seg")).exit_code, 1);   // exclusive
-  EXPECT_EQ(run_curv("segment " + in + " -m nosuch -o " + q(dir / "x.seg")).exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "r6.json"))["num_regions"].get<int>(), 6);
+  EXPECT_EQ(run_curv("segment " + in + " -r 6 -t 0.1 -o " + shell_quoted(dir / "x.seg")).exit_code, 1);   // exclusive
+  EXPECT_EQ(run_curv("segment " + in + " -m nosuch -o " + shell_quoted(dir / "x.seg")).exit_code, 1);
   EXPECT_EQ(run_curv("segment " + in).exit_code, 1);                                         // nothing to write
-  EXPECT_EQ(run_curv("segment " + q(dir / "missing.off") + " -o " + q(dir / "x.seg")).exit_code, 2);
+  EXPECT_EQ(run_curv("segment " + shell_quoted(dir / "missing.off") + " -o " + shell_quoted(dir / "x.seg")).exit_code, 2);
   EXPECT_FALSE(fs::exists(dir / "x.seg"));
 }
 
 TEST(CliSegeval, ScoresAgainstReferences) {
   CURV_REQUIRE_EXE();
   const fs::path dir = temp_dir();
-  const std::string in = q(rounded_box_off());
-  ASSERT_EQ(run_curv("segment " + in + " -m rusinkiewicz -o " + q(dir / "s.seg") + " -q").exit_code, 0);
-  auto r = run_curv("segeval " + in + " " + q(dir / "s.seg") + " " + q(dir / "s.seg") + " --json " + q(dir / "e.json"));
+  const std::string in = shell_quoted(rounded_box_off());
+  ASSERT_EQ(run_curv("segment " + in + " -m rusinkiewicz -o " + shell_quoted(dir / "s.seg") + " -q").exit_code, 0);
+  auto r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " + shell_quoted(dir / "s.seg") + " --json " + shell_quoted(dir / "e.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("1-RI"), std::string::npos);
-  const auto j = nlohmann::json::parse(slurp(dir / "e.json"));
+  const auto j = nlohmann::json::parse(read_file(dir / "e.json"));
   EXPECT_EQ(j["mean"]["rand_index_error"].get<double>(), 0.0);
   EXPECT_EQ(j["mean"]["hamming"].get<double>(), 0.0);
   // A .seg with a line too few: exit 2 naming the file and line.
-  std::string seg = slurp(dir / "s.seg");
+  std::string seg = read_file(dir / "s.seg");
   seg.erase(seg.rfind('\n', seg.size() - 2) + 1);
   { std::ofstream(dir / "short.seg") << seg; }
-  r = run_curv("segeval " + in + " " + q(dir / "short.seg") + " " + q(dir / "s.seg"));
+  r = run_curv("segeval " + in + " " + shell_quoted(dir / "short.seg") + " " + shell_quoted(dir / "s.seg"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("short.seg:"), std::string::npos) << r.err;
   { std::ofstream(dir / "neg.seg") << "-1\n"; }
-  r = run_curv("segeval " + in + " " + q(dir / "s.seg") + " " + q(dir / "neg.seg"));
+  r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " + shell_quoted(dir / "neg.seg"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("neg.seg:1: negative label"), std::string::npos) << r.err;
 }
@@ -116,7 +108,7 @@ TEST(CliSegeval, PrincetonTableValues) {
   CURV_REQUIRE_SHARED_DATA();
   CURV_REQUIRE_EXE();
   const fs::path d = shared_data_dir() / "psb" / "341";
-  const auto r = run_curv("segeval " + q(d / "341.off") + " " + q(d / "341_0.seg") + " " + q(d / "341_1.seg"));
+  const auto r = run_curv("segeval " + shell_quoted(d / "341.off") + " " + shell_quoted(d / "341_0.seg") + " " + shell_quoted(d / "341_1.seg"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("0.0316314"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0.0198036"), std::string::npos) << r.out;

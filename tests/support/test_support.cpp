@@ -35,13 +35,14 @@ struct TempRoot {
     fs::remove_all(path, ec);
   }
 };
-std::string slurp(const fs::path& p) {
+}  // namespace
+
+std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
-}  // namespace
 
 fs::path temp_dir() {
   static TempRoot root;
@@ -59,8 +60,8 @@ CommandResult run_curv(const std::string& args) {
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = read_file(out);
+  r.err = read_file(err);
   return r;
 }
 

@@ -22,6 +22,9 @@ struct CommandResult {
 CommandResult run_curv(const std::string& args);
 
 //! A path in single quotes, for run_curv's argument string (test paths hold no quote).
+//! The whole file as bytes (empty when it cannot be read).
+std::string read_file(const std::filesystem::path& p);
+
 inline std::string shell_quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 //! The number of newline characters in s (a one-line message has exactly one).
 inline int count_lines(const std::string& s) {

@@ -66,6 +66,12 @@ struct Scalar {
   static M unordered(V a) { return a != a; }
   static M no() { return false; }
   static M either(M a, M b) { return a || b; }
+  static M but_not(M a, M b) { return b && !a; }
+  // Writes v to out[0] and returns 1 when m holds, else 0 (out[0] is scratch then).
+  static int compress(V v, M m, double* out) {
+    out[0] = v;
+    return m ? 1 : 0;
+  }
   static bool any(M m) { return m; }
   static unsigned bits(M m) { return m ? 1u : 0u; }
   static V max(V a, V b) { return std::max(a, b); }
@@ -120,6 +126,16 @@ struct Vec2 {
   static M unordered(V a) { return _mm_cmpunord_pd(a, a); }
   static M no() { return _mm_setzero_pd(); }
   static M either(M a, M b) { return _mm_or_pd(a, b); }
+  static M but_not(M a, M b) { return _mm_andnot_pd(a, b); }
+  // The lanes of v where m holds to out[0..), in order, without a branch; returns their number
+  // (out[0..2) is written whatever m).
+  static int compress(V v, M m, double* out) {
+    const int b = _mm_movemask_pd(m);
+    _mm_storel_pd(out, v);
+    const int first = b & 1;
+    _mm_storeh_pd(out + first, v);
+    return first + (b >> 1);
+  }
   static bool any(M m) { return _mm_movemask_pd(m) != 0; }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm_movemask_pd(m)); }
   static V max(V a, V b) { return _mm_max_pd(a, b); }
@@ -145,6 +161,28 @@ using Wide = Scalar;
 #pragma GCC push_options
 #pragma GCC target("avx2")
 namespace avx2 {
+// For each 4-bit lane mask: the 32-bit lanes that move the chosen doubles to the front, in order,
+// and how many there are.
+struct CompressTable {
+  alignas(32) std::int32_t lanes[16][8];
+  int count[16];
+};
+constexpr CompressTable make_compress_table() {
+  CompressTable t{};
+  for (int b = 0; b < 16; ++b) {
+    int k = 0;
+    for (int j = 0; j < 4; ++j)
+      if (b & (1 << j)) {
+        t.lanes[b][2 * k] = 2 * j;
+        t.lanes[b][2 * k + 1] = 2 * j + 1;
+        ++k;
+      }
+    t.count[b] = k;
+  }
+  return t;
+}
+constexpr CompressTable kCompress = make_compress_table();
+
 struct Vec4 {
   // Quadruples of sums: (a00, a01, a11, a22), (b0, b1, b2, c).
   struct Acc {
@@ -202,6 +240,16 @@ struct Vec4 {
   static M unordered(V a) { return _mm256_cmp_pd(a, a, _CMP_UNORD_Q); }
   static M no() { return _mm256_setzero_pd(); }
   static M either(M a, M b) { return _mm256_or_pd(a, b); }
+  static M but_not(M a, M b) { return _mm256_andnot_pd(a, b); }
+  // The lanes of v where m holds to out[0..), in order, by one permutation (kCompress) and one
+  // store of the whole register; returns their number.
+  static int compress(V v, M m, double* out) {
+    const int b = _mm256_movemask_pd(m);
+    const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[b]));
+    _mm256_storeu_ps(reinterpret_cast<float*>(out),
+                     _mm256_permutevar8x32_ps(_mm256_castpd_ps(v), order));
+    return kCompress.count[b];
+  }
   static bool any(M m) { return _mm256_movemask_pd(m) != 0; }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
   static V max(V a, V b) { return _mm256_max_pd(a, b); }
@@ -288,13 +336,31 @@ double median_exact(const double* x, int n, std::vector<double>& tmp) {
 namespace {
 
 constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
-constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32;
+constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32, kRankSort = 24;
 
 void thresholds(double hint, double width, double* t) {
   const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
   t[0] = lo;
   t[kBins] = hi;
   for (int j = 1; j < kBins; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
+}
+
+// Sorts the m values of x (no NaN), using `scratch` (m values). Few values are placed by their
+// rank (the number of smaller values, ties broken by position) without a branch on them: a sort
+// of ~10 values by insertion spends most of its time in mispredicted branches.
+void sort_few(double* x, int m, double* scratch) {
+  if (m > kRankSort) {
+    std::sort(x, x + m);
+    return;
+  }
+  for (int a = 0; a < m; ++a) {
+    const double v = x[a];
+    int rank = 0;
+    for (int b = 0; b < a; ++b) rank += x[b] <= v;
+    for (int b = a + 1; b < m; ++b) rank += x[b] < v;
+    scratch[rank] = v;
+  }
+  std::copy(scratch, scratch + m, x);
 }
 
 // The median of x[0..n) from the counts of its window's bins (c[j] = #(x < t[j]) for j <=
@@ -317,15 +383,10 @@ bool median_from_counts(const double* x, int n, const double* t, const int* c, d
     if (kk > 0) prev = vk;
   } else {
     const int m = c[j + 1] - c[j];
-    grow(tmp, m);
+    grow(tmp, 2 * m + 4);
     double* buf = tmp.data();
     CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
-    for (int a = 1; a < m; ++a) {  // insertion sort of the few
-      const double v = buf[a];
-      int b = a;
-      for (; b > 0 && buf[b - 1] > v; --b) buf[b] = buf[b - 1];
-      buf[b] = v;
-    }
+    sort_few(buf, m, buf + m + 4);
     vk = buf[kk];
     if (kk > 0) prev = buf[kk - 1];
   }

@@ -149,21 +149,19 @@ inline bool count_impl(const double* x, int n, const double* t, int* counts) {
   return nan;
 }
 
-// The values of x[0..n) in [lo, hi) into `out`, in order (few: it branches on them).
+// The values of x[0..n) in [lo, hi) into `out`, in order, without a branch on them (out has room
+// for their number + Wide::W values: a block writes a whole register); returns their number.
 inline int gather_impl(const double* x, int n, double lo, double hi, double* out) {
   int m = 0, i = 0;
   const typename Wide::V LO = Wide::set1(lo), HI = Wide::set1(hi);
   for (; i + Wide::W <= n; i += Wide::W) {
     const typename Wide::V v = Wide::load(x + i);
-    unsigned in = Wide::bits(Wide::both(Wide::ge(v, LO), Wide::lt(v, HI)));
-    while (in) {
-      const int j = __builtin_ctz(in);
-      out[m++] = x[i + j];
-      in &= in - 1;
-    }
+    m += Wide::compress(v, Wide::both(Wide::ge(v, LO), Wide::lt(v, HI)), out + m);
   }
-  for (; i < n; ++i)
-    if (x[i] >= lo && x[i] < hi) out[m++] = x[i];
+  for (; i < n; ++i) {
+    out[m] = x[i];
+    m += x[i] >= lo && x[i] < hi;
+  }
   return m;
 }
 

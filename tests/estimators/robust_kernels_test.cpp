@@ -141,9 +141,13 @@ TEST_P(RobustKernels, BitIdenticalToTheStraightforwardLoops) {
   // Sizes around the vector widths (tails of 0..3 samples) and typical sample counts.
   for (int n : {0, 1, 2, 3, 4, 5, 7, 8, 9, 31, 66, 405}) {
     const Samples data(n, rng);
-    for (bool scaled : {false, true}) {
-      const SampleView s = data.view(scaled);
-      const std::string what = "n " + std::to_string(n) + (scaled ? " scaled" : "");
+    for (int variant = 0; variant < 4; ++variant) {
+      const bool scaled = variant % 2 == 1;
+      // finite: the kernels leave out the zero-weight mask (their terms are then +-0).
+      SampleView s = data.view(scaled);
+      s.finite = variant >= 2;
+      const std::string what = "n " + std::to_string(n) + (scaled ? " scaled" : "") +
+                               (s.finite ? " unmasked" : "");
       const double e = 0.7, f = -0.2, g = 0.3;
       std::vector<double> r(n + 1), rr(n + 1);
       residuals(s, e, f, g, r.data());

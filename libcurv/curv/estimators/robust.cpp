@@ -175,6 +175,7 @@ struct Workspace {
   std::vector<Tensor2> local_tensor;         // derivative pass: point tensors in c's frame
   std::vector<unsigned char> local_valid;
   double dn_max = 0.0;
+  bool finite = false;  // every dp and dn component of the samples is finite
   double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
 
   explicit Workspace(const Context& ctx) {
@@ -189,6 +190,7 @@ struct Workspace {
     centre_samples = 0;
     irls_ran = false;
     dn_max = 0.0;
+    finite = false;
   }
   void reserve_samples(int n) {
     grow(sa, n); grow(sb, n);
@@ -211,6 +213,7 @@ struct Workspace {
     s.prior2 = prior2.data();
     s.lscale = scaled ? lscale.data() : nullptr;
     s.cutmask = cutmask.data();
+    s.finite = finite;
     return s;
   }
 };
@@ -481,8 +484,14 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   ws.ns = k;
   {
     double mx = 0.0;
-    for (int i = 0; i < k; ++i) mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
+    bool bad = false;
+    for (int i = 0; i < k; ++i) {
+      mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
+      bad |= !std::isfinite(ws.dpu[i]) | !std::isfinite(ws.dpv[i]) | !std::isfinite(ws.dnu[i]) |
+             !std::isfinite(ws.dnv[i]) | !std::isfinite(ws.dnw[i]);
+    }
     ws.dn_max = std::sqrt(mx);
+    ws.finite = !bad;
   }
   for (const auto& q : ws.region) ws.local_of[q.index] = -1;
 

@@ -27,6 +27,8 @@ struct SampleView {
   const double* lscale = nullptr;  //!< residual scaling 1 / |dp|^2; null when it is 1
   //! All bits set for samples subject to the leverage cutoff (not one-ring samples), else 0.
   const std::uint64_t* cutmask = nullptr;
+  //! Every dp and dn component is finite (then a zero weight gives zero terms without a mask).
+  bool finite = false;
 };
 
 //! Normal equations of the weighted fit of the symmetric tensor (e, f, g): rows [u v 0], [0 u v]

@@ -10,20 +10,28 @@
 // The normal-equation terms of W samples with least-squares weights lw (zero terms where lw = 0:
 // such a sample is skipped, and adding +0 to a sum that started at +0 changes nothing), and the
 // cost terms ct, added sample after sample into the accumulators (T::add keeps that order).
-template <class T>
+// Unmasked (SampleView::finite): a zero weight times finite values already gives terms of +0 or
+// -0, and adding either to a sum leaves its bits unchanged (a sum that starts at +0 never becomes
+// -0 under round-to-nearest), so the mask that zeroes them can be left out.
+template <class T, bool masked = true>
 inline void add_terms(const SampleView& s, int i, typename T::V lw, typename T::V ct,
                       typename T::Acc& acc) {
   using V = typename T::V;
   const V u = T::load(s.dpu + i), v = T::load(s.dpv + i);
   const V du = T::load(s.dnu + i), dv = T::load(s.dnv + i);
-  const typename T::M k = T::nonzero(lw);
   const V wu = lw * u, wv = lw * v;
   const V wuu = wu * u, wuv = wu * v, wvv = wv * v;
-  const V t[8] = {T::keep(k, wuu),     T::keep(k, wuv),
-                  T::keep(k, wuu + wvv), T::keep(k, wvv),
-                  T::keep(k, wu * du), T::keep(k, wv * du + wu * dv),
-                  T::keep(k, wv * dv), ct};
-  T::add(acc, t);
+  if (masked) {
+    const typename T::M k = T::nonzero(lw);
+    const V t[8] = {T::keep(k, wuu),     T::keep(k, wuv),
+                    T::keep(k, wuu + wvv), T::keep(k, wvv),
+                    T::keep(k, wu * du), T::keep(k, wv * du + wu * dv),
+                    T::keep(k, wv * dv), ct};
+    T::add(acc, t);
+  } else {
+    const V t[8] = {wuu, wuv, wuu + wvv, wvv, wu * du, wv * du + wu * dv, wv * dv, ct};
+    T::add(acc, t);
+  }
 }
 
 template <class T>
@@ -50,7 +58,7 @@ inline NormalEquations accumulate_impl(const SampleView& sv, const double* w, bo
 
 // Weights w = prior2 q^2 with q = sigma^2 / (sigma^2 + r^2) (0 beyond the cutoff), and when
 // `sums` is given, the cost and the normal equations of w x lscale.
-template <class T, bool with_sums>
+template <class T, bool with_sums, bool masked = true>
 inline void weigh_block(const SampleView& s, int i, const double* r, typename T::V S2,
                         typename T::V LIM, bool cut, double* w, typename T::Acc& acc) {
   using V = typename T::V;
@@ -65,7 +73,7 @@ inline void weigh_block(const SampleView& s, int i, const double* r, typename T:
     const V ct = T::load(s.prior + i) * (r2 / d);
     V lw = wi;
     if (s.lscale) lw = lw * T::load(s.lscale + i);
-    add_terms<T>(s, i, lw, ct, acc);
+    add_terms<T, masked>(s, i, lw, ct, acc);
   }
 }
 
@@ -79,7 +87,12 @@ inline double weigh_impl(const SampleView& sv, const double* r, double sigma, do
   typename Wide::Acc wacc = Wide::zero();
   {
     const typename Wide::V S2 = Wide::set1(s2), LIM = Wide::set1(lim);
-    for (; i + Wide::W <= s.n; i += Wide::W) weigh_block<Wide, with_sums>(s, i, r, S2, LIM, cut, w, wacc);
+    if (s.finite)
+      for (; i + Wide::W <= s.n; i += Wide::W)
+        weigh_block<Wide, with_sums, false>(s, i, r, S2, LIM, cut, w, wacc);
+    else
+      for (; i + Wide::W <= s.n; i += Wide::W)
+        weigh_block<Wide, with_sums>(s, i, r, S2, LIM, cut, w, wacc);
   }
   Scalar::Acc acc = Wide::sums(wacc);
   for (; i < s.n; ++i) weigh_block<Scalar, with_sums>(s, i, r, s2, lim, cut, w, acc);

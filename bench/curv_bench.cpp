@@ -267,9 +267,6 @@ int run_check() {
       const auto a = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
       o.threads = 2;
       const auto b = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
-      robust_detail::set_kernel_isa(robust_detail::KernelIsa::baseline);
-      const auto s = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
-      robust_detail::set_kernel_isa(robust_detail::KernelIsa::automatic);
       std::string why;
       ++checks;
       if (!same_field(a, b, why)) {
@@ -278,13 +275,23 @@ int run_check() {
       } else {
         std::printf("ok    %s: 1 and 2 threads identical\n", what.c_str());
       }
-      ++checks;
-      if (!same_field(b, s, why)) {
-        ++failures;
-        std::printf("FAIL  %s: %s vs sse2 kernels: %s\n", what.c_str(), wide.c_str(), why.c_str());
-      } else {
-        std::printf("ok    %s: %s and sse2 kernels identical\n", what.c_str(), wide.c_str());
+      // Each narrower vector width the processor has against the widest.
+      for (auto isa : {robust_detail::KernelIsa::avx2, robust_detail::KernelIsa::baseline}) {
+        robust_detail::set_kernel_isa(isa);
+        const std::string narrow = robust_detail::kernel_isa_name();
+        if (narrow == wide) continue;  // the processor has no wider kernels
+        const auto s = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
+        ++checks;
+        if (!same_field(b, s, why)) {
+          ++failures;
+          std::printf("FAIL  %s: %s vs %s kernels: %s\n", what.c_str(), wide.c_str(), narrow.c_str(),
+                      why.c_str());
+        } else {
+          std::printf("ok    %s: %s and %s kernels identical\n", what.c_str(), wide.c_str(),
+                      narrow.c_str());
+        }
       }
+      robust_detail::set_kernel_isa(robust_detail::KernelIsa::automatic);
     }
   }
   std::printf("%d passed, %d failed\n", checks - failures, failures);

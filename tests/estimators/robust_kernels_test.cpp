@@ -225,11 +225,12 @@ TEST_P(RobustKernels, MedianNearIsTheExactMedianWhateverTheHint) {
 }
 
 std::string isa_name(const ::testing::TestParamInfo<KernelIsa>& p) {
-  return p.param == KernelIsa::automatic ? "Widest" : "Sse2";
+  return p.param == KernelIsa::automatic ? "Widest" : p.param == KernelIsa::avx2 ? "AtMostAvx2" : "Sse2";
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, RobustKernels,
-                         ::testing::Values(KernelIsa::automatic, KernelIsa::baseline), isa_name);
+                         ::testing::Values(KernelIsa::automatic, KernelIsa::avx2, KernelIsa::baseline),
+                         isa_name);
 
 }  // namespace
 }  // namespace curv::robust_detail

@@ -261,22 +261,120 @@ using Wide = Vec4;
 #pragma GCC pop_options
 #endif
 
+#if CURV_ROBUST_AVX2
+// AVX-512 (F only): eight samples a register. AVX-512F has fused multiply-adds of its own; the
+// build compiles this file with -ffp-contract=off (libcurv/CMakeLists.txt) so none is formed.
+// GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized (its _mm512_undefined_* placeholders,
+// GCC bug 105593), so that warning is off for this block.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace avx512 {
+struct Vec8 {
+  // The eight sums in one register: (a00, a01, a11, a22, b0, b1, b2, c).
+  using Acc = __m512d;
+  static Acc zero() { return _mm512_setzero_pd(); }
+  static Sums sums(const Acc& x) {
+    alignas(64) double v[8];
+    _mm512_store_pd(v, x);
+    return {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+  }
+  // Transposes the eight term vectors (one per sum, eight samples each) into eight sample vectors
+  // (the eight sums' terms of one sample) and adds those in sample order.
+  static void add(Acc& acc, const __m512d* t) {
+    __m512d a[8], b[8];
+    for (int k = 0; k < 4; ++k) {  // a[2k]: even samples of sums 2k, 2k+1; a[2k+1]: odd ones
+      a[2 * k] = _mm512_unpacklo_pd(t[2 * k], t[2 * k + 1]);
+      a[2 * k + 1] = _mm512_unpackhi_pd(t[2 * k], t[2 * k + 1]);
+    }
+    for (int h = 0; h < 2; ++h) {  // h = 0: even samples, 1: odd ones
+      b[4 * h] = _mm512_shuffle_f64x2(a[h], a[2 + h], 0x88);      // lanes 0, 2 of each
+      b[4 * h + 1] = _mm512_shuffle_f64x2(a[h], a[2 + h], 0xDD);  // lanes 1, 3
+      b[4 * h + 2] = _mm512_shuffle_f64x2(a[4 + h], a[6 + h], 0x88);
+      b[4 * h + 3] = _mm512_shuffle_f64x2(a[4 + h], a[6 + h], 0xDD);
+    }
+    __m512d sample[8];
+    for (int h = 0; h < 2; ++h) {
+      sample[h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0x88);      // samples 0, 1
+      sample[4 + h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0xDD);  // 4, 5
+      sample[2 + h] = _mm512_shuffle_f64x2(b[4 * h + 1], b[4 * h + 3], 0x88);  // 2, 3
+      sample[6 + h] = _mm512_shuffle_f64x2(b[4 * h + 1], b[4 * h + 3], 0xDD);  // 6, 7
+    }
+    for (int j = 0; j < 8; ++j) acc = _mm512_add_pd(acc, sample[j]);
+  }
+  static constexpr int W = 8;
+  using V = __m512d;
+  using M = __mmask8;
+  static V load(const double* p) { return _mm512_loadu_pd(p); }
+  static void store(double* p, V v) { _mm512_storeu_pd(p, v); }
+  static V set1(double x) { return _mm512_set1_pd(x); }
+  static V sqrt(V x) { return _mm512_sqrt_pd(x); }
+  static M gt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+  static M nonzero(V a) { return _mm512_cmp_pd_mask(a, _mm512_setzero_pd(), _CMP_NEQ_UQ); }
+  static M mask(const std::uint64_t* p) {
+    const __m512i x = _mm512_loadu_si512(p);
+    return _mm512_test_epi64_mask(x, x);
+  }
+  static M both(M a, M b) { return static_cast<M>(a & b); }
+  static V keep(M m, V a) { return _mm512_maskz_mov_pd(m, a); }
+  static V drop(M m, V a) { return _mm512_maskz_mov_pd(static_cast<M>(~m), a); }
+  static void spill(V v, double* out) { _mm512_store_pd(out, v); }
+  using Count = __m512i;  // eight 64-bit counts
+  static Count count_zero() { return _mm512_setzero_si512(); }
+  static Count count(Count c, M m) { return _mm512_mask_sub_epi64(c, m, c, _mm512_set1_epi64(-1)); }
+  static int total(Count c) {
+    alignas(64) long long x[8];
+    _mm512_store_si512(x, c);
+    long long t = 0;
+    for (long long v : x) t += v;
+    return static_cast<int>(t);
+  }
+  static M lt(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+  static M le(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+  static M ge(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GE_OQ); }
+  static M unordered(V a) { return _mm512_cmp_pd_mask(a, a, _CMP_UNORD_Q); }
+  static M no() { return 0; }
+  static M either(M a, M b) { return static_cast<M>(a | b); }
+  static M but_not(M a, M b) { return static_cast<M>(b & ~a); }
+  // The lanes of v where m holds to out[0..), in order (compressed in a register, then one store
+  // of the whole register: a compressing store to memory is slow on some processors).
+  static int compress(V v, M m, double* out) {
+    _mm512_storeu_pd(out, _mm512_maskz_compress_pd(m, v));
+    return kCompressCount[m & 15] + kCompressCount[m >> 4];
+  }
+  static bool any(M m) { return m != 0; }
+  static unsigned bits(M m) { return m; }
+  static V max(V a, V b) { return _mm512_max_pd(a, b); }
+  static V pick(M m, V a, V b) { return _mm512_mask_blend_pd(m, b, a); }
+  static constexpr int kCompressCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+};
+using Wide = Vec8;
+#include "curv/estimators/robust_kernels_impl.h"
+}  // namespace avx512
+#pragma GCC pop_options
+#pragma GCC diagnostic pop
+#endif
+
 namespace {
 
 std::atomic<int> g_isa{static_cast<int>(KernelIsa::automatic)};
 
-bool avx2_supported() {
+// The widest kernels the processor has: 2 AVX-512, 1 AVX2, 0 SSE2.
+int widest() {
 #if CURV_ROBUST_AVX2
-  static const bool supported = __builtin_cpu_supports("avx2");
-  return supported;
+  static const int level = __builtin_cpu_supports("avx512f") ? 2 : __builtin_cpu_supports("avx2") ? 1 : 0;
+  return level;
 #else
-  return false;
+  return 0;
 #endif
 }
 
-bool wide() {
+// The kernels in use: the widest, capped by set_kernel_isa.
+int level() {
   const auto isa = static_cast<KernelIsa>(g_isa.load(std::memory_order_relaxed));
-  return isa != KernelIsa::baseline && avx2_supported();
+  const int cap = isa == KernelIsa::baseline ? 0 : isa == KernelIsa::avx2 ? 1 : 2;
+  return std::min(cap, widest());
 }
 
 void grow(std::vector<double>& v, int n) {
@@ -287,10 +385,14 @@ void grow(std::vector<double>& v, int n) {
 
 void set_kernel_isa(KernelIsa isa) { g_isa.store(static_cast<int>(isa), std::memory_order_relaxed); }
 
-const char* kernel_isa_name() { return wide() ? "avx2" : "sse2"; }
+const char* kernel_isa_name() {
+  const int l = level();
+  return l == 2 ? "avx512" : l == 1 ? "avx2" : "sse2";
+}
 
 #if CURV_ROBUST_AVX2
-#define CURV_DISPATCH(call) (wide() ? avx2::call : base::call)
+#define CURV_DISPATCH(call) \
+  (level() == 2 ? avx512::call : level() == 1 ? avx2::call : base::call)
 #else
 #define CURV_DISPATCH(call) (base::call)
 #endif
@@ -337,6 +439,7 @@ namespace {
 
 constexpr double kMinWidth = 1.0 / 1024, kMaxWidth = 8.0;
 constexpr int kCrowded = 64, kAttempts = 6, kSmall = 32, kRankSort = 24;
+constexpr int kPad = 8;  // a gather writes whole registers: up to 8 values past its count
 
 void thresholds(double hint, double width, double* t) {
   const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
@@ -383,10 +486,10 @@ bool median_from_counts(const double* x, int n, const double* t, const int* c, d
     if (kk > 0) prev = vk;
   } else {
     const int m = c[j + 1] - c[j];
-    grow(tmp, 2 * m + 4);
+    grow(tmp, 2 * m + kPad);
     double* buf = tmp.data();
     CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
-    sort_few(buf, m, buf + m + 4);
+    sort_few(buf, m, buf + m + kPad);
     vk = buf[kk];
     if (kk > 0) prev = buf[kk - 1];
   }

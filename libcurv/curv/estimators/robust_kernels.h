@@ -4,8 +4,8 @@
 // Every floating-point operation is the one the straightforward loops perform, on the same
 // operands and, for the sums, in the same order (sample order, one accumulator per quantity), so
 // the results are bit-identical to them. What changes is the layout of the work: the element-wise
-// part (divisions, square roots, products) runs four samples at a time (AVX2, chosen at run time;
-// else two with SSE2: IEEE operations round the same in a vector lane as in a scalar register,
+// part (divisions, square roots, products) runs eight or four samples at a time (AVX-512 or AVX2,
+// chosen at run time; else two with SSE2: IEEE operations round the same in a vector lane as in a scalar register,
 // and no fused multiply-add is enabled), the sums are spread over vector lanes but each still
 // takes its terms sample after sample, and the weights, the cost and the normal equations of one
 // scale are made in one pass instead of four. See docs/performance.md.
@@ -64,11 +64,12 @@ void model_sums(const SampleView& s, const double* w, double out[9]);
 //! out[i] = a[i] / b[i] for i < n.
 void divide(const double* a, const double* b, int n, double* out);
 
-//! Which vector width the kernels use: the widest the processor has (automatic), or SSE2 only.
-//! The results are the same (this exists to check that); process-wide, for tests and benchmarks.
-enum class KernelIsa : int { automatic, baseline };
+//! Which vector width the kernels use: the widest the processor has (automatic: AVX-512, AVX2 or
+//! SSE2), at most AVX2, or SSE2 only. The results are the same (this exists to check that);
+//! process-wide, for tests and benchmarks.
+enum class KernelIsa : int { automatic, baseline, avx2 };
 void set_kernel_isa(KernelIsa isa);
-//! "avx2" or "sse2": the kernels in use.
+//! "avx512", "avx2" or "sse2": the kernels in use.
 const char* kernel_isa_name();
 
 //! The median of x[0..n) exactly as nth_element on a copy computes it (the middle element, or

@@ -269,7 +269,7 @@ using Wide = Vec4;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC push_options
-#pragma GCC target("avx512f")
+#pragma GCC target("avx512f,popcnt")
 namespace avx512 {
 struct Vec8 {
   // The eight sums in one register: (a00, a01, a11, a22, b0, b1, b2, c).
@@ -337,17 +337,26 @@ struct Vec8 {
   static M no() { return 0; }
   static M either(M a, M b) { return static_cast<M>(a | b); }
   static M but_not(M a, M b) { return static_cast<M>(b & ~a); }
-  // The lanes of v where m holds to out[0..), in order (compressed in a register, then one store
-  // of the whole register: a compressing store to memory is slow on some processors).
+  // The lanes of v where m holds to out[0..), in order: each half by the AVX2 permutation table
+  // and one store of the half (a compressing store to memory is slow on some processors); the
+  // counts by popcnt, which keeps the chain through the output position short.
   static int compress(V v, M m, double* out) {
-    _mm512_storeu_pd(out, _mm512_maskz_compress_pd(m, v));
-    return kCompressCount[m & 15] + kCompressCount[m >> 4];
+    const unsigned lo = m & 15u, hi = m >> 4;
+    const auto half = [](__m256d h, unsigned b, double* to) {
+      const __m256i order =
+          _mm256_load_si256(reinterpret_cast<const __m256i*>(avx2::kCompress.lanes[b]));
+      _mm256_storeu_ps(reinterpret_cast<float*>(to),
+                       _mm256_permutevar8x32_ps(_mm256_castpd_ps(h), order));
+    };
+    half(_mm512_castpd512_pd256(v), lo, out);
+    const int first = __builtin_popcount(lo);
+    half(_mm512_extractf64x4_pd(v, 1), hi, out + first);
+    return __builtin_popcount(m);
   }
   static bool any(M m) { return m != 0; }
   static unsigned bits(M m) { return m; }
   static V max(V a, V b) { return _mm512_max_pd(a, b); }
   static V pick(M m, V a, V b) { return _mm512_mask_blend_pd(m, b, a); }
-  static constexpr int kCompressCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 };
 using Wide = Vec8;
 #include "curv/estimators/robust_kernels_impl.h"
@@ -363,7 +372,9 @@ std::atomic<int> g_isa{static_cast<int>(KernelIsa::automatic)};
 // The widest kernels the processor has: 2 AVX-512, 1 AVX2, 0 SSE2.
 int widest() {
 #if CURV_ROBUST_AVX2
-  static const int level = __builtin_cpu_supports("avx512f") ? 2 : __builtin_cpu_supports("avx2") ? 1 : 0;
+  static const int level = !__builtin_cpu_supports("avx2")  ? 0
+                           : __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt") ? 2
+                                                                                                    : 1;
   return level;
 #else
   return 0;
@@ -448,14 +459,10 @@ void thresholds(double hint, double width, double* t) {
   for (int j = 1; j < kBins; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
 }
 
-// Sorts the m values of x (no NaN), using `scratch` (m values). Few values are placed by their
-// rank (the number of smaller values, ties broken by position) without a branch on them: a sort
-// of ~10 values by insertion spends most of its time in mispredicted branches.
+// Sorts the m <= kRankSort values of x (no NaN) into `scratch`, then back: each value is placed
+// by its rank (the number of smaller values, ties broken by position) without a branch on the
+// values; a sort of ~10 values by insertion spends most of its time in mispredicted branches.
 void sort_few(double* x, int m, double* scratch) {
-  if (m > kRankSort) {
-    std::sort(x, x + m);
-    return;
-  }
   for (int a = 0; a < m; ++a) {
     const double v = x[a];
     int rank = 0;
@@ -489,9 +496,15 @@ bool median_from_counts(const double* x, int n, const double* t, const int* c, d
     grow(tmp, 2 * m + kPad);
     double* buf = tmp.data();
     CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
-    sort_few(buf, m, buf + m + kPad);
-    vk = buf[kk];
-    if (kk > 0) prev = buf[kk - 1];
+    if (m <= kRankSort) {
+      sort_few(buf, m, buf + m + kPad);
+      vk = buf[kk];
+      if (kk > 0) prev = buf[kk - 1];
+    } else {  // a crowded bin: select instead of sorting
+      std::nth_element(buf, buf + kk, buf + m);
+      vk = buf[kk];
+      if (kk > 0) prev = *std::max_element(buf, buf + kk);
+    }
   }
   if (n % 2 == 1) {
     out = vk;

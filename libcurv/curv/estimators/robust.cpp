@@ -371,6 +371,11 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   const double *pu = ws.pu.data(), *pv = ws.pv.data(), *pn_u = ws.nu.data(),
                *pn_v = ws.nv.data(), *pn_w = ws.nw.data(), *pd = ws.pdist.data();
   int k = 0;
+  // Samples whose |dp|^2 is not a finite double (NaN ones are dropped below). The dn components are
+  // differences of unit normals' coordinates, finite and bounded by 2, so with huge = 0 every dp
+  // and dn component is finite (SampleView::finite).
+  int huge = 0;
+  constexpr double kFinite = std::numeric_limits<double>::max();
   // Writes the candidate pairs (a, b) for the `count` points listed in bs (or a+1.. when null).
   auto add_row = [&](int a, const int* bs, int count) {
     const double pua = pu[a], pva = pv[a], nua = pn_u[a], nva = pn_v[a], nwa = pn_w[a];
@@ -398,6 +403,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
         ndv[j] = qnv[j] - nva;
         ndw[j] = qnw[j] - nwa;
         bad += !(l2[j] > 0.0) | !(dd[j] > 0.0);
+        huge += !(l2[j] <= kFinite);
       }
     } else {
       for (int j = 0; j < count; ++j) {
@@ -412,6 +418,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
         ndv[j] = pn_v[b] - nva;
         ndw[j] = pn_w[b] - nwa;
         bad += !(l2[j] > 0.0) | !(dd[j] > 0.0);
+        huge += !(l2[j] <= kFinite);
       }
     }
     int kept = count;
@@ -484,14 +491,9 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   ws.ns = k;
   {
     double mx = 0.0;
-    bool bad = false;
-    for (int i = 0; i < k; ++i) {
-      mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
-      bad |= !std::isfinite(ws.dpu[i]) | !std::isfinite(ws.dpv[i]) | !std::isfinite(ws.dnu[i]) |
-             !std::isfinite(ws.dnv[i]) | !std::isfinite(ws.dnw[i]);
-    }
+    for (int i = 0; i < k; ++i) mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
     ws.dn_max = std::sqrt(mx);
-    ws.finite = !bad;
+    ws.finite = huge == 0;
   }
   for (const auto& q : ws.region) ws.local_of[q.index] = -1;
 

@@ -1,6 +1,6 @@
-// Private to robust_kernels.cpp, which includes this file twice (no include guard): once in
-// namespace `base` with the SSE2 traits (x86-64's baseline), once in namespace `avx2` compiled for
-// AVX2. `Wide` names the vector traits of the inclusion; `Scalar` (one sample) serves the tails.
+// Private to robust_kernels.cpp, which includes this file three times (no include guard): in
+// namespace `base` with the SSE2 traits (x86-64's baseline), in namespace `avx2` compiled for AVX2
+// and in namespace `avx512` compiled for AVX-512F. `Wide` names the vector traits of the inclusion; `Scalar` (one sample) serves the tails.
 //
 // Every kernel performs, per sample, the operations of the straightforward scalar loop on the same
 // operands (IEEE additions, multiplications, divisions and square roots round the same in every

@@ -264,10 +264,11 @@ using Wide = Vec4;
 #if CURV_ROBUST_AVX2
 // AVX-512 (F only): eight samples a register. AVX-512F has fused multiply-adds of its own; the
 // build compiles this file with -ffp-contract=off (libcurv/CMakeLists.txt) so none is formed.
-// GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized (its _mm512_undefined_* placeholders,
-// GCC bug 105593), so that warning is off for this block.
+// GCC 12's own avx512fintrin.h trips -Wmaybe-uninitialized, and -Wuninitialized in the sanitizer
+// build (its _mm512_undefined_* placeholders, GCC bug 105593), so both are off for this block.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC push_options
 #pragma GCC target("avx512f,popcnt")
 namespace avx512 {

@@ -373,9 +373,10 @@ std::atomic<int> g_isa{static_cast<int>(KernelIsa::automatic)};
 // The widest kernels the processor has: 2 AVX-512, 1 AVX2, 0 SSE2.
 int widest() {
 #if CURV_ROBUST_AVX2
-  static const int level = !__builtin_cpu_supports("avx2")  ? 0
-                           : __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt") ? 2
-                                                                                                    : 1;
+  static const int level = [] {
+    if (!__builtin_cpu_supports("avx2")) return 0;
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt") ? 2 : 1;
+  }();
   return level;
 #else
   return 0;

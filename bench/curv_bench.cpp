@@ -284,8 +284,8 @@ int run_check() {
         ++checks;
         if (!same_field(b, s, why)) {
           ++failures;
-          std::printf("FAIL  %s: %s vs %s kernels: %s\n", what.c_str(), wide.c_str(), narrow.c_str(),
-                      why.c_str());
+          std::printf("FAIL  %s: %s vs %s kernels: %s\n", what.c_str(), wide.c_str(),
+                      narrow.c_str(), why.c_str());
         } else {
           std::printf("ok    %s: %s and %s kernels identical\n", what.c_str(), wide.c_str(),
                       narrow.c_str());

@@ -7,7 +7,8 @@ add_library(curv SHARED ${CURV_SOURCES})
 add_library(curv::curv ALIAS curv)
 # The robust kernels' AVX-512 code may use EVEX fused multiply-adds (part of AVX-512F): products
 # are not contracted into them, so every sample's arithmetic rounds as in the scalar loop.
-set_source_files_properties(curv/estimators/robust_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(curv/estimators/robust_kernels.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(curv PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                       EXPORT_NAME curv)
 target_include_directories(curv PUBLIC

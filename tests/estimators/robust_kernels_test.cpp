@@ -225,11 +225,17 @@ TEST_P(RobustKernels, MedianNearIsTheExactMedianWhateverTheHint) {
 }
 
 std::string isa_name(const ::testing::TestParamInfo<KernelIsa>& p) {
-  return p.param == KernelIsa::automatic ? "Widest" : p.param == KernelIsa::avx2 ? "AtMostAvx2" : "Sse2";
+  switch (p.param) {
+    case KernelIsa::automatic: return "Widest";
+    case KernelIsa::avx2: return "AtMostAvx2";
+    case KernelIsa::baseline: break;
+  }
+  return "Sse2";
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, RobustKernels,
-                         ::testing::Values(KernelIsa::automatic, KernelIsa::avx2, KernelIsa::baseline),
+                         ::testing::Values(KernelIsa::automatic, KernelIsa::avx2,
+                                           KernelIsa::baseline),
                          isa_name);
 
 }  // namespace

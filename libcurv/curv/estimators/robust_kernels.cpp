@@ -66,7 +66,6 @@ struct Scalar {
   static M unordered(V a) { return a != a; }
   static M no() { return false; }
   static M either(M a, M b) { return a || b; }
-  static M but_not(M a, M b) { return b && !a; }
   // Writes v to out[0] and returns 1 when m holds, else 0 (out[0] is scratch then).
   static int compress(V v, M m, double* out) {
     out[0] = v;
@@ -126,7 +125,6 @@ struct Vec2 {
   static M unordered(V a) { return _mm_cmpunord_pd(a, a); }
   static M no() { return _mm_setzero_pd(); }
   static M either(M a, M b) { return _mm_or_pd(a, b); }
-  static M but_not(M a, M b) { return _mm_andnot_pd(a, b); }
   // The lanes of v where m holds to out[0..), in order, without a branch; returns their number
   // (out[0..2) is written whatever m).
   static int compress(V v, M m, double* out) {
@@ -182,6 +180,14 @@ constexpr CompressTable make_compress_table() {
   return t;
 }
 constexpr CompressTable kCompress = make_compress_table();
+
+// The lanes of v selected by the 4-bit mask b to out[0..), in order, by one permutation and one
+// store of the whole register.
+inline void store_compressed(__m256d v, unsigned b, double* out) {
+  const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[b]));
+  _mm256_storeu_ps(reinterpret_cast<float*>(out),
+                   _mm256_permutevar8x32_ps(_mm256_castpd_ps(v), order));
+}
 
 struct Vec4 {
   // Quadruples of sums: (a00, a01, a11, a22), (b0, b1, b2, c).
@@ -240,14 +246,10 @@ struct Vec4 {
   static M unordered(V a) { return _mm256_cmp_pd(a, a, _CMP_UNORD_Q); }
   static M no() { return _mm256_setzero_pd(); }
   static M either(M a, M b) { return _mm256_or_pd(a, b); }
-  static M but_not(M a, M b) { return _mm256_andnot_pd(a, b); }
-  // The lanes of v where m holds to out[0..), in order, by one permutation (kCompress) and one
-  // store of the whole register; returns their number.
+  // The lanes of v where m holds to out[0..), in order (store_compressed); returns their number.
   static int compress(V v, M m, double* out) {
-    const int b = _mm256_movemask_pd(m);
-    const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.lanes[b]));
-    _mm256_storeu_ps(reinterpret_cast<float*>(out),
-                     _mm256_permutevar8x32_ps(_mm256_castpd_ps(v), order));
+    const unsigned b = static_cast<unsigned>(_mm256_movemask_pd(m));
+    store_compressed(v, b, out);
     return kCompress.count[b];
   }
   static bool any(M m) { return _mm256_movemask_pd(m) != 0; }
@@ -337,21 +339,13 @@ struct Vec8 {
   static M unordered(V a) { return _mm512_cmp_pd_mask(a, a, _CMP_UNORD_Q); }
   static M no() { return 0; }
   static M either(M a, M b) { return static_cast<M>(a | b); }
-  static M but_not(M a, M b) { return static_cast<M>(b & ~a); }
-  // The lanes of v where m holds to out[0..), in order: each half by the AVX2 permutation table
-  // and one store of the half (a compressing store to memory is slow on some processors); the
-  // counts by popcnt, which keeps the chain through the output position short.
+  // The lanes of v where m holds to out[0..), in order: each half by avx2::store_compressed (a
+  // compressing store to memory is slow on some processors); the counts by popcnt, which keeps
+  // the chain through the output position short.
   static int compress(V v, M m, double* out) {
-    const unsigned lo = m & 15u, hi = m >> 4;
-    const auto half = [](__m256d h, unsigned b, double* to) {
-      const __m256i order =
-          _mm256_load_si256(reinterpret_cast<const __m256i*>(avx2::kCompress.lanes[b]));
-      _mm256_storeu_ps(reinterpret_cast<float*>(to),
-                       _mm256_permutevar8x32_ps(_mm256_castpd_ps(h), order));
-    };
-    half(_mm512_castpd512_pd256(v), lo, out);
-    const int first = __builtin_popcount(lo);
-    half(_mm512_extractf64x4_pd(v, 1), hi, out + first);
+    const unsigned lo = m & 15u, hi = m >> 4u;
+    avx2::store_compressed(_mm512_castpd512_pd256(v), lo, out);
+    avx2::store_compressed(_mm512_extractf64x4_pd(v, 1), hi, out + __builtin_popcount(lo));
     return __builtin_popcount(m);
   }
   static bool any(M m) { return m != 0; }
@@ -404,8 +398,13 @@ const char* kernel_isa_name() {
 }
 
 #if CURV_ROBUST_AVX2
-#define CURV_DISPATCH(call) \
-  (level() == 2 ? avx512::call : level() == 1 ? avx2::call : base::call)
+// The level is read once a call.
+#define CURV_DISPATCH(call)                                                   \
+  ([&] {                                                                      \
+    const int isa_level = level();                                           \
+    return isa_level == 2 ? avx512::call : isa_level == 1 ? avx2::call        \
+                                                          : base::call;       \
+  }())
 #else
 #define CURV_DISPATCH(call) (base::call)
 #endif
@@ -461,18 +460,17 @@ void thresholds(double hint, double width, double* t) {
   for (int j = 1; j < kBins; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
 }
 
-// Sorts the m <= kRankSort values of x (no NaN) into `scratch`, then back: each value is placed
-// by its rank (the number of smaller values, ties broken by position) without a branch on the
+// The m <= kRankSort values of x (no NaN) in increasing order into `out`: each value is placed by
+// its rank (the number of smaller values, ties broken by position) without a branch on the
 // values; a sort of ~10 values by insertion spends most of its time in mispredicted branches.
-void sort_few(double* x, int m, double* scratch) {
+void sort_few(const double* x, int m, double* out) {
   for (int a = 0; a < m; ++a) {
     const double v = x[a];
     int rank = 0;
     for (int b = 0; b < a; ++b) rank += x[b] <= v;
     for (int b = a + 1; b < m; ++b) rank += x[b] < v;
-    scratch[rank] = v;
+    out[rank] = v;
   }
-  std::copy(scratch, scratch + m, x);
 }
 
 // The median of x[0..n) from the counts of its window's bins (c[j] = #(x < t[j]) for j <=
@@ -499,9 +497,10 @@ bool median_from_counts(const double* x, int n, const double* t, const int* c, d
     double* buf = tmp.data();
     CURV_DISPATCH(gather_impl(x, n, t[j], t[j + 1], buf));  // m values
     if (m <= kRankSort) {
-      sort_few(buf, m, buf + m + kPad);
-      vk = buf[kk];
-      if (kk > 0) prev = buf[kk - 1];
+      double* sorted = buf + m + kPad;
+      sort_few(buf, m, sorted);
+      vk = sorted[kk];
+      if (kk > 0) prev = sorted[kk - 1];
     } else {  // a crowded bin: select instead of sorting
       std::nth_element(buf, buf + kk, buf + m);
       vk = buf[kk];

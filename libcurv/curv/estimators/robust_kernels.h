@@ -5,8 +5,8 @@
 // operands and, for the sums, in the same order (sample order, one accumulator per quantity), so
 // the results are bit-identical to them. What changes is the layout of the work: the element-wise
 // part (divisions, square roots, products) runs eight or four samples at a time (AVX-512 or AVX2,
-// chosen at run time; else two with SSE2: IEEE operations round the same in a vector lane as in a scalar register,
-// and no fused multiply-add is enabled), the sums are spread over vector lanes but each still
+// chosen at run time; else two with SSE2: IEEE operations round the same in a vector lane as in a
+// scalar register, and no fused multiply-add is formed), the sums are spread over vector lanes but each still
 // takes its terms sample after sample, and the weights, the cost and the normal equations of one
 // scale are made in one pass instead of four. See docs/performance.md.
 #include <cstdint>

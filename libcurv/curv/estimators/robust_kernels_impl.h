@@ -1,6 +1,7 @@
 // Private to robust_kernels.cpp, which includes this file three times (no include guard): in
 // namespace `base` with the SSE2 traits (x86-64's baseline), in namespace `avx2` compiled for AVX2
-// and in namespace `avx512` compiled for AVX-512F. `Wide` names the vector traits of the inclusion; `Scalar` (one sample) serves the tails.
+// and in namespace `avx512` compiled for AVX-512F. `Wide` names the vector traits of the
+// inclusion; `Scalar` (one sample) serves the tails.
 //
 // Every kernel performs, per sample, the operations of the straightforward scalar loop on the same
 // operands (IEEE additions, multiplications, divisions and square roots round the same in every
@@ -171,10 +172,7 @@ inline int gather_impl(const double* x, int n, double lo, double hi, double* out
     const typename Wide::V v = Wide::load(x + i);
     m += Wide::compress(v, Wide::both(Wide::ge(v, LO), Wide::lt(v, HI)), out + m);
   }
-  for (; i < n; ++i) {
-    out[m] = x[i];
-    m += x[i] >= lo && x[i] < hi;
-  }
+  for (; i < n; ++i) m += Scalar::compress(x[i], x[i] >= lo && x[i] < hi, out + m);
   return m;
 }
 

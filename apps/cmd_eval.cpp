@@ -2,12 +2,14 @@
 #include "app.h"
 #include "method_options.h"
 
+#include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
 #include "curv/eval/accuracy.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/write.h"
 #include "curv/surfaces/ground_truth.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -18,8 +20,10 @@ struct EvalArgs {
   std::string surfaces = "torus", tessellations = "regular", vertices = "10000", noise = "0",
               methods = "robust,robust-edge,rusinkiewicz", csv;
   std::uint64_t seed = 1;
+  double slivers = kDefaultSliverFraction;
   bool point_cloud = false;
   std::shared_ptr<MethodFlags> flags;
+  CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
 };
 
 std::string fmt(const char* f, double x) {
@@ -36,6 +40,10 @@ int run_eval(const EvalArgs& a, const Globals& g) {
   std::vector<double> noises;
   for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
   for (const auto& m : methods) method_info(m);  // fail early on unknown names
+  const bool slivers_given = a.slivers_option->count() > 0;
+  if (slivers_given &&
+      std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())
+    throw UsageError("--slivers applies to the slivers tessellation only (add it to --tessellation)");
   const auto normal_specs = split_list(a.flags->normals);
 
   std::string csv =
@@ -53,6 +61,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
           go.vertices = n;
           go.noise = p;
           go.seed = a.seed;
+          if (slivers_given && go.tessellation == Tessellation::slivers) go.sliver_fraction = a.slivers;
           GeneratedSurface gen = generate_surface(go);
           if (a.point_cloud) {  // the same points without their faces
             gen.mesh.kind = SurfaceKind::point_cloud;
@@ -106,13 +115,15 @@ Runner register_eval(CLI::App& sub, Globals& g) {
   sub.footer("Prints per case and method: RMS error of k1 and k2 over interior vertices, gross\n"
              "errors (|k - k*| > 0.5 max|k*|, failed vertices included), mean normal error in\n"
              "degrees, time per vertex. Lists are comma-separated (also --normals, e.g. max,robust:1);\n"
-             "every combination is run.");
+             "every combination is run. Tessellations: regular, irregular, mixed, slivers (see\n"
+             "curv generate --help; --slivers sets its share of near-duplicate vertices).");
   sub.add_option("-s,--surface", a->surfaces, "Surface(s)")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellations, "Tessellation(s)")->capture_default_str();
+  sub.add_option("-t,--tessellation", a->tessellations, "Tessellation(s): regular, irregular, mixed, slivers")->capture_default_str();
   sub.add_option("-n,--vertices", a->vertices, "Vertex count(s), e.g. 2000,8000,32000")->capture_default_str();
   sub.add_option("--noise", a->noise, "Noise level(s) as fractions of the median edge length")->capture_default_str();
   sub.add_option("-m,--methods", a->methods, "Methods, comma-separated")->capture_default_str();
   sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
+  a->slivers_option = sub.add_option("--slivers", a->slivers, "slivers: share of near-duplicate vertices, in [0, 0.5]")->capture_default_str();
   sub.add_flag("--point-cloud", a->point_cloud, "Drop the faces: estimate on the vertices as a point cloud");
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");

@@ -24,9 +24,10 @@ struct TraceArgs {
   std::string input, surface = "torus", tessellation = "regular", near = "5,0,0", csv, weights,
               method = "robust";
   int vertices = 10000, vertex = -1;
-  double noise = 0.2;
+  double noise = 0.2, slivers = kDefaultSliverFraction;
   std::uint64_t seed = 1;
   std::shared_ptr<MethodFlags> flags;
+  CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
   CLI::Option* normals_option = nullptr;  // --normals, to tell its default from a given value
 };
 
@@ -41,6 +42,7 @@ int run_trace(const TraceArgs& a, const Globals& g) {
     go.vertices = a.vertices;
     go.noise = a.noise;
     go.seed = a.seed;
+    if (a.slivers_option->count() > 0) go.sliver_fraction = a.slivers;
     surface = generate_surface(go).mesh;
   }
   int vertex = a.vertex;
@@ -119,10 +121,11 @@ Runner register_trace(CLI::App& sub, Globals& g) {
   sub.add_option("input", a->input, "Mesh or point cloud (instead of a generated surface)");
   sub.add_option("-m,--method", a->method, "robust or robust-edge")->capture_default_str();
   sub.add_option("-s,--surface", a->surface, "Generated surface")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellation, "Tessellation")->capture_default_str();
+  sub.add_option("-t,--tessellation", a->tessellation, "Tessellation: regular, irregular, mixed or slivers")->capture_default_str();
   sub.add_option("-n,--vertices", a->vertices, "Vertex count")->capture_default_str()->check(CLI::Range(16, 50000000));
   sub.add_option("--noise", a->noise, "Noise (fraction of the median edge length)")->capture_default_str();
   sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
+  a->slivers_option = sub.add_option("--slivers", a->slivers, "slivers: share of near-duplicate vertices, in [0, 0.5]")->capture_default_str();
   sub.add_option("--vertex", a->vertex, "Vertex index (default: nearest to --near)");
   sub.add_option("--near", a->near, "Pick the vertex nearest to X,Y,Z")->capture_default_str();
   sub.add_option("--csv", a->csv, "Write the per-iteration table as CSV");

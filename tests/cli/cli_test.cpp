@@ -61,6 +61,24 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(run_curv("generate --surface klein-bottle -o x.off").exit_code, 1);
 }
 
+//! --slivers sets the share of near-duplicates of the slivers tessellation; given for another
+//! tessellation (or none in eval's list) or outside [0, 0.5] it is a usage error.
+TEST(Cli, SliversFractionOnlyForTheSliversTessellation) {
+  const fs::path dir = temp_dir();
+  const fs::path mesh = dir / "s.off", truth = dir / "s.csv";
+  const auto r = run_curv("generate -s helicoid -t slivers -n 2000 --slivers 0.2 -o " + shell_quoted(mesh) +
+                          " --truth " + shell_quoted(truth) + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_surface(mesh.string()).num_vertices(), 2000);
+  const std::string out = " -o " + shell_quoted(dir / "x.off") + " --quiet";
+  EXPECT_EQ(run_curv("generate -t slivers -n 2000 --slivers 0.6" + out).exit_code, 1);
+  EXPECT_EQ(run_curv("generate -t slivers -n 2000 --slivers -0.1" + out).exit_code, 1);
+  EXPECT_EQ(run_curv("generate -t irregular -n 2000 --slivers 0.1" + out).exit_code, 1);
+  EXPECT_EQ(run_curv("eval -t irregular -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code, 1);
+  EXPECT_EQ(run_curv("trace -t regular -n 2000 --slivers 0.1 --quiet").exit_code, 1);
+  EXPECT_EQ(run_curv("eval -t irregular,slivers -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code, 0);
+}
+
 TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
   const fs::path dir = temp_dir();
   const fs::path ply = dir / "t.ply", csv = dir / "t.csv";

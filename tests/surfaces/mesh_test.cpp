@@ -50,7 +50,7 @@ TEST(Generate, SmallCountsAreValidOrRejected) {
       } catch (const UsageError&) {
       }
     }
-  EXPECT_GT(built, 100);  // of 120: only a few tiny random meshes cannot be built
+  EXPECT_GT(built, 150);  // of 180: only a few tiny random meshes cannot be built
 }
 
 TEST(Tessellation, VertexCountWithinFivePercent) {
@@ -58,7 +58,7 @@ TEST(Tessellation, VertexCountWithinFivePercent) {
     for (int n : {1000, 6000}) {
       const auto g = make(c.surface, c.tessellation, n);
       EXPECT_NEAR(g.mesh.num_vertices(), n, 0.05 * n) << label(c);
-      if (c.tessellation == Tessellation::irregular) {
+      if (c.tessellation == Tessellation::irregular || c.tessellation == Tessellation::slivers) {
         EXPECT_EQ(g.mesh.num_vertices(), n) << label(c);
       }
       EXPECT_EQ(g.mesh.face_source.size(), g.mesh.faces.size());
@@ -430,7 +430,7 @@ TEST(Generate, DeterministicForTheSeed) {
       ASSERT_EQ(a.truth[i].dcurv, b.truth[i].dcurv);
     }
     EXPECT_FALSE(same_positions(a.mesh, other.mesh)) << label(c);
-    if (c.tessellation == Tessellation::irregular) {
+    if (c.tessellation == Tessellation::irregular || c.tessellation == Tessellation::slivers) {
       // A different seed gives different sample points, not only different noise.
       const auto clean5 = make(c.surface, c.tessellation, 2000, 0.0, 5);
       const auto clean6 = make(c.surface, c.tessellation, 2000, 0.0, 6);
@@ -443,6 +443,7 @@ TEST(Generate, DeterministicForTheSeed) {
 //! and truth unchanged, and equals add_noise applied to the clean mesh with the same seed.
 TEST(Generate, NoiseMagnitudeIsPTimesMedianEdge) {
   for (auto c : {Combo{AnalyticSurface::torus, Tessellation::irregular},
+                 Combo{AnalyticSurface::helicoid, Tessellation::slivers},
                  Combo{AnalyticSurface::monkey_saddle, Tessellation::mixed},
                  Combo{AnalyticSurface::sphere, Tessellation::regular}}) {
     const double p = 0.25;

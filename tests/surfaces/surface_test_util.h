@@ -19,13 +19,14 @@ struct Combo {
   Tessellation tessellation;
 };
 
-//! Every surface x tessellation that exists.
+//! Every surface x tessellation that exists (slivers with its default fraction).
 inline std::vector<Combo> all_combos() {
   std::vector<Combo> out;
   for (int s = 0; s <= static_cast<int>(AnalyticSurface::rounded_box); ++s) {
     const auto surface = static_cast<AnalyticSurface>(s);
     out.push_back({surface, Tessellation::regular});
     out.push_back({surface, Tessellation::irregular});
+    out.push_back({surface, Tessellation::slivers});
     if (surface == AnalyticSurface::monkey_saddle || surface == AnalyticSurface::sphere ||
         surface == AnalyticSurface::ellipsoid)
       out.push_back({surface, Tessellation::mixed});
@@ -49,6 +50,19 @@ inline GeneratedSurface make(AnalyticSurface s, Tessellation t, int n, double no
   o.surface = s;
   o.tessellation = t;
   o.vertices = n;
+  o.noise = noise;
+  o.seed = seed;
+  return generate_surface(o);
+}
+
+//! The slivers tessellation with a given share of near-duplicates.
+inline GeneratedSurface make_slivers(AnalyticSurface s, int n, double fraction, double noise = 0.0,
+                                     std::uint64_t seed = 1) {
+  GenerateOptions o;
+  o.surface = s;
+  o.tessellation = Tessellation::slivers;
+  o.vertices = n;
+  o.sliver_fraction = fraction;
   o.noise = noise;
   o.seed = seed;
   return generate_surface(o);

@@ -33,7 +33,8 @@ TEST(Truth, FramesAreOrthonormalRightHandedAndOrdered) {
 }
 
 TEST(Truth, SphereClosedForm) {
-  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed,
+                    Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::sphere, tess, kVertices);
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
       const Vec3& p = g.mesh.positions[v];
@@ -60,7 +61,7 @@ TorusAngles torus_angles(const Vec3& x) {
 
 TEST(Truth, TorusClosedFormIncludingDerivative) {
   const double R = 4.0, r = 1.0;
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::torus, tess, kVertices);
     double worst_k = 0, worst_n = 0, worst_dir = 0, worst_c = 0;
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
@@ -116,7 +117,7 @@ TEST(Truth, TorusEquatorVertices) {
 }
 
 TEST(Truth, CylinderClosedForm) {
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::cylinder, tess, kVertices);
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
       const Vec3& p = g.mesh.positions[v];
@@ -138,7 +139,7 @@ TEST(Truth, CylinderClosedForm) {
 //! (d2 . e_s) with e_s the generator pointing up; the other components vanish.
 TEST(Truth, CylinderConeClosedForm) {
   const double c45 = std::sqrt(0.5);
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::cylinder_cone, tess, kVertices);
     int cone = 0, crease = 0;
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
@@ -180,7 +181,7 @@ TEST(Truth, CylinderConeClosedForm) {
 //! C222 = -C112, k'(u) = -2 c u / (u^2 + c^2)^2.
 TEST(Truth, HelicoidClosedForm) {
   const double c = 0.5;
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::helicoid, tess, kVertices);
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
       const Vec3& p = g.mesh.positions[v];
@@ -213,7 +214,8 @@ TEST(Truth, EllipsoidClosedForm) {
   const Vec3 ax(1.5, 1.0, 0.75);
   const Vec3 inv2 = ax.cwiseProduct(ax).cwiseInverse();
   const double abc2 = std::pow(ax.prod(), 2);
-  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed,
+                    Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::ellipsoid, tess, kVertices);
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
       const Vec3& p = g.mesh.positions[v];
@@ -259,7 +261,7 @@ TEST(Truth, EllipsoidUmbilicNeighbourhoods) {
 //! the normalised sum of the sides' normals.
 TEST(Truth, BoxClosedForm) {
   const Vec3 half(1.0, 0.75, 0.5);
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::box, tess, kVertices);
     int edges = 0;
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
@@ -288,7 +290,7 @@ TEST(Truth, BoxClosedForm) {
 TEST(Truth, RoundedBoxClosedForm) {
   const double r = 0.25;
   const Vec3 inner = Vec3(1.0, 0.75, 0.5) - Vec3::Constant(r);
-  for (auto tess : {Tessellation::regular, Tessellation::irregular}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::slivers}) {
     const auto g = make(AnalyticSurface::rounded_box, tess, kVertices);
     std::array<int, 4> pieces{};
     for (int v = 0; v < g.mesh.num_vertices(); ++v) {
@@ -337,7 +339,8 @@ Height bump(double x, double y) {
 //! (2 W^3) (convex toward +z positive), normal (-fx, -fy, 1) / W, and II(w1, w2) =
 //! -(w1_xy^T Hess w2_xy) / W diagonal in (d1, d2).
 void check_graph(AnalyticSurface s, Height (*height)(double, double), double radius_limit) {
-  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed}) {
+  for (auto tess : {Tessellation::regular, Tessellation::irregular, Tessellation::mixed,
+                    Tessellation::slivers}) {
     if (tess == Tessellation::mixed && s != AnalyticSurface::monkey_saddle) continue;
     const auto g = make(s, tess, kVertices);
     double worst = 0.0, scale = 1.0;

@@ -29,10 +29,11 @@ constexpr std::array<std::pair<AnalyticSurface, std::string_view>, 10> kSurfaceN
     {AnalyticSurface::rounded_box, "rounded-box"},
 }};
 
-constexpr std::array<std::pair<Tessellation, std::string_view>, 3> kTessellationNames{{
+constexpr std::array<std::pair<Tessellation, std::string_view>, 4> kTessellationNames{{
     {Tessellation::regular, "regular"},
     {Tessellation::irregular, "irregular"},
     {Tessellation::mixed, "mixed"},
+    {Tessellation::slivers, "slivers"},
 }};
 
 template <typename Table>
@@ -172,11 +173,18 @@ GeneratedSurface generate_surface(const GenerateOptions& options) {
     throw UsageError("generate_surface: noise must be finite and >= 0");
   if (name_of(options.surface) == "unknown" || name_of(options.tessellation) == "unknown")
     throw UsageError("generate_surface: unknown surface or tessellation value");
+  if (options.sliver_fraction && options.tessellation != Tessellation::slivers)
+    throw UsageError("generate_surface: a sliver fraction applies to the slivers tessellation "
+                     "only, not to " + std::string(name_of(options.tessellation)));
+  const double slivers = options.sliver_fraction.value_or(kDefaultSliverFraction);
+  if (!(slivers >= 0.0 && slivers <= 0.5))
+    throw UsageError("generate_surface: the sliver fraction must be in [0, 0.5] (asked for " +
+                     std::to_string(slivers) + ")");
 
   const auto model = detail::make_model(options.surface);
   detail::Rng rng(options.seed, detail::RandomStream::tessellation);
-  detail::ParamMesh pm =
-      detail::tessellate(*model, options.surface, options.tessellation, options.vertices, rng);
+  detail::ParamMesh pm = detail::tessellate(*model, options.surface, options.tessellation,
+                                            options.vertices, slivers, rng);
   compact(pm);
 
   GeneratedSurface out;

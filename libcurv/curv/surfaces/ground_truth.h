@@ -6,6 +6,7 @@
 #include "curv/core/surface.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,12 +61,33 @@ enum class AnalyticSurface : std::uint8_t {
 //!   surface (the strips of width 0.25 beside each edge bend onto the cylinders); its seams are
 //!   lattice lines (strip nodes at equal angles of the rounded edge) or borders of separately
 //!   triangulated cells, so no triangle crosses a seam or a crease.
+//! - slivers (every surface): what breaks estimators on scans and CAD tessellations. The
+//!   irregular tessellation with n - k vertices, k = round(sliver_fraction x n), then k
+//!   near-duplicates inserted one at a time, each of a different vertex of it (its source, taken
+//!   in random order), at r x the median edge length of the final noise-free mesh from the
+//!   source, r log-uniform in [0.01, 0.05]. Half the time (drawn; the other kind when the drawn
+//!   one has no valid split) an edge split: the new vertex on an interior edge of the source
+//!   (valence 4, two slivers); otherwise a face split: inside a triangle of the source, towards a
+//!   random point of the middle half of the opposite edge (valence 3, two slivers). The new
+//!   vertex is the image of a parameter-space point (the shorter way round periodic parameters,
+//!   projected radially onto the ellipsoid), so it lies on the surface and its truth is exact.
+//!   Only triangles with every edge at least 0.2 median edges of the irregular mesh are split
+//!   (no sliver of a sliver), and only if every new triangle's normal is within 60 degrees of
+//!   the exact normal at its corners; a source without such a split is passed over. No inserted
+//!   vertex is a source, so 2k vertices have a neighbour closer than 0.05 median edges (besides
+//!   the ~1% of close pairs the random points bring). The inserted vertices are the last k, in
+//!   insertion order; sliver_fraction 0 gives the irregular tessellation.
 enum class Tessellation : std::uint8_t {
   regular,    //!< parameter grid / rings of evenly spaced vertices
   irregular,  //!< random parameter points, Delaunay in the parameter domain (periodic where the
               //!< surface is), by qhull
   mixed,      //!< polar grid with bad-aspect and polar-distorted triangles (the saddle of Fig. 4b)
+  slivers,    //!< irregular with near-duplicate vertices, slivers and valence-3 vertices
 };
+
+//! Share of the vertices of the slivers tessellation that are inserted near-duplicates, when
+//! GenerateOptions::sliver_fraction is not set.
+inline constexpr double kDefaultSliverFraction = 0.05;
 
 //! Vertices closer than this many mean edge lengths (of the noise-free mesh) to an open boundary
 //! are not `interior` (the distance is a lower bound of the distance along the surface: exact on
@@ -77,7 +99,8 @@ inline constexpr double kBoundaryMarginEdges = 3.0;
 inline constexpr double kCreaseMarginEdges = 2.0;
 
 //! Parse/print names: "sphere", "ellipsoid", "torus", "cylinder", "helicoid", "monkey-saddle",
-//! "cylinder-cone", "gaussian-bump", "box", "rounded-box"; "regular", "irregular", "mixed".
+//! "cylinder-cone", "gaussian-bump", "box", "rounded-box"; "regular", "irregular", "mixed",
+//! "slivers".
 //! \throw UsageError on an unknown name.
 AnalyticSurface parse_analytic_surface(std::string_view name);
 Tessellation parse_tessellation(std::string_view name);
@@ -104,6 +127,9 @@ struct GenerateOptions {
   int vertices = 10000;  //!< target vertex count (the result is within a few percent)
   double noise = 0.0;    //!< displacement = noise x median edge length, uniform random direction
   std::uint64_t seed = 1;
+  //! slivers only: share of the vertices that are inserted near-duplicates, in [0, 0.5] (0.5: one
+  //! for every vertex of the irregular mesh); unset: kDefaultSliverFraction.
+  std::optional<double> sliver_fraction;
 };
 
 struct GeneratedSurface {
@@ -120,11 +146,13 @@ struct GeneratedSurface {
 
 //! Tessellates an analytic surface. Deterministic for the same options (any platform with IEEE
 //! doubles: the random generator and its distributions are the project's own). The vertex count
-//! is within a few percent of `vertices` (exact for irregular). Applies add_noise(mesh, noise,
-//! seed) when noise > 0. `mesh.normals` stays empty.
+//! is within a few percent of `vertices` (exact for irregular, and for slivers unless sources run
+//! out: fewer near-duplicates then). Applies add_noise(mesh, noise, seed) when noise > 0.
+//! `mesh.normals` stays empty.
 //! \throw UsageError for combinations that do not exist (vertices < 16, negative or non-finite
-//! noise, mixed on a surface without it), or when the count is too small for a valid mesh of the
-//! surface's topology (checked: oriented 2-manifold, no degenerate triangle, Euler characteristic).
+//! noise, mixed on a surface without it, sliver_fraction set for another tessellation than
+//! slivers or outside [0, 0.5]), or when the count is too small for a valid mesh of the surface's
+//! topology (checked: oriented 2-manifold, no degenerate triangle, Euler characteristic).
 GeneratedSurface generate_surface(const GenerateOptions& options);
 
 //! Moves every vertex by `noise x median edge length` along a uniform random unit direction

@@ -1,5 +1,6 @@
 // Tessellations of the analytic surfaces: regular grids and rings, random Delaunay meshes and the
-// "mixed" polar grids. Everything is built in the surfaces' parameter domains.
+// "mixed" polar grids (slivers.cpp adds the near-duplicates of "slivers"). Everything is built in
+// the surfaces' parameter domains.
 #include "curv/surfaces/detail/tessellate.h"
 
 #include "curv/core/error.h"
@@ -785,10 +786,16 @@ ParamMesh box_irregular(const AnalyticModel& model, int n, bool rounded, Rng& rn
 }  // namespace
 
 ParamMesh tessellate(const AnalyticModel& model, AnalyticSurface surface, Tessellation tessellation,
-                     int vertices, Rng& rng) {
+                     int vertices, double sliver_fraction, Rng& rng) {
   switch (tessellation) {
     case Tessellation::regular: return regular(model, surface, vertices);
     case Tessellation::irregular: return irregular(model, surface, vertices, rng);
+    case Tessellation::slivers: {
+      const int count = round_int(sliver_fraction * vertices);
+      ParamMesh pm = irregular(model, surface, vertices - count, rng);
+      insert_slivers(model, pm, count, rng);
+      return pm;
+    }
     case Tessellation::mixed:
       if (surface == AnalyticSurface::monkey_saddle) return disc_mixed(vertices);
       if (surface == AnalyticSurface::sphere || surface == AnalyticSurface::ellipsoid)

@@ -65,9 +65,18 @@ class Parametric : public AnalyticModel {
     const double p = d.xu.dot(tangent), r = d.xv.dot(tangent);
     return Param(q[0] + t * (G * p - F * r) / det, q[1] + t * (E * r - F * p) / det, 0.0);
   }
+  Param chart_offset(const Param& from, const Param& to) const override {
+    const Eigen::Vector2d period = periods();
+    Param d = to - from;
+    for (int i = 0; i < 2; ++i)
+      if (period[i] > 0.0) d[i] -= period[i] * std::round(d[i] / period[i]);
+    return d;
+  }
 
  protected:
   virtual Derivs derivs(double u, double v) const = 0;
+  //! Periods of (u, v), 0 where the parameter is not periodic.
+  virtual Eigen::Vector2d periods() const { return Eigen::Vector2d::Zero(); }
 };
 
 //! (p, t) -> ((R + r cos t) cos p, (R + r cos t) sin p, r sin t).
@@ -86,6 +95,7 @@ class Torus final : public Parametric {
     d.xvv = Vec3(-r * ct * cp, -r * ct * sp, -r * st);
     return d;
   }
+  Eigen::Vector2d periods() const override { return {2.0 * kPi, 2.0 * kPi}; }
 };
 
 //! (theta, z) -> (cos theta, sin theta, z), z in [-2, 2].
@@ -107,6 +117,7 @@ class Cylinder final : public Parametric {
     d.xvv = Vec3::Zero();
     return d;
   }
+  Eigen::Vector2d periods() const override { return {2.0 * kPi, 0.0}; }
 };
 
 //! (theta, s) -> (rho(s) cos theta, rho(s) sin theta, z(s)), s the profile's arc length:
@@ -137,6 +148,7 @@ class CylinderCone final : public Parametric {
     d.xvv = Vec3::Zero();  // straight profile lines
     return d;
   }
+  Eigen::Vector2d periods() const override { return {2.0 * kPi, 0.0}; }
 };
 
 //! (u, v) -> (u cos v, u sin v, c v), u in [-1, 1], v in [-pi, pi]; normal X_u x X_v.
@@ -259,8 +271,10 @@ class Ellipsoid final : public AnalyticModel {
   //! Radial projection of q + t tangent back onto the surface (its differential is the identity on
   //! tangent vectors).
   Param step(const Param& q, const Vec3& tangent, double t) const override {
-    const Vec3 x = q + t * tangent;
-    return x / std::sqrt(x.cwiseQuotient(axes_).squaredNorm());
+    return on_surface(q + t * tangent);
+  }
+  Param on_surface(const Param& q) const override {
+    return q / std::sqrt(q.cwiseQuotient(axes_).squaredNorm());
   }
   bool derivative_defined(const Param& q) const override {
     for (const auto& p : umbilics_)

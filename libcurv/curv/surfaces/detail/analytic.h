@@ -52,6 +52,13 @@ class AnalyticModel {
   //! The parameter at time t of a smooth curve on the surface through q with unit velocity
   //! `tangent` at t = 0 (a tangent vector at q).
   virtual Param step(const Param& q, const Vec3& tangent, double t) const = 0;
+  //! The parameter-space vector from `from` to `to`, the shorter way round periodic parameters
+  //! (the torus's two angles, the cylinders' theta): to - from where there are none.
+  virtual Param chart_offset(const Param& from, const Param& to) const { return to - from; }
+  //! The parameter of the surface point that a parameter-space point q next to the surface
+  //! stands for: q itself where every parameter is a surface point (parametric surfaces, and the
+  //! boxes' points of one side plane), the radial projection onto the ellipsoid.
+  virtual Param on_surface(const Param& q) const { return q; }
   //! Area element |X_u x X_v| of the parametrisation (parametric surfaces; 1 for implicit ones).
   virtual double area_element(const Param&) const { return 1.0; }
   //! Lower bound of the distance along the surface to the open boundary (infinity when closed).

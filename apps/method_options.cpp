@@ -20,6 +20,18 @@ std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
       ->group(g);
   sub.add_option("--region-scale", f->region_scale, "robust: operating radius / mean 6-NN distance")
       ->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--refine-region-scale", f->refine_region_scale,
+                 "robust: operating radius / mean 6-NN distance of the normal re-estimation passes")
+      ->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--refine-sampling", f->refine_sampling,
+                 "robust: all-pairs or edges, the samples of the normal re-estimation passes")
+      ->group(g);
+  sub.add_option("--refine-curvature-radius", f->refine_curvature_radius,
+                 "robust: bound of the re-estimation radius in radii of curvature (0: none)")
+      ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--refine-noise-radius", f->refine_noise_radius,
+                 "robust: bound of the re-estimation radius in sigma / |k| (0: none)")
+      ->check(CLI::NonNegativeNumber)->group(g);
   sub.add_option("--max-iterations", f->max_iterations, "robust: IRLS iteration cap")
       ->check(CLI::PositiveNumber)->group(g);
   sub.add_option("--leverage-cutoff", f->leverage_cutoff, "robust: zero weight beyond this many sigmas (0: off)")
@@ -67,6 +79,11 @@ void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
 void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
   if (f.paper) o.robust = RobustOptions::paper();
   if (f.region_scale > 0) o.robust.region_scale = f.region_scale;
+  if (f.refine_region_scale > 0) o.robust.refine_region_scale = f.refine_region_scale;
+  if (f.refine_curvature_radius >= 0) o.robust.refine_curvature_radius = f.refine_curvature_radius;
+  if (f.refine_noise_radius >= 0) o.robust.refine_noise_radius = f.refine_noise_radius;
+  if (!f.refine_sampling.empty())
+    o.robust.refine_edges = parse_robust_sampling(f.refine_sampling) == RobustSampling::edges;
   if (f.max_iterations > 0) o.robust.max_iterations = f.max_iterations;
   if (f.leverage_cutoff >= 0) o.robust.leverage_cutoff = f.leverage_cutoff;
   if (f.prior_offset >= 0) o.robust.prior_offset = f.prior_offset;

@@ -63,6 +63,10 @@ struct CurvatureField {
   std::vector<VertexCurvature> vertices;
   bool has_derivatives = false;
   Diagnostics diagnostics;
+  //! Per vertex, the standard errors of (k1, k2) from the final weighted fit, where the method
+  //! estimates them (robust, robust-edge; see robust.h); empty otherwise. Zero where the vertex
+  //! has no estimate.
+  std::vector<std::array<double, 2>> standard_error;
 
   int size() const { return static_cast<int>(vertices.size()); }
   //! Number of vertices with each status, indexed by the enum's value.

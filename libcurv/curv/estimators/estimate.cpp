@@ -63,8 +63,12 @@ CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* gi
                        "' needs the topology's edges (MeshTopology::Keep::all)");
     topology = given != nullptr ? given : &built.emplace(surface);
   }
-  std::vector<Vec3> normals = vertex_normals(surface, topology, options.normals);
   const bool is_robust = options.method == "robust" || options.method == "robust-edge";
+  NormalOptions normal_options = options.normals;
+  if (is_robust && normal_options.method == NormalMethod::automatic && surface.is_mesh() &&
+      !surface.has_normals())
+    normal_options.method = options.robust.mesh_normals;
+  std::vector<Vec3> normals = vertex_normals(surface, topology, normal_options);
   if (options.robust_normal_passes > 0 && !is_robust) {
     RobustOptions ro = options.robust;
     ro.refine_normals = options.robust_normal_passes;

@@ -80,6 +80,7 @@ constexpr int kNearest = 6;              // the paper's 6 nearest neighbours
 // outlier) has a large 6-NN spacing and its radius can take in most of the cloud, whose all pairs
 // would need memory quadratic in it (the 362K-point registered bunny scans: > 22 GB).
 constexpr std::size_t kMaxRegionPoints = 512;
+constexpr double kRegionGrowth = 1.25;   // radius factor of one step of the region's growth
 constexpr double kMad = 1.4826;          // median absolute residual -> Gaussian sigma
 constexpr double kRidge = 1e-12;         // x trace, added to the normal equations' diagonal
 constexpr double kSingular = 1e-10;      // reciprocal condition below which a fit is singular
@@ -177,8 +178,14 @@ struct Workspace {
   double dn_max = 0.0;
   bool finite = false;  // every dp and dn component of the samples is finite
   double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
+  // Of the pass under way (set by whoever acquires the workspace).
+  double region_scale = 0.0;
+  RobustSampling sampling = RobustSampling::all_pairs;
+  bool widen_by_edges = false;  // a region wider than region_scale samples edges only
+  const std::vector<float>* radius_in = nullptr;  // refinement: radii the previous pass chose
 
-  explicit Workspace(const Context& ctx) {
+  explicit Workspace(const Context& ctx)
+      : region_scale(ctx.options.region_scale), sampling(ctx.options.sampling) {
     const int n = ctx.surface.num_vertices();
     if (ctx.mesh()) ball.emplace(n);
     local_of.assign(static_cast<size_t>(n), -1);
@@ -246,22 +253,10 @@ class WorkspacePool {
 // Outcome of gathering the region and the samples of one vertex.
 enum class Gather { ok, unreferenced, degenerate, too_few };
 
-// Fills ws with the pruned region of c and its samples, in the frame (u, v) of n_c.
-Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
-              const Vec3& nc, const Vec3& u, const Vec3& v) {
-  ws.clear();
-  const Surface& s = ctx.surface;
-  const auto& pos = s.positions;
-  if (ctx.mesh() && !ctx.topology->is_referenced(c)) return Gather::unreferenced;
-  if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite()) return Gather::degenerate;
-
-  // Operating radius from the 6 nearest other points.
-  const double mean = ctx.spacing[c];
-  const double rho = ctx.options.region_scale * mean;
-  ws.rho = rho;
-  ws.spacing = mean;
-  if (!(rho > 0.0) || !std::isfinite(rho)) return Gather::too_few;
-
+// The operating region of c within radius rho (centre first), with the one-ring (clouds: the 6
+// nearest) added where it lies beyond rho; marks its points -2 in ws.local_of.
+void collect_region(const Context& ctx, Workspace& ws, int c, double rho) {
+  const auto& pos = ctx.surface.positions;
   if (ctx.mesh())
     ws.ball->gather(*ctx.topology, *ctx.lengths, c, rho, ws.region);
   else
@@ -296,8 +291,13 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
       ws.region.insert(ws.region.begin(), centre);
     }
   }
+}
 
-  // Prune and place the points.
+// Drops the region points whose normal (or, on meshes, an incident face normal) opposes n_c and
+// places the others (centre first) in c's frame.
+void prune_and_place(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+                     const Vec3& nc, const Vec3& u, const Vec3& v) {
+  const auto& pos = ctx.surface.positions;
   const auto& fn = ctx.face_normals;
   for (const auto& q : ws.region) {
     const int p = q.index;
@@ -330,6 +330,39 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
     ws.pring.push_back(0);
     ws.ring_weight.push_back(0.0);
     ws.pc_sample.push_back(-1);
+  }
+
+}
+
+// Fills ws with the pruned region of c and its samples, in the frame (u, v) of n_c.
+Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+              const Vec3& nc, const Vec3& u, const Vec3& v) {
+  ws.clear();
+  const Surface& s = ctx.surface;
+  const auto& pos = s.positions;
+  if (ctx.mesh() && !ctx.topology->is_referenced(c)) return Gather::unreferenced;
+  if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite()) return Gather::degenerate;
+
+  // Operating radius from the 6 nearest other points; grown (x kRegionGrowth a step, up to
+  // max_region_growth x) while fewer than min_region_points points survive the pruning.
+  const double mean = ctx.spacing[c];
+  double rho0 = ws.region_scale * mean;
+  if (ws.radius_in && (*ws.radius_in)[c] > 0.0f)  // refinement: as the previous pass chose
+    rho0 = std::max(ctx.options.region_scale * mean,
+                    std::min(rho0, static_cast<double>((*ws.radius_in)[c])));
+  // Refinement with refine_edges: all pairs within region_scale spacings, the edges beyond.
+  ws.sampling = ws.widen_by_edges && rho0 > ctx.options.region_scale * mean
+                    ? RobustSampling::edges : ctx.options.sampling;
+  ws.spacing = mean;
+  if (!(rho0 > 0.0) || !std::isfinite(rho0)) return Gather::too_few;
+  const double rho_max = rho0 * ctx.options.max_region_growth;
+  for (double rho = rho0;; rho = std::min(rho * kRegionGrowth, rho_max)) {
+    ws.rho = rho;
+    collect_region(ctx, ws, c, rho);
+    prune_and_place(ctx, ws, c, normals, nc, u, v);
+    if (ws.points() >= ctx.options.min_region_points || !(rho < rho_max)) break;
+    for (const auto& q : ws.region) ws.local_of[q.index] = -1;
+    ws.clear();
   }
 
   // One-ring flags and the initial guess's weights.
@@ -471,7 +504,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
       }
     k += kept;
   };
-  if (ctx.options.sampling == RobustSampling::all_pairs) {
+  if (ws.sampling == RobustSampling::all_pairs || !ctx.mesh()) {
     ws.reserve_samples(m * (m - 1) / 2);
     for (int a = 0; a + 1 < m; ++a) add_row(a, nullptr, m - 1 - a);
   } else {
@@ -523,6 +556,8 @@ struct Fit {
   Tensor2 S;
   double sigma = 0.0, sigma0 = 0.0;
   int iterations = 0;
+  std::array<double, 2> se{0.0, 0.0};  // standard errors of (k1, k2)
+  int points = 0;  // points in at least one sample of non-zero final weight
 };
 
 std::pair<double, double> principal(const Tensor2& S) {
@@ -614,6 +649,52 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
     }
   }
   return fit;
+}
+
+// Standard errors of (k1, k2) from the final weighted fit (ws.w, ws.r at fit.S): the covariance
+// of (e, f, g) is s^2 A^-1, A the final normal equations and s^2 = sum w r^2 / (2 n - 3) over the
+// n samples of non-zero weight, inflated by n / (m - 1) for the m points those samples use: the
+// samples share their points' noise (all pairs of m points carry the information of m - 1
+// independent differences, so the plain formula would be m / 2 times too confident). Then
+// first-order perturbation of the eigenvalues: dk1 = (c^2, 2cs, s^2) . d(e, f, g) for the unit
+// eigenvector (c, s) of k1 in (u, v), dk2 likewise with (-s, c). Sets fit.se and fit.points.
+void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
+  const int n = ws.samples(), m = ws.points();
+  const bool scaled = o.residual_scaling == ResidualScaling::length;
+  const robust_detail::NormalEquations q =
+      robust_detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
+  auto& used = ws.local_valid;
+  used.assign(static_cast<size_t>(m), 0);
+  double rss = 0.0;
+  int active = 0;
+  for (int i = 0; i < n; ++i) {
+    const double w = ws.w[i];
+    if (!(w > 0.0)) continue;
+    rss += w * ws.r[i] * ws.r[i];
+    ++active;
+    used[ws.sa[i]] = 1;
+    used[ws.sb[i]] = 1;
+  }
+  int points = 0;
+  for (int p = 0; p < m; ++p) points += used[p];
+  fit.points = points;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  fit.se = {kInf, kInf};
+  if (active < 2 || points < 3) return;
+  Eigen::Matrix3d A;
+  A << q.a00, q.a01, 0.0, q.a01, q.a11, q.a01, 0.0, q.a01, q.a22;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+    return;
+  const double s2 = rss / (2.0 * active - 3.0) * active / (points - 1.0);
+  const Eigen::Matrix3d cov = s2 * ldlt.solve(Eigen::Matrix3d::Identity());
+  const Tensor2& S = fit.S;
+  const double theta = 0.5 * std::atan2(2.0 * S.f, S.e - S.g);  // k1's direction in (u, v)
+  const double c = std::cos(theta), sn = std::sin(theta);
+  const Eigen::Vector3d g1(c * c, 2.0 * c * sn, sn * sn), g2(sn * sn, -2.0 * c * sn, c * c);
+  const double v1 = g1.dot(cov * g1), v2 = g2.dot(cov * g2);
+  fit.se = {std::sqrt(std::max(0.0, v1)), std::sqrt(std::max(0.0, v2))};
+  if (!std::isfinite(fit.se[0]) || !std::isfinite(fit.se[1])) fit.se = {kInf, kInf};
 }
 
 // Section 3: the new normal of the centre from the final weights (ws.w) of a successful fit.
@@ -760,6 +841,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
 struct VertexFit {
   VertexCurvature vc;
   Tensor2 S;
+  std::array<double, 2> se{0.0, 0.0};
   double sigma = 0.0;
   int iterations = 0;
   int samples = 0;
@@ -806,7 +888,7 @@ VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector
     }
     return out;
   }
-  const Fit fit = irls(ctx.options, ws, trace);
+  Fit fit = irls(ctx.options, ws, trace);
   out.samples = ws.samples();
   out.iterations = fit.iterations;
   out.sigma = fit.sigma;
@@ -819,8 +901,20 @@ VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector
     return out;
   }
   out.S = fit.S;
-  if (curvature) set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
   out.vc.status = fit.status;
+  if (!new_normal) {  // a curvature estimate (final pass, trace): is it determined?
+    standard_errors(ctx.options, ws, fit);
+    out.se = fit.se;
+    if (fit.points < ctx.options.min_fit_points)
+      out.vc.status = VertexStatus::too_few_samples;
+    else if (!(std::max(fit.se[0], fit.se[1]) * ws.spacing <= ctx.options.max_standard_error))
+      out.vc.status = VertexStatus::ill_conditioned;
+    if (!status_has_estimate(out.vc.status)) {
+      out.se = {0.0, 0.0};
+      return out;
+    }
+  }
+  if (curvature) set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
   if (ctx.options.diagnostics) {
     double wsum = 0.0;
     int wn = 0;
@@ -856,6 +950,11 @@ void check_inputs(const Surface& s, const MeshTopology* topology, const std::vec
     throw UsageError("robust: sigma_floor must be in [0, 1]");
   if (!(o.prior_offset >= 0.0) || !std::isfinite(o.prior_offset))
     throw UsageError("robust: prior_offset must be >= 0");
+  if (o.min_region_points < 0) throw UsageError("robust: min_region_points must be >= 0");
+  if (o.min_fit_points < 3) throw UsageError("robust: min_fit_points must be >= 3");
+  if (!(o.max_standard_error > 0.0)) throw UsageError("robust: max_standard_error must be > 0");
+  if (!(o.max_region_growth >= 1.0) || !std::isfinite(o.max_region_growth))
+    throw UsageError("robust: max_region_growth must be >= 1");
 }
 
 constexpr int kChunk = 32;
@@ -885,7 +984,27 @@ struct PassOutput {
   std::vector<Tensor2>* tensors = nullptr;
   std::vector<double>* sigmas = nullptr;
   std::vector<VertexStatus>* statuses = nullptr;
+  std::vector<std::array<double, 2>>* standard_errors = nullptr;
+  const std::vector<float>* radius_in = nullptr;  // refinement: the radii of this pass
+  std::vector<float>* radius_out = nullptr;       // refinement: the radii of the next pass
 };
+
+// The radius of c's next re-estimation pass from this pass's fit: gamma sigma / |k| (the radius
+// over which the normal field's change, |k| R, stands gamma times above the normals' noise
+// sigma), at most alpha / |k| (alpha radii of curvature) and refine_region_scale spacings, at
+// least region_scale spacings. 0 (no choice) where the fit failed.
+float refine_radius(const RobustOptions& o, const VertexFit& f, double spacing) {
+  if (!status_has_estimate(f.vc.status)) return 0.0f;
+  const auto [k1, k2] = principal(f.S);
+  const double k = std::max(std::abs(k1), std::abs(k2));
+  double r = o.refine_region_scale * spacing;
+  if (k > 0.0 && std::isfinite(k)) {
+    if (o.refine_curvature_radius > 0.0) r = std::min(r, o.refine_curvature_radius / k);
+    if (o.refine_noise_radius > 0.0) r = std::min(r, o.refine_noise_radius * f.sigma / k);
+  }
+  r = std::max(r, o.region_scale * spacing);
+  return std::isfinite(r) ? static_cast<float>(r) : 0.0f;
+}
 
 // One pass over all vertices.
 void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
@@ -896,12 +1015,20 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
   const bool diagnostics = out.field && ctx.options.diagnostics;
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
+    const RobustOptions& o = ctx.options;
+    const bool refine = out.next != nullptr;
+    ws->region_scale = refine && o.refine_region_scale > 0.0 ? o.refine_region_scale : o.region_scale;
+    ws->widen_by_edges = refine && o.refine_edges;
+    ws->radius_in = refine ? out.radius_in : nullptr;
+    if (refine && out.radius_out && !out.radius_in)
+      ws->region_scale = o.region_scale;  // the first pass: no estimate to choose the radius yet
     for (int c = begin; c < end; ++c) {
       Vec3* nn = out.next ? &(*out.next)[c] : nullptr;
       const bool curvature = out.field && out.curvature;
       const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, curvature);
       if (curvature) out.field->vertices[c] = f.vc;
       if (out.statuses) (*out.statuses)[c] = f.vc.status;
+      if (out.standard_errors) (*out.standard_errors)[c] = f.se;
       if (diagnostics) {
         auto& d = out.field->diagnostics;
         d.iterations[c] = f.iterations;
@@ -911,7 +1038,9 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
       }
       if (out.tensors) (*out.tensors)[c] = f.S;
       if (out.sigmas) (*out.sigmas)[c] = f.sigma;
+      if (out.radius_out) (*out.radius_out)[c] = refine_radius(o, f, ctx.spacing[c]);
     }
+    ws->radius_in = nullptr;
     pool.release(std::move(ws));
   }, progress);
 }
@@ -927,6 +1056,8 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
   const int n = ctx.surface.num_vertices();
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
+    ws->region_scale = ctx.options.region_scale;
+    ws->widen_by_edges = false;
     auto& local = ws->local_tensor;
     auto& valid = ws->local_valid;
     for (int c = begin; c < end; ++c) {
@@ -1014,13 +1145,27 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   const int n = surface.num_vertices();
 
   std::vector<Vec3> current = unit_normals(normals), next;
+  std::vector<float> kprev, knext;  // the radii of the re-estimation passes
+  const bool capped = options.refine_region_scale > 0.0 &&
+                      (options.refine_curvature_radius > 0.0 || options.refine_noise_radius > 0.0);
+  if (capped) {
+    kprev.assign(static_cast<size_t>(n), 0.0f);
+    knext.assign(static_cast<size_t>(n), 0.0f);
+  }
   for (int pass = 0; pass < options.refine_normals; ++pass) {
     PassOutput out;
     out.next = &next;
+    if (capped) {
+      out.radius_in = pass > 0 ? &kprev : nullptr;
+      out.radius_out = &knext;
+    }
     run_pass(*ctx, *pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
     std::swap(current, next);
+    std::swap(kprev, knext);
   }
   std::vector<Vec3>().swap(next);
+  std::vector<float>().swap(kprev);
+  std::vector<float>().swap(knext);
 
   CurvatureField field;
   field.has_derivatives = options.derivatives;
@@ -1047,6 +1192,8 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   if (options.derivatives) detail::resize_huge(sigmas, static_cast<size_t>(n));
   out.curvature = false;
   out.statuses = &statuses;
+  detail::assign_huge(field.standard_error, static_cast<size_t>(n), std::array<double, 2>{0.0, 0.0});
+  out.standard_errors = &field.standard_error;
   if (options.derivatives) out.sigmas = &sigmas;
   run_pass(*ctx, *pool, current, out, final_progress);
   std::vector<Tensor3> dcurv;
@@ -1110,7 +1257,7 @@ IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topolo
   t.status = fit.vc.status;
   t.result = fit.vc;
   t.iterations = fit.iterations;
-  t.radius = options.region_scale * ctx.spacing[vertex];
+  t.radius = ws.rho;
   t.points = ws.pid;
   t.distance = ws.pdist;
   t.pruned = ws.pruned;

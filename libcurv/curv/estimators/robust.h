@@ -65,8 +65,10 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/normals/normals.h"
 
 #include <cstdint>
+#include <limits>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -122,6 +124,31 @@ struct RobustOptions {
   //! Operating radius = region_scale x mean distance to the 6 nearest other points (paper: 3).
   //! Must be > 0.
   double region_scale = 3.0;
+  //! region_scale of the normal re-estimation passes (refine_normals); 0: region_scale.
+  double refine_region_scale = 0.0;
+  //! The normal re-estimation passes sample the mesh edges of their region only (meshes).
+  bool refine_edges = false;
+  //! Where > 0, the re-estimation passes after the first bound their radius by this many radii of
+  //! curvature of the previous pass (alpha / max |k|), between region_scale and
+  //! refine_region_scale spacings.
+  double refine_curvature_radius = 0.0;
+  //! Where > 0, those passes also bound it by this many sigma / max |k| of the previous pass.
+  double refine_noise_radius = 0.0;
+  //! Where fewer than this many points (centre included) are left after pruning, the radius grows
+  //! by steps of 1.25x, up to max_region_growth x the radius above: a fixed multiple of the 6-NN
+  //! spacing leaves clusters of near-duplicate points with 3-5 points, too few to determine the
+  //! fit (paper: no growth, 0). Must be >= 0.
+  int min_region_points = 12;
+  //! Largest radius of that growth, in units of the region_scale radius. Must be >= 1.
+  double max_region_growth = 4.0;
+  //! A fit whose samples of non-zero final weight use fewer points than this is
+  //! `too_few_samples` (paper: 3, the least that determines the tensor). Must be >= 3.
+  int min_fit_points = 6;
+  //! A fit whose larger standard error of k1, k2 (CurvatureField::standard_error) exceeds this
+  //! many inverse 6-NN spacings (se x spacing > max_standard_error) is `ill_conditioned`: its
+  //! samples do not determine the curvature at the scale of the sampling (paper: no such test,
+  //! infinity). Must be > 0.
+  double max_standard_error = 0.5;
   //! IRLS iteration cap (paper: 50). Must be >= 1. A vertex that reaches it is `not_converged`.
   int max_iterations = 50;
   //! IRLS stops when the cost's relative decrease falls below this (>= 0).
@@ -153,6 +180,12 @@ struct RobustOptions {
   RobustNormalWeight normal_weight = RobustNormalWeight::point_robust;
   //! Normal-field model of the re-estimation (paper: linear).
   RobustNormalModel normal_model = RobustNormalModel::corrected;
+  //! The input normals `NormalMethod::automatic` stands for when estimate_curvature runs this
+  //! estimator on a mesh without normals of its own (paper: max1999, as for every method).
+  //! Max (1999) weights a face by 1 / (|e1|^2 |e2|^2): beside a near-duplicate vertex the face
+  //! with an edge of 1% of the median gets ~10^4 x the weight of the others, and under noise of 2%
+  //! of the median edge its orientation is random; area weights give that face almost none.
+  NormalMethod mesh_normals = NormalMethod::area;
   int threads = 0;  //!< 0: all cores; results are bit-identical for any thread count
   ProgressFn progress;  //!< optional, fraction of the whole call done
 
@@ -162,6 +195,10 @@ struct RobustOptions {
   static RobustOptions paper() {
     RobustOptions o;
     o.prior_offset = 0.0;
+    o.min_region_points = 0;
+    o.min_fit_points = 3;
+    o.max_standard_error = std::numeric_limits<double>::infinity();
+    o.mesh_normals = NormalMethod::max1999;
     o.refine_normals = 0;
     o.normal_weight = RobustNormalWeight::sample;
     o.normal_model = RobustNormalModel::linear;

@@ -161,13 +161,15 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   s += '\n';
   for (const char* n : kNames) s += std::string("property double ") + n + "\n";
   if (deriv) s += "property double a\nproperty double b\nproperty double c\nproperty double d\n";
+  const bool se = field.standard_error.size() == field.vertices.size();
+  if (se) s += "property double se_k1\nproperty double se_k2\n";
   s += "property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
   append_ply_face_header(s, surface);
   s += "end_header\n";
 
   const double limit = robust_curvature_limit(field);
   std::vector<double> row;
-  row.reserve(19);
+  row.reserve(21);
   for (int i = 0; i < surface.num_vertices(); ++i) {
     out.spill();
     const auto& v = field.vertices[i];
@@ -180,6 +182,10 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
       row.insert(row.end(), 8, 0.0);
     }
     if (deriv) row.insert(row.end(), v.dcurv.begin(), v.dcurv.end());
+    if (se) {
+      const auto& e = field.standard_error[i];
+      row.insert(row.end(), {has ? e[0] : 0.0, has ? e[1] : 0.0});
+    }
     row.push_back(has ? v.mean() : 0.0);
     std::array<unsigned char, 3> rgb = has ? diverging_color(v.mean(), limit)
                                            : std::array<unsigned char, 3>{128, 128, 128};
@@ -208,9 +214,13 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
   const bool deriv = field.has_derivatives;
   ChunkedFile out(path);
   std::string& s = out.buf();
+  const bool se = field.standard_error.size() == field.vertices.size();
   s += "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz";
-  s += deriv ? ",a,b,c,d,status\n" : ",status\n";
-  for (const auto& v : field.vertices) {
+  if (deriv) s += ",a,b,c,d";
+  if (se) s += ",se_k1,se_k2";
+  s += ",status\n";
+  for (size_t i = 0; i < field.vertices.size(); ++i) {
+    const VertexCurvature& v = field.vertices[i];
     out.spill();
     const bool has = status_has_estimate(v.status);
     const double vals[11] = {v.k1,       v.k2,       v.d1.x(),   v.d1.y(),   v.d1.z(),  v.d2.x(),
@@ -222,6 +232,11 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
     if (deriv)
       for (double c : v.dcurv) {
         append_number(s, has ? finite_or_zero(c) : 0.0);
+        s += ',';
+      }
+    if (se)
+      for (double e : field.standard_error[i]) {
+        append_number(s, has ? finite_or_zero(e) : 0.0);
         s += ',';
       }
     s += status_name(v.status);
@@ -436,11 +451,19 @@ CurvatureField read_curvature_csv(const std::string& path) {
   CsvRows rows;
   rows.open(path, "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz", cols);
   CurvatureField field;
-  field.has_derivatives = cols.size() == 16;
-  if (cols.size() != 12 && cols.size() != 16) throw InputError(path + ":1: unexpected column count");
+  // k1..nz, then optionally a,b,c,d, then optionally se_k1,se_k2, then status.
+  std::string tail;
+  for (size_t k = 11; k < cols.size(); ++k) tail += (k > 11 ? "," : "") + cols[k];
+  const bool known_tail = tail == "status" || tail == "a,b,c,d,status" ||
+                          tail == "se_k1,se_k2,status" || tail == "a,b,c,d,se_k1,se_k2,status";
+  if (!known_tail) throw InputError(path + ":1: unexpected columns after nz: '" + tail + "'");
+  field.has_derivatives = tail.rfind("a,", 0) == 0;
+  const bool has_se = tail.find("se_k1") != std::string::npos;
+  const size_t se_at = field.has_derivatives ? 15 : 11;
   field.vertices.resize(rows.size());
+  if (has_se) field.standard_error.assign(rows.size(), {0.0, 0.0});
   std::vector<std::string_view> cells;
-  double x[15];
+  double x[17];
   int line = 0;
   for (size_t i = 0; rows.next_row(cells, line); ++i) {
     for (size_t k = 0; k + 1 < cols.size(); ++k) x[k] = parse_double(cells[k], path, line);
@@ -451,6 +474,7 @@ CurvatureField read_curvature_csv(const std::string& path) {
     v.d2 = Vec3(x[5], x[6], x[7]);
     v.normal = Vec3(x[8], x[9], x[10]);
     if (field.has_derivatives) v.dcurv = {x[11], x[12], x[13], x[14]};
+    if (has_se) field.standard_error[i] = {x[se_at], x[se_at + 1]};
     const std::string_view status = cells.back();
     bool known = false;
     for (int s = 0; s < kVertexStatusCount; ++s)

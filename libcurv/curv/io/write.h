@@ -20,7 +20,8 @@ struct CurvaturePlyOptions {
 };
 
 //! Curvature as a PLY a person can open in MeshLab. Vertex properties (double):
-//! `x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z` (+ `a b c d`), `quality` = mean curvature, and
+//! `x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z` (+ `a b c d`) (+ `se_k1 se_k2`, the standard
+//! errors, where the field has them), `quality` = mean curvature, and
 //! `red green blue` (uchar) colouring mean curvature with a diverging map (blue concave, white
 //! flat, red convex) clamped symmetrically at the 95th percentile of |H|. Faces of meshes follow
 //! as `vertex_indices` in the input order (triangulated). Vertices without an estimate are written
@@ -28,8 +29,9 @@ struct CurvaturePlyOptions {
 void write_curvature_ply(const std::string& path, const Surface& surface,
                          const CurvatureField& field, const CurvaturePlyOptions& options = {});
 
-//! CSV, header `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status`, one row per vertex in
-//! input order; status is status_name(). \throw OutputError.
+//! CSV, header `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d][,se_k1,se_k2],status`, one row
+//! per vertex in input order (se_k1, se_k2 where the field has standard errors); status is
+//! status_name(). \throw OutputError.
 void write_curvature_csv(const std::string& path, const CurvatureField& field);
 
 //! Per-vertex diagnostics of iterative estimators as CSV, header

@@ -2,6 +2,8 @@
 
 #include "curv/core/error.h"
 
+#include <cmath>
+
 namespace curv::app {
 
 std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
@@ -18,8 +20,10 @@ std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
                "robust: the paper's exact settings (region 3x, pure 1/d^2 prior, no normal "
                "refinement) instead of the project's defaults")
       ->group(g);
-  sub.add_option("--region-scale", f->region_scale, "robust: operating radius / mean 6-NN distance")
-      ->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--region-scale", f->region_scale,
+                 "robust: operating radius / mean 6-NN distance (default 3), or auto: the "
+                 "re-estimation passes choose each vertex's radius from the data (see robust.h)")
+      ->group(g);
   sub.add_option("--refine-region-scale", f->refine_region_scale,
                  "robust: operating radius / mean 6-NN distance of the normal re-estimation passes")
       ->check(CLI::PositiveNumber)->group(g);
@@ -78,7 +82,21 @@ void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
 
 void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
   if (f.paper) o.robust = RobustOptions::paper();
-  if (f.region_scale > 0) o.robust.region_scale = f.region_scale;
+  if (f.region_scale == "auto") {
+    o.robust.adapt_refinement_region();
+  } else if (!f.region_scale.empty()) {
+    double x = 0.0;
+    try {
+      size_t used = 0;
+      x = std::stod(f.region_scale, &used);
+      if (used != f.region_scale.size()) throw std::invalid_argument(f.region_scale);
+    } catch (const std::exception&) {
+      throw UsageError("--region-scale " + f.region_scale + ": expected a number > 0 or auto");
+    }
+    if (!(x > 0.0) || !std::isfinite(x))
+      throw UsageError("--region-scale " + f.region_scale + ": expected a number > 0 or auto");
+    o.robust.region_scale = x;
+  }
   if (f.refine_region_scale > 0) o.robust.refine_region_scale = f.refine_region_scale;
   if (f.refine_curvature_radius >= 0) o.robust.refine_curvature_radius = f.refine_curvature_radius;
   if (f.refine_noise_radius >= 0) o.robust.refine_noise_radius = f.refine_noise_radius;

@@ -20,9 +20,16 @@ cloud_methods="${CURV_FIG_CLOUD_METHODS:-$("$curv" methods --cloud)}"
 
 run() { echo "+ curv $*" >&2; "$curv" "$@"; }
 if [[ "${1:-}" == "--plots-only" ]]; then run() { :; }; fi
-run eval -q -s torus -t regular -n "$torus_n" --noise 0,0.02,0.05,0.1,0.2 -m "$methods" --csv "$data/fig10a.csv" >/dev/null
+run eval -q -s torus -t regular -n "$torus_n" --noise 0,0.02,0.05,0.1,0.2,0.5,1 -m "$methods" --csv "$data/fig10a.csv" >/dev/null
 run eval -q -s torus -t irregular -n "$sizes" --noise 0.02 -m "$methods" --csv "$data/fig10b.csv" >/dev/null
 run eval -q -s helicoid -t irregular -n "$sizes" --noise 0.02 -m "$methods" --csv "$data/fig10c.csv" >/dev/null
+# The data-chosen radius of the normal re-estimation (--region-scale auto), and the slivers
+# tessellation (5% near-duplicate vertices) at 32K.
+run eval -q -s torus -t irregular -n "$sizes" --noise 0.02 -m robust,robust-edge --region-scale auto --csv "$data/fig10b_auto.csv" >/dev/null
+run eval -q -s helicoid -t irregular -n "$sizes" --noise 0.02 -m robust,robust-edge --region-scale auto --csv "$data/fig10c_auto.csv" >/dev/null
+run eval -q -s torus -t regular -n "$torus_n" --noise 0,0.02,0.05,0.1,0.2,0.5,1 -m robust,robust-edge --region-scale auto --csv "$data/fig10a_auto.csv" >/dev/null
+run eval -q -s torus,helicoid -t slivers -n 32000 --noise 0.02 -m robust,robust-edge,rusinkiewicz --csv "$data/slivers.csv" >/dev/null
+run eval -q -s torus,helicoid -t slivers -n 32000 --noise 0.02 -m robust,robust-edge --region-scale auto --csv "$data/slivers_auto.csv" >/dev/null
 run eval -q -s monkey-saddle -t mixed -n "$sizes" --noise 0 -m "$methods" --csv "$data/fig10d.csv" >/dev/null
 run eval -q -s helicoid -t irregular -n "$sizes" --noise 0 --point-cloud --normals pca -m "$cloud_methods" --csv "$data/fig11a.csv" >/dev/null
 run trace -q -s torus -t regular -n "$torus_n" --noise 0.2 --csv "$data/fig8.csv" >/dev/null
@@ -45,6 +52,14 @@ plot() {  # plot CSV XCOL YLABEL TITLE OUT [logx]
     cmd+="'$tmp/$i.dat' using 1:2 with linespoints lw 2 title '$label'"
     i=$((i + 1))
   done
+  local extra="${csv%.csv}_auto.csv"  # the same methods with --region-scale auto
+  if [[ -f "$extra" ]]; then
+    for m in $(awk -F, 'NR>1 {print $7}' "$extra" | awk '!seen[$0]++'); do
+      awk -F, -v m="$m" -v x="$x" 'NR>1 && $7==m {print $x, ($8 > $9 ? $8 : $9)}' "$extra" > "$tmp/$i.dat"
+      cmd+=", '$tmp/$i.dat' using 1:2 with linespoints lw 2 dt 2 title '$m (region auto)'"
+      i=$((i + 1))
+    done
+  fi
   {
     echo "set terminal pngcairo size 800,560 font 'sans,11' noenhanced"
     echo "set output '$out'"
@@ -84,6 +99,11 @@ gen="$data/generated.md"
   table "$data/fig10a.csv" "Fig. 10a: regular torus (R = 4, r = 1), increasing noise"
   table "$data/fig10b.csv" "Fig. 10b: irregular torus, 2% noise, increasing resolution"
   table "$data/fig10c.csv" "Fig. 10c: irregular helicoid, 2% noise, increasing resolution"
+  table "$data/fig10a_auto.csv" "Fig. 10a with --region-scale auto"
+  table "$data/fig10b_auto.csv" "Fig. 10b with --region-scale auto"
+  table "$data/fig10c_auto.csv" "Fig. 10c with --region-scale auto"
+  table "$data/slivers.csv" "Slivers tessellation (5% near-duplicate vertices), 2% noise, 32K"
+  table "$data/slivers_auto.csv" "Slivers tessellation with --region-scale auto"
   table "$data/fig10d.csv" "Fig. 10d: monkey saddle, mixed tessellation, no noise"
   table "$data/fig11a.csv" "Fig. 11a: helicoid point cloud (PCA normals)"
   table "$data/fig9.csv" "Fig. 9: normal error of Max (1999) normals and of the re-estimated normals, 10% noise"

@@ -950,6 +950,10 @@ void check_inputs(const Surface& s, const MeshTopology* topology, const std::vec
     throw UsageError("robust: sigma_floor must be in [0, 1]");
   if (!(o.prior_offset >= 0.0) || !std::isfinite(o.prior_offset))
     throw UsageError("robust: prior_offset must be >= 0");
+  if (!(o.refine_region_scale >= 0.0) || !std::isfinite(o.refine_region_scale))
+    throw UsageError("robust: refine_region_scale must be >= 0");
+  if (!(o.refine_curvature_radius >= 0.0) || !(o.refine_noise_radius >= 0.0))
+    throw UsageError("robust: refine_curvature_radius and refine_noise_radius must be >= 0");
   if (o.min_region_points < 0) throw UsageError("robust: min_region_points must be >= 0");
   if (o.min_fit_points < 3) throw UsageError("robust: min_fit_points must be >= 3");
   if (!(o.max_standard_error > 0.0)) throw UsageError("robust: max_standard_error must be > 0");

@@ -124,15 +124,17 @@ struct RobustOptions {
   //! Operating radius = region_scale x mean distance to the 6 nearest other points (paper: 3).
   //! Must be > 0.
   double region_scale = 3.0;
-  //! region_scale of the normal re-estimation passes (refine_normals); 0: region_scale.
+  //! region_scale of the normal re-estimation passes (refine_normals); 0: region_scale. With
+  //! refine_curvature_radius or refine_noise_radius, the largest radius they may choose. >= 0.
   double refine_region_scale = 0.0;
-  //! The normal re-estimation passes sample the mesh edges of their region only (meshes).
+  //! A re-estimation region wider than region_scale spacings samples its mesh edges only instead
+  //! of all pairs (meshes; clouds keep all pairs).
   bool refine_edges = false;
-  //! Where > 0, the re-estimation passes after the first bound their radius by this many radii of
-  //! curvature of the previous pass (alpha / max |k|), between region_scale and
-  //! refine_region_scale spacings.
+  //! Where > 0 (and refine_region_scale > 0), the re-estimation passes after the first bound each
+  //! vertex's radius by this many radii of curvature of its previous fit (alpha / max |k|), within
+  //! [region_scale, refine_region_scale] spacings. >= 0.
   double refine_curvature_radius = 0.0;
-  //! Where > 0, those passes also bound it by this many sigma / max |k| of the previous pass.
+  //! Likewise, by this many sigma / max |k| of the previous fit (sigma its final scale). >= 0.
   double refine_noise_radius = 0.0;
   //! Where fewer than this many points (centre included) are left after pruning, the radius grows
   //! by steps of 1.25x, up to max_region_growth x the radius above: a fixed multiple of the 6-NN
@@ -188,6 +190,20 @@ struct RobustOptions {
   NormalMethod mesh_normals = NormalMethod::area;
   int threads = 0;  //!< 0: all cores; results are bit-identical for any thread count
   ProgressFn progress;  //!< optional, fraction of the whole call done
+
+  //! The data-chosen radius of the normal re-estimation passes (`--region-scale auto`): after the
+  //! first pass each vertex's radius is gamma sigma / max|k| (the radius where the normal field's
+  //! change |k| R stands gamma = 10 times above the normals' noise scale sigma of the previous fit),
+  //! at most alpha = 0.5 radii of curvature and 12 spacings, at least region_scale spacings; the
+  //! part of a region beyond region_scale spacings is sampled by its mesh edges only (the cost of
+  //! all pairs grows as R^4). The final fit keeps region_scale. See docs/results.md for what it
+  //! gains (irregular meshes at high resolution) and costs (2-3x the time).
+  void adapt_refinement_region() {
+    refine_region_scale = 12.0;
+    refine_edges = true;
+    refine_curvature_radius = 0.5;
+    refine_noise_radius = 10.0;
+  }
 
   //! The paper's exact settings: dense sampling, region 3 x mean 6-NN distance, 50 iterations,
   //! leverage cutoff 2 sigma, residuals as normal differences, pure 1 / d^2 prior, no normal

@@ -10,6 +10,7 @@
 #include "curv/io/write.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
+#include "field_checks.h"
 
 #include <gtest/gtest.h>
 
@@ -118,6 +119,18 @@ TEST(RobustIrregular, AdaptiveRefinementConvergesUnderRefinement) {
       previous = rms;
     }
   }
+}
+
+TEST(RobustIrregular, AdaptiveRefinementIndependentOfTheThreadCount) {
+  const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, 4000, 0.02);
+  EstimateOptions o;
+  o.robust.adapt_refinement_region();
+  o.threads = 1;
+  const CurvatureField a = estimate_curvature(g.mesh, o);
+  o.threads = 2;
+  const CurvatureField b = estimate_curvature(g.mesh, o);
+  test::expect_identical_fields(a, b);
+  EXPECT_EQ(a.standard_error, b.standard_error);
 }
 
 TEST(RobustIrregular, EdgeSamplingNoWorseThanRusinkiewicz) {

@@ -12,7 +12,11 @@
 //!    distance from c to its 6 nearest other points); meshes: Dijkstra along edges (centre
 //!    included), clouds: Euclidean radius. The one-ring (clouds: the 6 nearest neighbours) is always
 //!    part of the region, also where an edge is longer than rho (a departure that only matters on
-//!    badly shaped meshes; it keeps the initial guess defined).
+//!    badly shaped meshes; it keeps the initial guess defined). Where fewer than
+//!    `min_region_points` points survive the pruning (step 2), rho grows by steps of 1.25x up to
+//!    `max_region_growth` x: the 6-NN spacing adapts to the local density, but a cluster of
+//!    near-duplicate vertices (a scan's or a CAD export's) makes it so small that the region holds
+//!    3-5 points, whose fit has no redundancy.
 //! 2. Pruning: a point p != c is dropped (with every sample containing it) if n_p . n_c < 0 or, on
 //!    meshes, one of its incident face normals has a negative dot product with n_c.
 //! 3. Samples: every pair of region points (`all_pairs`) or the mesh edges with both ends in the
@@ -31,13 +35,31 @@
 //!    re-estimated. It stops when the step's relative decrease is below `tolerance`, or at
 //!    `max_iterations`.
 //! 6. Output: k1 >= k2 and d1, d2 from S (curvature.h conventions).
+//! 7. Status and confidence: the standard errors of k1 and k2 (CurvatureField::standard_error)
+//!    from the final weighted fit: covariance s^2 A^-1 of (e, f, g) with A the final normal
+//!    equations and s^2 = sum w r^2 / (2 n - 3) over the n samples of non-zero weight, inflated
+//!    by n / (m - 1) for the m points they use (pairs share their points' noise), then
+//!    first-order perturbation of the eigenvalues. `ok` means: the IRLS converged, at least
+//!    `min_fit_points` points carry weight (else `too_few_samples`), and the larger standard
+//!    error is at most `max_standard_error` / spacing (else `ill_conditioned`: samples of one
+//!    direction, or too few for their spread). The standard error holds the noise and the linear
+//!    model's misfit seen in the residuals; it does not hold the error the samples share (normal
+//!    errors correlated over the region, bias): measured errors are 3-6 standard errors RMS
+//!    (docs/results.md). Use it to rank and flag vertices, not as a calibrated interval.
 //!
 //! Defaults and departures from the paper (RobustOptions::paper() gives the paper's settings):
 //! the defaults re-estimate the normals twice (section 3) before the final fit, weight the
 //! neighbours of that re-estimation by their mean Geman-McLure weight, correct its second-order
-//! transport bias, and add a constant term to the 1 / d^2 prior. Measured reasons (regular torus
-//! of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input normals; the
-//! larger of the RMS errors of k1 and k2 over interior vertices):
+//! transport bias, add a constant term to the 1 / d^2 prior, grow regions left with too few
+//! points, test that a fit is determined (step 7), and start on meshes from area-weighted
+//! normals (`mesh_normals`): Max (1999) normals beside near-duplicate vertices are random under
+//! noise, and the vertices of a 4-point region around them got k ~ 10^3 with status ok.
+//! `adapt_refinement_region()` (`--region-scale auto`) lets the re-estimation passes choose each
+//! vertex's radius from the data; it is what makes the error fall with resolution on irregular
+//! meshes with 2% noise, and is not the default because it costs 2-3x the time and loses on the
+//! regular torus at noise 1.0 (docs/results.md). Measured reasons for the older departures
+//! (regular torus of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input
+//! normals; the larger of the RMS errors of k1 and k2 over interior vertices):
 //! - With the paper's settings the input normals dominate the error on irregular meshes: Max
 //!   normals on short edges are off by 20-60 degrees (even flipped on folded slivers), a centre with
 //!   such a normal cannot be fitted in its own frame, and the paper's sample weight of (p, c) in the
@@ -227,9 +249,11 @@ struct RobustOptions {
 //! `topology` must be the topology of `surface` when it is a mesh and is ignored (may be null)
 //! for point clouds. The returned normals are the ones the final fit used (the re-estimated ones
 //! when refine_normals > 0). Statuses: `unreferenced` (mesh vertex without faces), `degenerate`
-//! (zero or non-finite normal), `too_few_samples` (fewer than 3 points left in the region or fewer
-//! than 3 samples), `ill_conditioned` (singular normal equations), `not_converged` (iteration cap
-//! reached; the estimate is valid). Derivatives are left at zero where their fit is singular.
+//! (zero or non-finite normal), `too_few_samples` (fewer than 3 points left in the region, fewer
+//! than 3 samples, or fewer than min_fit_points points carrying weight in the final fit),
+//! `ill_conditioned` (singular normal equations, or a standard error above max_standard_error /
+//! spacing), `not_converged` (iteration cap reached; the estimate is valid). The field's
+//! standard_error holds se(k1), se(k2) per point (0 without an estimate). Derivatives are left at zero where their fit is singular.
 //! \throw UsageError if the normals' count differs from the points', a mesh comes without its
 //! topology (or with one of a different size), edge sampling is asked on a point cloud, or an
 //! option is out of range.

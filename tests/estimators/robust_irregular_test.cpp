@@ -253,8 +253,7 @@ TEST(RobustStandardErrors, CsvRoundTrip) {
   for (int i = 0; i < f.size(); ++i) {
     if (!status_has_estimate(f.vertices[i].status)) continue;
     for (int k = 0; k < 2; ++k)
-      EXPECT_NEAR(r.standard_error[i][k], f.standard_error[i][k],
-                  1e-9 * f.standard_error[i][k]) << i;
+      EXPECT_EQ(r.standard_error[i][k], f.standard_error[i][k]) << i;  // shortest float text
   }
 }
 

@@ -65,8 +65,8 @@ struct CurvatureField {
   Diagnostics diagnostics;
   //! Per vertex, the standard errors of (k1, k2) from the final weighted fit, where the method
   //! estimates them (robust, robust-edge; see robust.h); empty otherwise. Zero where the vertex
-  //! has no estimate.
-  std::vector<std::array<double, 2>> standard_error;
+  //! has no estimate. Single precision: 8 bytes a vertex (the figures hold 2-3 digits).
+  std::vector<std::array<float, 2>> standard_error;
 
   int size() const { return static_cast<int>(vertices.size()); }
   //! Number of vertices with each status, indexed by the enum's value.

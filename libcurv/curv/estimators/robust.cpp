@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -988,7 +989,7 @@ struct PassOutput {
   std::vector<Tensor2>* tensors = nullptr;
   std::vector<double>* sigmas = nullptr;
   std::vector<VertexStatus>* statuses = nullptr;
-  std::vector<std::array<double, 2>>* standard_errors = nullptr;
+  std::vector<std::array<float, 2>>* standard_errors = nullptr;
   const std::vector<float>* radius_in = nullptr;  // refinement: the radii of this pass
   std::vector<float>* radius_out = nullptr;       // refinement: the radii of the next pass
 };
@@ -1032,7 +1033,8 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
       const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, curvature);
       if (curvature) out.field->vertices[c] = f.vc;
       if (out.statuses) (*out.statuses)[c] = f.vc.status;
-      if (out.standard_errors) (*out.standard_errors)[c] = f.se;
+      if (out.standard_errors)
+        (*out.standard_errors)[c] = {static_cast<float>(f.se[0]), static_cast<float>(f.se[1])};
       if (diagnostics) {
         auto& d = out.field->diagnostics;
         d.iterations[c] = f.iterations;
@@ -1049,13 +1051,29 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
   }, progress);
 }
 
+// Two standard errors as floats in the 8 bytes of a double: the derivative pass stores them in
+// the array of scales it has read, so no array of its own is alive beside the context.
+double pack_standard_errors(const std::array<double, 2>& se) {
+  const std::array<float, 2> f{static_cast<float>(se[0]), static_cast<float>(se[1])};
+  double out;
+  static_assert(sizeof f == sizeof out);
+  std::memcpy(&out, f.data(), sizeof out);
+  return out;
+}
+
+std::array<float, 2> unpack_standard_errors(double packed) {
+  std::array<float, 2> f;
+  std::memcpy(f.data(), &packed, sizeof packed);
+  return f;
+}
+
 // Derivative tensors of every estimated vertex (second pass, needs every final tensor, status and
 // scale), into dcurv (zero where none is made). The tangent frames and principal directions are
 // recomputed where needed instead of being kept (48 + 128 bytes a vertex while the context is
 // alive): the same functions of the same normals and tensors as in fit_vertex, so the same values.
 void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& normals,
                      const std::vector<VertexStatus>& statuses, const std::vector<Tensor2>& tensors,
-                     const std::vector<double>& sigmas, std::vector<Tensor3>& dcurv,
+                     std::vector<double>& sigmas, std::vector<Tensor3>& dcurv,
                      const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
   parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
@@ -1069,14 +1087,21 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       const Tensor2& Sc = tensors[c];
       Vec3 u, v;
       tangent_frame(normals[c], u, v);
+      const double sigma = sigmas[c];
+      sigmas[c] = pack_standard_errors({0.0, 0.0});  // only this vertex's entry is written
       if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
-      // The final weights, recomputed exactly as the first pass left them.
+      // The final weights, recomputed exactly as the first pass left them, and from them the
+      // standard errors, the same as the final pass computed.
       {
         const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
         grow(ws->r, sv.n);
         grow(ws->w, sv.n);
         robust_detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
-        robust_detail::weights(sv, ws->r.data(), sigmas[c], ctx.options.leverage_cutoff, ws->w.data());
+        robust_detail::weights(sv, ws->r.data(), sigma, ctx.options.leverage_cutoff, ws->w.data());
+        Fit fit;
+        fit.S = Sc;
+        standard_errors(ctx.options, *ws, fit);
+        sigmas[c] = pack_standard_errors(fit.se);
       }
       const int m = ws->points();
       local.resize(static_cast<size_t>(m));
@@ -1196,8 +1221,12 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   if (options.derivatives) detail::resize_huge(sigmas, static_cast<size_t>(n));
   out.curvature = false;
   out.statuses = &statuses;
-  detail::assign_huge(field.standard_error, static_cast<size_t>(n), std::array<double, 2>{0.0, 0.0});
-  out.standard_errors = &field.standard_error;
+  // With derivatives the derivative pass makes the standard errors (in `sigmas`, see there).
+  if (!options.derivatives) {
+    detail::assign_huge(field.standard_error, static_cast<size_t>(n),
+                        std::array<float, 2>{0.0f, 0.0f});
+    out.standard_errors = &field.standard_error;
+  }
   if (options.derivatives) out.sigmas = &sigmas;
   run_pass(*ctx, *pool, current, out, final_progress);
   std::vector<Tensor3> dcurv;
@@ -1206,7 +1235,6 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
     detail::assign_huge(dcurv, static_cast<size_t>(n), Tensor3{0.0, 0.0, 0.0, 0.0});
     derivative_pass(*ctx, *pool, current, statuses, tensors, sigmas, dcurv,
                     sub_progress(options.progress, (r + 1) * step, 1.0));
-    std::vector<double>().swap(sigmas);
   }
   const int threads = options.threads;
   pool.reset();
@@ -1226,6 +1254,13 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
       if (!dcurv.empty()) vc.dcurv = dcurv[c];
     }
   });
+  if (options.derivatives) {  // after the curvature, which takes the context's freed memory
+    detail::resize_huge(field.standard_error, static_cast<size_t>(n));
+    for (int c = 0; c < n; ++c)
+      field.standard_error[c] = status_has_estimate(statuses[c])
+                                    ? unpack_standard_errors(sigmas[c])
+                                    : std::array<float, 2>{0.0f, 0.0f};
+  }
   return field;
 }
 

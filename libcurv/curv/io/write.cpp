@@ -23,6 +23,14 @@ void append_number(std::string& out, double x) {
 
 namespace {
 
+// The shortest text that reads back as the same float.
+void append_float(std::string& out, float x) {
+  char buf[24];
+  if (x == 0.0f || !std::isfinite(x)) x = 0.0f;
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, res.ptr);
+}
+
 void append_int(std::string& out, long long x) {
   char buf[24];
   const auto res = std::to_chars(buf, buf + sizeof buf, x);
@@ -184,7 +192,7 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
     if (deriv) row.insert(row.end(), v.dcurv.begin(), v.dcurv.end());
     if (se) {
       const auto& e = field.standard_error[i];
-      row.insert(row.end(), {has ? e[0] : 0.0, has ? e[1] : 0.0});
+      row.insert(row.end(), {has ? double{e[0]} : 0.0, has ? double{e[1]} : 0.0});
     }
     row.push_back(has ? v.mean() : 0.0);
     std::array<unsigned char, 3> rgb = has ? diverging_color(v.mean(), limit)
@@ -235,8 +243,8 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
         s += ',';
       }
     if (se)
-      for (double e : field.standard_error[i]) {
-        append_number(s, has ? finite_or_zero(e) : 0.0);
+      for (float e : field.standard_error[i]) {
+        append_float(s, has ? e : 0.0f);
         s += ',';
       }
     s += status_name(v.status);
@@ -461,7 +469,7 @@ CurvatureField read_curvature_csv(const std::string& path) {
   const bool has_se = tail.find("se_k1") != std::string::npos;
   const size_t se_at = field.has_derivatives ? 15 : 11;
   field.vertices.resize(rows.size());
-  if (has_se) field.standard_error.assign(rows.size(), {0.0, 0.0});
+  if (has_se) field.standard_error.assign(rows.size(), {0.0f, 0.0f});
   std::vector<std::string_view> cells;
   double x[17];
   int line = 0;
@@ -474,7 +482,8 @@ CurvatureField read_curvature_csv(const std::string& path) {
     v.d2 = Vec3(x[5], x[6], x[7]);
     v.normal = Vec3(x[8], x[9], x[10]);
     if (field.has_derivatives) v.dcurv = {x[11], x[12], x[13], x[14]};
-    if (has_se) field.standard_error[i] = {x[se_at], x[se_at + 1]};
+    if (has_se)
+      field.standard_error[i] = {static_cast<float>(x[se_at]), static_cast<float>(x[se_at + 1])};
     const std::string_view status = cells.back();
     bool known = false;
     for (int s = 0; s < kVertexStatusCount; ++s)

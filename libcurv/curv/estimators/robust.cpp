@@ -181,12 +181,11 @@ struct Workspace {
   double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
   // Of the pass under way (set by whoever acquires the workspace).
   double region_scale = 0.0;
-  RobustSampling sampling = RobustSampling::all_pairs;
+  RobustSampling sampling = RobustSampling::all_pairs;  // set by gather for each region
   bool widen_by_edges = false;  // a region wider than region_scale samples edges only
   const std::vector<float>* radius_in = nullptr;  // refinement: radii the previous pass chose
 
-  explicit Workspace(const Context& ctx)
-      : region_scale(ctx.options.region_scale), sampling(ctx.options.sampling) {
+  explicit Workspace(const Context& ctx) : region_scale(ctx.options.region_scale) {
     const int n = ctx.surface.num_vertices();
     if (ctx.mesh()) ball.emplace(n);
     local_of.assign(static_cast<size_t>(n), -1);
@@ -664,7 +663,7 @@ void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
   const bool scaled = o.residual_scaling == ResidualScaling::length;
   const robust_detail::NormalEquations q =
       robust_detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
-  auto& used = ws.local_valid;
+  auto& used = ws.local_valid;  // scratch (the derivative pass reassigns it after this)
   used.assign(static_cast<size_t>(m), 0);
   double rss = 0.0;
   int active = 0;
@@ -1022,7 +1021,8 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
     auto ws = pool.acquire();
     const RobustOptions& o = ctx.options;
     const bool refine = out.next != nullptr;
-    ws->region_scale = refine && o.refine_region_scale > 0.0 ? o.refine_region_scale : o.region_scale;
+    ws->region_scale =
+        refine && o.refine_region_scale > 0.0 ? o.refine_region_scale : o.region_scale;
     ws->widen_by_edges = refine && o.refine_edges;
     ws->radius_in = refine ? out.radius_in : nullptr;
     if (refine && out.radius_out && !out.radius_in)
@@ -1174,27 +1174,28 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   const int n = surface.num_vertices();
 
   std::vector<Vec3> current = unit_normals(normals), next;
-  std::vector<float> kprev, knext;  // the radii of the re-estimation passes
-  const bool capped = options.refine_region_scale > 0.0 &&
-                      (options.refine_curvature_radius > 0.0 || options.refine_noise_radius > 0.0);
-  if (capped) {
-    kprev.assign(static_cast<size_t>(n), 0.0f);
-    knext.assign(static_cast<size_t>(n), 0.0f);
+  std::vector<float> radius_now, radius_next;  // per vertex: this and the next re-estimation radius
+  const bool chosen_radius =
+      options.refine_region_scale > 0.0 &&
+      (options.refine_curvature_radius > 0.0 || options.refine_noise_radius > 0.0);
+  if (chosen_radius) {
+    radius_now.assign(static_cast<size_t>(n), 0.0f);
+    radius_next.assign(static_cast<size_t>(n), 0.0f);
   }
   for (int pass = 0; pass < options.refine_normals; ++pass) {
     PassOutput out;
     out.next = &next;
-    if (capped) {
-      out.radius_in = pass > 0 ? &kprev : nullptr;
-      out.radius_out = &knext;
+    if (chosen_radius) {
+      out.radius_in = pass > 0 ? &radius_now : nullptr;
+      out.radius_out = &radius_next;
     }
     run_pass(*ctx, *pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
     std::swap(current, next);
-    std::swap(kprev, knext);
+    std::swap(radius_now, radius_next);
   }
   std::vector<Vec3>().swap(next);
-  std::vector<float>().swap(kprev);
-  std::vector<float>().swap(knext);
+  std::vector<float>().swap(radius_now);
+  std::vector<float>().swap(radius_next);
 
   CurvatureField field;
   field.has_derivatives = options.derivatives;

@@ -227,6 +227,265 @@ void to_float_matrix(const Eigen::Matrix4d& m, float out[16]) {
     for (int r = 0; r < 4; ++r) out[4 * c + r] = static_cast<float>(m(r, c));  // column-major
 }
 
+//! The drawing resolution: the output W x H, N x N samples a pixel, drawn at SW x SH.
+struct DrawSize {
+  int N, W, H, SW, SH;
+};
+
+//! The preconditions of Renderer::draw (draw.h). The colour arrays matter only when there are
+//! faces to draw.
+DrawSize check_arguments(const Surface& mesh, const std::vector<Vec3>& normals,
+                         const Camera& camera, const DrawOptions& opt, int max_framebuffer_size) {
+  if (opt.supersample < 1) throw UsageError("supersample must be at least 1");
+  if (!(opt.line_width > 0.0) || !std::isfinite(opt.line_width))
+    throw UsageError("line width must be positive");
+  if (!normals.empty() && normals.size() != mesh.positions.size())
+    throw UsageError("draw: one normal per vertex expected");
+  const int N = opt.supersample;
+  const int W = camera.width, H = camera.height;
+  const int maxs = max_framebuffer_size;
+  if (W < 1 || H < 1 || static_cast<long long>(W) * N > maxs ||
+      static_cast<long long>(H) * N > maxs)
+    throw UsageError("image size x supersample must be between 1 and " + std::to_string(maxs) +
+                     " pixels per side");
+  const int SW = W * N, SH = H * N;
+  // Readback holds ~44 bytes per drawn pixel: keep it below ~2 GB.
+  if (static_cast<long long>(SW) * SH > 45'000'000LL)
+    throw UsageError("image size x supersample too large (" + std::to_string(SW) + "x" +
+                     std::to_string(SH) +
+                     " drawn pixels, at most 45 million): lower the supersampling");
+  if (!mesh.faces.empty()) {
+    const bool per_face = !opt.face_colors.empty();
+    if (per_face && opt.face_colors.size() != mesh.faces.size())
+      throw UsageError("draw: one face colour per triangle is required");
+    const bool per_vertex = !opt.vertex_colors.empty();
+    if (per_vertex && opt.vertex_colors.size() != mesh.positions.size())
+      throw UsageError("draw: one vertex colour per vertex is required");
+    if (per_vertex && per_face)
+      throw UsageError("draw: give face colours or vertex colours, not both");
+  }
+  return {N, W, H, SW, SH};
+}
+
+//! Camera-relative coordinates: positions are sent to the GPU relative to the camera's target,
+//! so the floats stay precise far from the origin.
+struct CameraFrame {
+  Vec3 origin;    //!< the camera's target, subtracted from every position
+  float mvp[16];  //!< projection x view of the shifted positions, column-major
+  Vec3 eye;       //!< the eye, relative to `origin`
+};
+
+CameraFrame camera_frame(const Camera& camera) {
+  CameraFrame cf;
+  cf.origin = camera.target;
+  Eigen::Matrix4d view = camera.view_matrix();
+  view.block<3, 1>(0, 3) += view.block<3, 3>(0, 0) * cf.origin;
+  to_float_matrix(camera.projection_matrix() * view, cf.mvp);
+  cf.eye = camera.eye - cf.origin;
+  return cf;
+}
+
+//! The mesh pass's vertex buffer (position relative to `origin`, normal: six floats a vertex;
+//! zero normals when none are given) and index buffer.
+struct MeshBuffers {
+  std::vector<float> vertices;
+  std::vector<GLuint> indices;
+};
+
+MeshBuffers mesh_buffers(const Surface& mesh, const std::vector<Vec3>& normals,
+                         const Vec3& origin) {
+  MeshBuffers mb;
+  mb.vertices.resize(6 * mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3 p = mesh.positions[i] - origin;
+    const Vec3 n = normals.empty() ? Vec3::Zero() : normals[i];
+    for (int k = 0; k < 3; ++k) {
+      mb.vertices[6 * i + k] = static_cast<float>(p[k]);
+      mb.vertices[6 * i + 3 + k] = static_cast<float>(n[k]);
+    }
+  }
+  mb.indices.reserve(3 * mesh.faces.size());
+  for (const Face& f : mesh.faces)
+    for (int v : f) mb.indices.push_back(static_cast<GLuint>(v));
+  return mb;
+}
+
+//! The line pass's vertex buffer (position relative to `origin`, alpha clamped to [0, 1]: four
+//! floats a segment end) and the range of each line type in it.
+struct LineBuffer {
+  std::vector<float> vertices;
+  std::array<int, kLineTypeCount> first{}, count{};  //!< in vertices (two a segment)
+};
+
+//! \throw std::logic_error if the segments are not grouped by type in increasing type order.
+LineBuffer line_buffer(const LineSet& lines, const Vec3& origin) {
+  LineBuffer lb;
+  lb.vertices.reserve(8 * lines.segments.size());
+  int prev_type = -1;
+  for (size_t i = 0; i < lines.segments.size(); ++i) {
+    const Segment& s = lines.segments[i];
+    const int t = static_cast<int>(s.type);
+    if (t < prev_type) throw std::logic_error("draw: segments must be grouped by type");
+    if (t != prev_type) lb.first[t] = static_cast<int>(2 * i);
+    prev_type = t;
+    lb.count[t] += 2;
+    for (int e = 0; e < 2; ++e) {
+      const Vec3 p = s.p[e] - origin;
+      lb.vertices.push_back(static_cast<float>(p.x()));
+      lb.vertices.push_back(static_cast<float>(p.y()));
+      lb.vertices.push_back(static_cast<float>(p.z()));
+      lb.vertices.push_back(static_cast<float>(std::clamp(s.alpha[e], 0.0, 1.0)));
+    }
+  }
+  return lb;
+}
+
+//! The surface pass's fixed-function state: clear colour and depth, depth test, polygon offset
+//! (so the lines drawn on the surface pass the depth test), back-face culling, no blending.
+void set_surface_state(const DrawOptions& opt) {
+  const GLenum bufs[1] = {GL_COLOR_ATTACHMENT0};
+  glDrawBuffers(1, bufs);
+  glClearColor(static_cast<float>(opt.background.r), static_cast<float>(opt.background.g),
+               static_cast<float>(opt.background.b), 1.0f);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(static_cast<float>(opt.offset_factor), static_cast<float>(opt.offset_units));
+  if (opt.cull_back_faces) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+  } else {
+    glDisable(GL_CULL_FACE);
+  }
+  glDisable(GL_BLEND);
+}
+
+//! The uniforms of the mesh program (in use): camera, shading and where the base colour comes
+//! from (the surface colour, or the background when unshaded, unless face or vertex colours are
+//! given).
+void set_mesh_uniforms(GLuint prog, const CameraFrame& cf, const DrawOptions& opt) {
+  glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, cf.mvp);
+  glUniform3f(glGetUniformLocation(prog, "u_eye"), static_cast<float>(cf.eye.x()),
+              static_cast<float>(cf.eye.y()), static_cast<float>(cf.eye.z()));
+  glUniform1i(glGetUniformLocation(prog, "u_shading"), static_cast<int>(opt.shading));
+  const Rgb sc = opt.shading == Shading::none ? opt.background : opt.surface;
+  glUniform3f(glGetUniformLocation(prog, "u_color"), static_cast<float>(sc.r),
+              static_cast<float>(sc.g), static_cast<float>(sc.b));
+  glUniform1i(glGetUniformLocation(prog, "u_face_colors"), opt.face_colors.empty() ? 0 : 1);
+  glUniform1i(glGetUniformLocation(prog, "u_vertex_colors"), opt.vertex_colors.empty() ? 0 : 1);
+  glUniform1i(glGetUniformLocation(prog, "u_flat"), opt.flat_shading ? 1 : 0);
+}
+
+//! A new shader storage buffer, bound at binding 0, with the face colours as RGBA floats (one
+//! zero entry when there are none: the binding must exist either way). The caller deletes it.
+GLuint upload_face_colors(const DrawOptions& opt) {
+  const bool per_face = !opt.face_colors.empty();
+  std::vector<float> fc(per_face ? 4 * opt.face_colors.size() : 4, 0.0f);
+  for (size_t i = 0; per_face && i < opt.face_colors.size(); ++i) {
+    fc[4 * i] = static_cast<float>(opt.face_colors[i].r);
+    fc[4 * i + 1] = static_cast<float>(opt.face_colors[i].g);
+    fc[4 * i + 2] = static_cast<float>(opt.face_colors[i].b);
+    fc[4 * i + 3] = 1.0f;
+  }
+  GLuint ssbo = 0;
+  glGenBuffers(1, &ssbo);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(fc.size() * sizeof(float)),
+               fc.data(), GL_STREAM_DRAW);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ssbo);
+  return ssbo;
+}
+
+//! The vertex colours as RGB floats into `vbo`, as vertex attribute 2 (enabled).
+void upload_vertex_colors(GLuint vbo, const std::vector<Rgb>& colors) {
+  std::vector<float> vc(3 * colors.size());
+  for (size_t i = 0; i < colors.size(); ++i) {
+    vc[3 * i] = static_cast<float>(colors[i].r);
+    vc[3 * i + 1] = static_cast<float>(colors[i].g);
+    vc[3 * i + 2] = static_cast<float>(colors[i].b);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vc.size() * sizeof(float)), vc.data(),
+               GL_STREAM_DRAW);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+}
+
+//! What the two passes leave in the framebuffer, read back (bottom-up rows, SW x SH).
+struct Readback {
+  std::vector<std::uint8_t> color;  //!< RGBA8 of the surface pass
+  std::vector<float> lines0;        //!< RGBA coverage of line types 0-3
+  std::vector<float> lines1;        //!< RGBA coverage of line types 4-5 (and two unused channels)
+  std::vector<float> depth;         //!< window depth of the surface pass
+};
+
+//! The readback's depth into res.depth at drawing resolution, rows flipped to top-down.
+void store_depth(const std::vector<float>& depth_up, int SW, int SH, DrawResult& res) {
+  res.depth.resize(static_cast<size_t>(SW) * SH);
+  res.depth_width = SW;
+  res.depth_height = SH;
+  for (int y = 0; y < SH; ++y)
+    std::copy(depth_up.begin() + static_cast<std::ptrdiff_t>(y) * SW,
+              depth_up.begin() + static_cast<std::ptrdiff_t>(y + 1) * SW,
+              res.depth.begin() + static_cast<std::ptrdiff_t>(SH - 1 - y) * SW);
+}
+
+//! Box-filters the readback down to W x H, flips it to top-down and composites the image:
+//! background or shading, then the line types over it in the order boundaries, ridges, valleys,
+//! apparent ridges, suggestive contours, contours (contours on top). Fills res.image and the
+//! per-type coverage, ink and pixel counts.
+void compose(const Readback& rb, const DrawSize& sz, const DrawOptions& opt, DrawResult& res) {
+  const int N = sz.N, W = sz.W, H = sz.H, SW = sz.SW, SH = sz.SH;
+  for (auto& c : res.coverage) c.assign(static_cast<size_t>(W) * H, 0.0f);
+  res.image = Image(W, H);
+  const double inv = 1.0 / (static_cast<double>(N) * N);
+  constexpr LineType kOrder[kLineTypeCount] = {LineType::boundary, LineType::ridge,
+                                               LineType::valley,   LineType::apparent,
+                                               LineType::suggestive, LineType::contour};
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      double rgb[3] = {0, 0, 0};
+      double cov[kLineTypeCount] = {0, 0, 0, 0, 0, 0};
+      for (int sy = 0; sy < N; ++sy) {
+        const int gy = SH - 1 - (y * N + sy);  // GL row of this sub-row
+        for (int sx = 0; sx < N; ++sx) {
+          const size_t gi = static_cast<size_t>(gy) * SW + static_cast<size_t>(x * N + sx);
+          for (int k = 0; k < 3; ++k) rgb[k] += rb.color[4 * gi + k];
+          for (int k = 0; k < 4; ++k) cov[k] += rb.lines0[4 * gi + k];
+          for (int k = 0; k < 2; ++k) cov[4 + k] += rb.lines1[4 * gi + k];
+        }
+      }
+      const size_t oi = static_cast<size_t>(y) * W + x;
+      double out[3];
+      for (int k = 0; k < 3; ++k) out[k] = rgb[k] * inv / 255.0;
+      for (int t = 0; t < kLineTypeCount; ++t) {
+        const double c = std::clamp(cov[t] * inv, 0.0, 1.0);
+        cov[t] = c;
+        res.coverage[t][oi] = static_cast<float>(c);
+        res.ink[t] += c;
+        if (c > kPixelCoverageThreshold) ++res.pixels[t];
+      }
+      for (LineType lt : kOrder) {
+        const double c = cov[static_cast<int>(lt)];
+        if (c <= 0.0) continue;
+        const Rgb col = opt.colored ? line_color(lt) : opt.ink;
+        out[0] = out[0] * (1.0 - c) + col.r * c;
+        out[1] = out[1] * (1.0 - c) + col.g * c;
+        out[2] = out[2] * (1.0 - c) + col.b * c;
+      }
+      std::uint8_t* p = res.image.pixel(x, y);
+      p[0] = to_byte(out[0]);
+      p[1] = to_byte(out[1]);
+      p[2] = to_byte(out[2]);
+      p[3] = 255;
+    }
+  }
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -289,142 +548,29 @@ struct Renderer::Impl {
     fb_h = h;
     check_gl("framebuffer setup");
   }
-};
-
-Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
-Renderer::~Renderer() = default;
-const GLContext& Renderer::context() const { return impl_->context; }
-
-DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
-                          const LineSet& lines, const Camera& camera, const DrawOptions& opt) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  if (opt.supersample < 1) throw UsageError("supersample must be at least 1");
-  if (!(opt.line_width > 0.0) || !std::isfinite(opt.line_width))
-    throw UsageError("line width must be positive");
-  if (!normals.empty() && normals.size() != mesh.positions.size())
-    throw UsageError("draw: one normal per vertex expected");
-  const int N = opt.supersample;
-  const int W = camera.width, H = camera.height;
-  const int maxs = impl_->context.max_framebuffer_size();
-  if (W < 1 || H < 1 || static_cast<long long>(W) * N > maxs || static_cast<long long>(H) * N > maxs)
-    throw UsageError("image size x supersample must be between 1 and " + std::to_string(maxs) +
-                     " pixels per side");
-  const int SW = W * N, SH = H * N;
-  // Readback holds ~44 bytes per drawn pixel: keep it below ~2 GB.
-  if (static_cast<long long>(SW) * SH > 45'000'000LL)
-    throw UsageError("image size x supersample too large (" + std::to_string(SW) + "x" +
-                     std::to_string(SH) + " drawn pixels, at most 45 million): lower the supersampling");
-  Impl& g = *impl_;
-  g.ensure_framebuffer(SW, SH);
-
-  // Camera-relative coordinates: the floats sent to the GPU stay precise far from the origin.
-  const Vec3 origin = camera.target;
-  Eigen::Matrix4d view = camera.view_matrix();
-  view.block<3, 1>(0, 3) += view.block<3, 3>(0, 0) * origin;
-  float mvp[16];
-  to_float_matrix(camera.projection_matrix() * view, mvp);
-  const Vec3 eye_rel = camera.eye - origin;
-
-  // Mesh buffers.
-  std::vector<float> vtx(6 * mesh.positions.size());
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    const Vec3 p = mesh.positions[i] - origin;
-    const Vec3 n = normals.empty() ? Vec3::Zero() : normals[i];
-    for (int k = 0; k < 3; ++k) {
-      vtx[6 * i + k] = static_cast<float>(p[k]);
-      vtx[6 * i + 3 + k] = static_cast<float>(n[k]);
-    }
-  }
-  std::vector<GLuint> idx;
-  idx.reserve(3 * mesh.faces.size());
-  for (const Face& f : mesh.faces)
-    for (int v : f) idx.push_back(static_cast<GLuint>(v));
-
-  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
-  glViewport(0, 0, SW, SH);
-  glBindVertexArray(g.vao);
-
-  // Pass 1: the surface into colour attachment 0 and the depth buffer.
-  {
-    GLuint face_color_buffer = 0;
-    const GLenum bufs[1] = {GL_COLOR_ATTACHMENT0};
-    glDrawBuffers(1, bufs);
-    glClearColor(static_cast<float>(opt.background.r), static_cast<float>(opt.background.g),
-                 static_cast<float>(opt.background.b), 1.0f);
-    glClearDepth(1.0);
-    glDepthMask(GL_TRUE);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(static_cast<float>(opt.offset_factor), static_cast<float>(opt.offset_units));
-    if (opt.cull_back_faces) {
-      glEnable(GL_CULL_FACE);
-      glCullFace(GL_BACK);
-      glFrontFace(GL_CCW);
-    } else {
-      glDisable(GL_CULL_FACE);
-    }
-    glDisable(GL_BLEND);
-    if (!idx.empty()) {
-      glUseProgram(g.mesh_prog);
-      glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_mvp"), 1, GL_FALSE, mvp);
-      glUniform3f(glGetUniformLocation(g.mesh_prog, "u_eye"), static_cast<float>(eye_rel.x()),
-                  static_cast<float>(eye_rel.y()), static_cast<float>(eye_rel.z()));
-      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shading"), static_cast<int>(opt.shading));
-      const Rgb sc = opt.shading == Shading::none ? opt.background : opt.surface;
-      glUniform3f(glGetUniformLocation(g.mesh_prog, "u_color"), static_cast<float>(sc.r),
-                  static_cast<float>(sc.g), static_cast<float>(sc.b));
-      const bool per_face = !opt.face_colors.empty();
-      if (per_face && opt.face_colors.size() != mesh.faces.size())
-        throw UsageError("draw: one face colour per triangle is required");
-      const bool per_vertex = !opt.vertex_colors.empty();
-      if (per_vertex && opt.vertex_colors.size() != mesh.positions.size())
-        throw UsageError("draw: one vertex colour per vertex is required");
-      if (per_vertex && per_face) throw UsageError("draw: give face colours or vertex colours, not both");
-      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_face_colors"), per_face ? 1 : 0);
-      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_vertex_colors"), per_vertex ? 1 : 0);
-      glUniform1i(glGetUniformLocation(g.mesh_prog, "u_flat"), opt.flat_shading ? 1 : 0);
-      std::vector<float> fc(per_face ? 4 * opt.face_colors.size() : 4, 0.0f);
-      for (size_t i = 0; per_face && i < opt.face_colors.size(); ++i) {
-        fc[4 * i] = static_cast<float>(opt.face_colors[i].r);
-        fc[4 * i + 1] = static_cast<float>(opt.face_colors[i].g);
-        fc[4 * i + 2] = static_cast<float>(opt.face_colors[i].b);
-        fc[4 * i + 3] = 1.0f;
-      }
-      GLuint ssbo = 0;
-      glGenBuffers(1, &ssbo);
-      glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
-      glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(fc.size() * sizeof(float)),
-                   fc.data(), GL_STREAM_DRAW);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ssbo);
-      face_color_buffer = ssbo;
-      glBindBuffer(GL_ARRAY_BUFFER, g.mesh_vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vtx.size() * sizeof(float)), vtx.data(),
+  //! Pass 1: the surface into colour attachment 0 and the depth buffer.
+  void surface_pass(const MeshBuffers& mb, const CameraFrame& cf, const DrawOptions& opt) {
+    set_surface_state(opt);
+    if (!mb.indices.empty()) {
+      glUseProgram(mesh_prog);
+      set_mesh_uniforms(mesh_prog, cf, opt);
+      const GLuint face_color_buffer = upload_face_colors(opt);
+      glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mb.vertices.size() * sizeof(float)),
+                   mb.vertices.data(), GL_STREAM_DRAW);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(mb.indices.size() * sizeof(GLuint)), mb.indices.data(),
                    GL_STREAM_DRAW);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.mesh_ebo);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(GLuint)),
-                   idx.data(), GL_STREAM_DRAW);
       glEnableVertexAttribArray(0);
       glEnableVertexAttribArray(1);
       glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
       glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                             reinterpret_cast<const void*>(3 * sizeof(float)));
-      if (per_vertex) {
-        std::vector<float> vc(3 * opt.vertex_colors.size());
-        for (size_t i = 0; i < opt.vertex_colors.size(); ++i) {
-          vc[3 * i] = static_cast<float>(opt.vertex_colors[i].r);
-          vc[3 * i + 1] = static_cast<float>(opt.vertex_colors[i].g);
-          vc[3 * i + 2] = static_cast<float>(opt.vertex_colors[i].b);
-        }
-        glBindBuffer(GL_ARRAY_BUFFER, g.color_vbo);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vc.size() * sizeof(float)), vc.data(),
-                     GL_STREAM_DRAW);
-        glEnableVertexAttribArray(2);
-        glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-      }
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(idx.size()), GL_UNSIGNED_INT, nullptr);
+      const bool per_vertex = !opt.vertex_colors.empty();
+      if (per_vertex) upload_vertex_colors(color_vbo, opt.vertex_colors);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mb.indices.size()), GL_UNSIGNED_INT,
+                     nullptr);
       if (per_vertex) glDisableVertexAttribArray(2);
       glDisableVertexAttribArray(1);
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
@@ -435,8 +581,11 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
     check_gl("surface pass");
   }
 
-  // Pass 2: lines, one channel per type, MAX blending, depth test without depth writes.
-  {
+  //! Pass 2: the lines into colour attachments 1 and 2, one channel per type, MAX blending (the
+  //! coverage of overlapping segments does not add up, and the result does not depend on the
+  //! drawing order), depth test against the surface without depth writes.
+  void line_pass(const LineSet& lines, const CameraFrame& cf, const DrawOptions& opt,
+                 const DrawSize& sz) {
     const GLenum bufs[2] = {GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
     glDrawBuffers(2, bufs);
     const float zero[4] = {0, 0, 0, 0};
@@ -447,50 +596,32 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
     glEnable(GL_BLEND);
     glBlendEquation(GL_MAX);
     glBlendFunc(GL_ONE, GL_ONE);
-    std::vector<float> lv;
-    lv.reserve(8 * lines.segments.size());
-    std::array<int, kLineTypeCount> first{}, count{};
-    int prev_type = -1;
-    for (size_t i = 0; i < lines.segments.size(); ++i) {
-      const Segment& s = lines.segments[i];
-      const int t = static_cast<int>(s.type);
-      if (t < prev_type) throw std::logic_error("draw: segments must be grouped by type");
-      if (t != prev_type) first[t] = static_cast<int>(2 * i);
-      prev_type = t;
-      count[t] += 2;
-      for (int e = 0; e < 2; ++e) {
-        const Vec3 p = s.p[e] - origin;
-        lv.push_back(static_cast<float>(p.x()));
-        lv.push_back(static_cast<float>(p.y()));
-        lv.push_back(static_cast<float>(p.z()));
-        lv.push_back(static_cast<float>(std::clamp(s.alpha[e], 0.0, 1.0)));
-      }
-    }
-    if (!lv.empty()) {
-      glUseProgram(g.line_prog);
-      glUniformMatrix4fv(glGetUniformLocation(g.line_prog, "u_mvp"), 1, GL_FALSE, mvp);
-      glUniform2f(glGetUniformLocation(g.line_prog, "u_viewport"), static_cast<float>(SW),
-                  static_cast<float>(SH));
-      const double half = 0.5 * opt.line_width * N;
-      glUniform1f(glGetUniformLocation(g.line_prog, "u_half"), static_cast<float>(half));
-      glUniform1f(glGetUniformLocation(g.line_prog, "u_extent"), static_cast<float>(half + 1.0));
-      glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lv.size() * sizeof(float)), lv.data(),
-                   GL_STREAM_DRAW);
+    const LineBuffer lb = line_buffer(lines, cf.origin);
+    if (!lb.vertices.empty()) {
+      glUseProgram(line_prog);
+      glUniformMatrix4fv(glGetUniformLocation(line_prog, "u_mvp"), 1, GL_FALSE, cf.mvp);
+      glUniform2f(glGetUniformLocation(line_prog, "u_viewport"), static_cast<float>(sz.SW),
+                  static_cast<float>(sz.SH));
+      const double half = 0.5 * opt.line_width * sz.N;
+      glUniform1f(glGetUniformLocation(line_prog, "u_half"), static_cast<float>(half));
+      glUniform1f(glGetUniformLocation(line_prog, "u_extent"), static_cast<float>(half + 1.0));
+      glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lb.vertices.size() * sizeof(float)),
+                   lb.vertices.data(), GL_STREAM_DRAW);
       glEnableVertexAttribArray(0);
       glEnableVertexAttribArray(1);
       glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
       glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
                             reinterpret_cast<const void*>(3 * sizeof(float)));
-      const GLint m0 = glGetUniformLocation(g.line_prog, "u_mask0");
-      const GLint m1 = glGetUniformLocation(g.line_prog, "u_mask1");
+      const GLint m0 = glGetUniformLocation(line_prog, "u_mask0");
+      const GLint m1 = glGetUniformLocation(line_prog, "u_mask1");
       for (int t = 0; t < kLineTypeCount; ++t) {
-        if (!count[t]) continue;
-        float mask[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        if (!lb.count[t]) continue;
+        float mask[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // the type's channel in the two targets
         mask[t] = 1.0f;
         glUniform4fv(m0, 1, mask);
         glUniform4fv(m1, 1, mask + 4);
-        glDrawArrays(GL_LINES, first[t], count[t]);
+        glDrawArrays(GL_LINES, lb.first[t], lb.count[t]);
       }
       glDisableVertexAttribArray(1);
     }
@@ -499,78 +630,54 @@ DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
     check_gl("line pass");
   }
 
-  // Readback (bottom-up rows).
-  std::vector<std::uint8_t> color(4 * static_cast<size_t>(SW) * SH);
-  std::vector<float> lines0(4 * static_cast<size_t>(SW) * SH), lines1(lines0.size());
-  DrawResult res;
-  res.depth.resize(static_cast<size_t>(SW) * SH);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_UNSIGNED_BYTE, color.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, lines0.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, lines1.data());
-  std::vector<float> depth_up(static_cast<size_t>(SW) * SH);
-  glReadPixels(0, 0, SW, SH, GL_DEPTH_COMPONENT, GL_FLOAT, depth_up.data());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  check_gl("readback");
+  //! The three colour attachments and the depth buffer, bottom-up rows; unbinds the framebuffer.
+  Readback read_back(int SW, int SH) {
+    Readback rb;
+    const size_t n = static_cast<size_t>(SW) * SH;
+    rb.color.resize(4 * n);
+    rb.lines0.resize(4 * n);
+    rb.lines1.resize(4 * n);
+    rb.depth.resize(n);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, SW, SH, GL_RGBA, GL_UNSIGNED_BYTE, rb.color.data());
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, rb.lines0.data());
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glReadPixels(0, 0, SW, SH, GL_RGBA, GL_FLOAT, rb.lines1.data());
+    glReadPixels(0, 0, SW, SH, GL_DEPTH_COMPONENT, GL_FLOAT, rb.depth.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    check_gl("readback");
+    return rb;
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+const GLContext& Renderer::context() const { return impl_->context; }
+
+// Setup, the two GPU passes, readback, then the CPU side: depth, downsampling and compositing.
+DrawResult Renderer::draw(const Surface& mesh, const std::vector<Vec3>& normals,
+                          const LineSet& lines, const Camera& camera, const DrawOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  Impl& g = *impl_;
+  const DrawSize sz = check_arguments(mesh, normals, camera, opt, g.context.max_framebuffer_size());
+  g.ensure_framebuffer(sz.SW, sz.SH);
+  const CameraFrame cf = camera_frame(camera);
+  const MeshBuffers mb = mesh_buffers(mesh, normals, cf.origin);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, sz.SW, sz.SH);
+  glBindVertexArray(g.vao);
+  g.surface_pass(mb, cf, opt);
+  g.line_pass(lines, cf, opt, sz);
+  const Readback rb = g.read_back(sz.SW, sz.SH);
   const auto t1 = clock::now();
 
-  // Depth at drawing resolution, top-down.
-  res.depth_width = SW;
-  res.depth_height = SH;
-  for (int y = 0; y < SH; ++y)
-    std::copy(depth_up.begin() + static_cast<std::ptrdiff_t>(y) * SW,
-              depth_up.begin() + static_cast<std::ptrdiff_t>(y + 1) * SW,
-              res.depth.begin() + static_cast<std::ptrdiff_t>(SH - 1 - y) * SW);
-
-  // Box filter down to W x H, flip to top-down, composite.
-  for (auto& c : res.coverage) c.assign(static_cast<size_t>(W) * H, 0.0f);
-  res.image = Image(W, H);
-  const double inv = 1.0 / (static_cast<double>(N) * N);
-  // Composite order: boundaries, ridges, valleys, apparent, suggestive, contours on top.
-  constexpr LineType kOrder[kLineTypeCount] = {LineType::boundary, LineType::ridge,
-                                               LineType::valley,   LineType::apparent,
-                                               LineType::suggestive, LineType::contour};
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      double rgb[3] = {0, 0, 0};
-      double cov[kLineTypeCount] = {0, 0, 0, 0, 0, 0};
-      for (int sy = 0; sy < N; ++sy) {
-        const int gy = SH - 1 - (y * N + sy);  // GL row of this sub-row
-        for (int sx = 0; sx < N; ++sx) {
-          const size_t gi = static_cast<size_t>(gy) * SW + static_cast<size_t>(x * N + sx);
-          for (int k = 0; k < 3; ++k) rgb[k] += color[4 * gi + k];
-          for (int k = 0; k < 4; ++k) cov[k] += lines0[4 * gi + k];
-          for (int k = 0; k < 2; ++k) cov[4 + k] += lines1[4 * gi + k];
-        }
-      }
-      const size_t oi = static_cast<size_t>(y) * W + x;
-      double out[3];
-      for (int k = 0; k < 3; ++k) out[k] = rgb[k] * inv / 255.0;
-      for (int t = 0; t < kLineTypeCount; ++t) {
-        const double c = std::clamp(cov[t] * inv, 0.0, 1.0);
-        cov[t] = c;
-        res.coverage[t][oi] = static_cast<float>(c);
-        res.ink[t] += c;
-        if (c > kPixelCoverageThreshold) ++res.pixels[t];
-      }
-      for (LineType lt : kOrder) {
-        const double c = cov[static_cast<int>(lt)];
-        if (c <= 0.0) continue;
-        const Rgb col = opt.colored ? line_color(lt) : opt.ink;
-        out[0] = out[0] * (1.0 - c) + col.r * c;
-        out[1] = out[1] * (1.0 - c) + col.g * c;
-        out[2] = out[2] * (1.0 - c) + col.b * c;
-      }
-      std::uint8_t* p = res.image.pixel(x, y);
-      p[0] = to_byte(out[0]);
-      p[1] = to_byte(out[1]);
-      p[2] = to_byte(out[2]);
-      p[3] = 255;
-    }
-  }
+  DrawResult res;
+  store_depth(rb.depth, sz.SW, sz.SH, res);
+  compose(rb, sz, opt, res);
   const auto t2 = clock::now();
   res.draw_seconds = std::chrono::duration<double>(t1 - t0).count();
   res.compose_seconds = std::chrono::duration<double>(t2 - t1).count();

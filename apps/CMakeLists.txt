@@ -2,10 +2,6 @@
 file(GLOB CURV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(curv_app ${CURV_APP_SOURCES})
 set_target_properties(curv_app PROPERTIES OUTPUT_NAME curv)
-target_link_libraries(curv_app PRIVATE curv::curv curv_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(curv_app PRIVATE curv::curv curv::segment curv::render curv::report curv_warnings
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS curv_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(lib segment render)
-  if(TARGET curv_${lib})
-    target_link_libraries(curv_app PRIVATE curv::${lib})
-  endif()
-endforeach()

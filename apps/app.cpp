@@ -1,8 +1,12 @@
 #include "app.h"
 
+#include "curv/core/error.h"
+
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 
 namespace curv::app {
@@ -48,6 +52,23 @@ std::vector<std::string> split_list(const std::string& s) {
     } else if (c != ' ') {
       cur += c;
     }
+  }
+  return out;
+}
+
+std::vector<double> parse_numbers(const std::string& s, const char* what) {
+  std::vector<double> out;
+  for (const std::string& part : split_list(s)) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || !std::isfinite(v))
+      throw UsageError(std::string(what) + ": '" + part + "' is not a finite number");
+    out.push_back(v);
   }
   return out;
 }

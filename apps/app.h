@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace curv::app {
 
@@ -56,5 +57,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0);
 
 //! Splits "a,b,c" into its parts (empty parts rejected with CLI::ValidationError).
 std::vector<std::string> split_list(const std::string& s);
+
+//! Parses "1,2.5,-3" (split_list's parts) as finite numbers. \throw UsageError naming the flag
+//! `what` for a part that is not a finite number.
+std::vector<double> parse_numbers(const std::string& s, const char* what);
 
 }  // namespace curv::app

@@ -1,7 +1,6 @@
 // curv compare: the estimators side by side on a real surface without ground truth.
 #include "app.h"
 #include "method_options.h"
-#include "report.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
@@ -10,16 +9,24 @@
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
 #include "curv/io/write.h"
-
+#include "curv/render/camera.h"
 #include "curv/render/image.h"
+#include "curv/report/report.h"
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace curv::app {
 
 namespace {
+
+using report::ReportInput;
+using report::ReportOptions;
+
 struct CompareArgs {
   std::string input, methods, csv, reference;
   double threshold = 0.25;
@@ -49,15 +56,62 @@ void print_distribution(const char* what, const std::vector<MethodSummary>& ms,
   }
 }
 
+//! Parses --what ("curvature,contours,segments"). \throw UsageError for unknown names.
+std::vector<std::string> parse_report_kinds(const std::string& what) {
+  const std::vector<std::string>& known = report::report_kinds();
+  std::vector<std::string> out;
+  for (const std::string& k : split_list(what)) {
+    if (std::find(known.begin(), known.end(), k) == known.end())
+      throw UsageError("--what: unknown picture kind '" + k +
+                       "' (known: curvature, contours, segments)");
+    if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  }
+  return out;
+}
+
+//! Parses --view AZ,EL[,DIST] into `o` (empty: the renderer's default view).
+void parse_report_view(const std::string& view, ReportOptions& o) {
+  o.azimuth = render::kDefaultAzimuth;
+  o.elevation = render::kDefaultElevation;
+  o.distance = 0.0;
+  if (view.empty()) return;
+  const auto v = parse_numbers(view, "--view");
+  if (v.size() < 2 || v.size() > 3) throw UsageError("--view: expected AZ,EL[,DIST]");
+  o.azimuth = v[0];
+  o.elevation = v[1];
+  if (v.size() == 3) {
+    if (!(v[2] > 1.0)) throw UsageError("--view: DIST (in bounding-sphere radii) must exceed 1");
+    o.distance = v[2];
+  }
+}
+
+//! Parses --size WxH into `o`.
+void parse_report_size(const std::string& s, ReportOptions& o) {
+  const size_t x = s.find_first_of("xX");
+  const auto num = [&](const std::string& t) {
+    size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || t.empty() || v < 64 || v > 4096)
+      throw UsageError("--size: expected WxH with 64 <= W, H <= 4096, got '" + s + "'");
+    return static_cast<int>(v);
+  };
+  if (x == std::string::npos)
+    throw UsageError("--size: expected WxH (e.g. 400x340), got '" + s + "'");
+  o.width = num(s.substr(0, x));
+  o.height = num(s.substr(x + 1));
+}
+
 int run_compare(const CompareArgs& a, const Globals& g) {
   // Report options are checked before any estimate runs.
   ReportOptions ro;
   if (!a.output.empty()) {
     ro.dir = a.output;
-    ro.kinds = a.what.empty() ? std::vector<std::string>{} : parse_report_kinds(a.what);
-    if (a.what.empty())
-      for (const auto& k : report_kinds())
-        if (k != "segments" || report_has_segments()) ro.kinds.push_back(k);
+    ro.kinds = a.what.empty() ? report::report_kinds() : parse_report_kinds(a.what);
     parse_report_view(a.view, ro);
     parse_report_size(a.size, ro);
     ro.clamp = a.clamp;
@@ -65,6 +119,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     ro.regions = a.regions;
     ro.threads = a.flags->threads;
     ro.normals = a.flags->normals;
+    ro.log = [&g](const std::string& line) { info(g, line); };
   } else if (!a.what.empty() || !a.view.empty() || a.clamp > 0.0) {
     throw UsageError("--what, --view and --clamp are options of the report: give -o REPORT_DIR");
   }
@@ -162,7 +217,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
       ri.accuracy = accuracy;
     }
     if (png_preload.joinable()) png_preload.join();
-    write_report(ri, ro, g);
+    report::write_report(ri, ro);
   }
   return kOk;
 }

@@ -37,23 +37,6 @@ struct RenderArgs {
   const CLI::Option* method_option = nullptr;  // to tell a given -m from its default
 };
 
-std::vector<double> parse_numbers(const std::string& s, const char* what) {
-  std::vector<double> out;
-  for (const std::string& part : split_list(s)) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != part.size() || !std::isfinite(v))
-      throw UsageError(std::string(what) + ": '" + part + "' is not a finite number");
-    out.push_back(v);
-  }
-  return out;
-}
-
 void parse_size(const std::string& s, int& w, int& h) {
   const size_t x = s.find_first_of("xX");
   const auto num = [&](const std::string& t) {

@@ -5,9 +5,6 @@ find_package(glm 0.9.9 REQUIRED CONFIG)
 
 file(GLOB_RECURSE CURV_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.cpp)
 file(GLOB_RECURSE CURV_RENDER_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.h)
-if(NOT CURV_RENDER_SOURCES)
-  return()  # the library has no sources yet
-endif()
 add_library(curv_render SHARED ${CURV_RENDER_SOURCES})
 add_library(curv::render ALIAS curv_render)
 set_target_properties(curv_render PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

@@ -21,7 +21,7 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}" CCACHE_NOHASHDIR="${CCACHE_NOHA
 # -Wno-error=maybe-uninitialized: g++ 12 with -fsanitize=address reports false
 # -Wmaybe-uninitialized inside system headers: OpenMesh's property code (Property.hh push_back,
 # reached from tests/io/openmesh_oracle_test.cpp) and libstdc++'s <regex> compiler
-# (std_function.h, from apps/report.cpp and tests/report/report_cli_test.cpp). The warnings stay
+# (std_function.h, from report/curv/report/report.cpp and tests/report/report_cli_test.cpp). The warnings stay
 # visible; every other warning stays an error.
 start=$SECONDS
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCURV_SANITIZE=ON \

@@ -1,9 +1,6 @@
 # segment/: curvature-clustering mesh segmentation (Lavoué, Dupont & Baskurt 2005 style).
 file(GLOB_RECURSE CURV_SEGMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.cpp)
 file(GLOB_RECURSE CURV_SEGMENT_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.h)
-if(NOT CURV_SEGMENT_SOURCES)
-  return()  # the library has no sources yet
-endif()
 add_library(curv_segment SHARED ${CURV_SEGMENT_SOURCES})
 add_library(curv::segment ALIAS curv_segment)
 set_target_properties(curv_segment PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

@@ -1,12 +1,12 @@
 #pragma once
-// The page of a `curv compare -o DIR` report: a self-contained index.html (inline CSS, no
-// scripts, no network, relative links only) built from a small page model.
+//! \file The page of a report: a self-contained index.html (inline CSS, no scripts, no network,
+//! relative links only) built from a small page model.
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-namespace curv::app {
+namespace curv::report {
 
 struct HtmlTable {
   std::string title;                         // shown above the table (may be empty)
@@ -42,4 +42,4 @@ std::string html_escape(std::string_view text);
 //! The whole page. Deterministic: the same model gives the same bytes.
 std::string render_html(const HtmlPage& page);
 
-}  // namespace curv::app
+}  // namespace curv::report

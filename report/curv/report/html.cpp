@@ -1,6 +1,6 @@
-#include "report_html.h"
+#include "curv/report/html.h"
 
-namespace curv::app {
+namespace curv::report {
 
 namespace {
 
@@ -94,4 +94,4 @@ std::string render_html(const HtmlPage& page) {
   return s;
 }
 
-}  // namespace curv::app
+}  // namespace curv::report

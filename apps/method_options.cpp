@@ -36,6 +36,16 @@ std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
   sub.add_option("--refine-noise-radius", f->refine_noise_radius,
                  "robust: bound of the re-estimation radius in sigma / |k| (0: none)")
       ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--wide-region-scale", f->wide_region_scale,
+                 "robust: largest radius / mean 6-NN distance of the wide normal step after each "
+                 "re-estimation pass (default 24; 0: no wide step)")
+      ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--wide-curvature-radius", f->wide_curvature_radius,
+                 "robust: bound of the wide step's radius in radii of curvature (default 0.4; 0: none)")
+      ->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--wide-noise-radius", f->wide_noise_radius,
+                 "robust: bound of the wide step's radius in sigma / |k| (default 30; 0: none)")
+      ->check(CLI::NonNegativeNumber)->group(g);
   sub.add_option("--max-iterations", f->max_iterations, "robust: IRLS iteration cap")
       ->check(CLI::PositiveNumber)->group(g);
   sub.add_option("--leverage-cutoff", f->leverage_cutoff, "robust: zero weight beyond this many sigmas (0: off)")
@@ -102,6 +112,9 @@ void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
   if (f.refine_noise_radius >= 0) o.robust.refine_noise_radius = f.refine_noise_radius;
   if (!f.refine_sampling.empty())
     o.robust.refine_edges = parse_robust_sampling(f.refine_sampling) == RobustSampling::edges;
+  if (f.wide_region_scale >= 0) o.robust.wide_region_scale = f.wide_region_scale;
+  if (f.wide_curvature_radius >= 0) o.robust.wide_curvature_radius = f.wide_curvature_radius;
+  if (f.wide_noise_radius >= 0) o.robust.wide_noise_radius = f.wide_noise_radius;
   if (f.max_iterations > 0) o.robust.max_iterations = f.max_iterations;
   if (f.leverage_cutoff >= 0) o.robust.leverage_cutoff = f.leverage_cutoff;
   if (f.prior_offset >= 0) o.robust.prior_offset = f.prior_offset;

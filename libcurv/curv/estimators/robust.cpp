@@ -2,6 +2,7 @@
 #include "curv/estimators/robust_kernels.h"
 #include "curv/core/huge_pages.h"
 #include "curv/estimators/robust_region.h"
+#include "curv/estimators/robust_wide.h"
 #include "curv/estimators/robust_solve.h"
 
 #include "curv/core/areas.h"
@@ -954,6 +955,10 @@ void check_inputs(const Surface& s, const MeshTopology* topology, const std::vec
     throw UsageError("robust: refine_region_scale must be >= 0");
   if (!(o.refine_curvature_radius >= 0.0) || !(o.refine_noise_radius >= 0.0))
     throw UsageError("robust: refine_curvature_radius and refine_noise_radius must be >= 0");
+  if (!(o.wide_region_scale >= 0.0) || !std::isfinite(o.wide_region_scale) ||
+      !(o.wide_curvature_radius >= 0.0) || !(o.wide_noise_radius >= 0.0))
+    throw UsageError("robust: wide_region_scale (finite), wide_curvature_radius and "
+                     "wide_noise_radius must be >= 0");
   if (o.min_region_points < 0) throw UsageError("robust: min_region_points must be >= 0");
   if (o.min_fit_points < 3) throw UsageError("robust: min_fit_points must be >= 3");
   if (!(o.max_standard_error > 0.0)) throw UsageError("robust: max_standard_error must be > 0");
@@ -991,20 +996,22 @@ struct PassOutput {
   std::vector<std::array<float, 2>>* standard_errors = nullptr;
   const std::vector<float>* radius_in = nullptr;  // refinement: the radii of this pass
   std::vector<float>* radius_out = nullptr;       // refinement: the radii of the next pass
+  std::vector<float>* wide_radius = nullptr;      // refinement: the wide step's radii
 };
 
-// The radius of c's next re-estimation pass from this pass's fit: gamma sigma / |k| (the radius
-// over which the normal field's change, |k| R, stands gamma times above the normals' noise
-// sigma), at most alpha / |k| (alpha radii of curvature) and refine_region_scale spacings, at
-// least region_scale spacings. 0 (no choice) where the fit failed.
-float refine_radius(const RobustOptions& o, const VertexFit& f, double spacing) {
+// A radius chosen from c's fit: gamma sigma / |k| (the radius over which the normal field's
+// change, |k| R, stands gamma times above the normals' noise sigma), at most alpha / |k| (alpha
+// radii of curvature) and `cap` spacings, at least region_scale spacings (where gamma or alpha is
+// 0, that bound is not applied). 0 (no choice) where the fit failed.
+float chosen_radius(const RobustOptions& o, double cap, double alpha, double gamma,
+                    const VertexFit& f, double spacing) {
   if (!status_has_estimate(f.vc.status)) return 0.0f;
   const auto [k1, k2] = principal(f.S);
   const double k = std::max(std::abs(k1), std::abs(k2));
-  double r = o.refine_region_scale * spacing;
+  double r = cap * spacing;
   if (k > 0.0 && std::isfinite(k)) {
-    if (o.refine_curvature_radius > 0.0) r = std::min(r, o.refine_curvature_radius / k);
-    if (o.refine_noise_radius > 0.0) r = std::min(r, o.refine_noise_radius * f.sigma / k);
+    if (alpha > 0.0) r = std::min(r, alpha / k);
+    if (gamma > 0.0) r = std::min(r, gamma * f.sigma / k);
   }
   r = std::max(r, o.region_scale * spacing);
   return std::isfinite(r) ? static_cast<float>(r) : 0.0f;
@@ -1044,11 +1051,62 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
       }
       if (out.tensors) (*out.tensors)[c] = f.S;
       if (out.sigmas) (*out.sigmas)[c] = f.sigma;
-      if (out.radius_out) (*out.radius_out)[c] = refine_radius(o, f, ctx.spacing[c]);
+      if (out.radius_out)
+        (*out.radius_out)[c] = chosen_radius(o, o.refine_region_scale, o.refine_curvature_radius,
+                                             o.refine_noise_radius, f, ctx.spacing[c]);
+      if (out.wide_radius)
+        (*out.wide_radius)[c] = chosen_radius(o, o.wide_region_scale, o.wide_curvature_radius,
+                                              o.wide_noise_radius, f, ctx.spacing[c]);
     }
     ws->radius_in = nullptr;
     pool.release(std::move(ws));
   }, progress);
+}
+
+// The normal re-estimation passes on `current` (replaced by the result): each pass fits every
+// point and re-estimates its normal (section 3), then, with wide_region_scale > 0, the wide step
+// re-estimates it over the ball the pass's fit chose (robust_wide.h). With a chosen re-estimation
+// radius (adapt_refinement_region) each pass after the first fits over the radius the previous
+// pass chose.
+void refine_passes(const Context& ctx, WorkspacePool& pool, int passes, std::vector<Vec3>& current,
+                   const ProgressFn& progress) {
+  const RobustOptions& o = ctx.options;
+  const size_t n = static_cast<size_t>(ctx.surface.num_vertices());
+  std::vector<Vec3> next;
+  std::vector<float> radius_now, radius_next, wide_radius;  // per vertex
+  const bool chosen = o.refine_region_scale > 0.0 &&
+                      (o.refine_curvature_radius > 0.0 || o.refine_noise_radius > 0.0);
+  if (chosen) {
+    radius_now.assign(n, 0.0f);
+    radius_next.assign(n, 0.0f);
+  }
+  const bool wide = o.wide_region_scale > 0.0;
+  if (wide) wide_radius.assign(n, 0.0f);
+  for (int pass = 0; pass < passes; ++pass) {
+    PassOutput out;
+    out.next = &next;
+    if (chosen) {
+      out.radius_in = pass > 0 ? &radius_now : nullptr;
+      out.radius_out = &radius_next;
+    }
+    if (wide) out.wide_radius = &wide_radius;
+    const double lo = static_cast<double>(pass) / passes, hi = (pass + 1.0) / passes;
+    run_pass(ctx, pool, current, out, sub_progress(progress, lo, wide ? (lo + hi) / 2 : hi));
+    if (wide) {  // the pass's normals, re-estimated over the wide balls, into `current`
+      robust_detail::WideNormalsInput in;
+      in.positions = &ctx.surface.positions;
+      in.normals = &next;
+      in.radius = &wide_radius;
+      in.spacing = &ctx.spacing;
+      in.region_scale = o.region_scale;
+      in.threads = o.threads;
+      robust_detail::wide_normals(in, current);
+      if (progress) progress(hi);
+    } else {
+      std::swap(current, next);
+    }
+    std::swap(radius_now, radius_next);
+  }
 }
 
 // Two standard errors as floats in the 8 bytes of a double: the derivative pass stores them in
@@ -1173,29 +1231,9 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   const double step = 1.0 / passes;
   const int n = surface.num_vertices();
 
-  std::vector<Vec3> current = unit_normals(normals), next;
-  std::vector<float> radius_now, radius_next;  // per vertex: this and the next re-estimation radius
-  const bool chosen_radius =
-      options.refine_region_scale > 0.0 &&
-      (options.refine_curvature_radius > 0.0 || options.refine_noise_radius > 0.0);
-  if (chosen_radius) {
-    radius_now.assign(static_cast<size_t>(n), 0.0f);
-    radius_next.assign(static_cast<size_t>(n), 0.0f);
-  }
-  for (int pass = 0; pass < options.refine_normals; ++pass) {
-    PassOutput out;
-    out.next = &next;
-    if (chosen_radius) {
-      out.radius_in = pass > 0 ? &radius_now : nullptr;
-      out.radius_out = &radius_next;
-    }
-    run_pass(*ctx, *pool, current, out, sub_progress(options.progress, pass * step, (pass + 1) * step));
-    std::swap(current, next);
-    std::swap(radius_now, radius_next);
-  }
-  std::vector<Vec3>().swap(next);
-  std::vector<float>().swap(radius_now);
-  std::vector<float>().swap(radius_next);
+  std::vector<Vec3> current = unit_normals(normals);
+  refine_passes(*ctx, *pool, options.refine_normals, current,
+                sub_progress(options.progress, 0.0, options.refine_normals * step));
 
   CurvatureField field;
   field.has_derivatives = options.derivatives;
@@ -1270,16 +1308,8 @@ std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* top
   check_inputs(surface, topology, normals, options);
   const Context ctx(surface, topology, options);
   WorkspacePool pool(ctx);
-  const int passes = std::max(1, options.refine_normals);
-  std::vector<Vec3> current = unit_normals(normals), next;
-  for (int pass = 0; pass < passes; ++pass) {
-    PassOutput out;
-    out.next = &next;
-    run_pass(ctx, pool, current, out,
-             sub_progress(options.progress, static_cast<double>(pass) / passes,
-                          static_cast<double>(pass + 1) / passes));
-    std::swap(current, next);
-  }
+  std::vector<Vec3> current = unit_normals(normals);
+  refine_passes(ctx, pool, std::max(1, options.refine_normals), current, options.progress);
   return current;
 }
 

@@ -54,9 +54,18 @@
 //! points, test that a fit is determined (step 7), and start on meshes from area-weighted
 //! normals (`mesh_normals`): Max (1999) normals beside near-duplicate vertices are random under
 //! noise, and the vertices of a 4-point region around them got k ~ 10^3 with status ok.
-//! `adapt_refinement_region()` (`--region-scale auto`) lets the re-estimation passes choose each
-//! vertex's radius from the data; it is what makes the error fall with resolution on irregular
-//! meshes with 2% noise, and is not the default because it costs 2-3x the time and loses on the
+//! After each re-estimation pass the defaults also re-estimate every normal once more over a wider
+//! ball chosen from that pass's fit (the wide step, `wide_region_scale`, robust_wide.h): a region
+//! of a fixed number of spacings sees normal noise of a fixed angle under noise proportional to
+//! the edge length, so its curvature error grows with resolution; a ball fixed relative to the
+//! surface (radii of curvature, noise over curvature, at most 24 spacings) averages ever more
+//! normals, and the ball stops where the surface bends (creases keep their edges). It is what
+//! makes the error fall with resolution on irregular meshes with 2% noise; on the regular torus of
+//! Fig. 10a most balls stay below 1.5 region radii, where the pass's normal is kept, and no row
+//! changes by 1%.
+//! `adapt_refinement_region()` (`--region-scale auto`, no wide step) instead lets the
+//! re-estimation passes choose each vertex's region; it is about as accurate on the irregular
+//! meshes, costs 2-3x the time and loses on the
 //! regular torus at noise 1.0 (docs/results.md). Measured reasons for the older departures
 //! (regular torus of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input
 //! normals; the larger of the RMS errors of k1 and k2 over interior vertices):
@@ -158,6 +167,16 @@ struct RobustOptions {
   double refine_curvature_radius = 0.0;
   //! Likewise, by this many sigma / max |k| of the previous fit (sigma its final scale). >= 0.
   double refine_noise_radius = 0.0;
+  //! The wide normal step after each re-estimation pass (robust_wide.h: a robust quadratic
+  //! regression of the pass's normals over a ball chosen from each point's fit): the ball's radius
+  //! is at most wide_region_scale spacings, wide_curvature_radius radii of curvature (alpha /
+  //! max |k|) and wide_noise_radius sigma / max |k| (sigma the fit's final scale), and it applies
+  //! only where that radius exceeds 1.5 x region_scale spacings (in full from 3x). It is what
+  //! makes the error fall with resolution on irregular meshes under noise proportional to the
+  //! edge length (docs/results.md). 0: no wide step (paper). >= 0.
+  double wide_region_scale = 24.0;
+  double wide_curvature_radius = 0.4;  //!< >= 0; 0: no such bound
+  double wide_noise_radius = 30.0;     //!< >= 0; 0: no such bound
   //! Where fewer than this many points (centre included) are left after pruning, the radius grows
   //! by steps of 1.25x, up to max_region_growth x the radius above: a fixed multiple of the 6-NN
   //! spacing leaves clusters of near-duplicate points with 3-5 points, too few to determine the
@@ -221,6 +240,7 @@ struct RobustOptions {
   //! all pairs grows as R^4). The final fit keeps region_scale. See docs/results.md for what it
   //! gains (irregular meshes at high resolution) and costs (2-3x the time).
   void adapt_refinement_region() {
+    wide_region_scale = 0.0;
     refine_region_scale = 12.0;
     refine_edges = true;
     refine_curvature_radius = 0.5;
@@ -238,6 +258,7 @@ struct RobustOptions {
     o.max_standard_error = std::numeric_limits<double>::infinity();
     o.mesh_normals = NormalMethod::max1999;
     o.refine_normals = 0;
+    o.wide_region_scale = 0.0;
     o.normal_weight = RobustNormalWeight::sample;
     o.normal_model = RobustNormalModel::linear;
     o.residual_scaling = ResidualScaling::none;

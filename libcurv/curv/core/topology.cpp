@@ -1,5 +1,6 @@
 #include "curv/core/topology.h"
 
+#include "curv/core/detail/union_find.h"
 #include "curv/core/error.h"
 #include "curv/core/huge_pages.h"
 
@@ -121,35 +122,24 @@ void build_vertex_edges(int nv, const std::vector<Edge>& edges, std::vector<int>
   }
 }
 
-// Union-find over the faces around one vertex, to tell one fan from several.
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
 //! Whether the faces around a vertex (`faces`, sorted, at least one) form more than one fan:
 //! sets of faces connected through the manifold edges `vertex_edges` incident to the vertex.
-//! `parent` is scratch.
+//! `fans` (a union-find over the faces' places in `faces`) is scratch.
 bool several_fans(std::span<const int> faces, std::span<const int> vertex_edges,
-                  const std::vector<Edge>& edges, std::vector<int>& parent) {
-  parent.resize(faces.size());
-  std::iota(parent.begin(), parent.end(), 0);
+                  const std::vector<Edge>& edges, detail::UnionFind& fans) {
+  fans.reset(static_cast<int>(faces.size()));
   auto local = [&](int f) {
     return static_cast<int>(std::lower_bound(faces.begin(), faces.end(), f) - faces.begin());
   };
   for (int ei : vertex_edges) {
     const auto& e = edges[ei];
     if (e.face_count == 2) {
-      int a = find_root(parent, local(e.f0)), b = find_root(parent, local(e.f1));
-      if (a != b) parent[a] = b;
+      fans.unite(local(e.f0), local(e.f1));
     }
   }
   int roots = 0;
   for (size_t i = 0; i < faces.size(); ++i)
-    if (find_root(parent, static_cast<int>(i)) == static_cast<int>(i)) ++roots;
+    if (fans.find(static_cast<int>(i)) == static_cast<int>(i)) ++roots;
   return roots > 1;
 }
 
@@ -182,14 +172,14 @@ MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
     }
   }
   // So does a vertex whose faces form more than one fan.
-  std::vector<int> parent;
+  detail::UnionFind fans;
   for (int v = 0; v < nv; ++v) {
     if (vertex_faces(v).empty()) {
       ++unreferenced_;
       continue;
     }
     if (nonmanifold_vertex_[v]) continue;
-    if (several_fans(vertex_faces(v), vertex_edges(v), edges_, parent)) nonmanifold_vertex_[v] = 1;
+    if (several_fans(vertex_faces(v), vertex_edges(v), edges_, fans)) nonmanifold_vertex_[v] = 1;
   }
   for (int v = 0; v < nv; ++v) nonmanifold_vertices_ += nonmanifold_vertex_[v];
   num_edges_ = static_cast<int>(edges_.size());

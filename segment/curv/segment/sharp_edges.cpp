@@ -1,23 +1,13 @@
 #include "curv/segment/sharp_edges.h"
 
+#include "curv/core/detail/union_find.h"
 #include "curv/core/error.h"
 #include "curv/normals/normals.h"
 
 #include <cmath>
 #include <numbers>
-#include <numeric>
 
 namespace curv::segment {
-
-namespace {
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-}  // namespace
 
 std::vector<unsigned char> detect_sharp_edges(const Surface& mesh, const MeshTopology& topology,
                                               const SharpEdgeOptions& options) {
@@ -74,18 +64,14 @@ std::vector<unsigned char> detect_sharp_edges(const Surface& mesh, const MeshTop
 
   // Feature lines: components of angle-sharp edges through shared vertices.
   const int nv = mesh.num_vertices();
-  std::vector<int> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
+  curv::detail::UnionFind lines(nv);
   for (int e = 0; e < ne; ++e)
-    if (by_angle[e]) {
-      const int a = find_root(parent, edges[e].v0), b = find_root(parent, edges[e].v1);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    if (by_angle[e]) lines.unite(edges[e].v0, edges[e].v1);
   std::vector<int> line_edges(nv, 0);
   for (int e = 0; e < ne; ++e)
-    if (by_angle[e]) ++line_edges[find_root(parent, edges[e].v0)];
+    if (by_angle[e]) ++line_edges[lines.find(edges[e].v0)];
   for (int e = 0; e < ne; ++e)
-    if (by_angle[e] && line_edges[find_root(parent, edges[e].v0)] >= options.min_line_edges) sharp[e] = 1;
+    if (by_angle[e] && line_edges[lines.find(edges[e].v0)] >= options.min_line_edges) sharp[e] = 1;
   return sharp;
 }
 

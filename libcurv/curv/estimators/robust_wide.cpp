@@ -4,7 +4,7 @@
 #include "curv/core/huge_pages.h"
 #include "curv/core/parallel.h"
 #include "curv/neighborhoods/neighborhoods.h"
-#include "curv/surfaces/detail/random.h"
+#include "curv/core/detail/splitmix64.h"
 
 #include <Eigen/Dense>
 #include <nanoflann.hpp>

@@ -1,8 +1,8 @@
 #include "curv/segment/kmeans.h"
 
+#include "curv/core/detail/splitmix64.h"
 #include "curv/core/error.h"
 #include "curv/core/parallel.h"
-#include "curv/segment/detail/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,7 +73,8 @@ KMeansResult kmeans(const std::vector<Vec2>& points, const std::vector<double>& 
   }
 
   // k-means++ seeding.
-  detail::SplitMix64 rng(options.seed);
+  // The segmentation's own stream: the seed offset by a fixed constant before the first step.
+  curv::detail::SplitMix64 rng(options.seed ^ 0x6a09e667f3bcc909ULL);
   std::vector<Vec2> centers;
   std::vector<double> cum(n);
   {

@@ -1,8 +1,10 @@
 #pragma once
 //! \file The project's own random generator and distributions (private to curv/surfaces):
-//! xoshiro256** seeded through splitmix64, uniform doubles from 53 random bits and unit directions
-//! by rejection from the cube. Only +, *, / and sqrt are used, so the streams are identical on every
-//! platform with IEEE doubles (std:: distributions are implementation-defined).
+//! xoshiro256** seeded through splitmix64 (core/detail/splitmix64.h), uniform doubles from 53
+//! random bits and unit directions by rejection from the cube. Only +, *, / and sqrt are used, so
+//! the streams are identical on every platform with IEEE doubles (std:: distributions are
+//! implementation-defined).
+#include "curv/core/detail/splitmix64.h"
 #include "curv/core/surface.h"
 
 #include <array>
@@ -10,14 +12,6 @@
 #include <cstdint>
 
 namespace curv::detail {
-
-//! One step of splitmix64 (Steele, Lea & Flood 2014): advances `state`, returns a mixed value.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 //! Independent streams of the generator: one seed feeds several uses without correlation.
 enum class RandomStream : std::uint64_t { tessellation = 1, noise = 2 };
@@ -48,7 +42,7 @@ class Rng {
   }
 
   //! Uniform in [0, 1), multiples of 2^-53.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit_interval(next()); }
   //! Uniform in [a, b).
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
 

@@ -1,7 +1,7 @@
 #pragma once
 //! \file The per-vertex curvature result every estimator returns, and its conventions.
 //!
-//! Conventions (../shared/reference/algorithms.md section 0, the same for every method):
+//! Conventions (docs/algorithms.md, section "Conventions"; the same for every method):
 //! - Normals point outward (consistent with the faces' counter-clockwise winding on meshes; oriented
 //!   normals on point clouds). The shape operator S satisfies dn = S dp.
 //! - Principal curvatures are signed and ordered k1 >= k2 (not by magnitude). A sphere of radius R

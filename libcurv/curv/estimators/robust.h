@@ -7,7 +7,7 @@
 //! re-estimation of normals from the final weights (section 3). Meshes and point clouds.
 //!
 //! The algorithm, per point c with unit normal n_c and tangent frame (u, v) (see
-//! ../shared/reference/algorithms.md section 1 for the project's decisions):
+//! docs/algorithms.md, section "The robust estimator", for the project's decisions):
 //! 1. Operating region: the points within geodesic distance rho = region_scale x (mean Euclidean
 //!    distance from c to its 6 nearest other points); meshes: Dijkstra along edges (centre
 //!    included), clouds: Euclidean radius. The one-ring (clouds: the 6 nearest neighbours) is always

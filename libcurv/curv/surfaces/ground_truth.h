@@ -1,7 +1,7 @@
 #pragma once
 //! \file Analytic test surfaces with exact curvature, normals, principal directions and the
 //! curvature derivative tensor, their tessellations and the project's noise model
-//! (../shared/reference/algorithms.md section 0).
+//! (docs/algorithms.md, section "Conventions").
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
 

@@ -2,7 +2,7 @@
 //! \file View-dependent per-vertex fields and per-face line extraction for line drawings of
 //! meshes: occluding contours, suggestive contours (DeCarlo, Finkelstein, Rusinkiewicz & Santella,
 //! SIGGRAPH 2003), ridges and valleys (Ohtake, Belyaev & Seidel 2004) and boundaries, computed the
-//! way the reference renderer rtsc computes them (../shared/reference/algorithms.md section 3),
+//! way the reference renderer rtsc computes them (docs/algorithms.md, section "Line drawings"),
 //! and apparent ridges (Judd, Durand & Adelson, SIGGRAPH 2007).
 //! Pure CPU, double precision, no OpenGL: testable on its own.
 //!

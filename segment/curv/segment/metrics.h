@@ -2,7 +2,9 @@
 //! \file The Princeton Segmentation Benchmark's metrics (Chen, Golovinskiy & Funkhouser 2009,
 //! "A Benchmark for 3D Mesh Segmentation") comparing a segmentation S1 with a reference S2, both
 //! given per input face of the same mesh (the .seg order). Conventions, checked against values
-//! computed with the benchmark's own formulas (../shared/data/README.md, psb section):
+//! computed with the benchmark's own formulas for pairs of its human segmentations of models 1
+//! (Human), 321 (Mech) and 341 (Bearing) (docs/algorithms.md, section "Segmentation benchmark
+//! metrics"):
 //! - 1 - Rand Index, counted over faces: (sum_i a_i^2 + sum_j b_j^2 - 2 sum_ij n_ij^2) / (n - 1)^2
 //!   with n_ij the faces labelled i in S1 and j in S2, a_i, b_j the segment sizes, n the face count
 //!   (the benchmark's normalisation; it differs from 1 - RI over the n(n-1)/2 pairs by a factor

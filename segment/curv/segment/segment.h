@@ -1,7 +1,7 @@
 #pragma once
 //! \file Curvature-clustering mesh segmentation in the spirit of Lavoue, Dupont & Baskurt (2005),
 //! "A new CAD mesh segmentation method, based on curvature tensor analysis", as reconstructed in
-//! ../shared/reference/algorithms.md section 4 (the paper's text was not available). Pipeline:
+//! docs/algorithms.md, section "Segmentation" (the paper's text was not available). Pipeline:
 //!  1. sharp edges (dihedral angle confirmed by wing normals, boundary, non-manifold; see
 //!     sharp_edges.h) separate regions; vertices on them, and the rings around them whose
 //!     curvature the estimator smeared (`sharp_exclusion_rings`), are not clustered;
@@ -58,9 +58,9 @@ struct SegmentOptions {
   //! border). With a threshold, borders more than half sharp are never merged across.
   double sharp_merge_penalty = 100.0;
   //! Convex sharp edges count this much of a concave one in the penalty (parts meet at concave
-  //! creases; convex creases are mostly edges within a part). Chosen on the benchmark models 321
-  //! and 341 of ../shared/data/psb (1 - RI 0.18 -> 0.07 and 0.045 -> 0.028 with robust curvature,
-  //! from 1.0), so scores on those models are not held out.
+  //! creases; convex creases are mostly edges within a part). Chosen on models 321 (Mech) and 341
+  //! (Bearing) of the Princeton Segmentation Benchmark (1 - RI 0.18 -> 0.07 and 0.045 -> 0.028
+  //! with robust curvature, from 1.0), so scores on those models are not held out.
   double convex_sharp_weight = 0.1;
   //! Interior edges whose face normals differ by more than this many degrees are sharp.
   double sharp_angle = 30.0;

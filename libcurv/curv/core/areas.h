@@ -1,5 +1,6 @@
 #pragma once
-//! \file Mixed Voronoi areas (Meyer, Desbrun, Schroeder & Barr 2002) per face corner and per vertex.
+//! \file
+//! Mixed Voronoi areas (Meyer, Desbrun, Schroeder & Barr 2002) per face corner and per vertex.
 #include "curv/core/surface.h"
 
 #include <array>

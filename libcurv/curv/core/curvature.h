@@ -1,5 +1,6 @@
 #pragma once
-//! \file The per-vertex curvature result every estimator returns, and its conventions.
+//! \file
+//! The per-vertex curvature result every estimator returns, and its conventions.
 //!
 //! Conventions (docs/algorithms.md, section "Conventions"; the same for every method):
 //! - Normals point outward (consistent with the faces' counter-clockwise winding on meshes; oriented

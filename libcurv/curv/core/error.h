@@ -1,5 +1,6 @@
 #pragma once
-//! \file Exceptions thrown by libcurv. The library never prints: every failure reaches the caller
+//! \file
+//! Exceptions thrown by libcurv. The library never prints: every failure reaches the caller
 //! as one of these (or as a per-vertex status, for numerical failures of single samples).
 #include <stdexcept>
 #include <string>

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Deterministic data parallelism for per-vertex work. Each index is processed exactly once
+//! \file
+//! Deterministic data parallelism for per-vertex work. Each index is processed exactly once
 //! by a function that writes only its own outputs, so results never depend on the thread count.
 #include <functional>
 

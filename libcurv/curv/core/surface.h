@@ -1,5 +1,6 @@
 #pragma once
-//! \file The surface types every estimator takes: a triangle mesh or a point cloud, held in plain
+//! \file
+//! The surface types every estimator takes: a triangle mesh or a point cloud, held in plain
 //! arrays (no OpenMesh in public headers), in double precision.
 #include <Eigen/Core>
 #include <Eigen/Geometry>

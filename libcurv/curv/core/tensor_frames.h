@@ -1,5 +1,6 @@
 #pragma once
-//! \file Re-expressing curvature tensors in another tangent frame (Rusinkiewicz 2004, section 3):
+//! \file
+//! Re-expressing curvature tensors in another tangent frame (Rusinkiewicz 2004, section 3):
 //! the old frame is first rotated by the smallest rotation taking its normal onto the new normal,
 //! then the tensor's components are transformed by the in-plane rotation between the frames.
 #include "curv/core/surface.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Mesh connectivity built once from a Surface's face list: vertex -> faces, vertex ->
+//! \file
+//! Mesh connectivity built once from a Surface's face list: vertex -> faces, vertex ->
 //! neighbours, unique edges with their faces, boundary and non-manifold flags. Works on any face
 //! soup, manifold or not: non-manifold configurations are reported, never rewritten.
 #include "curv/core/surface.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Goldfeather & Interrante (2004), "A novel cubic-order algorithm for approximating
+//! \file
+//! Goldfeather & Interrante (2004), "A novel cubic-order algorithm for approximating
 //! principal direction vectors": in the tangent frame (u, v, n) of each vertex c, a least-squares
 //! fit of the height function
 //!

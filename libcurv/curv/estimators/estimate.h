@@ -1,5 +1,6 @@
 #pragma once
-//! \file One entry point for every curvature estimator of the suite, by name, so the apps and the
+//! \file
+//! One entry point for every curvature estimator of the suite, by name, so the apps and the
 //! comparisons treat them alike. Method names (a contract of the `curv` command):
 //! `robust` (the paper's dense estimator, meshes and clouds), `robust-edge` (its edge sampling,
 //! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`

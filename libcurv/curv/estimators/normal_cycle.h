@@ -1,5 +1,6 @@
 #pragma once
-//! \file Cohen-Steiner & Morvan (2003), "Restricted Delaunay triangulations and normal cycle":
+//! \file
+//! Cohen-Steiner & Morvan (2003), "Restricted Delaunay triangulations and normal cycle":
 //! the curvature measure of the polyhedral normal cycle over a region B around each vertex,
 //!
 //!     T = (1 / |B|) sum over edges e of beta(e) |e intersect B| e_hat e_hat^T,

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Rusinkiewicz (2004), "Estimating curvatures and their derivatives on triangle meshes":
+//! \file
+//! Rusinkiewicz (2004), "Estimating curvatures and their derivatives on triangle meshes":
 //! per face, a least-squares fit of the symmetric 2x2 shape operator to the normal differences
 //! along its three edges; face tensors rotated into each vertex frame and averaged with the
 //! Voronoi (mixed) area weights of Meyer et al. 2002; the derivative tensor fitted the same way to

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Accuracy of an estimate against analytic ground truth, the figures of `curv eval` and of
+//! \file
+//! Accuracy of an estimate against analytic ground truth, the figures of `curv eval` and of
 //! the paper's Fig. 10: RMS error of k1 and k2 over interior vertices, gross errors, normal error.
 #include "curv/core/curvature.h"
 #include "curv/surfaces/ground_truth.h"

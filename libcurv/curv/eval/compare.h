@@ -1,5 +1,6 @@
 #pragma once
-//! \file Comparing estimators on a real surface without ground truth (`curv compare`):
+//! \file
+//! Comparing estimators on a real surface without ground truth (`curv compare`):
 //! distributions, disagreement with a reference estimate, rank correlations.
 #include "curv/core/curvature.h"
 #include "curv/eval/accuracy.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Atomic output: write to a temporary file in the destination's directory, then rename it
+//! \file
+//! Atomic output: write to a temporary file in the destination's directory, then rename it
 //! over the destination. A failure (exception, crash, Ctrl-C) never leaves a partial file under
 //! the destination's name.
 #include <cstdio>

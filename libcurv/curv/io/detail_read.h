@@ -1,5 +1,6 @@
 #pragma once
-//! \file Private to the readers (read.cpp, read_*.cpp): the parsing context, error helpers, number
+//! \file
+//! Private to the readers (read.cpp, read_*.cpp): the parsing context, error helpers, number
 //! parsing and text scanning shared by the OFF, OBJ, PLY, STL and XYZ parsers. Not installed API:
 //! nothing outside libcurv/curv/io may include it.
 #include "curv/core/error.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file The validating front door for surfaces: triangle meshes from OFF, OBJ, PLY (ascii and
+//! \file
+//! The validating front door for surfaces: triangle meshes from OFF, OBJ, PLY (ascii and
 //! binary) and STL (ascii and binary); point clouds from PLY (vertex element only, optional
 //! nx ny nz) and XYZ (x y z [nx ny nz]).
 //!

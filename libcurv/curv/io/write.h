@@ -1,5 +1,6 @@
 #pragma once
-//! \file Writers of the suite's file formats (a contract other tools rely on). All outputs are
+//! \file
+//! Writers of the suite's file formats (a contract other tools rely on). All outputs are
 //! written atomically (temporary file + rename, see atomic_file.h); numbers in text formats use the
 //! shortest representation that reads back to the same double.
 #include "curv/core/curvature.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Neighbourhood gathering, apart from fitting, so every estimator serves meshes and point
+//! \file
+//! Neighbourhood gathering, apart from fitting, so every estimator serves meshes and point
 //! clouds alike: rings and bounded geodesic (Dijkstra) balls on meshes, k-nearest neighbours and
 //! radius queries on points (nanoflann kd-tree).
 #include "curv/core/surface.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Vertex normals for meshes and point clouds, all unit length and outward.
+//! \file
+//! Vertex normals for meshes and point clouds, all unit length and outward.
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
 

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Synthetic CAD-like shapes with exact region truth, for testing segmentation: a box, a box
+//! \file
+//! Synthetic CAD-like shapes with exact region truth, for testing segmentation: a box, a box
 //! with rounded edges (flat faces, cylindrical fillets, spherical corners), and the region truth
 //! of the cylinder-cone of ground_truth.h (cylinder side, cone side).
 //!

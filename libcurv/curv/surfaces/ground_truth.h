@@ -1,5 +1,6 @@
 #pragma once
-//! \file Analytic test surfaces with exact curvature, normals, principal directions and the
+//! \file
+//! Analytic test surfaces with exact curvature, normals, principal directions and the
 //! curvature derivative tensor, their tessellations and the project's noise model
 //! (docs/algorithms.md, section "Conventions").
 #include "curv/core/curvature.h"

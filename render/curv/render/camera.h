@@ -1,5 +1,6 @@
 #pragma once
-//! \file A perspective pinhole camera, its default framing of a mesh's bounding sphere, and the
+//! \file
+//! A perspective pinhole camera, its default framing of a mesh's bounding sphere, and the
 //! projection used both by the GPU (as float matrices) and by CPU-side code (visibility for SVG,
 //! tests) in double precision.
 //!

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Colour maps for per-vertex scalars (curvature maps, error maps) and the colour-bar legend
+//! \file
+//! Colour maps for per-vertex scalars (curvature maps, error maps) and the colour-bar legend
 //! drawn beside each map in the built-in 5x7 font.
 //!
 //! The diverging map is the one the curvature PLY uses (curv::diverging_color in io/write.h):

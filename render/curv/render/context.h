@@ -1,5 +1,6 @@
 #pragma once
-//! \file A headless OpenGL 4.5 core context on OSMesa (Mesa's llvmpipe software rasteriser).
+//! \file
+//! A headless OpenGL 4.5 core context on OSMesa (Mesa's llvmpipe software rasteriser).
 //! No window system, no GPU: works on any machine with libOSMesa. All drawing happens in
 //! framebuffer objects made by the caller (draw.h); the context's own buffer is a 1x1
 //! placeholder that OSMesaMakeCurrent needs.

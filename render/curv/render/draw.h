@@ -1,5 +1,6 @@
 #pragma once
-//! \file Drawing extracted lines with hidden-line removal on OSMesa.
+//! \file
+//! Drawing extracted lines with hidden-line removal on OSMesa.
 //!
 //! Pass 1 draws the mesh (optionally shaded) into the depth buffer with polygon offset (rtsc's
 //! 5, 30), back faces culled. Pass 2 draws every line segment as a screen-space quad (a geometry

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Private to the render library's .cpp files: the one place that includes the OSMesa and
+//! \file
+//! Private to the render library's .cpp files: the one place that includes the OSMesa and
 //! OpenGL headers (GL_GLEXT_PROTOTYPES is defined by the build for the whole library).
 #ifndef GL_GLEXT_PROTOTYPES
 #define GL_GLEXT_PROTOTYPES 1

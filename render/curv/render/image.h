@@ -1,5 +1,6 @@
 #pragma once
-//! \file 8-bit RGBA images, PNG output through OpenImageIO (atomic: a temporary file in the
+//! \file
+//! 8-bit RGBA images, PNG output through OpenImageIO (atomic: a temporary file in the
 //! destination's directory renamed over it), PNG input for tests, side-by-side sheets with labels
 //! drawn in a small built-in bitmap font (no font files needed).
 #include <cstdint>

@@ -1,5 +1,6 @@
 #pragma once
-//! \file View-dependent per-vertex fields and per-face line extraction for line drawings of
+//! \file
+//! View-dependent per-vertex fields and per-face line extraction for line drawings of
 //! meshes: occluding contours, suggestive contours (DeCarlo, Finkelstein, Rusinkiewicz & Santella,
 //! SIGGRAPH 2003), ridges and valleys (Ohtake, Belyaev & Seidel 2004) and boundaries, computed the
 //! way the reference renderer rtsc computes them (docs/algorithms.md, section "Line drawings"),

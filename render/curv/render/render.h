@@ -1,5 +1,6 @@
 #pragma once
-//! \file The whole line-drawing pipeline for one camera: per-vertex view fields, feature size,
+//! \file
+//! The whole line-drawing pipeline for one camera: per-vertex view fields, feature size,
 //! line extraction, drawing and the statistics the `curv render` command reports.
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Contact sheets: panels in a grid, each with its own label in a strip above it (the
+//! \file
+//! Contact sheets: panels in a grid, each with its own label in a strip above it (the
 //! built-in 5x7 font), on a white background; the layout is returned so callers (and tests) know
 //! where each panel landed.
 #include "curv/render/image.h"

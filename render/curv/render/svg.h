@@ -1,5 +1,6 @@
 #pragma once
-//! \file Vector output: the visible parts of the extracted lines, chained into polylines, as SVG.
+//! \file
+//! Vector output: the visible parts of the extracted lines, chained into polylines, as SVG.
 #include "curv/render/camera.h"
 #include "curv/render/draw.h"
 #include "curv/render/lines.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Deterministic weighted K-means of 2D points (Lloyd iterations from k-means++ seeds,
+//! \file
+//! Deterministic weighted K-means of 2D points (Lloyd iterations from k-means++ seeds,
 //! Arthur & Vassilvitskii 2007), with the project's own random generator: the same points, weights
 //! and seed give bitwise the same result on every platform, for any thread count, and for any
 //! order of the input points (they are sorted internally before seeding).

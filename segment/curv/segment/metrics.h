@@ -1,5 +1,6 @@
 #pragma once
-//! \file The Princeton Segmentation Benchmark's metrics (Chen, Golovinskiy & Funkhouser 2009,
+//! \file
+//! The Princeton Segmentation Benchmark's metrics (Chen, Golovinskiy & Funkhouser 2009,
 //! "A Benchmark for 3D Mesh Segmentation") comparing a segmentation S1 with a reference S2, both
 //! given per input face of the same mesh (the .seg order). Conventions, checked against values
 //! computed with the benchmark's own formulas for pairs of its human segmentations of models 1

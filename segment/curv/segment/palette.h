@@ -1,5 +1,6 @@
 #pragma once
-//! \file Deterministic distinct colours for segment labels, for the coloured PLY and for the
+//! \file
+//! Deterministic distinct colours for segment labels, for the coloured PLY and for the
 //! renderer (a segmentation is drawn by giving it per-face colours).
 #include <array>
 #include <vector>

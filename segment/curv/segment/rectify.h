@@ -1,5 +1,6 @@
 #pragma once
-//! \file Boundary rectification along principal directions (step 6 of segment.h). On CAD parts a
+//! \file
+//! Boundary rectification along principal directions (step 6 of segment.h). On CAD parts a
 //! border between two regions follows a curvature line of the curved side (a fillet meets a plane
 //! along a ruling, its minimum-curvature direction; it meets a corner along a cross-section, its
 //! maximum-curvature direction). For each triangle on a non-sharp border between regions A and B:

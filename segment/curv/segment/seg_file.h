@@ -1,5 +1,6 @@
 #pragma once
-//! \file Files of segmentations: the Princeton Segmentation Benchmark's .seg (one integer label per
+//! \file
+//! Files of segmentations: the Princeton Segmentation Benchmark's .seg (one integer label per
 //! line, one line per face of the mesh in its face order) and a coloured PLY for MeshLab.
 #include "curv/core/surface.h"
 

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Curvature-clustering mesh segmentation in the spirit of Lavoue, Dupont & Baskurt (2005),
+//! \file
+//! Curvature-clustering mesh segmentation in the spirit of Lavoue, Dupont & Baskurt (2005),
 //! "A new CAD mesh segmentation method, based on curvature tensor analysis", as reconstructed in
 //! docs/algorithms.md, section "Segmentation" (the paper's text was not available). Pipeline:
 //!  1. sharp edges (dihedral angle confirmed by wing normals, boundary, non-manifold; see

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Sharp-edge detection for segmentation: edges where the surface folds (dihedral angle above
+//! \file
+//! Sharp-edge detection for segmentation: edges where the surface folds (dihedral angle above
 //! a threshold), plus boundary and non-manifold edges, which always separate regions.
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"

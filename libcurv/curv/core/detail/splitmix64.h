@@ -1,5 +1,6 @@
 #pragma once
-//! \file splitmix64 (Steele, Lea & Flood 2014), private to curv: the mixing step behind every
+//! \file
+//! splitmix64 (Steele, Lea & Flood 2014), private to curv: the mixing step behind every
 //! random stream of the project (the seeding of surfaces/detail/random.h's xoshiro256**, the
 //! index hash of the robust wide normal step, the k-means++ draws of the segmentation), and
 //! uniform doubles from 53 random bits. Only integer arithmetic and one exact scaling, so the

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Union-find over the integers 0..n-1 (private to curv): path halving, and the smaller of
+//! \file
+//! Union-find over the integers 0..n-1 (private to curv): path halving, and the smaller of
 //! two roots becomes the root of their union, so a root is the smallest member of its set. Used
 //! by the mesh topology (fans around a vertex) and the segmentation (feature lines).
 #include <cstddef>

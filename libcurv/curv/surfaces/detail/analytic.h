@@ -1,5 +1,6 @@
 #pragma once
-//! \file The analytic surfaces behind generate_surface (private to curv/surfaces): exact
+//! \file
+//! The analytic surfaces behind generate_surface (private to curv/surfaces): exact
 //! position, outward normal, principal curvatures and directions at a parameter point, a curve
 //! through the point with a given tangent (for finite differences of the curvatures along the
 //! surface), and the distances to open boundaries and creases used by the `interior` flag.

@@ -1,5 +1,6 @@
 #pragma once
-//! \file The project's own random generator and distributions (private to curv/surfaces):
+//! \file
+//! The project's own random generator and distributions (private to curv/surfaces):
 //! xoshiro256** seeded through splitmix64 (core/detail/splitmix64.h), uniform doubles from 53
 //! random bits and unit directions by rejection from the cube. Only +, *, / and sqrt are used, so
 //! the streams are identical on every platform with IEEE doubles (std:: distributions are

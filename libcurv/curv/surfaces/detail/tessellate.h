@@ -1,5 +1,6 @@
 #pragma once
-//! \file Tessellations of the analytic surfaces in their parameter domains (private to
+//! \file
+//! Tessellations of the analytic surfaces in their parameter domains (private to
 //! curv/surfaces). ground_truth.h documents what each tessellation is.
 #include "curv/surfaces/detail/analytic.h"
 #include "curv/surfaces/detail/random.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Triangulation helpers of the surface generator (private to curv/surfaces): Delaunay
+//! \file
+//! Triangulation helpers of the surface generator (private to curv/surfaces): Delaunay
 //! triangulations of the plane, strip and flat torus by qhull, convex hulls, structured grids and
 //! rings of vertices joined by "zipper" strips.
 #include "curv/core/surface.h"

@@ -1,5 +1,6 @@
 #pragma once
-//! \file The per-mesh data the segmentation steps (segment.cpp) and the boundary rectification
+//! \file
+//! The per-mesh data the segmentation steps (segment.cpp) and the boundary rectification
 //! (rectify.cpp) share (private): the mesh with its connectivity, its sharp edges and the face
 //! and edge measures both read, computed once.
 #include "curv/core/curvature.h"

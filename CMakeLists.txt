@@ -70,6 +70,7 @@ endif()
 if(CURV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(examples)  # compiled (and run) so the library users' example stays current
 endif()
 
 # find_package(curv) support for other CMake projects.

@@ -33,3 +33,19 @@ execute_process(COMMAND ${prefix}/bin/curv methods RESULT_VARIABLE rc OUTPUT_VAR
 if(rc OR NOT out MATCHES "rusinkiewicz")
   message(FATAL_ERROR "installed curv does not run: ${rc} ${out}")
 endif()
+# The library users' example builds on its own against the installed package too.
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/examples
+                        -G Ninja -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc)
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/examples RESULT_VARIABLE rc OUTPUT_QUIET)
+endif()
+if(rc)
+  message(FATAL_ERROR "building examples/ against the installed curv failed: ${rc}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${prefix}/lib
+                        ${WORK_DIR}/examples/estimate_sphere ${SOURCE_DIR}/examples/fandisk.off
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(rc OR NOT out MATCHES "fandisk.off: 6475 vertices")
+  message(FATAL_ERROR "the installed example does not run: ${rc} ${out}")
+endif()

@@ -10,6 +10,7 @@
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -21,6 +22,9 @@
 
 namespace curv {
 namespace {
+
+using test::make;
+using test::max_normals;
 
 // The target on the clean regular torus of ~10K vertices. Met by k2; k1 (the tube
 // direction, curvature 1 sampled every 2 pi / 50 rad) carries the model's own bias: the cubic
@@ -36,23 +40,6 @@ constexpr double kCovariance = 1e-9;
 // 5.4e-4: the same model bias as the two-ring), with PCA normals (measured 4.1e-2, 1.3e-2).
 constexpr double kCloudExactRmsK1 = kTorusK1ModelBias, kCloudExactRmsK2 = 1e-3;
 constexpr double kCloudPcaRmsK1 = 6e-2, kCloudPcaRmsK2 = 2e-2;
-
-GeneratedSurface make(AnalyticSurface s, int n, double noise = 0.0,
-                      Tessellation t = Tessellation::regular) {
-  GenerateOptions o;
-  o.surface = s;
-  o.tessellation = t;
-  o.vertices = n;
-  o.noise = noise;
-  return generate_surface(o);
-}
-
-std::vector<Vec3> max_normals(const Surface& mesh) {
-  const MeshTopology topo(mesh);
-  NormalOptions no;
-  no.method = NormalMethod::max1999;
-  return vertex_normals(mesh, &topo, no);
-}
 
 std::vector<Vec3> truth_normals(const GeneratedSurface& g) {
   std::vector<Vec3> n;
@@ -128,7 +115,7 @@ TEST(Cubic, ExactOnACubicGraph) {
 }
 
 TEST(Cubic, CleanRegularTorus) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto st = measure_accuracy(cubic(g.mesh, max_normals(g.mesh)), g.truth);
   std::printf("cubic torus 10K: rms k1 %.3e k2 %.3e, max %.3e %.3e\n", st.rms_k1, st.rms_k2,
               st.max_abs_k1, st.max_abs_k2);
@@ -140,7 +127,7 @@ TEST(Cubic, CleanRegularTorus) {
 }
 
 TEST(Cubic, TorusConventionSignedOrderedRightHanded) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto field = cubic(g.mesh, max_normals(g.mesh));
   int outer = 0, inner = 0;
   for (int i = 0; i < g.mesh.num_vertices(); ++i) {
@@ -171,7 +158,7 @@ TEST(Cubic, TorusConventionSignedOrderedRightHanded) {
 
 TEST(Cubic, SphereAndCylinderPerVertex) {
   {
-    const auto g = make(AnalyticSurface::sphere, 10000);
+    const auto g = make(AnalyticSurface::sphere, Tessellation::regular, 10000);
     const auto field = cubic(g.mesh, max_normals(g.mesh));
     const auto st = measure_accuracy(field, g.truth);
     std::printf("cubic sphere 10K: rms k1 %.3e k2 %.3e, max %.3e %.3e\n", st.rms_k1, st.rms_k2,
@@ -182,7 +169,7 @@ TEST(Cubic, SphereAndCylinderPerVertex) {
     for (const auto& v : field.vertices) EXPECT_GT(v.k2, 0.99);  // convex positive
   }
   {
-    const auto g = make(AnalyticSurface::cylinder, 10000);
+    const auto g = make(AnalyticSurface::cylinder, Tessellation::regular, 10000);
     const auto field = cubic(g.mesh, max_normals(g.mesh));
     int checked = 0;
     for (int i = 0; i < g.mesh.num_vertices(); ++i) {
@@ -204,8 +191,8 @@ TEST(Cubic, SphereAndCylinderPerVertex) {
 TEST(Cubic, ConvergesUnderRefinement) {
   // O(h^2): a quarter of the error at four times the vertices (measured factor 6.9 for k1 and 18
   // for k2 from 2.5K to 10K). Require at least 3.
-  const auto coarse = make(AnalyticSurface::torus, 2500);
-  const auto fine = make(AnalyticSurface::torus, 10000);
+  const auto coarse = make(AnalyticSurface::torus, Tessellation::regular, 2500);
+  const auto fine = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto a = measure_accuracy(cubic(coarse.mesh, max_normals(coarse.mesh)), coarse.truth);
   const auto b = measure_accuracy(cubic(fine.mesh, max_normals(fine.mesh)), fine.truth);
   EXPECT_LT(b.rms_k1, a.rms_k1 / 3.0);
@@ -215,7 +202,7 @@ TEST(Cubic, ConvergesUnderRefinement) {
 TEST(Cubic, DerivativesOnTorus) {
   // The only non-zero derivative on the torus is C122 (the change of the big-circle curvature
   // along the tube), RMS 0.19 over the surface; the others vanish by symmetry.
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   CubicOptions o;
   o.derivatives = true;
   const auto field = cubic(g.mesh, max_normals(g.mesh), 0, o);
@@ -239,7 +226,7 @@ TEST(Cubic, DerivativesOnTorus) {
 }
 
 TEST(Cubic, PointCloudTorus) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const Surface cloud = as_cloud(g.mesh);
   const auto exact = measure_accuracy(cubic(cloud, truth_normals(g)), g.truth);
   NormalOptions no;
@@ -260,7 +247,7 @@ TEST(Cubic, PointCloudTorus) {
 TEST(Cubic, FlippedNeighbourNormalsAreHarmless) {
   // The slopes are ratios of normal components: a neighbour normal given with the wrong sign (an
   // orientation slip of a point-cloud normal) changes nothing.
-  const auto g = make(AnalyticSurface::torus, 2500);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   const Surface cloud = as_cloud(g.mesh);
   auto normals = truth_normals(g);
   const auto a = cubic(cloud, normals);
@@ -274,7 +261,7 @@ TEST(Cubic, FlippedNeighbourNormalsAreHarmless) {
 }
 
 TEST(Cubic, RotationAndScaleCovariance) {
-  const auto g = make(AnalyticSurface::torus, 2500, 0.05);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500, 0.05);
   const auto normals = max_normals(g.mesh);
   const Eigen::Matrix3d q = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
   for (bool cloud : {false, true}) {
@@ -288,7 +275,7 @@ TEST(Cubic, RotationAndScaleCovariance) {
 }
 
 TEST(Cubic, DeterministicAcrossThreadCounts) {
-  const auto g = make(AnalyticSurface::torus, 10000, 0.1);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000, 0.1);
   const auto normals = max_normals(g.mesh);
   for (bool cloud : {false, true}) {
     const Surface s = cloud ? as_cloud(g.mesh) : g.mesh;
@@ -353,7 +340,7 @@ TEST(Cubic, DegenerateNeighbourhoodsGetAStatus) {
 }
 
 TEST(Cubic, PreconditionsThrow) {
-  const auto g = make(AnalyticSurface::torus, 2500);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   const auto normals = max_normals(g.mesh);
   const MeshTopology topo(g.mesh);
   std::vector<Vec3> short_normals(normals.begin(), normals.end() - 1);
@@ -374,7 +361,7 @@ TEST(Cubic, RegisteredInEstimate) {
   EXPECT_TRUE(method_info("cubic").meshes);
   EXPECT_TRUE(method_info("cubic").point_clouds);
   EXPECT_TRUE(method_info("cubic").derivatives);
-  const auto g = make(AnalyticSurface::torus, 2500);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   EstimateOptions o;
   o.method = "cubic";
   o.normals.method = NormalMethod::max1999;

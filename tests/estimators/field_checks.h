@@ -1,8 +1,12 @@
 #pragma once
 //! \file Checks the estimator tests share: two fields equal bit for bit (thread-count
-//! independence), and a field that moves with the input under a rotation and a scaling.
+//! independence), and a field that moves with the input under a rotation and a scaling; and the
+//! Max (1999) input normals most of them estimate from. Their analytic surfaces come from
+//! surfaces/surface_test_util.h (test::make).
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
+#include "curv/core/topology.h"
+#include "curv/normals/normals.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +16,17 @@
 #include <vector>
 
 namespace curv::test {
+
+//! Max (1999) vertex normals of a mesh.
+inline std::vector<Vec3> max_normals(const Surface& mesh, const MeshTopology& topology) {
+  NormalOptions no;
+  no.method = NormalMethod::max1999;
+  return vertex_normals(mesh, &topology, no);
+}
+inline std::vector<Vec3> max_normals(const Surface& mesh) {
+  const MeshTopology topology(mesh);
+  return max_normals(mesh, topology);
+}
 
 //! Fails (once, naming the first vertex that differs) unless `a` and `b` have the same status,
 //! k1, k2, d1, normal and derivative tensor at every vertex, compared exactly.

@@ -9,6 +9,7 @@
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,9 @@
 
 namespace curv {
 namespace {
+
+using test::make;
+using test::max_normals;
 
 // The target for the one-ring normal cycle on the clean regular torus of ~10K vertices.
 constexpr double kTorusRmsTarget = 2e-3;
@@ -34,23 +38,6 @@ constexpr double kBallTorusRmsK2 = 2.5e-2;
 // Rounding-level agreement between transformed copies of one computation.
 constexpr double kCovariance = 1e-9;
 
-GeneratedSurface make(AnalyticSurface s, int n, double noise = 0.0,
-                      Tessellation t = Tessellation::regular) {
-  GenerateOptions o;
-  o.surface = s;
-  o.tessellation = t;
-  o.vertices = n;
-  o.noise = noise;
-  return generate_surface(o);
-}
-
-std::vector<Vec3> max_normals(const Surface& mesh) {
-  const MeshTopology topo(mesh);
-  NormalOptions no;
-  no.method = NormalMethod::max1999;
-  return vertex_normals(mesh, &topo, no);
-}
-
 CurvatureField nc(const Surface& mesh, const std::vector<Vec3>& normals,
                   NormalCycleRegion region = NormalCycleRegion::one_ring, int threads = 0,
                   NormalCycleOptions o = {}) {
@@ -65,7 +52,7 @@ CurvatureField nc(const Surface& mesh, NormalCycleRegion region = NormalCycleReg
 }
 
 TEST(NormalCycle, CleanRegularTorusMeetsTarget) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto st = measure_accuracy(nc(g.mesh), g.truth);
   std::printf("normal-cycle torus 10K: rms k1 %.3e k2 %.3e, max %.3e %.3e\n", st.rms_k1, st.rms_k2,
               st.max_abs_k1, st.max_abs_k2);
@@ -81,7 +68,7 @@ TEST(NormalCycle, OneRingWeightingIsUnbiasedOnCylinder) {
   // full outer edges every curvature would be 4/3 too large; with no outer edges 2/3 too small.
   // Check the weighting through its consequence on the cylinder, where only the axial edges have
   // a dihedral angle (exactly 2 pi / columns): k1 must be 1 to O(h^2), not 4/3 or 2/3.
-  const auto g = make(AnalyticSurface::cylinder, 2500);
+  const auto g = make(AnalyticSurface::cylinder, Tessellation::regular, 2500);
   const auto field = nc(g.mesh);
   for (int i = 0; i < g.mesh.num_vertices(); ++i) {
     if (!g.truth[i].interior) continue;
@@ -90,7 +77,7 @@ TEST(NormalCycle, OneRingWeightingIsUnbiasedOnCylinder) {
 }
 
 TEST(NormalCycle, TorusConventionSignedOrderedRightHanded) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto field = nc(g.mesh);
   int outer = 0, inner = 0;
   for (int i = 0; i < g.mesh.num_vertices(); ++i) {
@@ -123,7 +110,7 @@ TEST(NormalCycle, TorusConventionSignedOrderedRightHanded) {
 }
 
 TEST(NormalCycle, CylinderDirectionRunsAroundTheCircle) {
-  const auto g = make(AnalyticSurface::cylinder, 10000);
+  const auto g = make(AnalyticSurface::cylinder, Tessellation::regular, 10000);
   for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
     const auto field = nc(g.mesh, region);
     // The ball's lattice bias (see kBallTorusRmsK1) is ~5% on this mesh too.
@@ -154,7 +141,7 @@ TEST(NormalCycle, SphereIsConvexPositive) {
   // errors up to 1/3 at the poles. Check the sign everywhere, the RMS, and the consistency of the
   // weighting: the star-area-weighted mean of the mean curvature is the polyhedron's total mean
   // curvature over its area, 1 + O(h^2).
-  const auto g = make(AnalyticSurface::sphere, 10000);
+  const auto g = make(AnalyticSurface::sphere, Tessellation::regular, 10000);
   const auto field = nc(g.mesh);
   const auto st = measure_accuracy(field, g.truth);
   std::printf("normal-cycle sphere 10K: rms k1 %.3e k2 %.3e\n", st.rms_k1, st.rms_k2);
@@ -179,8 +166,8 @@ TEST(NormalCycle, SphereIsConvexPositive) {
 TEST(NormalCycle, ConvergesUnderRefinement) {
   // O(h^2) on the regular torus: four times the vertices, half the edge length, a quarter of the
   // error (measured factor 7.5 from 2.5K to 10K). Require at least 3.
-  const auto coarse = make(AnalyticSurface::torus, 2500);
-  const auto fine = make(AnalyticSurface::torus, 10000);
+  const auto coarse = make(AnalyticSurface::torus, Tessellation::regular, 2500);
+  const auto fine = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto a = measure_accuracy(nc(coarse.mesh), coarse.truth);
   const auto b = measure_accuracy(nc(fine.mesh), fine.truth);
   EXPECT_LT(b.rms_k1, a.rms_k1 / 3.0);
@@ -188,7 +175,7 @@ TEST(NormalCycle, ConvergesUnderRefinement) {
 }
 
 TEST(NormalCycleBall, TorusAccuracyAndConvention) {
-  const auto g = make(AnalyticSurface::torus, 10000);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto field = nc(g.mesh, NormalCycleRegion::ball);
   const auto st = measure_accuracy(field, g.truth);
   std::printf("normal-cycle-ball torus 10K: rms k1 %.3e k2 %.3e\n", st.rms_k1, st.rms_k2);
@@ -209,8 +196,8 @@ TEST(NormalCycleBall, FixedAbsoluteRadiusConvergesToTheSmoothedValue) {
   // more and more edges): the error at 10K is well below the error at 2.5K.
   NormalCycleOptions o;
   o.radius_abs = 0.6;
-  const auto coarse = make(AnalyticSurface::torus, 2500);
-  const auto fine = make(AnalyticSurface::torus, 10000);
+  const auto coarse = make(AnalyticSurface::torus, Tessellation::regular, 2500);
+  const auto fine = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto a = measure_accuracy(
       nc(coarse.mesh, max_normals(coarse.mesh), NormalCycleRegion::ball, 0, o), coarse.truth);
   const auto b = measure_accuracy(
@@ -223,7 +210,7 @@ TEST(NormalCycleBall, FixedAbsoluteRadiusConvergesToTheSmoothedValue) {
 
 TEST(NormalCycleBall, SmallerThanNoiseErrorOfOneRing) {
   // Under 10% noise the one-ring is unusable while the ball averages the noise out.
-  const auto g = make(AnalyticSurface::torus, 10000, 0.1);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000, 0.1);
   const auto one = measure_accuracy(nc(g.mesh), g.truth);
   const auto ball = measure_accuracy(nc(g.mesh, NormalCycleRegion::ball), g.truth);
   std::printf("noise 0.1: one-ring rms %.3e %.3e, ball rms %.3e %.3e\n", one.rms_k1, one.rms_k2,
@@ -233,7 +220,7 @@ TEST(NormalCycleBall, SmallerThanNoiseErrorOfOneRing) {
 }
 
 TEST(NormalCycle, OrientationFlipNegatesCurvatures) {
-  auto g = make(AnalyticSurface::torus, 2500, 0.05);
+  auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500, 0.05);
   auto normals = max_normals(g.mesh);
   const auto a = nc(g.mesh, normals);
   for (auto& f : g.mesh.faces) std::swap(f[1], f[2]);
@@ -246,7 +233,7 @@ TEST(NormalCycle, OrientationFlipNegatesCurvatures) {
 }
 
 TEST(NormalCycle, RotationAndScaleCovariance) {
-  const auto g = make(AnalyticSurface::torus, 2500, 0.05);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500, 0.05);
   const auto normals = max_normals(g.mesh);
   const Eigen::Matrix3d q = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
   for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
@@ -259,7 +246,7 @@ TEST(NormalCycle, RotationAndScaleCovariance) {
 }
 
 TEST(NormalCycle, DeterministicAcrossThreadCounts) {
-  const auto g = make(AnalyticSurface::torus, 10000, 0.1);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000, 0.1);
   const auto normals = max_normals(g.mesh);
   for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
     test::expect_identical_fields(nc(g.mesh, normals, region, 1), nc(g.mesh, normals, region, 2));
@@ -296,7 +283,7 @@ TEST(NormalCycle, DegenerateNeighbourhoodsGetAStatus) {
 }
 
 TEST(NormalCycle, PreconditionsThrow) {
-  const auto g = make(AnalyticSurface::torus, 2500);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   const auto normals = max_normals(g.mesh);
   const MeshTopology topo(g.mesh);
   std::vector<Vec3> short_normals(normals.begin(), normals.end() - 1);
@@ -317,7 +304,7 @@ TEST(NormalCycle, PreconditionsThrow) {
 }
 
 TEST(NormalCycle, RegisteredInEstimate) {
-  const auto g = make(AnalyticSurface::torus, 2500);
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   for (const char* name : {"normal-cycle", "normal-cycle-ball"}) {
     EXPECT_TRUE(method_info(name).meshes);
     EXPECT_FALSE(method_info(name).point_clouds);

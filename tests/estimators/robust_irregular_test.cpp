@@ -11,6 +11,7 @@
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -23,6 +24,8 @@
 namespace curv {
 namespace {
 
+using test::make;
+
 // Issue targets (docs/results.md): on irregular meshes with 2% noise the larger RMS error of k1
 // and k2 at most this, gross errors (|k - k*| > 0.5 max|k*|) on at most this share of the
 // interior vertices, and no vertex off by more than this many max|k*|.
@@ -31,16 +34,6 @@ constexpr double kGrossShare = 0.001;
 constexpr double kWildFactor = 10.0;
 // The grown region: at least this many points where the defaults ask for 12.
 constexpr int kMinGrownPoints = 12;
-
-GeneratedSurface make(AnalyticSurface s, Tessellation t, int n, double noise) {
-  GenerateOptions o;
-  o.surface = s;
-  o.tessellation = t;
-  o.vertices = n;
-  o.noise = noise;
-  o.seed = 1;
-  return generate_surface(o);
-}
 
 CurvatureField estimate(const Surface& m, const std::string& method = "robust",
                         bool adaptive = false) {

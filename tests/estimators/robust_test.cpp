@@ -11,6 +11,7 @@
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,9 @@
 
 namespace curv {
 namespace {
+
+using test::make;
+using test::max_normals;
 
 // Per-vertex tolerances on clean meshes, relative to the largest principal curvature.
 constexpr double kCleanSpherePerVertex = 0.01;    // 1% anywhere on a ~4K sphere
@@ -42,23 +46,6 @@ constexpr double kDerivativeEllipsoid = 0.30;
 // Point clouds: RMS on a regular torus cloud with 5% noise and PCA normals.
 constexpr double kTorusCloudRms = 0.03;
 constexpr double kTorusCloudPaperRms = 0.06;
-
-GeneratedSurface make(AnalyticSurface s, Tessellation t, int n, double noise = 0.0,
-                      std::uint64_t seed = 1) {
-  GenerateOptions o;
-  o.surface = s;
-  o.tessellation = t;
-  o.vertices = n;
-  o.noise = noise;
-  o.seed = seed;
-  return generate_surface(o);
-}
-
-std::vector<Vec3> max_normals(const Surface& m, const MeshTopology& topo) {
-  NormalOptions no;
-  no.method = NormalMethod::max1999;
-  return vertex_normals(m, &topo, no);
-}
 
 CurvatureField robust(const Surface& m, const RobustOptions& o = {}) {
   const MeshTopology topo(m);

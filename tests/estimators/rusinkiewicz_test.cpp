@@ -7,6 +7,7 @@
 #include "curv/eval/accuracy.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -17,17 +18,10 @@
 namespace curv {
 namespace {
 
+using test::make;
+
 // The target on the clean regular torus of ~10K vertices.
 constexpr double kTorusRmsTarget = 1e-3;
-
-GeneratedSurface make(AnalyticSurface s, Tessellation t, int n, double noise = 0.0) {
-  GenerateOptions o;
-  o.surface = s;
-  o.tessellation = t;
-  o.vertices = n;
-  o.noise = noise;
-  return generate_surface(o);
-}
 
 CurvatureField rusinkiewicz(const Surface& mesh, bool derivatives = false, int threads = 0) {
   EstimateOptions o;

@@ -1,5 +1,6 @@
 #pragma once
-//! \file Robust statistical estimation of curvature (Kalogerakis, Simari, Nowrouzezahrai & Singh,
+//! \file
+//! Robust statistical estimation of curvature (Kalogerakis, Simari, Nowrouzezahrai & Singh,
 //! SGP 2007): per point, a Geman-McLure M-estimation (IRLS) of the symmetric shape operator S from
 //! normal variation samples S [dp.u, dp.v] = [dn.u, dn.v] taken over a fixed operating region, so
 //! that the support adapts (shrinks on clean data, widens under noise, avoids feature edges).

@@ -137,32 +137,31 @@ class Levels {
   std::array<std::unique_ptr<PrefixTree>, kMaxLevel + 1> trees_;
 };
 
-struct Row {
-  Vec6 f;             // quadratic basis at the point's position, in units of R
-  Eigen::Vector3d n;  // its normal in c's frame
-};
-
 struct Scratch {
   std::vector<Neighbor> ball;
-  std::vector<Row> rows;
-  std::vector<double> w;  // kernel weight of each row
 };
 
-// Weighted least squares of the rows' normals on the quadratic basis: the 6 x 3 coefficients.
-// False where the system is singular.
-bool regress(const Scratch& s, Eigen::Matrix<double, 6, 3>& coef) {
-  // The upper triangle of X = sum w f f^T and B = sum w f n^T, accumulated in a fixed order.
+// The weighted least-squares sums of one row, the normal n (in c's frame) against the quadratic
+// basis f at its position: the upper triangle of X = sum w f f^T and B = sum w f n^T, added in
+// the ball's order.
+struct Sums {
   double xs[21] = {}, bs[18] = {};
-  for (size_t i = 0; i < s.rows.size(); ++i) {
-    const Row& row = s.rows[i];
-    const double w = s.w[i];
+  int rows = 0;
+  void add(double w, const Vec6& f, const Eigen::Vector3d& n) {
     int k = 0;
     for (int a = 0; a < 6; ++a) {
-      const double wa = w * row.f(a);
-      for (int b = a; b < 6; ++b) xs[k++] += wa * row.f(b);
-      for (int j = 0; j < 3; ++j) bs[3 * a + j] += wa * row.n(j);
+      const double wa = w * f(a);
+      for (int b = a; b < 6; ++b) xs[k++] += wa * f(b);
+      for (int j = 0; j < 3; ++j) bs[3 * a + j] += wa * n(j);
     }
+    ++rows;
   }
+};
+
+// The 6 x 3 coefficients of the regression; false where the system is singular.
+bool regress(const Sums& sums, Eigen::Matrix<double, 6, 3>& coef) {
+  const double* xs = sums.xs;
+  const double* bs = sums.bs;
   Mat6 X;
   Eigen::Matrix<double, 6, 3> B;
   for (int a = 0, k = 0; a < 6; ++a) {
@@ -242,8 +241,7 @@ Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c,
   // The normals of the ball in the frame of n_c, with the kernel weight of their distance.
   Vec3 u, v;
   tangent_frame(nc, u, v);
-  s.rows.clear();
-  s.w.clear();
+  Sums sums;
   for (const Neighbor& q : s.ball) {
     const int p = levels.id(q.index);
     const Vec3& np = nrm[p];
@@ -253,17 +251,14 @@ Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c,
     if (!(k > 0.0)) continue;
     const Vec3 d = (pos[p] - pos[c]) / radius;
     const double x = d.dot(u), y = d.dot(v);
-    Row row;
-    row.f << 1.0, x, y, x * x, x * y, y * y;
-    row.n << np.dot(u), np.dot(v), np.dot(nc);
-    s.rows.push_back(row);
-    s.w.push_back(k);
+    Vec6 f;
+    f << 1.0, x, y, x * x, x * y, y * y;
+    sums.add(k, f, Eigen::Vector3d(np.dot(u), np.dot(v), np.dot(nc)));
   }
-  const int m = static_cast<int>(s.rows.size());
-  if (m < kMinPoints) return nc;
+  if (sums.rows < kMinPoints) return nc;
 
   Eigen::Matrix<double, 6, 3> coef;
-  if (!regress(s, coef)) return nc;
+  if (!regress(sums, coef)) return nc;
   Vec3 out = coef(0, 0) * u + coef(0, 1) * v + coef(0, 2) * nc;
   const double len = out.norm();
   if (!(len > 0.0) || !std::isfinite(len)) return nc;

@@ -76,8 +76,8 @@ double check_per_vertex(const CurvatureField& f, const std::vector<TruthVertex>&
 }
 
 TEST(RobustIrregular, SliversAndNearDuplicatesLeaveNoWildVertex) {
-  // No wild vertex, gross errors rare and the RMS target met, with the defaults (RMS 0.0145
-  // torus, 0.0173 helicoid) and with the data-chosen re-estimation radius (0.011, 0.017).
+  // No wild vertex, gross errors rare and the RMS target met, with the defaults (RMS 0.0148
+  // torus, 0.0177 helicoid) and with the data-chosen re-estimation radius (0.011, 0.017).
   for (AnalyticSurface s : {AnalyticSurface::torus, AnalyticSurface::helicoid}) {
     const auto g = make(s, Tessellation::slivers, 32000, 0.02);
     const std::string what = std::string(name_of(s)) + " slivers 32K";
@@ -87,16 +87,16 @@ TEST(RobustIrregular, SliversAndNearDuplicatesLeaveNoWildVertex) {
   }
 }
 
-TEST(RobustIrregular, IrregularTorusAndHelicoidMeetTheTargetsAndConverge) {
-  // With the defaults the error falls from 8K to 32K vertices (the wide normal step: torus
-  // 0.0141 -> 0.0126, helicoid 0.0267 -> 0.0155; without it the helicoid's rose, 0.0284 ->
-  // 0.0299).
+// On the irregular torus and helicoid with 2% noise, 8K and 32K vertices: the targets met per
+// vertex, and the error falling from 8K to 32K.
+void expect_targets_and_convergence(bool adaptive) {
   for (AnalyticSurface s : {AnalyticSurface::torus, AnalyticSurface::helicoid}) {
     double previous = 0.0;
     for (int n : {8000, 32000}) {
       const auto g = make(s, Tessellation::irregular, n, 0.02);
-      const std::string what = std::string(name_of(s)) + " irregular " + std::to_string(n);
-      const double rms = check_per_vertex(estimate(g.mesh), g.truth, what);
+      const std::string what = std::string(name_of(s)) + " irregular " + std::to_string(n) +
+                               (adaptive ? " auto" : "");
+      const double rms = check_per_vertex(estimate(g.mesh, "robust", adaptive), g.truth, what);
       EXPECT_LE(rms, kIrregularRms) << what;
       if (previous > 0.0) {
         EXPECT_LT(rms, previous) << what;
@@ -104,48 +104,39 @@ TEST(RobustIrregular, IrregularTorusAndHelicoidMeetTheTargetsAndConverge) {
       previous = rms;
     }
   }
+}
+
+void expect_independent_of_the_thread_count(int n, bool adaptive) {
+  const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, n, 0.02);
+  EstimateOptions o;
+  if (adaptive) o.robust.adapt_refinement_region();
+  o.threads = 1;
+  const CurvatureField a = estimate_curvature(g.mesh, o);
+  o.threads = 2;
+  const CurvatureField b = estimate_curvature(g.mesh, o);
+  test::expect_identical_fields(a, b);
+  EXPECT_EQ(a.standard_error, b.standard_error);
+}
+
+TEST(RobustIrregular, IrregularTorusAndHelicoidMeetTheTargetsAndConverge) {
+  // With the defaults (the wide normal step: torus 0.0141 -> 0.0128, helicoid 0.0277 -> 0.0161;
+  // without it the helicoid's stayed at 0.030 from 8K to 32K and rose to 0.048 at 128K).
+  expect_targets_and_convergence(false);
 }
 
 TEST(RobustIrregular, DefaultsIndependentOfTheThreadCount) {
   // The defaults' wide normal step included (its subsample hashes the point indices).
-  const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, 8000, 0.02);
-  EstimateOptions o;
-  o.threads = 1;
-  const CurvatureField a = estimate_curvature(g.mesh, o);
-  o.threads = 2;
-  const CurvatureField b = estimate_curvature(g.mesh, o);
-  test::expect_identical_fields(a, b);
-  EXPECT_EQ(a.standard_error, b.standard_error);
+  expect_independent_of_the_thread_count(8000, false);
 }
 
 TEST(RobustIrregular, AdaptiveRefinementConvergesUnderRefinement) {
-  // With the data-chosen re-estimation radius the error falls from 8K to 32K vertices (with the
-  // fixed radius it rises on the helicoid: 0.0284 -> 0.0299).
-  for (AnalyticSurface s : {AnalyticSurface::torus, AnalyticSurface::helicoid}) {
-    double previous = 0.0;
-    for (int n : {8000, 32000}) {
-      const auto g = make(s, Tessellation::irregular, n, 0.02);
-      const std::string what = std::string(name_of(s)) + " irregular " + std::to_string(n);
-      const double rms = check_per_vertex(estimate(g.mesh, "robust", true), g.truth, what);
-      EXPECT_LE(rms, kIrregularRms) << what;
-      if (previous > 0.0) {
-        EXPECT_LT(rms, previous) << what;
-      }
-      previous = rms;
-    }
-  }
+  // With the data-chosen re-estimation radius (torus 0.0138 -> 0.0094, helicoid 0.0284 ->
+  // 0.0151).
+  expect_targets_and_convergence(true);
 }
 
 TEST(RobustIrregular, AdaptiveRefinementIndependentOfTheThreadCount) {
-  const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, 4000, 0.02);
-  EstimateOptions o;
-  o.robust.adapt_refinement_region();
-  o.threads = 1;
-  const CurvatureField a = estimate_curvature(g.mesh, o);
-  o.threads = 2;
-  const CurvatureField b = estimate_curvature(g.mesh, o);
-  test::expect_identical_fields(a, b);
-  EXPECT_EQ(a.standard_error, b.standard_error);
+  expect_independent_of_the_thread_count(4000, true);
 }
 
 TEST(RobustIrregular, EdgeSamplingNoWorseThanRusinkiewicz) {

@@ -56,6 +56,7 @@ if(CURV_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+include(cmake/CurvLibrary.cmake)
 # Installed binaries find the installed libraries beside them.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 add_subdirectory(libcurv)

@@ -3,20 +3,11 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_package(glm 0.9.9 REQUIRED CONFIG)
 
-file(GLOB_RECURSE CURV_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.cpp)
-file(GLOB_RECURSE CURV_RENDER_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/curv/*.h)
-add_library(curv_render SHARED ${CURV_RENDER_SOURCES})
-add_library(curv::render ALIAS curv_render)
-set_target_properties(curv_render PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                             LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-                                             EXPORT_NAME render)
-target_include_directories(curv_render PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+curv_add_library(curv_render EXPORT_NAME render)
+set_target_properties(curv_render PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(curv_render PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(curv_render PUBLIC curv::curv
   PRIVATE curv_warnings PkgConfig::OSMESA glm::glm OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
-install(TARGETS curv_render EXPORT curvTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # PNG through OpenImageIO, as a plugin that libcurv_render dlopens from its own directory on
 # first use: linking OpenImageIO directly would load its ~260 dependent libraries (~0.5 s of CPU)
@@ -27,8 +18,3 @@ set_target_properties(curv_render_oiio PROPERTIES PREFIX "lib" CXX_VISIBILITY_PR
 target_link_libraries(curv_render_oiio PRIVATE curv_warnings PkgConfig::OIIO)
 add_dependencies(curv_render curv_render_oiio)
 install(TARGETS curv_render_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(h ${CURV_RENDER_HEADERS})
-  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${h})
-  get_filename_component(dir ${rel} DIRECTORY)
-  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
-endforeach()

@@ -335,17 +335,12 @@ void prune_and_place(const Context& ctx, Workspace& ws, int c, const std::vector
 
 }
 
-// Fills ws with the pruned region of c and its samples, in the frame (u, v) of n_c.
-Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
-              const Vec3& nc, const Vec3& u, const Vec3& v) {
-  ws.clear();
-  const Surface& s = ctx.surface;
-  const auto& pos = s.positions;
-  if (ctx.mesh() && !ctx.topology->is_referenced(c)) return Gather::unreferenced;
-  if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite()) return Gather::degenerate;
-
-  // Operating radius from the 6 nearest other points; grown (x kRegionGrowth a step, up to
-  // max_region_growth x) while fewer than min_region_points points survive the pruning.
+// Steps 1-2 of robust.h: the operating radius from the 6 nearest other points (refinement: as
+// the previous pass chose), the region collected, pruned and placed in c's frame, grown (x
+// kRegionGrowth a step, up to max_region_growth x) while fewer than min_region_points points
+// survive the pruning. False where no radius can be chosen.
+bool grow_region(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+                 const Vec3& nc, const Vec3& u, const Vec3& v) {
   const double mean = ctx.spacing[c];
   double rho0 = ws.region_scale * mean;
   if (ws.radius_in && (*ws.radius_in)[c] > 0.0f)  // refinement: as the previous pass chose
@@ -355,7 +350,7 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
   ws.sampling = ws.widen_by_edges && rho0 > ctx.options.region_scale * mean
                     ? RobustSampling::edges : ctx.options.sampling;
   ws.spacing = mean;
-  if (!(rho0 > 0.0) || !std::isfinite(rho0)) return Gather::too_few;
+  if (!(rho0 > 0.0) || !std::isfinite(rho0)) return false;
   const double rho_max = rho0 * ctx.options.max_region_growth;
   for (double rho = rho0;; rho = std::min(rho * kRegionGrowth, rho_max)) {
     ws.rho = rho;
@@ -365,8 +360,13 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
     for (const auto& q : ws.region) ws.local_of[q.index] = -1;
     ws.clear();
   }
+  return true;
+}
 
-  // One-ring flags and the initial guess's weights.
+// Step 4's one-ring of c among the placed points (clouds: its 6 nearest): the flags and the
+// initial guess's weights (meshes: the mean of c's mixed Voronoi areas in the edge's triangles).
+void mark_one_ring(const Context& ctx, Workspace& ws, int c) {
+  const Surface& s = ctx.surface;
   if (ctx.mesh()) {
     const auto nb = ctx.topology->vertex_neighbors(c);
     const auto ed = ctx.topology->vertex_edges(c);
@@ -395,23 +395,25 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
       ws.ring_weight[l] = 1.0;
     }
   }
+}
 
-  // Samples. A pair with |dp| = 0 in the tangent plane or both points at distance 0 gives no
-  // sample. Rows of pairs (a, b > a) are written element-wise, then compacted where a pair was
-  // dropped (rare).
-  const bool scale = ctx.options.residual_scaling == ResidualScaling::length;
-  const double offset = 2.0 * std::pow(ctx.options.prior_offset * mean, 2);
-  const int m = ws.points();
-  const double *pu = ws.pu.data(), *pv = ws.pv.data(), *pn_u = ws.nu.data(),
-               *pn_v = ws.nv.data(), *pn_w = ws.nw.data(), *pd = ws.pdist.data();
-  int k = 0;
-  // Samples whose |dp|^2 is not a finite double (NaN ones are dropped below). The dn components are
+// Step 3's samples, written row by row: the candidate pairs (a, b > a) of one point a are written
+// element-wise, then compacted where a pair gives no sample (|dp| = 0 in the tangent plane, or
+// both points at distance 0; rare).
+struct SampleWriter {
+  Workspace& ws;
+  const bool scale;      // residual_scaling == length
+  const double offset;   // the prior's constant term, 2 (prior_offset x spacing)^2
+  const double *pu, *pv, *pn_u, *pn_v, *pn_w, *pd;  // the placed points
+  int k = 0;             // samples written
+  // Samples whose |dp|^2 is not a finite double (NaN ones are dropped). The dn components are
   // differences of unit normals' coordinates, finite and bounded by 2, so with huge = 0 every dp
   // and dn component is finite (SampleView::finite).
   int huge = 0;
-  constexpr double kFinite = std::numeric_limits<double>::max();
+  static constexpr double kFinite = std::numeric_limits<double>::max();
+
   // Writes the candidate pairs (a, b) for the `count` points listed in bs (or a+1.. when null).
-  auto add_row = [&](int a, const int* bs, int count) {
+  void row(int a, const int* bs, int count) {
     const double pua = pu[a], pva = pv[a], nua = pn_u[a], nva = pn_v[a], nwa = pn_w[a];
     const double da2 = pd[a] * pd[a];
     double* __restrict du = ws.dpu.data() + k;
@@ -504,13 +506,25 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
         }
       }
     k += kept;
-  };
+  }
+};
+
+// Step 3: every pair of region points (all_pairs, and clouds) or the mesh edges with both ends
+// in the region.
+void add_samples(const Context& ctx, Workspace& ws) {
+  SampleWriter w{ws,
+                 ctx.options.residual_scaling == ResidualScaling::length,
+                 2.0 * std::pow(ctx.options.prior_offset * ws.spacing, 2),
+                 ws.pu.data(), ws.pv.data(),
+                 ws.nu.data(), ws.nv.data(), ws.nw.data(), ws.pdist.data()};
+  const int m = ws.points();
   if (ws.sampling == RobustSampling::all_pairs || !ctx.mesh()) {
     ws.reserve_samples(m * (m - 1) / 2);
-    for (int a = 0; a + 1 < m; ++a) add_row(a, nullptr, m - 1 - a);
+    for (int a = 0; a + 1 < m; ++a) w.row(a, nullptr, m - 1 - a);
   } else {
     int cap = 0;
-    for (int a = 0; a < m; ++a) cap += static_cast<int>(ctx.topology->vertex_neighbors(ws.pid[a]).size());
+    for (int a = 0; a < m; ++a)
+      cap += static_cast<int>(ctx.topology->vertex_neighbors(ws.pid[a]).size());
     ws.reserve_samples(cap);
     std::vector<int>& bs = ws.row;
     for (int a = 0; a < m; ++a) {
@@ -519,19 +533,30 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
         const int b = ws.local_of[q];
         if (b > a) bs.push_back(b);
       }
-      add_row(a, bs.data(), static_cast<int>(bs.size()));
+      w.row(a, bs.data(), static_cast<int>(bs.size()));
     }
   }
-  ws.ns = k;
-  {
-    double mx = 0.0;
-    for (int i = 0; i < k; ++i) mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
-    ws.dn_max = std::sqrt(mx);
-    ws.finite = huge == 0;
-  }
-  for (const auto& q : ws.region) ws.local_of[q.index] = -1;
+  ws.ns = w.k;
+  double mx = 0.0;
+  for (int i = 0; i < w.k; ++i) mx = std::max(mx, ws.dnu[i] * ws.dnu[i] + ws.dnv[i] * ws.dnv[i]);
+  ws.dn_max = std::sqrt(mx);
+  ws.finite = w.huge == 0;
+}
 
-  if (m < 3 || ws.samples() < 3) return Gather::too_few;
+// Fills ws with the pruned region of c and its samples, in the frame (u, v) of n_c (steps 1-4 of
+// robust.h).
+Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>& normals,
+              const Vec3& nc, const Vec3& u, const Vec3& v) {
+  ws.clear();
+  const auto& pos = ctx.surface.positions;
+  if (ctx.mesh() && !ctx.topology->is_referenced(c)) return Gather::unreferenced;
+  if (!(nc.squaredNorm() > 0.0) || !nc.allFinite() || !pos[c].allFinite())
+    return Gather::degenerate;
+  if (!grow_region(ctx, ws, c, normals, nc, u, v)) return Gather::too_few;
+  mark_one_ring(ctx, ws, c);
+  add_samples(ctx, ws);
+  for (const auto& q : ws.region) ws.local_of[q.index] = -1;
+  if (ws.points() < 3 || ws.samples() < 3) return Gather::too_few;
   return Gather::ok;
 }
 
@@ -705,7 +730,8 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   // Equation (4): the normal difference (u, v, w components) as a linear function of dp, three
   // rows sharing one 2x2 least-squares matrix.
   double sums[9];
-  robust_detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(), sums);
+  robust_detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(),
+                            sums);
   const double a00 = sums[0], a01 = sums[1], a11 = sums[2];
   const Eigen::Vector2d bu(sums[3], sums[4]), bv(sums[5], sums[6]), bw(sums[7], sums[8]);
   const double tr = a00 + a11;
@@ -1340,7 +1366,8 @@ IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topolo
   t.final_weight.assign(ws.w.begin(), ws.w.begin() + n);
   t.final_robust_weight.resize(static_cast<size_t>(n));
   t.initial_robust_weight.resize(static_cast<size_t>(n));
-  if (t.initial_weight.size() != static_cast<size_t>(n)) t.initial_weight.assign(static_cast<size_t>(n), 0.0);
+  if (t.initial_weight.size() != static_cast<size_t>(n))
+    t.initial_weight.assign(static_cast<size_t>(n), 0.0);
   std::vector<double> sum_r(static_cast<size_t>(m), 0.0), sum_w(static_cast<size_t>(m), 0.0),
       count(static_cast<size_t>(m), 0.0);
   for (int i = 0; i < n; ++i) {

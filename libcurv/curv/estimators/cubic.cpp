@@ -1,5 +1,6 @@
 #include "curv/estimators/cubic.h"
 
+#include "curv/core/detail/workspace_pool.h"
 #include "curv/core/error.h"
 #include "curv/core/tensor_frames.h"
 #include "curv/neighborhoods/neighborhoods.h"
@@ -9,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 namespace curv {
@@ -26,24 +26,6 @@ struct Workspace {
   std::vector<double> alignment;
 };
 
-class WorkspacePool {
- public:
-  std::unique_ptr<Workspace> take() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (free_.empty()) return std::make_unique<Workspace>();
-    auto w = std::move(free_.back());
-    free_.pop_back();
-    return w;
-  }
-  void give(std::unique_ptr<Workspace> w) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(std::move(w));
-  }
-
- private:
-  std::mutex mutex_;
-  std::vector<std::unique_ptr<Workspace>> free_;
-};
 
 // Below this ratio of the smallest to the largest eigenvalue of the 7x7 normal equations
 // (1 / cond(A^T A)) the fit is refused.
@@ -77,10 +59,10 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
   CurvatureField field;
   field.vertices.resize(nv);
   field.has_derivatives = options.derivatives;
-  WorkspacePool pool;
+  detail::WorkspacePool<Workspace> pool([] { return std::make_unique<Workspace>(); });
 
   parallel_for(nv, options.threads, 512, [&](int begin, int end) {
-    std::unique_ptr<Workspace> ws = pool.take();
+    std::unique_ptr<Workspace> ws = pool.acquire();
     for (int c = begin; c < end; ++c) {
       VertexCurvature& out = field.vertices[c];
       if (mesh && !topology->is_referenced(c)) {
@@ -191,7 +173,7 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
       }
       out.status = VertexStatus::ok;
     }
-    pool.give(std::move(ws));
+    pool.release(std::move(ws));
   }, options.progress);
   return field;
 }

@@ -1,5 +1,6 @@
 #include "curv/estimators/normal_cycle.h"
 
+#include "curv/core/detail/workspace_pool.h"
 #include "curv/core/error.h"
 #include "curv/neighborhoods/neighborhoods.h"
 
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <numbers>
 #include <string>
 
@@ -26,26 +26,6 @@ struct BallWorkspace {
   std::vector<unsigned char> in_ball;  // all zero between queries
 };
 
-class BallPool {
- public:
-  explicit BallPool(int nv) : nv_(nv) {}
-  std::unique_ptr<BallWorkspace> take() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (free_.empty()) return std::make_unique<BallWorkspace>(nv_);
-    auto w = std::move(free_.back());
-    free_.pop_back();
-    return w;
-  }
-  void give(std::unique_ptr<BallWorkspace> w) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(std::move(w));
-  }
-
- private:
-  int nv_;
-  std::mutex mutex_;
-  std::vector<std::unique_ptr<BallWorkspace>> free_;
-};
 
 // Length of the part of segment [p, q] inside the closed ball (c, r).
 double clipped_length(const Vec3& p, const Vec3& q, const Vec3& c, double r) {
@@ -183,11 +163,13 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
 
   CurvatureField field;
   field.vertices.resize(nv);
-  BallPool pool(ball ? nv : 0);
+  const int pool_nv = ball ? nv : 0;
+  detail::WorkspacePool<BallWorkspace> pool(
+      [pool_nv] { return std::make_unique<BallWorkspace>(pool_nv); });
 
   parallel_for(nv, options.threads, 1024, [&](int begin, int end) {
     std::unique_ptr<BallWorkspace> ws;
-    if (ball) ws = pool.take();
+    if (ball) ws = pool.acquire();
     for (int v = begin; v < end; ++v) {
       VertexCurvature& out = field.vertices[v];
       if (!topology.is_referenced(v)) {
@@ -302,7 +284,7 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
       set_principal_from_tensor(g, -f, e, u, w, normal, out);
       out.status = VertexStatus::ok;
     }
-    if (ws) pool.give(std::move(ws));
+    if (ws) pool.release(std::move(ws));
   }, options.progress);
   return field;
 }

@@ -1,6 +1,7 @@
 #include "curv/estimators/robust.h"
 #include "curv/estimators/robust_kernels.h"
-#include "curv/core/huge_pages.h"
+#include "curv/core/detail/huge_page_hint.h"
+#include "curv/core/detail/workspace_pool.h"
 #include "curv/estimators/robust_region.h"
 #include "curv/estimators/robust_wide.h"
 #include "curv/estimators/robust_solve.h"
@@ -17,7 +18,6 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 
@@ -226,30 +226,11 @@ struct Workspace {
   }
 };
 
-class WorkspacePool {
- public:
-  explicit WorkspacePool(const Context& ctx) : ctx_(ctx) {}
-  std::unique_ptr<Workspace> acquire() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!free_.empty()) {
-        auto ws = std::move(free_.back());
-        free_.pop_back();
-        return ws;
-      }
-    }
-    return std::make_unique<Workspace>(ctx_);
-  }
-  void release(std::unique_ptr<Workspace> ws) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(std::move(ws));
-  }
+using WorkspacePool = detail::WorkspacePool<Workspace>;
 
- private:
-  const Context& ctx_;
-  std::mutex mutex_;
-  std::vector<std::unique_ptr<Workspace>> free_;
-};
+WorkspacePool::Make workspace_maker(const Context& ctx) {
+  return [&ctx] { return std::make_unique<Workspace>(ctx); };
+}
 
 // Outcome of gathering the region and the samples of one vertex.
 enum class Gather { ok, unreferenced, degenerate, too_few };
@@ -1252,7 +1233,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
                                 const std::vector<Vec3>& normals, const RobustOptions& options) {
   check_inputs(surface, topology, normals, options);
   auto ctx = std::make_unique<const Context>(surface, topology, options);
-  auto pool = std::make_unique<WorkspacePool>(*ctx);
+  auto pool = std::make_unique<WorkspacePool>(workspace_maker(*ctx));
   const int passes = options.refine_normals + 1 + (options.derivatives ? 1 : 0);
   const double step = 1.0 / passes;
   const int n = surface.num_vertices();
@@ -1333,7 +1314,7 @@ std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* top
                                  const std::vector<Vec3>& normals, const RobustOptions& options) {
   check_inputs(surface, topology, normals, options);
   const Context ctx(surface, topology, options);
-  WorkspacePool pool(ctx);
+  WorkspacePool pool(workspace_maker(ctx));
   std::vector<Vec3> current = unit_normals(normals);
   refine_passes(ctx, pool, std::max(1, options.refine_normals), current, options.progress);
   return current;

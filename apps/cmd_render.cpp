@@ -92,10 +92,18 @@ std::string summary(const std::string& label, const render::RenderStats& st) {
   return s.str();
 }
 
-int run_render(const RenderArgs& a, const Globals& g) {
-  using clock = std::chrono::steady_clock;
+//! What the flags give before any input is read: every check that needs no mesh, in the order
+//! the command has always made them (the first failing one is reported).
+struct RenderPlan {
   int width = 0, height = 0;
-  parse_size(a.size, width, height);
+  render::RenderSettings settings;
+  double fixed_fs = 0.0;  // --feature-size, or 0 for auto
+  bool from_file = false;  // --curvature: the field is read, not estimated
+  bool derivs = false;     // a line type needs curvature derivatives
+  std::vector<std::string> methods;
+};
+
+void check_ranges(const RenderArgs& a) {
   if (!a.view.empty() && !a.lookat.empty()) throw UsageError("give --view or --lookat, not both");
   if (a.supersample < 1 || a.supersample > 4) throw UsageError("--supersample must be in 1..4");
   if (!(a.line_width > 0.0) || a.line_width > 100.0) throw UsageError("--line-width must be in (0, 100]");
@@ -103,7 +111,9 @@ int run_render(const RenderArgs& a, const Globals& g) {
   if (!(a.ar_threshold >= 0.0) || !std::isfinite(a.ar_threshold))
     throw UsageError("--ar-threshold must be non-negative");
   if (!(a.fov > 1.0 && a.fov < 170.0)) throw UsageError("--fov must be in (1, 170) degrees");
+}
 
+render::RenderSettings render_settings(const RenderArgs& a) {
   render::RenderSettings settings;
   settings.lines.enabled.fill(false);
   for (const std::string& name : split_list(a.lines))
@@ -116,166 +126,236 @@ int run_render(const RenderArgs& a, const Globals& g) {
   settings.draw.line_width = a.line_width;
   settings.draw.supersample = a.supersample;
   settings.draw.colored = a.colored;
-  double fixed_fs = 0.0;
-  if (a.feature != "auto") {
-    const auto v = parse_numbers(a.feature, "--feature-size");
-    if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--feature-size: 'auto' or a positive number");
-    fixed_fs = v[0];
-  }
-  const bool from_file = !a.curvature_csv.empty();
+  return settings;
+}
+
+double fixed_feature_size(const RenderArgs& a) {
+  if (a.feature == "auto") return 0.0;
+  const auto v = parse_numbers(a.feature, "--feature-size");
+  if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--feature-size: 'auto' or a positive number");
+  return v[0];
+}
+
+//! The fields drawn: the curvature file's, the one method's, or the --compare list's.
+std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
   if (from_file && !a.compare.empty()) throw UsageError("--curvature and --compare exclude each other");
   if (from_file && a.method_option->count() > 0) throw UsageError("--curvature and --method exclude each other");
-  const std::vector<std::string> methods = from_file            ? std::vector<std::string>{"file:" + a.curvature_csv}
-                                           : a.compare.empty() ? std::vector<std::string>{a.method}
-                                                               : split_list(a.compare);
+  std::vector<std::string> methods = from_file            ? std::vector<std::string>{"file:" + a.curvature_csv}
+                                     : a.compare.empty() ? std::vector<std::string>{a.method}
+                                                         : split_list(a.compare);
   if (!a.compare.empty() && !a.svg.empty()) throw UsageError("--svg is for single renders, not --compare");
-  const bool derivs = settings.lines.enabled[static_cast<int>(render::LineType::suggestive)] ||
-                      settings.lines.enabled[static_cast<int>(render::LineType::ridge)] ||
-                      settings.lines.enabled[static_cast<int>(render::LineType::valley)];
-  if (!from_file) {  // the estimators named; a curvature file's columns are checked once read
-    for (const auto& m : methods) {
-      const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
-      if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
-      if (derivs && !mi.derivatives)
-        throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
-                         "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+  return methods;
+}
+
+//! The estimators named handle meshes and, where the lines need them, derivatives (a curvature
+//! file's columns are checked once read).
+void check_methods(const std::vector<std::string>& methods, bool derivs) {
+  for (const auto& m : methods) {
+    const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
+    if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
+    if (derivs && !mi.derivatives)
+      throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
+                       "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+  }
+}
+
+RenderPlan plan_render(const RenderArgs& a) {
+  RenderPlan p;
+  parse_size(a.size, p.width, p.height);
+  check_ranges(a);
+  p.settings = render_settings(a);
+  p.fixed_fs = fixed_feature_size(a);
+  p.from_file = !a.curvature_csv.empty();
+  p.methods = render_methods(a, p.from_file);
+  const auto& enabled = p.settings.lines.enabled;
+  p.derivs = enabled[static_cast<int>(render::LineType::suggestive)] ||
+             enabled[static_cast<int>(render::LineType::ridge)] ||
+             enabled[static_cast<int>(render::LineType::valley)];
+  if (!p.from_file) check_methods(p.methods, p.derivs);
+  return p;
+}
+
+Surface read_mesh(const std::string& input, const Globals& g) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReadOptions ro;
+  ro.require_mesh = true;
+  Surface surface = read_surface(input, ro);
+  const double t_read = seconds_since(t0);
+  if (surface.num_faces() == 0) throw InputError(input + ": no faces to draw");
+  info(g, input + ": " + std::to_string(surface.num_vertices()) + " vertices, " +
+              std::to_string(surface.num_faces()) + " triangles (read in " + std::to_string(t_read) + " s)");
+  return surface;
+}
+
+//! --lookat, --view or the default orbit.
+render::Camera make_camera(const RenderArgs& a, const render::BoundingSphere& sphere, int width, int height) {
+  if (!a.lookat.empty()) {
+    const auto v = parse_numbers(a.lookat, "--lookat");
+    if (v.size() != 6) throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
+    return render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width, height,
+                                 a.fov);
+  }
+  double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
+  if (!a.view.empty()) {
+    const auto v = parse_numbers(a.view, "--view");
+    if (v.size() < 2 || v.size() > 3) throw UsageError("--view: expected AZ,EL[,DIST]");
+    az = v[0];
+    el = v[1];
+    if (v.size() == 3) {
+      if (!(v[2] > 1.0)) throw UsageError("--view: DIST (in bounding-sphere radii) must exceed 1");
+      dist = v[2] * sphere.radius;
     }
   }
+  return render::orbit_camera(sphere, az, el, dist, width, height, a.fov);
+}
 
+//! The mesh and what every method's drawing shares.
+struct Scene {
+  const Surface& surface;
+  const MeshTopology& topology;
+  const NormalOptions& normal_options;
+  const std::vector<Vec3>& normals;
+  const render::BoundingSphere& sphere;
+  const render::Camera& camera;
+};
+
+//! Method `m`'s curvature: estimated, or read from --curvature and checked against the mesh.
+CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderPlan& p, const Scene& sc,
+                            const std::string& m) {
+  if (p.from_file) {
+    CurvatureField field = read_curvature_csv(a.curvature_csv);
+    if (field.size() != sc.surface.num_vertices())
+      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
+                       std::to_string(sc.surface.num_vertices()) + " vertices");
+    if (p.derivs && !field.has_derivatives)
+      throw InputError(a.curvature_csv + ": no derivative columns (a,b,c,d), which suggestive contours, "
+                       "ridges and valleys need (write it with curv estimate --derivatives --csv)");
+    return field;
+  }
+  EstimateOptions eo;
+  eo.method = m;
+  eo.normals = sc.normal_options;
+  eo.derivatives = p.derivs;
+  eo.threads = a.threads;
+  Progress progress(g, "estimate " + m);
+  eo.progress = progress.fn();
+  return estimate_curvature(sc.surface, eo);
+}
+
+//! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.
+struct Drawn {
+  nlohmann::json single, per_method = nlohmann::json::array();
+  double fs_used = 0.0;
+  std::string fs_source;
+};
+
+//! Draws each method's lines and writes the PNG (and SVG), or the --compare sheet.
+Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, const Scene& sc,
+                   render::Renderer& renderer) {
+  using clock = std::chrono::steady_clock;
+  render::RenderSettings settings = p.settings;
+  std::vector<render::Image> images;
+  Drawn d;
+  d.fs_used = p.fixed_fs;
+  d.fs_source = p.fixed_fs > 0.0 ? "given" : "auto";
+  const size_t n = p.methods.size();
+  for (const std::string& m : p.methods) {
+    const auto te = clock::now();
+    const CurvatureField field = method_field(a, g, p, sc, m);
+    const double t_est = seconds_since(te);
+    // One fixed feature size for every method of a comparison: from the first method, or given.
+    if (!(d.fs_used > 0.0) && n > 1) {
+      d.fs_used = render::feature_size(field, sc.sphere);
+      d.fs_source = "auto (" + p.methods[0] + ")";
+    }
+    settings.lines.feature_size = d.fs_used;
+    const auto tr = clock::now();
+    render::RenderOutput out =
+        render::render_lines(renderer, sc.surface, sc.topology, sc.normals, field, sc.camera, settings);
+    const double t_render = seconds_since(tr);
+    if (n == 1) d.fs_source = out.stats.feature_size_auto ? "auto" : d.fs_source;
+    info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
+                std::to_string(t_render) + " s)");
+    nlohmann::json j = stats_json(out.stats);
+    j["method"] = m;
+    j["feature_size_source"] = d.fs_source;
+    j["seconds"]["estimate"] = t_est;
+    j["seconds"]["render"] = t_render;
+    if (n == 1) {
+      const auto tw = clock::now();
+      render::write_png(a.output, out.draw.image);
+      j["seconds"]["png"] = seconds_since(tw);
+      if (!a.svg.empty()) {
+        const auto polys = render::visible_polylines(out.lines, sc.camera, out.draw);
+        render::write_svg(a.svg, polys, p.width, p.height, settings.draw);
+        j["svg_polylines"] = polys.size();
+      }
+      info(g, "render total (fields + lines + draw + compose + png): " +
+                  std::to_string(t_render + j["seconds"]["png"].get<double>()) + " s");
+      d.single = j;
+    } else {
+      images.push_back(std::move(out.draw.image));
+      d.per_method.push_back(j);
+    }
+  }
+  if (n > 1) render::write_png(a.output, render::side_by_side(images, p.methods));
+  return d;
+}
+
+//! --stats: the input, camera, settings and each drawing's statistics as JSON.
+void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc, render::Renderer& renderer,
+                 const Drawn& d) {
+  const Surface& surface = sc.surface;
+  const render::Camera& camera = sc.camera;
+  const render::BoundingSphere& sphere = sc.sphere;
+  nlohmann::json s;
+  s["input"] = a.input;
+  s["vertices"] = surface.num_vertices();
+  s["faces"] = surface.num_faces();
+  s["size"] = {p.width, p.height};
+  s["camera"] = {{"eye", {camera.eye.x(), camera.eye.y(), camera.eye.z()}},
+                 {"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
+                 {"up", {camera.up.x(), camera.up.y(), camera.up.z()}},
+                 {"fov_y_degrees", camera.fov_y_degrees}};
+  s["bounding_sphere"] = {{"center", {sphere.center.x(), sphere.center.y(), sphere.center.z()}},
+                          {"radius", sphere.radius}};
+  s["normals"] = a.normals;
+  s["line_width"] = a.line_width;
+  s["supersample"] = a.supersample;
+  s["shade"] = a.shade;
+  s["fade"] = !a.no_fade;
+  s["pixel_coverage_threshold"] = render::kPixelCoverageThreshold;
+  s["renderer"] = renderer.context().renderer();
+  if (p.methods.size() == 1) {
+    s.update(d.single);
+  } else {
+    s["feature_size"] = d.fs_used;
+    s["feature_size_source"] = d.fs_source;
+    s["methods"] = d.per_method;
+  }
+  write_file_atomically(a.stats, s.dump(2) + "\n");
+}
+
+int run_render(const RenderArgs& a, const Globals& g) {
+  const RenderPlan plan = plan_render(a);
   // Load the PNG codec (OpenImageIO, ~0.5 s) while the mesh is read and its curvature estimated.
   std::thread png_preload([] { render::preload_png_codec(); });
   struct Joiner {
     std::thread& t;
     ~Joiner() { if (t.joinable()) t.join(); }
   } joiner{png_preload};
-  const auto t0 = clock::now();
-  ReadOptions ro;
-  ro.require_mesh = true;
-  const Surface surface = read_surface(a.input, ro);
-  const double t_read = seconds_since(t0);
-  if (surface.num_faces() == 0) throw InputError(a.input + ": no faces to draw");
-  info(g, a.input + ": " + std::to_string(surface.num_vertices()) + " vertices, " +
-              std::to_string(surface.num_faces()) + " triangles (read in " + std::to_string(t_read) + " s)");
+  const Surface surface = read_mesh(a.input, g);
   const MeshTopology topology(surface);
   NormalOptions no;
   no.method = parse_normal_method(a.normals);
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
-
   const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
-  render::Camera camera;
-  if (!a.lookat.empty()) {
-    const auto v = parse_numbers(a.lookat, "--lookat");
-    if (v.size() != 6) throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
-    camera = render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width,
-                                   height, a.fov);
-  } else {
-    double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
-    if (!a.view.empty()) {
-      const auto v = parse_numbers(a.view, "--view");
-      if (v.size() < 2 || v.size() > 3) throw UsageError("--view: expected AZ,EL[,DIST]");
-      az = v[0];
-      el = v[1];
-      if (v.size() == 3) {
-        if (!(v[2] > 1.0)) throw UsageError("--view: DIST (in bounding-sphere radii) must exceed 1");
-        dist = v[2] * sphere.radius;
-      }
-    }
-    camera = render::orbit_camera(sphere, az, el, dist, width, height, a.fov);
-  }
+  const render::Camera camera = make_camera(a, sphere, plan.width, plan.height);
+  const Scene scene{surface, topology, no, normals, sphere, camera};
 
   render::Renderer renderer;
-  std::vector<render::Image> images;
-  nlohmann::json per_method = nlohmann::json::array();
-  nlohmann::json single;
-  double fs_used = fixed_fs;
-  std::string fs_source = fixed_fs > 0.0 ? "given" : "auto";
-  for (size_t i = 0; i < methods.size(); ++i) {
-    const std::string& m = methods[i];
-    EstimateOptions eo;
-    eo.method = m;
-    eo.normals = no;
-    eo.derivatives = derivs;
-    eo.threads = a.threads;
-    const auto te = clock::now();
-    CurvatureField field;
-    if (from_file) {
-      field = read_curvature_csv(a.curvature_csv);
-      if (field.size() != surface.num_vertices())
-        throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
-                         std::to_string(surface.num_vertices()) + " vertices");
-      if (derivs && !field.has_derivatives)
-        throw InputError(a.curvature_csv + ": no derivative columns (a,b,c,d), which suggestive contours, "
-                         "ridges and valleys need (write it with curv estimate --derivatives --csv)");
-    } else {
-      Progress progress(g, "estimate " + m);
-      eo.progress = progress.fn();
-      field = estimate_curvature(surface, eo);
-    }
-    const double t_est = seconds_since(te);
-    // One fixed feature size for every method of a comparison: from the first method, or given.
-    if (!(fs_used > 0.0) && methods.size() > 1) {
-      fs_used = render::feature_size(field, sphere);
-      fs_source = "auto (" + methods[0] + ")";
-    }
-    settings.lines.feature_size = fs_used;
-    const auto tr = clock::now();
-    render::RenderOutput out = render::render_lines(renderer, surface, topology, normals, field, camera, settings);
-    const double t_render = seconds_since(tr);
-    if (methods.size() == 1) fs_source = out.stats.feature_size_auto ? "auto" : fs_source;
-    info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
-                std::to_string(t_render) + " s)");
-    nlohmann::json j = stats_json(out.stats);
-    j["method"] = m;
-    j["feature_size_source"] = fs_source;
-    j["seconds"]["estimate"] = t_est;
-    j["seconds"]["render"] = t_render;
-    if (methods.size() == 1) {
-      const auto tw = clock::now();
-      render::write_png(a.output, out.draw.image);
-      j["seconds"]["png"] = seconds_since(tw);
-      if (!a.svg.empty()) {
-        const auto polys = render::visible_polylines(out.lines, camera, out.draw);
-        render::write_svg(a.svg, polys, width, height, settings.draw);
-        j["svg_polylines"] = polys.size();
-      }
-      info(g, "render total (fields + lines + draw + compose + png): " +
-                  std::to_string(t_render + j["seconds"]["png"].get<double>()) + " s");
-      single = j;
-    } else {
-      images.push_back(std::move(out.draw.image));
-      per_method.push_back(j);
-    }
-  }
-  if (methods.size() > 1) render::write_png(a.output, render::side_by_side(images, methods));
-
-  if (!a.stats.empty()) {
-    nlohmann::json s;
-    s["input"] = a.input;
-    s["vertices"] = surface.num_vertices();
-    s["faces"] = surface.num_faces();
-    s["size"] = {width, height};
-    s["camera"] = {{"eye", {camera.eye.x(), camera.eye.y(), camera.eye.z()}},
-                   {"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
-                   {"up", {camera.up.x(), camera.up.y(), camera.up.z()}},
-                   {"fov_y_degrees", camera.fov_y_degrees}};
-    s["bounding_sphere"] = {{"center", {sphere.center.x(), sphere.center.y(), sphere.center.z()}},
-                            {"radius", sphere.radius}};
-    s["normals"] = a.normals;
-    s["line_width"] = a.line_width;
-    s["supersample"] = a.supersample;
-    s["shade"] = a.shade;
-    s["fade"] = !a.no_fade;
-    s["pixel_coverage_threshold"] = render::kPixelCoverageThreshold;
-    s["renderer"] = renderer.context().renderer();
-    if (methods.size() == 1) {
-      s.update(single);
-    } else {
-      s["feature_size"] = fs_used;
-      s["feature_size_source"] = fs_source;
-      s["methods"] = per_method;
-    }
-    write_file_atomically(a.stats, s.dump(2) + "\n");
-  }
+  const Drawn drawn = draw_methods(a, g, plan, scene, renderer);
+  if (!a.stats.empty()) write_stats(a, plan, scene, renderer, drawn);
   return kOk;
 }
 

@@ -1,26 +1,18 @@
 // curv estimate: curvature of a mesh or point cloud, written as PLY (MeshLab-ready) and/or CSV.
 #include "app.h"
 #include "method_options.h"
+#include "process_memory.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
 #include "curv/io/read.h"
 #include "curv/io/write.h"
 
-#include <malloc.h>
-
 #include <sstream>
 
 namespace curv::app {
 
 namespace {
-// Hands the heap's free pages (the topology and the estimator's work arrays, ~300 MB at 1M
-// vertices) back to the kernel before the output is written: the page cache of the new file then
-// reuses those pages instead of fresh ones (on the project's virtual machines a page the guest has
-// not touched recently costs a host fault, ~1.5 ms per MB). main() keeps freed memory in the heap
-// for reuse while estimating (M_TRIM_THRESHOLD); from here on only the output buffer is allocated.
-void release_free_memory() { ::malloc_trim(0); }
-
 struct EstimateArgs {
   std::string input, output, csv, method = EstimateOptions{}.method, diagnostics, refined_normals;
   bool derivatives = false, ascii = false;
@@ -94,7 +86,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   const CurvatureField field = estimate_curvature(surface, report.topology.get(), opt);
   const double t_est = seconds_since(t1);
   report.topology.reset();
-  release_free_memory();
+  process_memory::release_free_memory();  // the outputs' page cache reuses the freed heap
 
   if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
   if (!a.csv.empty()) write_curvature_csv(a.csv, field);

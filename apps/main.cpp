@@ -1,7 +1,7 @@
 // curv: robust curvature estimation on discretized surfaces (Kalogerakis et al. 2007) and the
 // tools built on it. One executable, one subcommand per job.
 #include "app.h"
-#include "huge_pages.h"
+#include "process_memory.h"
 
 #include "curv/core/error.h"
 #include "curv/io/atomic_file.h"
@@ -26,7 +26,7 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  curv::app::use_memory_policy();
+  curv::process_memory::use_policy();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGHUP, on_signal);

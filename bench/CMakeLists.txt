@@ -1,9 +1,9 @@
 # curv_bench: estimator timings per million vertices, peak memory, ratios to rusinkiewicz
 # (see docs/performance.md), and `curv_bench --check` (robust results independent of the thread
 # count and of the kernels' vector width), which is registered as a test. No timing thresholds.
-# huge_pages.cpp: the large-allocation policy of the `curv` command, so the children measure it.
-add_executable(curv_bench curv_bench.cpp ${PROJECT_SOURCE_DIR}/apps/huge_pages.cpp)
-target_link_libraries(curv_bench PRIVATE curv::curv curv_warnings)
+# curv_process_memory: the memory policy of the `curv` command, so the children measure it.
+add_executable(curv_bench curv_bench.cpp)
+target_link_libraries(curv_bench PRIVATE curv::curv curv_process_memory curv_warnings)
 target_compile_definitions(curv_bench PRIVATE CURV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 if(CURV_BUILD_TESTS)
   enable_testing()

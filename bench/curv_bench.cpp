@@ -10,7 +10,8 @@
 // wait4().
 // Timings are medians over the repetitions. Benchmarks are not tests: nothing here has a timing
 // threshold.
-#include "../apps/huge_pages.h"
+#include "process_memory.h"
+
 #include "curv/core/curvature.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
@@ -320,9 +321,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && args[0] == "--run") {
     if (args.size() != 4) return 2;
-    // The memory policy of the `curv` command (apps/huge_pages.cpp, linked in here too), so a
-    // child costs what `curv estimate` costs.
-    curv::app::use_memory_policy();
+    // The memory policy of the `curv` command (curv_process_memory), so a child costs what
+    // `curv estimate` costs.
+    curv::process_memory::use_policy();
     try {
       return run_child(args[1], args[2], std::atoi(args[3].c_str()));
     } catch (const std::exception& e) {

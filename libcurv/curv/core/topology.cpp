@@ -1,8 +1,8 @@
 #include "curv/core/topology.h"
 
+#include "curv/core/detail/huge_page_hint.h"
 #include "curv/core/detail/union_find.h"
 #include "curv/core/error.h"
-#include "curv/core/huge_pages.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "curv/estimators/robust_region.h"
 
+#include "curv/core/detail/huge_page_hint.h"
 #include "curv/core/parallel.h"
-#include "curv/core/huge_pages.h"
 
 #include <algorithm>
 #include <limits>

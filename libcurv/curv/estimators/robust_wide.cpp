@@ -1,7 +1,7 @@
 #include "curv/estimators/robust_wide.h"
 
 #include "curv/core/curvature.h"
-#include "curv/core/huge_pages.h"
+#include "curv/core/detail/huge_page_hint.h"
 #include "curv/core/parallel.h"
 #include "curv/neighborhoods/neighborhoods.h"
 #include "curv/core/detail/splitmix64.h"

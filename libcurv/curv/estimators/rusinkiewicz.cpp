@@ -1,9 +1,9 @@
 #include "curv/estimators/rusinkiewicz.h"
 
 #include "curv/core/areas.h"
+#include "curv/core/detail/huge_page_hint.h"
 #include "curv/core/error.h"
 #include "curv/core/tensor_frames.h"
-#include "curv/core/huge_pages.h"
 #include "curv/estimators/robust_solve.h"
 
 #include <Eigen/Dense>
@@ -84,8 +84,7 @@ struct Input {
 //! The face tensors (e, f, g) of step 1, each in its face's frame. With derivatives they are kept
 //! in the first three entries of a Tensor3 per face, which step 3 then overwrites with the face
 //! derivative tensors (the face tensors are not read any more by then): one face-sized array
-//! instead of two. The `curv` process never returns freed heap memory, so a second array would
-//! not even reuse the first one's place.
+//! instead of two, for a lower peak.
 class FaceTensors {
  public:
   FaceTensors(int nf, bool shared_with_derivatives) : shared_(shared_with_derivatives) {

@@ -1,0 +1,6 @@
+# curv_process_memory: the memory policy of a `curv` process (process_memory.h), a static library
+# linked by the `curv` command and by curv_bench, whose children must cost what `curv estimate`
+# costs. Static, and one object file: the replaced operator new comes in with use_policy.
+add_library(curv_process_memory STATIC process_memory.cpp)
+target_include_directories(curv_process_memory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(curv_process_memory PRIVATE curv::curv curv_warnings)

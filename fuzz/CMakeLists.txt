@@ -26,12 +26,13 @@ set(CURV_FUZZ_SANITIZERS address,undefined)
 set(CURV_FUZZ_COMPILE_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,${CURV_FUZZ_SANITIZERS}
     -fno-sanitize-recover=undefined)
 
-# The readers and what they need (the linker's answer: read*.cpp need MeshTopology and the
-# surface helpers of core.cpp; the CSV readers live in write.cpp with atomic_file.cpp). No
+# The readers and what they need (the linker's answer: read*.cpp need MeshTopology, the surface
+# helpers of surface.cpp and the status names of curvature.cpp; the CSV readers live in write.cpp
+# with atomic_file.cpp). No
 # OpenMP: parallel.cpp is not needed by any reader.
 set(CURV_READER_SOURCES
   ${CURV_ROOT}/libcurv/curv/io/read.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_common.cpp
+  ${CURV_ROOT}/libcurv/curv/io/detail_read.cpp
   ${CURV_ROOT}/libcurv/curv/io/read_obj.cpp
   ${CURV_ROOT}/libcurv/curv/io/read_off.cpp
   ${CURV_ROOT}/libcurv/curv/io/read_ply.cpp
@@ -39,7 +40,8 @@ set(CURV_READER_SOURCES
   ${CURV_ROOT}/libcurv/curv/io/read_xyz.cpp
   ${CURV_ROOT}/libcurv/curv/io/write.cpp
   ${CURV_ROOT}/libcurv/curv/io/atomic_file.cpp
-  ${CURV_ROOT}/libcurv/curv/core/core.cpp
+  ${CURV_ROOT}/libcurv/curv/core/curvature.cpp
+  ${CURV_ROOT}/libcurv/curv/core/surface.cpp
   ${CURV_ROOT}/libcurv/curv/core/topology.cpp)
 add_library(curv_fuzz_readers STATIC ${CURV_READER_SOURCES})
 target_include_directories(curv_fuzz_readers PUBLIC ${CURV_ROOT}/libcurv)

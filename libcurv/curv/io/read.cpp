@@ -1,6 +1,6 @@
 // The validating front door: file loading, format dispatch, the checks common to all formats and
 // the report. The format parsers live in read_off.cpp, read_obj.cpp, read_ply.cpp, read_stl.cpp
-// and read_xyz.cpp; their shared helpers in detail_read.h / read_common.cpp.
+// and read_xyz.cpp; their shared helpers in detail_read.h / detail_read.cpp.
 #include "curv/io/read.h"
 
 #include "curv/core/error.h"

@@ -15,6 +15,21 @@ option(CURV_WERROR "Treat warnings as errors" ON)
 option(CURV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CURV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CURV_BUILD_BENCH "Build the benchmark executable curv_bench (bench/)" ON)
+# Components on top of libcurv (which needs Eigen, nanoflann, OpenMP and Qhull only): libcurv alone
+# is -DCURV_BUILD_SEGMENT=OFF -DCURV_BUILD_RENDER=OFF -DCURV_BUILD_APPS=OFF -DCURV_BUILD_TESTS=OFF
+# -DCURV_BUILD_BENCH=OFF.
+option(CURV_BUILD_SEGMENT "Build the segmentation library (segment/)" ON)
+option(CURV_BUILD_RENDER "Build the line-drawing renderer (render/: OSMesa, OpenImageIO, GLM)" ON)
+option(CURV_BUILD_APPS
+       "Build the curv tool and its report (apps/, report/: CLI11, nlohmann_json; segment, render)"
+       ON)
+if(CURV_BUILD_APPS AND NOT (CURV_BUILD_SEGMENT AND CURV_BUILD_RENDER))
+  message(FATAL_ERROR "CURV_BUILD_APPS needs CURV_BUILD_SEGMENT and CURV_BUILD_RENDER")
+endif()
+if((CURV_BUILD_TESTS OR CURV_BUILD_BENCH) AND NOT CURV_BUILD_APPS)
+  message(FATAL_ERROR
+          "CURV_BUILD_TESTS and CURV_BUILD_BENCH need CURV_BUILD_APPS (they run the curv binary)")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -24,21 +39,27 @@ endif()
 
 # Dependencies, found as ../shared/reference/stack.md records for Debian 12.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenMesh REQUIRED CONFIG)   # no version file: never ask for a version
 find_package(nanoflann REQUIRED CONFIG)  # reports 1.4.2 for Debian's 1.4.3
 find_package(OpenMP REQUIRED)
 find_package(Qhull REQUIRED CONFIG)
-find_package(CLI11 REQUIRED CONFIG)
-find_package(nlohmann_json 3.11 REQUIRED CONFIG)
-find_package(PkgConfig REQUIRED)
-
-# OpenMesh exports un-namespaced targets; wrap them once, as system includes so its
-# -Wmaybe-uninitialized noise at -O3 cannot break -Werror.
-add_library(curv_openmesh INTERFACE)
-get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(curv_openmesh SYSTEM INTERFACE ${_om_inc})
-target_link_libraries(curv_openmesh INTERFACE OpenMeshCore)
-target_compile_definitions(curv_openmesh INTERFACE _USE_MATH_DEFINES)
+if(CURV_BUILD_APPS)
+  find_package(CLI11 REQUIRED CONFIG)
+  find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+endif()
+if(CURV_BUILD_RENDER)
+  find_package(PkgConfig REQUIRED)
+endif()
+if(CURV_BUILD_TESTS)
+  # OpenMesh serves only as an oracle for the readers' tests. It exports un-namespaced targets;
+  # wrap them once, as system includes so its -Wmaybe-uninitialized noise at -O3 cannot break
+  # -Werror.
+  find_package(OpenMesh REQUIRED CONFIG)   # no version file: never ask for a version
+  add_library(curv_openmesh INTERFACE)
+  get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(curv_openmesh SYSTEM INTERFACE ${_om_inc})
+  target_link_libraries(curv_openmesh INTERFACE OpenMeshCore)
+  target_compile_definitions(curv_openmesh INTERFACE _USE_MATH_DEFINES)
+endif()
 
 # Warnings for the project's own targets.
 add_library(curv_warnings INTERFACE)
@@ -60,10 +81,16 @@ include(cmake/CurvLibrary.cmake)
 # Installed binaries find the installed libraries beside them.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 add_subdirectory(libcurv)
-add_subdirectory(segment)
-add_subdirectory(render)
-add_subdirectory(report)
-add_subdirectory(apps)
+if(CURV_BUILD_SEGMENT)
+  add_subdirectory(segment)
+endif()
+if(CURV_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
+if(CURV_BUILD_APPS)
+  add_subdirectory(report)
+  add_subdirectory(apps)
+endif()
 if(CURV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

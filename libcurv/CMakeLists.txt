@@ -8,4 +8,4 @@ set_source_files_properties(curv/estimators/robust_kernels.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(curv
   PUBLIC Eigen3::Eigen
-  PRIVATE curv_warnings curv_openmesh nanoflann::nanoflann Qhull::qhull_r OpenMP::OpenMP_CXX)
+  PRIVATE curv_warnings nanoflann::nanoflann Qhull::qhull_r OpenMP::OpenMP_CXX)

@@ -73,4 +73,27 @@ std::vector<double> parse_numbers(const std::string& s, const char* what) {
   return out;
 }
 
+Size parse_size(const std::string& s, const char* what, int lo, int hi, const char* example) {
+  const size_t x = s.find_first_of("xX");
+  const auto num = [&](const std::string& t) {
+    size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != t.size() || t.empty() || v < lo || v > hi)
+      throw UsageError(std::string(what) + ": expected WxH with " + std::to_string(lo) + " <= W, H <= " +
+                       std::to_string(hi) + ", got '" + s + "'");
+    return static_cast<int>(v);
+  };
+  if (x == std::string::npos)
+    throw UsageError(std::string(what) + ": expected WxH (e.g. " + example + "), got '" + s + "'");
+  Size size;
+  size.width = num(s.substr(0, x));
+  size.height = num(s.substr(x + 1));
+  return size;
+}
+
 }  // namespace curv::app

@@ -62,4 +62,13 @@ std::vector<std::string> split_list(const std::string& s);
 //! `what` for a part that is not a finite number.
 std::vector<double> parse_numbers(const std::string& s, const char* what);
 
+//! An image size in pixels.
+struct Size {
+  int width = 0, height = 0;
+};
+
+//! Parses "WxH" (or "WXH") with lo <= W, H <= hi. \throw UsageError naming the flag `what`, with
+//! `example` as the expected form when there is no 'x'.
+Size parse_size(const std::string& s, const char* what, int lo, int hi, const char* example);
+
 }  // namespace curv::app

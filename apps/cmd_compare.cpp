@@ -86,26 +86,6 @@ void parse_report_view(const std::string& view, ReportOptions& o) {
 }
 
 //! Parses --size WxH into `o`.
-void parse_report_size(const std::string& s, ReportOptions& o) {
-  const size_t x = s.find_first_of("xX");
-  const auto num = [&](const std::string& t) {
-    size_t used = 0;
-    long v = -1;
-    try {
-      v = std::stol(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.size() || t.empty() || v < 64 || v > 4096)
-      throw UsageError("--size: expected WxH with 64 <= W, H <= 4096, got '" + s + "'");
-    return static_cast<int>(v);
-  };
-  if (x == std::string::npos)
-    throw UsageError("--size: expected WxH (e.g. 400x340), got '" + s + "'");
-  o.width = num(s.substr(0, x));
-  o.height = num(s.substr(x + 1));
-}
-
 int run_compare(const CompareArgs& a, const Globals& g) {
   // Report options are checked before any estimate runs.
   ReportOptions ro;
@@ -113,7 +93,9 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     ro.dir = a.output;
     ro.kinds = a.what.empty() ? report::report_kinds() : parse_report_kinds(a.what);
     parse_report_view(a.view, ro);
-    parse_report_size(a.size, ro);
+    const Size size = parse_size(a.size, "--size", 64, 4096, "400x340");
+    ro.width = size.width;
+    ro.height = size.height;
     ro.clamp = a.clamp;
     ro.clusters = a.clusters;
     ro.regions = a.regions;

@@ -37,25 +37,6 @@ struct RenderArgs {
   const CLI::Option* method_option = nullptr;  // to tell a given -m from its default
 };
 
-void parse_size(const std::string& s, int& w, int& h) {
-  const size_t x = s.find_first_of("xX");
-  const auto num = [&](const std::string& t) {
-    size_t used = 0;
-    long v = -1;
-    try {
-      v = std::stol(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.size() || t.empty() || v < 1 || v > 16384)
-      throw UsageError("--size: expected WxH with 1 <= W, H <= 16384, got '" + s + "'");
-    return static_cast<int>(v);
-  };
-  if (x == std::string::npos) throw UsageError("--size: expected WxH (e.g. 820x668), got '" + s + "'");
-  w = num(s.substr(0, x));
-  h = num(s.substr(x + 1));
-}
-
 nlohmann::json stats_json(const render::RenderStats& st) {
   nlohmann::json j;
   j["feature_size"] = st.feature_size;
@@ -161,7 +142,9 @@ void check_methods(const std::vector<std::string>& methods, bool derivs) {
 
 RenderPlan plan_render(const RenderArgs& a) {
   RenderPlan p;
-  parse_size(a.size, p.width, p.height);
+  const Size size = parse_size(a.size, "--size", 1, 16384, "820x668");
+  p.width = size.width;
+  p.height = size.height;
   check_ranges(a);
   p.settings = render_settings(a);
   p.fixed_fs = fixed_feature_size(a);

@@ -111,15 +111,77 @@ struct Header {
   bool normals = false;
 };
 
-Header parse_header(const Context& ctx) {
-  const std::string_view d = ctx.data;
-  if (!(d.substr(0, 4) == "ply\n" || d.substr(0, 5) == "ply\r\n"))
-    ctx.fail("not a PLY file (bad magic: the first line must be 'ply')");
-  if (d.find("\nend_header") == std::string_view::npos)
-    ctx.fail("no end_header (the file ends inside the PLY header)");
+// Header parsing, in its steps: the magic, the declaration lines (format, element, property), the
+// elements and properties the reader uses, the declared counts against the bytes that follow.
 
-  Header h;
-  LineReader lines(d);
+// Fails naming `what` when a header line has a token after its last field.
+void no_more(const Context& ctx, long ln, std::string_view rest, std::string_view what) {
+  std::string_view extra;
+  if (next_token(rest, extra)) ctx.fail_line(ln, "unexpected " + quote(extra) + " after the " + std::string(what));
+}
+
+// "format <encoding> 1.0"
+Encoding parse_format(const Context& ctx, long ln, std::string_view rest) {
+  Encoding encoding = Encoding::ascii;
+  std::string_view fmt, ver;
+  if (!next_token(rest, fmt) || !next_token(rest, ver)) ctx.fail_line(ln, "expected 'format <encoding> 1.0'");
+  if (fmt == "ascii") encoding = Encoding::ascii;
+  else if (fmt == "binary_little_endian") encoding = Encoding::little;
+  else if (fmt == "binary_big_endian") encoding = Encoding::big;
+  else ctx.fail_line(ln, "unsupported PLY format " + quote(fmt));
+  if (ver != "1.0") ctx.fail_line(ln, "unsupported PLY version " + quote(ver));
+  no_more(ctx, ln, rest, "format");
+  return encoding;
+}
+
+// "element <name> <count>", after `elements`.
+Element parse_element(const Context& ctx, long ln, std::string_view rest, const std::vector<Element>& elements) {
+  Element e;
+  std::string_view name, count;
+  if (!next_token(rest, name) || !next_token(rest, count)) ctx.fail_line(ln, "expected 'element <name> <count>'");
+  long long c = 0;
+  if (!parse_int(count, c) || c < 0) ctx.fail_line(ln, "bad element count " + quote(count));
+  no_more(ctx, ln, rest, "element count");
+  e.name = std::string(name);
+  e.count = static_cast<std::uint64_t>(c);
+  e.line = ln;
+  if (e.name == "tristrips") ctx.fail_line(ln, "unsupported element 'tristrips' (triangle strips)");
+  for (const auto& other : elements)
+    if (other.name == e.name && (e.name == "vertex" || e.name == "face"))
+      ctx.fail_line(ln, "second '" + e.name + "' element");
+  return e;
+}
+
+// "property <type> <name>" or "property list <count type> <item type> <name>" of element `e`.
+Property parse_property(const Context& ctx, long ln, std::string_view rest, const Element& e) {
+  Property p;
+  std::string_view t1, name;
+  if (!next_token(rest, t1)) ctx.fail_line(ln, "expected 'property <type> <name>'");
+  if (t1 == "list") {
+    std::string_view ct, it;
+    if (!next_token(rest, ct) || !next_token(rest, it) || !next_token(rest, name))
+      ctx.fail_line(ln, "expected 'property list <count type> <item type> <name>'");
+    p.list = true;
+    if (!type_from_name(ct, p.count_type)) ctx.fail_line(ln, "unsupported property type " + quote(ct));
+    if (!is_integer(p.count_type))
+      ctx.fail_line(ln, "list count type " + quote(ct) + " is not an integer type");
+    if (!type_from_name(it, p.type)) ctx.fail_line(ln, "unsupported property type " + quote(it));
+  } else {
+    if (!type_from_name(t1, p.type)) ctx.fail_line(ln, "unsupported property type " + quote(t1));
+    if (!next_token(rest, name)) ctx.fail_line(ln, "expected 'property <type> <name>'");
+  }
+  no_more(ctx, ln, rest, "property name");
+  p.name = std::string(name);
+  for (const auto& q : e.props)
+    if (q.name == p.name)
+      ctx.fail_line(ln, "second property " + quote(name) + " in element " + quote(e.name));
+  return p;
+}
+
+// The lines after "ply" up to end_header: the encoding, the elements and their properties, where
+// the data starts.
+void read_declarations(const Context& ctx, Header& h) {
+  LineReader lines(ctx.data);
   std::string_view line, rest, tok;
   lines.next(line);  // "ply"
   bool have_format = false, ended = false;
@@ -129,68 +191,18 @@ Header parse_header(const Context& ctx) {
     rest = line;
     if (!next_token(rest, tok)) continue;  // blank line
     if (tok == "comment" || tok == "obj_info") continue;
-    auto no_more = [&](std::string_view what) {
-      std::string_view extra;
-      if (next_token(rest, extra))
-        ctx.fail_line(ln, "unexpected " + quote(extra) + " after the " + std::string(what));
-    };
     if (tok == "format") {
       if (have_format) ctx.fail_line(ln, "second format line");
-      std::string_view fmt, ver;
-      if (!next_token(rest, fmt) || !next_token(rest, ver))
-        ctx.fail_line(ln, "expected 'format <encoding> 1.0'");
-      if (fmt == "ascii") h.encoding = Encoding::ascii;
-      else if (fmt == "binary_little_endian") h.encoding = Encoding::little;
-      else if (fmt == "binary_big_endian") h.encoding = Encoding::big;
-      else ctx.fail_line(ln, "unsupported PLY format " + quote(fmt));
-      if (ver != "1.0") ctx.fail_line(ln, "unsupported PLY version " + quote(ver));
-      no_more("format");
+      h.encoding = parse_format(ctx, ln, rest);
       have_format = true;
     } else if (tok == "element") {
       if (!have_format) ctx.fail_line(ln, "element before the format line");
-      Element e;
-      std::string_view name, count;
-      if (!next_token(rest, name) || !next_token(rest, count))
-        ctx.fail_line(ln, "expected 'element <name> <count>'");
-      long long c = 0;
-      if (!parse_int(count, c) || c < 0) ctx.fail_line(ln, "bad element count " + quote(count));
-      no_more("element count");
-      e.name = std::string(name);
-      e.count = static_cast<std::uint64_t>(c);
-      e.line = ln;
-      if (e.name == "tristrips")
-        ctx.fail_line(ln, "unsupported element 'tristrips' (triangle strips)");
-      for (const auto& other : h.elements)
-        if (other.name == e.name && (e.name == "vertex" || e.name == "face"))
-          ctx.fail_line(ln, "second '" + e.name + "' element");
-      h.elements.push_back(std::move(e));
+      h.elements.push_back(parse_element(ctx, ln, rest, h.elements));
     } else if (tok == "property") {
       if (h.elements.empty()) ctx.fail_line(ln, "property before any element");
-      Property p;
-      std::string_view t1, name;
-      if (!next_token(rest, t1)) ctx.fail_line(ln, "expected 'property <type> <name>'");
-      if (t1 == "list") {
-        std::string_view ct, it;
-        if (!next_token(rest, ct) || !next_token(rest, it) || !next_token(rest, name))
-          ctx.fail_line(ln, "expected 'property list <count type> <item type> <name>'");
-        p.list = true;
-        if (!type_from_name(ct, p.count_type))
-          ctx.fail_line(ln, "unsupported property type " + quote(ct));
-        if (!is_integer(p.count_type))
-          ctx.fail_line(ln, "list count type " + quote(ct) + " is not an integer type");
-        if (!type_from_name(it, p.type)) ctx.fail_line(ln, "unsupported property type " + quote(it));
-      } else {
-        if (!type_from_name(t1, p.type)) ctx.fail_line(ln, "unsupported property type " + quote(t1));
-        if (!next_token(rest, name)) ctx.fail_line(ln, "expected 'property <type> <name>'");
-      }
-      no_more("property name");
-      p.name = std::string(name);
-      for (const auto& q : h.elements.back().props)
-        if (q.name == p.name) ctx.fail_line(ln, "second property " + quote(name) + " in element " +
-                                                    quote(h.elements.back().name));
-      h.elements.back().props.push_back(std::move(p));
+      h.elements.back().props.push_back(parse_property(ctx, ln, rest, h.elements.back()));
     } else if (tok == "end_header") {
-      no_more("end_header");
+      no_more(ctx, ln, rest, "end_header");
       ended = true;
     } else {
       ctx.fail_line(ln, "unexpected " + quote(tok) + " in the PLY header");
@@ -199,13 +211,10 @@ Header parse_header(const Context& ctx) {
   if (!have_format) ctx.fail_line(lines.line(), "no format line in the PLY header");
   h.data_start = lines.position();
   h.data_line = lines.line();
+}
 
-  // Locate the elements and properties the reader uses.
-  for (std::size_t i = 0; i < h.elements.size(); ++i) {
-    if (h.elements[i].name == "vertex") h.vertex = static_cast<int>(i);
-    if (h.elements[i].name == "face") h.face = static_cast<int>(i);
-  }
-  if (h.vertex < 0) ctx.fail_line(h.data_line, "no vertex element in the PLY header");
+// The vertex element's x y z (required) and nx ny nz (all or none).
+void locate_vertex_properties(const Context& ctx, Header& h) {
   const Element& ve = h.elements[h.vertex];
   static const char* const kVertexNames[] = {"x", "y", "z", "nx", "ny", "nz"};
   h.vertex_roles.assign(ve.props.size(), skip);
@@ -225,29 +234,43 @@ Header parse_header(const Context& ctx) {
   if (normal_parts != 0 && normal_parts != 3)
     ctx.fail_line(ve.line, "vertex normals need all of 'nx', 'ny' and 'nz'");
   h.normals = normal_parts == 3;
+}
 
-  if (h.face >= 0) {
-    const Element& fe = h.elements[h.face];
-    h.face_roles.assign(fe.props.size(), skip);
-    int idx = -1;
-    for (std::size_t k = 0; k < fe.props.size(); ++k) {
-      const Property& p = fe.props[k];
-      if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
-      if (idx >= 0) ctx.fail_line(fe.line, "face element has both 'vertex_indices' and 'vertex_index'");
-      if (!p.list) ctx.fail_line(fe.line, "face property '" + p.name + "' is not a list");
-      if (!is_integer(p.type))
-        ctx.fail_line(fe.line, "face property '" + p.name + "' does not have an integer type");
-      idx = static_cast<int>(k);
-      h.face_roles[k] = pindices;
-    }
-    if (idx < 0 && fe.count > 0) ctx.fail_line(fe.line, "face element has no 'vertex_indices' list");
+// The face element's one integer list of vertex indices.
+void locate_face_properties(const Context& ctx, Header& h) {
+  const Element& fe = h.elements[h.face];
+  h.face_roles.assign(fe.props.size(), skip);
+  int idx = -1;
+  for (std::size_t k = 0; k < fe.props.size(); ++k) {
+    const Property& p = fe.props[k];
+    if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
+    if (idx >= 0) ctx.fail_line(fe.line, "face element has both 'vertex_indices' and 'vertex_index'");
+    if (!p.list) ctx.fail_line(fe.line, "face property '" + p.name + "' is not a list");
+    if (!is_integer(p.type))
+      ctx.fail_line(fe.line, "face property '" + p.name + "' does not have an integer type");
+    idx = static_cast<int>(k);
+    h.face_roles[k] = pindices;
   }
+  if (idx < 0 && fe.count > 0) ctx.fail_line(fe.line, "face element has no 'vertex_indices' list");
+}
 
-  // Declared counts against the bytes that follow the header. Binary: every entry needs at least
-  // its scalars and list counts, exactly; a file too short for them is refused here. Ascii: an
-  // entry needs at least 2 bytes per value; the counts are trusted only that far (`cap`, for
-  // reservations and the memory budget), and a file too short then fails where it ends.
-  const std::size_t available = d.size() - h.data_start;
+// Locates the elements and properties the reader uses.
+void locate_properties(const Context& ctx, Header& h) {
+  for (std::size_t i = 0; i < h.elements.size(); ++i) {
+    if (h.elements[i].name == "vertex") h.vertex = static_cast<int>(i);
+    if (h.elements[i].name == "face") h.face = static_cast<int>(i);
+  }
+  if (h.vertex < 0) ctx.fail_line(h.data_line, "no vertex element in the PLY header");
+  locate_vertex_properties(ctx, h);
+  if (h.face >= 0) locate_face_properties(ctx, h);
+}
+
+// Declared counts against the bytes that follow the header. Binary: every entry needs at least
+// its scalars and list counts, exactly; a file too short for them is refused here. Ascii: an
+// entry needs at least 2 bytes per value; the counts are trusted only that far (`cap`, for
+// reservations and the memory budget), and a file too short then fails where it ends.
+void check_counts(const Context& ctx, Header& h) {
+  const std::size_t available = ctx.data.size() - h.data_start;
   long double need = 0;
   for (Element& e : h.elements) {
     if (e.props.empty() && e.count > 0)
@@ -270,11 +293,24 @@ Header parse_header(const Context& ctx) {
                                 " bytes but only " + std::to_string(available) +
                                 " follow the header (truncated file or wrong count)");
   }
+  const Element& ve = h.elements[h.vertex];
   if (ve.count > static_cast<std::uint64_t>(INT_MAX))
     ctx.fail_line(ve.line, "too many vertices (" + std::to_string(ve.count) + ")");
   if (h.face >= 0 && h.elements[h.face].count > static_cast<std::uint64_t>(INT_MAX))
     ctx.fail_line(h.elements[h.face].line,
                   "too many faces (" + std::to_string(h.elements[h.face].count) + ")");
+}
+
+Header parse_header(const Context& ctx) {
+  const std::string_view d = ctx.data;
+  if (!(d.substr(0, 4) == "ply\n" || d.substr(0, 5) == "ply\r\n"))
+    ctx.fail("not a PLY file (bad magic: the first line must be 'ply')");
+  if (d.find("\nend_header") == std::string_view::npos)
+    ctx.fail("no end_header (the file ends inside the PLY header)");
+  Header h;
+  read_declarations(ctx, h);
+  locate_properties(ctx, h);
+  check_counts(ctx, h);
   return h;
 }
 

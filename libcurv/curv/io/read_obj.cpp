@@ -68,6 +68,39 @@ int resolve(const Context& ctx, long line, std::string_view token, std::size_t d
   return static_cast<int>(r);
 }
 
+// Normals become per-vertex normals when the file's corners give each vertex one normal:
+// either the corners pair vertex i with normal i (and there are as many normals as vertices),
+// or every corner names a normal, all corners of a vertex name the same value and every vertex
+// is referenced. Otherwise the normals are per corner (split at creases): not read.
+void adopt_vertex_normals(Surface& s, std::vector<Vec3>& vn, const std::vector<std::array<int, 3>>& face_vn) {
+  bool identity = vn.size() == s.positions.size();
+  bool complete = true;
+  for (std::size_t t = 0; t < s.faces.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      if (face_vn[t][k] < 0) complete = false;
+      if (face_vn[t][k] != s.faces[t][k]) identity = false;
+    }
+  if (identity) {
+    s.normals = std::move(vn);
+  } else if (complete) {
+    std::vector<int> of(s.positions.size(), -1);
+    bool ok = true;
+    for (std::size_t t = 0; t < s.faces.size() && ok; ++t)
+      for (int k = 0; k < 3 && ok; ++k) {
+        int& slot = of[s.faces[t][k]];
+        const int n = face_vn[t][k];
+        if (slot < 0) slot = n;
+        else if (slot != n && vn[slot] != vn[n]) ok = false;
+      }
+    for (std::size_t v = 0; v < of.size() && ok; ++v)
+      if (of[v] < 0) ok = false;
+    if (ok) {
+      s.normals.resize(s.positions.size());
+      for (std::size_t v = 0; v < of.size(); ++v) s.normals[v] = vn[of[v]];
+    }
+  }
+}
+
 }  // namespace
 
 void parse_obj(const Context& ctx, Parsed& out) {
@@ -185,38 +218,7 @@ void parse_obj(const Context& ctx, Parsed& out) {
   }
   s.input_face_count = out.polygons;
 
-  // Normals become per-vertex normals when the file's corners give each vertex one normal:
-  // either the corners pair vertex i with normal i (and there are as many normals as vertices),
-  // or every corner names a normal, all corners of a vertex name the same value and every vertex
-  // is referenced. Otherwise the normals are per corner (split at creases): not read.
-  if (any_vn) {
-    bool identity = vn.size() == s.positions.size();
-    bool complete = true;
-    for (std::size_t t = 0; t < s.faces.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        if (face_vn[t][k] < 0) complete = false;
-        if (face_vn[t][k] != s.faces[t][k]) identity = false;
-      }
-    if (identity) {
-      s.normals = std::move(vn);
-    } else if (complete) {
-      std::vector<int> of(s.positions.size(), -1);
-      bool ok = true;
-      for (std::size_t t = 0; t < s.faces.size() && ok; ++t)
-        for (int k = 0; k < 3 && ok; ++k) {
-          int& slot = of[s.faces[t][k]];
-          const int n = face_vn[t][k];
-          if (slot < 0) slot = n;
-          else if (slot != n && vn[slot] != vn[n]) ok = false;
-        }
-      for (std::size_t v = 0; v < of.size() && ok; ++v)
-        if (of[v] < 0) ok = false;
-      if (ok) {
-        s.normals.resize(s.positions.size());
-        for (std::size_t v = 0; v < of.size(); ++v) s.normals[v] = vn[of[v]];
-      }
-    }
-  }
+  if (any_vn) adopt_vertex_normals(s, vn, face_vn);
 }
 
 }  // namespace curv::io_detail

@@ -10,6 +10,7 @@
 #include "curv/render/image.h"
 #include "curv/render/lines.h"
 #include "render/render_test_util.h"
+#include "report/report_files.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -47,17 +48,6 @@ const std::string kMethodList = "robust,rusinkiewicz,normal-cycle,cubic";
 std::string render_upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
-
-std::set<std::string> listing(const fs::path& dir) {
-  std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
-  return out;
 }
 
 // Values of an HTML attribute (src, href, width, ...) in document order.

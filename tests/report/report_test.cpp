@@ -12,6 +12,7 @@
 #include "curv/report/report.h"
 #include "curv/segment/segment.h"
 #include "curv/surfaces/ground_truth.h"
+#include "report/report_files.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -87,17 +88,6 @@ report::ReportOptions small_report(const fs::path& dir, std::vector<std::string>
   o.regions = 3;
   if (log) o.log = [log](const std::string& line) { log->push_back(line); };
   return o;
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
-
-std::set<std::string> listing(const fs::path& dir) {
-  std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
-  return out;
 }
 
 // The ids of the page's sections, in order.

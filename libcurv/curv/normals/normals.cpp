@@ -171,13 +171,20 @@ void pca_unoriented(const std::vector<Vec3>& pos, int k, std::vector<Vec3>& norm
 // reference normals when given, otherwise the sign of the flux sum_i n_i . (p_i - c) (positive for
 // outward normals of a closed surface by the divergence theorem: 3 x volume), then the seed rule,
 // then a fixed convention for flat patches.
-void orient_by_mst(const std::vector<Vec3>& pos, const std::vector<int>& nbr, int stride,
-                   const std::vector<Vec3>* reference, std::vector<Vec3>& normals) {
-  const int n = static_cast<int>(pos.size());
-  auto valid = [&](int i) { return !normals[i].isZero(0.0); };
+// The symmetric neighbour graph (CSR) among the points with a normal: each list sorted, without
+// repeats (mutual neighbours appear once).
+struct Adjacency {
+  std::vector<int> offset, adj;
+};
 
-  // Symmetric adjacency (CSR) among points with a normal.
-  std::vector<int> offset(static_cast<size_t>(n) + 1, 0);
+Adjacency symmetric_adjacency(const std::vector<int>& nbr, int stride,
+                              const std::vector<Vec3>& normals) {
+  const int n = static_cast<int>(normals.size());
+  auto valid = [&](int i) { return !normals[i].isZero(0.0); };
+  Adjacency g;
+  std::vector<int>& offset = g.offset;
+  std::vector<int>& adj = g.adj;
+  offset.assign(static_cast<size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i) {
     if (!valid(i)) continue;
     for (int t = 0; t < stride; ++t) {
@@ -188,7 +195,7 @@ void orient_by_mst(const std::vector<Vec3>& pos, const std::vector<int>& nbr, in
     }
   }
   for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  std::vector<int> adj(static_cast<size_t>(offset[n]));
+  adj.resize(static_cast<size_t>(offset[n]));
   {
     std::vector<int> fill(offset.begin(), offset.end() - 1);
     for (int i = 0; i < n; ++i) {
@@ -219,31 +226,116 @@ void orient_by_mst(const std::vector<Vec3>& pos, const std::vector<int>& nbr, in
     offset[n] = w;
     adj.resize(static_cast<size_t>(w));
   }
+  return g;
+}
 
-  std::vector<int> comp(static_cast<size_t>(n), -1);
-  std::vector<int> members;
-  std::vector<unsigned char> in_tree(static_cast<size_t>(n), 0);
-  std::vector<double> best_w(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
-  std::vector<int> best_p(static_cast<size_t>(n), std::numeric_limits<int>::max());
+// The members of the component of s (breadth-first, so in a deterministic order), labelled
+// `label` in comp.
+void component_of(const Adjacency& g, int s, int label, std::vector<int>& comp,
+                  std::vector<int>& members) {
+  members.clear();
+  members.push_back(s);
+  comp[s] = label;
+  for (size_t h = 0; h < members.size(); ++h)
+    for (int t = g.offset[members[h]]; t < g.offset[members[h] + 1]; ++t)
+      if (comp[g.adj[t]] < 0) {
+        comp[g.adj[t]] = label;
+        members.push_back(g.adj[t]);
+      }
+}
+
+// Scratch of the minimum spanning trees (one per component), reused across components.
+struct PrimState {
+  std::vector<unsigned char> in_tree;
+  std::vector<double> best_w;
+  std::vector<int> best_p;
   using Entry = std::tuple<double, int, int>;  // (cost, vertex, parent): ties by index
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-  auto cost = [&](int a, int b) { return std::max(0.0, 1.0 - std::abs(normals[a].dot(normals[b]))); };
 
+  explicit PrimState(int n)
+      : in_tree(static_cast<size_t>(n), 0),
+        best_w(static_cast<size_t>(n), std::numeric_limits<double>::infinity()),
+        best_p(static_cast<size_t>(n), std::numeric_limits<int>::max()) {}
+};
+
+// Prim's tree from the seed over the cost 1 - |n_a . n_b|, each vertex oriented as its parent.
+void propagate_from(const Adjacency& g, int seed, PrimState& st, std::vector<Vec3>& normals) {
+  auto cost = [&](int a, int b) {
+    return std::max(0.0, 1.0 - std::abs(normals[a].dot(normals[b])));
+  };
+  st.in_tree[seed] = 1;
+  auto push_neighbors = [&](int v) {
+    for (int t = g.offset[v]; t < g.offset[v + 1]; ++t) {
+      const int u = g.adj[t];
+      if (st.in_tree[u]) continue;
+      const double w = cost(v, u);
+      if (w < st.best_w[u] || (w == st.best_w[u] && v < st.best_p[u])) {
+        st.best_w[u] = w;
+        st.best_p[u] = v;
+        st.heap.emplace(w, u, v);
+      }
+    }
+  };
+  push_neighbors(seed);
+  while (!st.heap.empty()) {
+    const auto [w, v, p] = st.heap.top();
+    st.heap.pop();
+    if (st.in_tree[v] || p != st.best_p[v] || w != st.best_w[v]) continue;  // stale
+    st.in_tree[v] = 1;
+    if (normals[v].dot(normals[p]) < 0.0) normals[v] = -normals[v];
+    push_neighbors(v);
+  }
+}
+
+// The global sign of an oriented component: the reference normals' vote, else the flux away
+// from the centroid c, else the seed rule (seed_dot against the seed's distance sqrt(far)), else
+// the mean normal's largest component positive. +1 keep, -1 flip.
+int component_sign(const std::vector<Vec3>& pos, const std::vector<Vec3>* reference,
+                   const std::vector<int>& members, const Vec3& c, double seed_dot, double far,
+                   const std::vector<Vec3>& normals) {
+  int flip = 0;  // +1 keep, -1 flip, 0 undecided
+  if (reference) {
+    long votes = 0;
+    for (int v : members) {
+      const double d = normals[v].dot((*reference)[v]);
+      votes += d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+    }
+    flip = votes > 0 ? 1 : votes < 0 ? -1 : 0;
+  }
+  if (flip == 0) {
+    double flux = 0.0, mag = 0.0;
+    for (int v : members) {
+      const double d = normals[v].dot(pos[v] - c);
+      flux += d;
+      mag += std::abs(d);
+    }
+    if (std::abs(flux) > kVoteTie * mag) flip = flux > 0.0 ? 1 : -1;
+  }
+  if (flip == 0 && std::abs(seed_dot) > kVoteTie * std::sqrt(far)) flip = 1;  // seed rule held
+  if (flip == 0) {
+    // Flat patch seen from nowhere: make the mean normal's largest component positive.
+    Vec3 mean = Vec3::Zero();
+    for (int v : members) mean += normals[v];
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(mean[a]) > std::abs(mean[axis])) axis = a;
+    flip = mean[axis] < 0.0 ? -1 : 1;
+  }
+  return flip;
+}
+
+void orient_by_mst(const std::vector<Vec3>& pos, const std::vector<int>& nbr, int stride,
+                   const std::vector<Vec3>* reference, std::vector<Vec3>& normals) {
+  const int n = static_cast<int>(pos.size());
+  auto valid = [&](int i) { return !normals[i].isZero(0.0); };
+  const Adjacency g = symmetric_adjacency(nbr, stride, normals);
+  std::vector<int> comp(static_cast<size_t>(n), -1);
+  std::vector<int> members;
+  PrimState st(n);
   int num_comp = 0;
   for (int s = 0; s < n; ++s) {
     if (!valid(s) || comp[s] >= 0) continue;
-    // Component by breadth-first search (members in BFS order, deterministic).
-    members.clear();
-    members.push_back(s);
-    comp[s] = num_comp;
-    for (size_t h = 0; h < members.size(); ++h)
-      for (int t = offset[members[h]]; t < offset[members[h] + 1]; ++t)
-        if (comp[adj[t]] < 0) {
-          comp[adj[t]] = num_comp;
-          members.push_back(adj[t]);
-        }
-    ++num_comp;
-
+    component_of(g, s, num_comp++, comp, members);
     Vec3 c = Vec3::Zero();
     for (int v : members) c += pos[v];
     c /= static_cast<double>(members.size());
@@ -261,60 +353,8 @@ void orient_by_mst(const std::vector<Vec3>& pos, const std::vector<int>& nbr, in
     const double seed_dot = normals[seed].dot(pos[seed] - c);
     if (seed_dot < 0.0) normals[seed] = -normals[seed];
 
-    // Prim from the seed, propagating the seed's orientation.
-    in_tree[seed] = 1;
-    auto push_neighbors = [&](int v) {
-      for (int t = offset[v]; t < offset[v + 1]; ++t) {
-        const int u = adj[t];
-        if (in_tree[u]) continue;
-        const double w = cost(v, u);
-        if (w < best_w[u] || (w == best_w[u] && v < best_p[u])) {
-          best_w[u] = w;
-          best_p[u] = v;
-          heap.emplace(w, u, v);
-        }
-      }
-    };
-    push_neighbors(seed);
-    while (!heap.empty()) {
-      const auto [w, v, p] = heap.top();
-      heap.pop();
-      if (in_tree[v] || p != best_p[v] || w != best_w[v]) continue;  // stale
-      in_tree[v] = 1;
-      if (normals[v].dot(normals[p]) < 0.0) normals[v] = -normals[v];
-      push_neighbors(v);
-    }
-
-    // Global sign of the component.
-    int flip = 0;  // +1 keep, -1 flip, 0 undecided
-    if (reference) {
-      long votes = 0;
-      for (int v : members) {
-        const double d = normals[v].dot((*reference)[v]);
-        votes += d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
-      }
-      flip = votes > 0 ? 1 : votes < 0 ? -1 : 0;
-    }
-    if (flip == 0) {
-      double flux = 0.0, mag = 0.0;
-      for (int v : members) {
-        const double d = normals[v].dot(pos[v] - c);
-        flux += d;
-        mag += std::abs(d);
-      }
-      if (std::abs(flux) > kVoteTie * mag) flip = flux > 0.0 ? 1 : -1;
-    }
-    if (flip == 0 && std::abs(seed_dot) > kVoteTie * std::sqrt(far)) flip = 1;  // seed rule held
-    if (flip == 0) {
-      // Flat patch seen from nowhere: make the mean normal's largest component positive.
-      Vec3 mean = Vec3::Zero();
-      for (int v : members) mean += normals[v];
-      int axis = 0;
-      for (int a = 1; a < 3; ++a)
-        if (std::abs(mean[a]) > std::abs(mean[axis])) axis = a;
-      flip = mean[axis] < 0.0 ? -1 : 1;
-    }
-    if (flip < 0)
+    propagate_from(g, seed, st, normals);
+    if (component_sign(pos, reference, members, c, seed_dot, far, normals) < 0)
       for (int v : members) normals[v] = -normals[v];
   }
 }

@@ -438,154 +438,182 @@ double wrap(double x, double origin, double period) {
   return y;
 }
 
-ParamMesh irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& rng) {
+// Sphere and ellipsoid.
+ParamMesh sphere_irregular(AnalyticSurface s, int n, Rng& rng) {
+  ParamMesh pm;
+  // Uniform by area: uniform directions, mapped by the axes with rejection against the area
+  // ratio |(bc x, ac y, ab z)| / max; the convex hull is the (sphere's) Delaunay triangulation.
+  const Vec3 axes = s == AnalyticSurface::ellipsoid
+                        ? Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC)
+                        : Vec3(1.0, 1.0, 1.0);
+  const Vec3 w(axes.y() * axes.z(), axes.x() * axes.z(), axes.x() * axes.y());
+  const double wmax = w.maxCoeff();
+  while (static_cast<int>(pm.params.size()) < n) {
+    const Vec3 d = rng.unit_direction();
+    if (s == AnalyticSurface::ellipsoid && rng.uniform() * wmax >= w.cwiseProduct(d).norm())
+      continue;
+    pm.params.push_back(d.cwiseProduct(axes));
+  }
+  pm.faces = convex_hull_3d(pm.params);
+  return pm;
+}
+
+ParamMesh torus_irregular(int n, Rng& rng) {
+  ParamMesh pm;
+  // Uniform by area (density R + r cos t), Delaunay in the conformal coordinates (p, w(t)),
+  // periodic in both.
+  const double period = torus_conformal_period();
+  while (static_cast<int>(pm.params.size()) < n) {
+    const double p = rng.uniform(0.0, kTwoPi), t = rng.uniform(-kPi, kPi);
+    if (rng.uniform() * (kTorusR + kTorusr) >= kTorusR + kTorusr * std::cos(t)) continue;
+    pm.params.emplace_back(p, t, 0.0);
+  }
+  PlaneDomain dom{kTwoPi, 0.0, period, -0.5 * period};
+  delaunay_part(pm.params, iota_ids(0, n),
+                [&](const Param& q) {
+                  return Vec2(q[0], wrap(torus_conformal(q[1]), -0.5 * period, period));
+                },
+                dom, pm.faces);
+  return pm;
+}
+
+ParamMesh cylinder_irregular(const AnalyticModel& model, int n, Rng& rng) {
   ParamMesh pm;
   auto everywhere = [](double, double) { return true; };
+  const double h = kCylinderHalfHeight;
+  const double area = kTwoPi * 2.0 * h;
+  const double spacing = std::sqrt(area / n);
+  const int ring = std::max(3, round_int(kTwoPi / spacing));
+  for (int k = 0; k < 2; ++k)
+    for (double t : even_turns(ring, 0.5 * k)) pm.params.emplace_back(kTwoPi * t, k ? h : -h, 0.0);
+  append(pm.params, sample_by_area(model, rng, n - 2 * ring, 0.0, kTwoPi, -h, h, 1.0, everywhere,
+                                   kBorderClearance * spacing));
+  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+                [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{kTwoPi, 0.0, 0.0, 0.0},
+                pm.faces);
+  return pm;
+}
+
+ParamMesh cylinder_cone_irregular(const AnalyticModel& model, int n, Rng& rng) {
+  ParamMesh pm;
+  auto everywhere = [](double, double) { return true; };
+  // Two Delaunay parts sharing the crease ring, so no triangle crosses the crease: the
+  // cylinder in (theta, s), the cone in its conformal coordinates (theta, w(s)).
+  const double area = 2.0 * kPi * -kConeSMin + kPi * (1.0 + kConeTopRadius) * kConeSMax;
+  const double spacing = std::sqrt(area / n);
+  const int ring = std::max(3, round_int(kTwoPi / spacing));
+  const int top = std::max(3, round_int(kTwoPi * kConeTopRadius / spacing));
+  std::vector<int> lower, upper;
+  auto add_ring = [&](int count, double offset, double s_ring, bool lo, bool up) {
+    for (double t : even_turns(count, offset)) {
+      if (lo) lower.push_back(static_cast<int>(pm.params.size()));
+      if (up) upper.push_back(static_cast<int>(pm.params.size()));
+      pm.params.emplace_back(kTwoPi * t, s_ring, 0.0);
+    }
+  };
+  add_ring(ring, 0.0, kConeSMin, true, false);
+  add_ring(ring, 0.5, 0.0, true, true);
+  add_ring(top, 0.0, kConeSMax, false, true);
+  const int fixed = static_cast<int>(pm.params.size());
+  append(pm.params, sample_by_area(model, rng, n - fixed, 0.0, kTwoPi, kConeSMin, kConeSMax, 1.0,
+                                   everywhere, kBorderClearance * spacing));
+  for (int i = fixed; i < static_cast<int>(pm.params.size()); ++i)
+    (pm.params[i][1] < 0.0 ? lower : upper).push_back(i);
+  const PlaneDomain dom{kTwoPi, 0.0, 0.0, 0.0};
+  delaunay_part(pm.params, lower, [](const Param& q) { return Vec2(q[0], q[1]); }, dom, pm.faces);
+  delaunay_part(pm.params, upper, [](const Param& q) { return Vec2(q[0], cone_conformal(q[1])); },
+                dom, pm.faces);
+  return pm;
+}
+
+ParamMesh helicoid_irregular(const AnalyticModel& model, int n, Rng& rng) {
+  ParamMesh pm;
+  auto everywhere = [](double, double) { return true; };
+  // Delaunay in the conformal coordinates (asinh(u / c), v); boundary points evenly spaced in
+  // arc length on the four sides (each side has constant speed).
+  const double c = kHelicoidPitch;
+  const double area = param_area(model, -1.0, 1.0, -kPi, kPi, everywhere);
+  const double spacing = std::sqrt(area / n);
+  auto side = [&](Param from, Param to) {
+    const double len = (model.position(from) - model.position(to)).norm();  // rulings
+    const double arc = from[0] == to[0] ? kTwoPi * std::sqrt(from[0] * from[0] + c * c) : len;
+    const int count = std::max(1, round_int(arc / spacing));
+    for (int k = 0; k < count; ++k) pm.params.push_back(from + (to - from) * k / count);
+  };
+  side(Param(-1, -kPi, 0), Param(1, -kPi, 0));
+  side(Param(1, -kPi, 0), Param(1, kPi, 0));
+  side(Param(1, kPi, 0), Param(-1, kPi, 0));
+  side(Param(-1, kPi, 0), Param(-1, -kPi, 0));
+  append(pm.params,
+         sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0, -kPi, kPi,
+                        std::sqrt(1.0 + c * c), everywhere, kBorderClearance * spacing));
+  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+                [&](const Param& q) { return Vec2(std::asinh(q[0] / c), q[1]); }, PlaneDomain{},
+                pm.faces);
+  return pm;
+}
+
+// The monkey saddle (on the unit disc) and the Gaussian bump (on the square).
+ParamMesh graph_irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& rng) {
+  ParamMesh pm;
+  auto everywhere = [](double, double) { return true; };
+  const bool disc = s == AnalyticSurface::monkey_saddle;
+  const std::function<bool(double, double)> inside =
+      disc ? std::function<bool(double, double)>([](double x, double y) { return x * x + y * y < 1.0; })
+           : std::function<bool(double, double)>(everywhere);
+  const double area = param_area(model, -1.0, 1.0, -1.0, 1.0, inside);
+  const double spacing = std::sqrt(area / n);
+  double density_max = 0.0;  // max |X_x x X_y| on a fine grid, with a safety factor
+  for (int j = 0; j <= 200; ++j)
+    for (int i = 0; i <= 200; ++i) {
+      const double x = -1.0 + i / 100.0, y = -1.0 + j / 100.0;
+      if (disc && x * x + y * y > 1.0) continue;
+      density_max = std::max(density_max, model.area_element(Param(x, y, 0)));
+    }
+  density_max *= 1.05;
+  if (disc) {
+    const auto circle = [](double tau) {
+      return Param(std::cos(kTwoPi * tau), std::sin(kTwoPi * tau), 0.0);
+    };
+    const int count = std::max(3, round_int(curve_length(model, circle) / spacing));
+    append(pm.params, curve_points(model, circle, count));
+  } else {
+    const Param corners[4] = {Param(-1, -1, 0), Param(1, -1, 0), Param(1, 1, 0), Param(-1, 1, 0)};
+    for (int e = 0; e < 4; ++e) {
+      const Param a = corners[e], b = corners[(e + 1) % 4];
+      const auto edge = [a, b](double tau) -> Param { return a + (b - a) * tau; };
+      const int count = std::max(1, round_int(curve_length(model, edge) / spacing));
+      append(pm.params, curve_points(model, edge, count));
+    }
+  }
+  append(pm.params, sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0,
+                                   -1.0, 1.0, density_max, inside, kBorderClearance * spacing));
+  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+                [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{}, pm.faces);
+  return pm;
+}
+
+ParamMesh irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& rng) {
   switch (s) {
     case AnalyticSurface::box:
     case AnalyticSurface::rounded_box:
       return box_irregular(model, n, s == AnalyticSurface::rounded_box, rng);
     case AnalyticSurface::sphere:
-    case AnalyticSurface::ellipsoid: {
-      // Uniform by area: uniform directions, mapped by the axes with rejection against the area
-      // ratio |(bc x, ac y, ab z)| / max; the convex hull is the (sphere's) Delaunay triangulation.
-      const Vec3 axes = s == AnalyticSurface::ellipsoid
-                            ? Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC)
-                            : Vec3(1.0, 1.0, 1.0);
-      const Vec3 w(axes.y() * axes.z(), axes.x() * axes.z(), axes.x() * axes.y());
-      const double wmax = w.maxCoeff();
-      while (static_cast<int>(pm.params.size()) < n) {
-        const Vec3 d = rng.unit_direction();
-        if (s == AnalyticSurface::ellipsoid && rng.uniform() * wmax >= w.cwiseProduct(d).norm())
-          continue;
-        pm.params.push_back(d.cwiseProduct(axes));
-      }
-      pm.faces = convex_hull_3d(pm.params);
-      return pm;
-    }
-    case AnalyticSurface::torus: {
-      // Uniform by area (density R + r cos t), Delaunay in the conformal coordinates (p, w(t)),
-      // periodic in both.
-      const double period = torus_conformal_period();
-      while (static_cast<int>(pm.params.size()) < n) {
-        const double p = rng.uniform(0.0, kTwoPi), t = rng.uniform(-kPi, kPi);
-        if (rng.uniform() * (kTorusR + kTorusr) >= kTorusR + kTorusr * std::cos(t)) continue;
-        pm.params.emplace_back(p, t, 0.0);
-      }
-      PlaneDomain dom{kTwoPi, 0.0, period, -0.5 * period};
-      delaunay_part(pm.params, iota_ids(0, n),
-                    [&](const Param& q) {
-                      return Vec2(q[0], wrap(torus_conformal(q[1]), -0.5 * period, period));
-                    },
-                    dom, pm.faces);
-      return pm;
-    }
-    case AnalyticSurface::cylinder: {
-      const double h = kCylinderHalfHeight;
-      const double area = kTwoPi * 2.0 * h;
-      const double spacing = std::sqrt(area / n);
-      const int ring = std::max(3, round_int(kTwoPi / spacing));
-      for (int k = 0; k < 2; ++k)
-        for (double t : even_turns(ring, 0.5 * k)) pm.params.emplace_back(kTwoPi * t, k ? h : -h, 0.0);
-      append(pm.params, sample_by_area(model, rng, n - 2 * ring, 0.0, kTwoPi, -h, h, 1.0, everywhere,
-                                       kBorderClearance * spacing));
-      delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                    [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{kTwoPi, 0.0, 0.0, 0.0},
-                    pm.faces);
-      return pm;
-    }
-    case AnalyticSurface::cylinder_cone: {
-      // Two Delaunay parts sharing the crease ring, so no triangle crosses the crease: the
-      // cylinder in (theta, s), the cone in its conformal coordinates (theta, w(s)).
-      const double area = 2.0 * kPi * -kConeSMin + kPi * (1.0 + kConeTopRadius) * kConeSMax;
-      const double spacing = std::sqrt(area / n);
-      const int ring = std::max(3, round_int(kTwoPi / spacing));
-      const int top = std::max(3, round_int(kTwoPi * kConeTopRadius / spacing));
-      std::vector<int> lower, upper;
-      auto add_ring = [&](int count, double offset, double s_ring, bool lo, bool up) {
-        for (double t : even_turns(count, offset)) {
-          if (lo) lower.push_back(static_cast<int>(pm.params.size()));
-          if (up) upper.push_back(static_cast<int>(pm.params.size()));
-          pm.params.emplace_back(kTwoPi * t, s_ring, 0.0);
-        }
-      };
-      add_ring(ring, 0.0, kConeSMin, true, false);
-      add_ring(ring, 0.5, 0.0, true, true);
-      add_ring(top, 0.0, kConeSMax, false, true);
-      const int fixed = static_cast<int>(pm.params.size());
-      append(pm.params, sample_by_area(model, rng, n - fixed, 0.0, kTwoPi, kConeSMin, kConeSMax, 1.0,
-                                       everywhere, kBorderClearance * spacing));
-      for (int i = fixed; i < static_cast<int>(pm.params.size()); ++i)
-        (pm.params[i][1] < 0.0 ? lower : upper).push_back(i);
-      const PlaneDomain dom{kTwoPi, 0.0, 0.0, 0.0};
-      delaunay_part(pm.params, lower, [](const Param& q) { return Vec2(q[0], q[1]); }, dom, pm.faces);
-      delaunay_part(pm.params, upper, [](const Param& q) { return Vec2(q[0], cone_conformal(q[1])); },
-                    dom, pm.faces);
-      return pm;
-    }
-    case AnalyticSurface::helicoid: {
-      // Delaunay in the conformal coordinates (asinh(u / c), v); boundary points evenly spaced in
-      // arc length on the four sides (each side has constant speed).
-      const double c = kHelicoidPitch;
-      const double area = param_area(model, -1.0, 1.0, -kPi, kPi, everywhere);
-      const double spacing = std::sqrt(area / n);
-      auto side = [&](Param from, Param to) {
-        const double len = (model.position(from) - model.position(to)).norm();  // rulings
-        const double arc = from[0] == to[0] ? kTwoPi * std::sqrt(from[0] * from[0] + c * c) : len;
-        const int count = std::max(1, round_int(arc / spacing));
-        for (int k = 0; k < count; ++k) pm.params.push_back(from + (to - from) * k / count);
-      };
-      side(Param(-1, -kPi, 0), Param(1, -kPi, 0));
-      side(Param(1, -kPi, 0), Param(1, kPi, 0));
-      side(Param(1, kPi, 0), Param(-1, kPi, 0));
-      side(Param(-1, kPi, 0), Param(-1, -kPi, 0));
-      append(pm.params,
-             sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0, -kPi, kPi,
-                            std::sqrt(1.0 + c * c), everywhere, kBorderClearance * spacing));
-      delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                    [&](const Param& q) { return Vec2(std::asinh(q[0] / c), q[1]); }, PlaneDomain{},
-                    pm.faces);
-      return pm;
-    }
+    case AnalyticSurface::ellipsoid:
+      return sphere_irregular(s, n, rng);
+    case AnalyticSurface::torus:
+      return torus_irregular(n, rng);
+    case AnalyticSurface::cylinder:
+      return cylinder_irregular(model, n, rng);
+    case AnalyticSurface::cylinder_cone:
+      return cylinder_cone_irregular(model, n, rng);
+    case AnalyticSurface::helicoid:
+      return helicoid_irregular(model, n, rng);
     case AnalyticSurface::monkey_saddle:
-    case AnalyticSurface::gaussian_bump: {
-      const bool disc = s == AnalyticSurface::monkey_saddle;
-      const std::function<bool(double, double)> inside =
-          disc ? std::function<bool(double, double)>([](double x, double y) { return x * x + y * y < 1.0; })
-               : std::function<bool(double, double)>(everywhere);
-      const double area = param_area(model, -1.0, 1.0, -1.0, 1.0, inside);
-      const double spacing = std::sqrt(area / n);
-      double density_max = 0.0;  // max |X_x x X_y| on a fine grid, with a safety factor
-      for (int j = 0; j <= 200; ++j)
-        for (int i = 0; i <= 200; ++i) {
-          const double x = -1.0 + i / 100.0, y = -1.0 + j / 100.0;
-          if (disc && x * x + y * y > 1.0) continue;
-          density_max = std::max(density_max, model.area_element(Param(x, y, 0)));
-        }
-      density_max *= 1.05;
-      if (disc) {
-        const auto circle = [](double tau) {
-          return Param(std::cos(kTwoPi * tau), std::sin(kTwoPi * tau), 0.0);
-        };
-        const int count = std::max(3, round_int(curve_length(model, circle) / spacing));
-        append(pm.params, curve_points(model, circle, count));
-      } else {
-        const Param corners[4] = {Param(-1, -1, 0), Param(1, -1, 0), Param(1, 1, 0), Param(-1, 1, 0)};
-        for (int e = 0; e < 4; ++e) {
-          const Param a = corners[e], b = corners[(e + 1) % 4];
-          const auto edge = [a, b](double tau) -> Param { return a + (b - a) * tau; };
-          const int count = std::max(1, round_int(curve_length(model, edge) / spacing));
-          append(pm.params, curve_points(model, edge, count));
-        }
-      }
-      append(pm.params, sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0,
-                                       -1.0, 1.0, density_max, inside, kBorderClearance * spacing));
-      delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                    [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{}, pm.faces);
-      return pm;
-    }
+    case AnalyticSurface::gaussian_bump:
+      return graph_irregular(model, s, n, rng);
   }
-  return pm;
+  return {};
 }
 
 

@@ -59,12 +59,6 @@ std::vector<std::string> attributes(const std::string& html, const std::string& 
   return out;
 }
 
-int count_of(const std::string& s, const std::string& what) {
-  int n = 0;
-  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
-
 // The test meshes: a small torus with its truth (and the same points as a cloud), a sphere.
 struct Inputs {
   fs::path dir, torus, truth, sphere, cloud;

@@ -100,12 +100,6 @@ std::vector<std::string> section_ids(const std::string& html) {
   return out;
 }
 
-int count_of(const std::string& s, const std::string& what) {
-  int n = 0;
-  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
-
 TEST(Report, EverySectionInPageOrderFromTheLibrary) {
   const Fixture& f = fixture();
   const fs::path dir = temp_dir() / "report";

@@ -2,9 +2,9 @@
 
 #include "curv/core/curvature.h"
 #include "curv/core/detail/huge_page_hint.h"
+#include "curv/core/detail/splitmix64.h"
 #include "curv/core/parallel.h"
 #include "curv/neighborhoods/neighborhoods.h"
-#include "curv/core/detail/splitmix64.h"
 
 #include <Eigen/Dense>
 #include <nanoflann.hpp>
@@ -27,9 +27,9 @@ constexpr double kTarget = 160.0;
 // Points per unit area of a triangulation whose mean 6-NN distance is h: 2 / (sqrt(3) h^2).
 constexpr double kDensity = 1.1547;
 constexpr int kMaxLevel = 12;
-constexpr int kLeafSize = 32;  // of the kd-trees: balls of 80-160 points span several leaves
-constexpr int kMinPoints = 16;        // fewer in a ball: the next finer level, else no estimate
-constexpr double kRidge = 1e-9;       // x trace, added to the normal equations' diagonal
+constexpr int kLeafSize = 32;     // of the kd-trees: balls of 80-160 points span several leaves
+constexpr int kMinPoints = 16;    // fewer in a ball: the next finer level, else no estimate
+constexpr double kRidge = 1e-9;   // x trace, added to the normal equations' diagonal
 // A ball of a few of the passes' radii holds too few independent normals (the passes' own
 // estimates are correlated over their radius) for the quadratic regression to beat the pass's
 // normal: the step is blended in from kBlendStart to kBlendFull passes' radii.

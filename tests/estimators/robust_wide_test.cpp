@@ -1,7 +1,7 @@
 // The robust estimator's wide normal step (robust_wide.h) on its own, against the analytic normals
 // of a torus: exact normals stay exact (the quadratic regression leaves no second-order bias),
 // independent noise on the normals is averaged down, a ball of a few pass radii keeps the pass's
-// normal bit for bit, and the result does not depend on the thread count.
+// normal bit for bit, balls stop at a crease, and the result does not depend on the thread count.
 #include "curv/estimators/robust_wide.h"
 #include "curv/neighborhoods/neighborhoods.h"
 #include "curv/surfaces/ground_truth.h"

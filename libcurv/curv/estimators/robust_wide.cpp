@@ -4,6 +4,7 @@
 #include "curv/core/detail/huge_page_hint.h"
 #include "curv/core/detail/splitmix64.h"
 #include "curv/core/parallel.h"
+#include "curv/neighborhoods/detail/radius_set.h"
 #include "curv/neighborhoods/neighborhoods.h"
 
 #include <Eigen/Dense>
@@ -13,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <numbers>
 #include <utility>
@@ -78,24 +78,6 @@ struct Prefix {  // nanoflann's dataset: the points of the first n entries of th
 using PrefixTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Prefix>,
                                                        Prefix, 3, std::uint32_t>;
 
-// nanoflann's result set for the points within distance <= r (squared distances).
-class Ball {
- public:
-  Ball(double r2, std::vector<Neighbor>& out)
-      : r2_(r2), worst_(std::nextafter(r2, std::numeric_limits<double>::infinity())), out_(out) {}
-  size_t size() const { return out_.size(); }
-  bool full() const { return true; }
-  double worstDist() const { return worst_; }
-  bool addPoint(double d2, std::uint32_t i) {
-    if (d2 <= r2_) out_.push_back({static_cast<int>(i), d2});
-    return true;
-  }
-
- private:
-  double r2_, worst_;
-  std::vector<Neighbor>& out_;
-};
-
 class Levels {
  public:
   // The points with a radius and a finite position; trees for the levels marked in `used`.
@@ -125,7 +107,7 @@ class Levels {
   // Neighbor::index is a position in the index array (id()).
   void ball(int level, const Vec3& q, double radius, std::vector<Neighbor>& out) const {
     out.clear();
-    Ball set(radius * radius, out);
+    detail::InclusiveRadiusSet set(radius * radius, out);
     trees_[level]->findNeighbors(set, q.data(), nanoflann::SearchParams());
     for (auto& nb : out) nb.distance = std::sqrt(nb.distance);
   }

@@ -1,4 +1,5 @@
 #include "curv/neighborhoods/neighborhoods.h"
+#include "curv/neighborhoods/detail/radius_set.h"
 
 #include "curv/core/error.h"
 
@@ -178,23 +179,7 @@ class TieAwareKnnSet {
   double worst_ = kInf;
 };
 
-// Every point with squared distance <= r2 (inclusive, unlike nanoflann's RadiusResultSet).
-class InclusiveRadiusSet {
- public:
-  InclusiveRadiusSet(double r2, std::vector<Neighbor>& out)
-      : r2_(r2), worst_(std::nextafter(r2, kInf)), out_(out) {}
-  size_t size() const { return out_.size(); }
-  bool full() const { return true; }
-  double worstDist() const { return worst_; }
-  bool addPoint(double dist, std::uint32_t index) {
-    if (dist <= r2_) out_.push_back({static_cast<int>(index), dist});
-    return true;
-  }
-
- private:
-  double r2_, worst_;
-  std::vector<Neighbor>& out_;
-};
+using detail::InclusiveRadiusSet;
 
 constexpr std::uint32_t kNoExclude = std::numeric_limits<std::uint32_t>::max();
 

@@ -172,6 +172,7 @@ struct Workspace {
   std::vector<std::uint64_t> cutmask;  // all bits set for samples subject to the leverage cutoff
   std::vector<int> row;  // edge sampling: the partners b > a of one point a
   std::vector<double> r, r_new, w, tmp, wsum, wcount;
+  std::vector<double> basis;  // normal re-estimation: 6 quadratic basis values per point
   bool irls_ran = false;
   // Selection hints carried from vertex to vertex (speed only; results never depend on them).
   double hint_median = 0.0, hint_width = 0.25, irls_width = 0.125;
@@ -547,8 +548,24 @@ bool solve_tensor(const robust_detail::NormalEquations& q, Tensor2& out) {
   const double trace = q.a00 + q.a11 + q.a22;
   if (!(trace > 0.0) || !std::isfinite(trace)) return false;
   const double ridge = kRidge * trace;
+  const double a0 = q.a00 + ridge, b = q.a01, a1 = q.a11 + ridge, a2 = q.a22 + ridge;
+  // A is tridiagonal, [a0 b 0; b a1 b; 0 b a2]: its LDL^T without pivoting, where its pivots
+  // show it well conditioned (the bound of robust_detail::rcond_above, which then holds for any
+  // factorisation of A); elsewhere Eigen's pivoted LDLT and condition estimate decide.
+  {
+    const double d0 = a0, l1 = b / d0, d1 = a1 - l1 * b, l2 = b / d1, d2 = a2 - l2 * b;
+    const double det = d0 * d1 * d2, atr = a0 + a1 + a2, tn = atr * atr * atr;
+    if (d0 > 0.0 && d1 > 0.0 && d2 > 0.0 && std::isfinite(det) && std::isfinite(tn) &&
+        det > 1e4 * kSingular * 3.0 * tn) {
+      const double y0 = q.b0, y1 = q.b1 - l1 * y0, y2 = q.b2 - l2 * y1;  // L y = b
+      const double x2 = y2 / d2, x1 = y1 / d1 - l2 * x2, x0 = y0 / d0 - l1 * x1;
+      if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2)) return false;
+      out = {x0, x1, x2};
+      return true;
+    }
+  }
   Eigen::Matrix3d A;
-  A << q.a00 + ridge, q.a01, 0.0, q.a01, q.a11 + ridge, q.a01, 0.0, q.a01, q.a22 + ridge;
+  A << a0, b, 0.0, b, a1, b, 0.0, b, a2;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
   if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
     return false;
@@ -782,46 +799,53 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
     // correction fades out instead of adding variance.
     using Mat6 = Eigen::Matrix<double, 6, 6>;
     using Vec6 = Eigen::Matrix<double, 6, 1>;
+    // Coordinates in units of the operating radius keep X well scaled. The basis rows of the
+    // weighted points, 6 each, and X = sum w f f^T (upper triangle, in point order).
     const double unit = ws.rho > 0.0 ? 1.0 / ws.rho : 1.0;
-    auto basis = [&](int p) {
+    auto& fb = ws.basis;
+    grow(fb, 6 * m);
+    double xs[21] = {};
+    for (int p = 1; p < m; ++p) {
+      if (wsum[p] == 0.0) continue;
+      double* f = fb.data() + 6 * p;
       const double x = ws.pu[p] * unit, y = ws.pv[p] * unit;
-      Vec6 f;
-      f << 1.0, x, y, x * x, x * y, y * y;
-      return f;
-    };
-    // Coordinates in units of the operating radius keep X well scaled.
-    Mat6 X = Mat6::Zero();
-    for (int p = 1; p < m; ++p)
-      if (wsum[p] > 0.0) X.selfadjointView<Eigen::Lower>().rankUpdate(basis(p), wsum[p]);
-    X = X.selfadjointView<Eigen::Lower>();
+      f[0] = 1.0;
+      f[1] = x;
+      f[2] = y;
+      f[3] = x * x;
+      f[4] = x * y;
+      f[5] = y * y;
+      for (int a = 0, k = 0; a < 6; ++a) {
+        const double wa = wsum[p] * f[a];
+        for (int b = a; b < 6; ++b, ++k) xs[k] += wa * f[b];
+      }
+    }
+    Mat6 X;
+    for (int a = 0, k = 0; a < 6; ++a)
+      for (int b = a; b < 6; ++b, ++k) X(a, b) = X(b, a) = xs[k];
+    auto basis = [&](int p) { return Eigen::Map<const Vec6>(fb.data() + 6 * p); };
     const Eigen::LDLT<Mat6> xl(X);
     if (xl.info() == Eigen::Success && robust_detail::rcond_above(xl, X.trace(), 1e-12)) {
       // Intercept functional: b0 = g^T sum_p w_p f_p y_p with g = X^-1 e_0.
       const Vec6 g = xl.solve(Vec6::Unit(0));
       Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), rss = Eigen::Vector3d::Zero();
       double c2 = 0.0;  // sum of the squared coefficients of (b0 - mean) on the y_p
+      Eigen::Matrix<double, 6, 3> rhs = Eigen::Matrix<double, 6, 3>::Zero();
       for (int p = 1; p < m; ++p) {
         if (wsum[p] == 0.0) continue;
-        const double cp = wsum[p] * g.dot(basis(p));
+        const auto f = basis(p);
+        const double cp = wsum[p] * g.dot(f);
         const Eigen::Vector3d y(py[3 * p], py[3 * p + 1], py[3 * p + 2]);
         b0 += cp * y;
         const double diff = cp - wsum[p] / wtotal;
         c2 += diff * diff;
+        for (int k = 0; k < 3; ++k) rhs.col(k) += wsum[p] * py[3 * p + k] * f;
       }
       // Residual variance of the quadratic fit, per component.
-      Eigen::Matrix<double, 6, 3> coef = Eigen::Matrix<double, 6, 3>::Zero();
-      {
-        Eigen::Matrix<double, 6, 3> rhs = Eigen::Matrix<double, 6, 3>::Zero();
-        for (int p = 1; p < m; ++p) {
-          if (wsum[p] == 0.0) continue;
-          const Vec6 f = basis(p);
-          for (int k = 0; k < 3; ++k) rhs.col(k) += wsum[p] * py[3 * p + k] * f;
-        }
-        coef = xl.solve(rhs);
-      }
+      const Eigen::Matrix<double, 6, 3> coef = xl.solve(rhs);
       for (int p = 1; p < m; ++p) {
         if (wsum[p] == 0.0) continue;
-        const Vec6 f = basis(p);
+        const auto f = basis(p);
         for (int k = 0; k < 3; ++k) {
           const double r = py[3 * p + k] - coef.col(k).dot(f);
           rss(k) += wsum[p] * r * r;

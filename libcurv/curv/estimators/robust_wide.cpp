@@ -95,12 +95,19 @@ class Levels {
     std::vector<int> next(count.begin(), count.end() - 1);
     for (size_t i = 0; i < pos.size(); ++i)  // by index within a level
       if (level[i] >= 0) ids_[static_cast<size_t>(next[kMaxLevel - level[i]]++)] = static_cast<int>(i);
-    for (int l = kMaxLevel; l >= 0; --l) {
+    std::vector<int> build;  // the levels to build, largest first (level 0 holds every point)
+    for (int l = 0; l <= kMaxLevel; ++l) {
       prefix_[l] = {pos.data(), ids_.data(), static_cast<size_t>(count[kMaxLevel - l + 1])};
-      if (used[l] && prefix_[l].n > 0)
-        trees_[l] = std::make_unique<PrefixTree>(3, prefix_[l],
-                                                 nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+      if (used[l] && prefix_[l].n > 0) build.push_back(l);
     }
+    // Each tree is built on its own from its own prefix: the same trees for any thread count.
+    parallel_for(static_cast<int>(build.size()), in.threads, 1, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        const int l = build[static_cast<size_t>(i)];
+        trees_[l] = std::make_unique<PrefixTree>(
+            3, prefix_[l], nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+      }
+    });
   }
   bool built(int level) const { return trees_[level] != nullptr; }
   // The points of `level` within distance <= radius of q (true distances, the tree's order);
@@ -119,26 +126,75 @@ class Levels {
   std::array<std::unique_ptr<PrefixTree>, kMaxLevel + 1> trees_;
 };
 
+// The regression's rows, one entry per ball point that carries weight (structure of arrays,
+// padded with zero-weight rows to a multiple of kLanes).
+constexpr int kLanes = 4;
 struct Scratch {
   std::vector<Neighbor> ball;
+  std::vector<double> w, x, y, n0, n1, n2;
+  int rows = 0;
+  void clear() {
+    for (auto* a : {&w, &x, &y, &n0, &n1, &n2}) a->clear();
+    rows = 0;
+  }
+  void add(double wi, double xi, double yi, const Eigen::Vector3d& n) {
+    w.push_back(wi);
+    x.push_back(xi);
+    y.push_back(yi);
+    n0.push_back(n(0));
+    n1.push_back(n(1));
+    n2.push_back(n(2));
+    ++rows;
+  }
+  void pad() {  // zero rows add exactly nothing to any sum
+    while (w.size() % kLanes != 0)
+      for (auto* a : {&w, &x, &y, &n0, &n1, &n2}) a->push_back(0.0);
+  }
 };
 
-// The weighted least-squares sums of one row, the normal n (in c's frame) against the quadratic
-// basis f at its position: the upper triangle of X = sum w f f^T and B = sum w f n^T, added in
-// the ball's order.
+// The weighted least-squares sums of the rows, the normal n (in c's frame) against the quadratic
+// basis f at its position: the upper triangle of X = sum w f f^T and B = sum w f n^T. Row i goes
+// to partial sum i mod kLanes, each partial sum adds its rows in order, and the partial sums are
+// added pairwise in a fixed order: the same arithmetic whatever the vector width the compiler
+// uses for the lanes.
 struct Sums {
   double xs[21] = {}, bs[18] = {};
   int rows = 0;
-  void add(double w, const Vec6& f, const Eigen::Vector3d& n) {
-    int k = 0;
-    for (int a = 0; a < 6; ++a) {
-      const double wa = w * f(a);
-      for (int b = a; b < 6; ++b) xs[k++] += wa * f(b);
-      for (int j = 0; j < 3; ++j) bs[3 * a + j] += wa * n(j);
-    }
-    ++rows;
-  }
 };
+
+Sums accumulate(const Scratch& s) {
+  double X[21][kLanes] = {}, B[18][kLanes] = {};
+  const size_t n = s.w.size();
+  for (size_t i = 0; i < n; i += kLanes) {
+    double f[6][kLanes], wf[6][kLanes], g[3][kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      const double x = s.x[i + l], y = s.y[i + l];
+      f[0][l] = 1.0;
+      f[1][l] = x;
+      f[2][l] = y;
+      f[3][l] = x * x;
+      f[4][l] = x * y;
+      f[5][l] = y * y;
+      g[0][l] = s.n0[i + l];
+      g[1][l] = s.n1[i + l];
+      g[2][l] = s.n2[i + l];
+    }
+    for (int a = 0; a < 6; ++a)
+      for (int l = 0; l < kLanes; ++l) wf[a][l] = s.w[i + l] * f[a][l];
+    int k = 0;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a; b < 6; ++b, ++k)
+        for (int l = 0; l < kLanes; ++l) X[k][l] += wf[a][l] * f[b][l];
+    for (int a = 0; a < 6; ++a)
+      for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < kLanes; ++l) B[3 * a + j][l] += wf[a][l] * g[j][l];
+  }
+  Sums out;
+  for (int k = 0; k < 21; ++k) out.xs[k] = (X[k][0] + X[k][1]) + (X[k][2] + X[k][3]);
+  for (int k = 0; k < 18; ++k) out.bs[k] = (B[k][0] + B[k][1]) + (B[k][2] + B[k][3]);
+  out.rows = s.rows;
+  return out;
+}
 
 // The 6 x 3 coefficients of the regression; false where the system is singular.
 bool regress(const Sums& sums, Eigen::Matrix<double, 6, 3>& coef) {
@@ -223,7 +279,7 @@ Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c,
   // The normals of the ball in the frame of n_c, with the kernel weight of their distance.
   Vec3 u, v;
   tangent_frame(nc, u, v);
-  Sums sums;
+  s.clear();
   for (const Neighbor& q : s.ball) {
     const int p = levels.id(q.index);
     const Vec3& np = nrm[p];
@@ -232,12 +288,11 @@ Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c,
     const double k = (1.0 - t * t) * (1.0 - t * t);
     if (!(k > 0.0)) continue;
     const Vec3 d = (pos[p] - pos[c]) / radius;
-    const double x = d.dot(u), y = d.dot(v);
-    Vec6 f;
-    f << 1.0, x, y, x * x, x * y, y * y;
-    sums.add(k, f, Eigen::Vector3d(np.dot(u), np.dot(v), np.dot(nc)));
+    s.add(k, d.dot(u), d.dot(v), Eigen::Vector3d(np.dot(u), np.dot(v), np.dot(nc)));
   }
-  if (sums.rows < kMinPoints) return nc;
+  if (s.rows < kMinPoints) return nc;
+  s.pad();
+  const Sums sums = accumulate(s);
 
   Eigen::Matrix<double, 6, 3> coef;
   if (!regress(sums, coef)) return nc;

@@ -263,8 +263,8 @@ int run_check() {
       const std::string what = c.name + ", " + std::string(name_of(o.sampling)) +
                                (o.refine_normals == 0 ? ", paper + length scaling" : "");
       o.threads = 1;
-      robust_detail::set_kernel_isa(robust_detail::KernelIsa::automatic);
-      const std::string wide = robust_detail::kernel_isa_name();
+      detail::set_kernel_isa(detail::KernelIsa::automatic);
+      const std::string wide = detail::kernel_isa_name();
       const auto a = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
       o.threads = 2;
       const auto b = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
@@ -277,9 +277,9 @@ int run_check() {
         std::printf("ok    %s: 1 and 2 threads identical\n", what.c_str());
       }
       // Each narrower vector width the processor has against the widest.
-      for (auto isa : {robust_detail::KernelIsa::avx2, robust_detail::KernelIsa::baseline}) {
-        robust_detail::set_kernel_isa(isa);
-        const std::string narrow = robust_detail::kernel_isa_name();
+      for (auto isa : {detail::KernelIsa::avx2, detail::KernelIsa::baseline}) {
+        detail::set_kernel_isa(isa);
+        const std::string narrow = detail::kernel_isa_name();
         if (narrow == wide) continue;  // the processor has no wider kernels
         const auto s = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
         ++checks;
@@ -292,7 +292,7 @@ int run_check() {
                       narrow.c_str());
         }
       }
-      robust_detail::set_kernel_isa(robust_detail::KernelIsa::automatic);
+      detail::set_kernel_isa(detail::KernelIsa::automatic);
     }
   }
   std::printf("%d passed, %d failed\n", checks - failures, failures);
@@ -403,7 +403,7 @@ int main(int argc, char** argv) {
 
   std::printf("curv_bench: %s, %u hardware threads, threads per estimate: %d, robust kernels: %s\n",
               cpu_model().c_str(), std::thread::hardware_concurrency(), threads,
-              curv::robust_detail::kernel_isa_name());
+              curv::detail::kernel_isa_name());
   std::printf("load average at start: %s\n", first_line("/proc/loadavg").c_str());
   std::printf("medians of %d runs; estimate = topology + input normals + estimator (as curv estimate,\n"
               "without writing); total = the child process's wall time (load + estimate + exit)\n\n",

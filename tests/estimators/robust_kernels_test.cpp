@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 namespace {
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
@@ -239,4 +239,4 @@ INSTANTIATE_TEST_SUITE_P(Isa, RobustKernels,
                          isa_name);
 
 }  // namespace
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

@@ -26,8 +26,8 @@ double mean_edge_length(const Surface& m, const MeshTopology& t) {
 // queue: its heap phase) and at an infinite radius (the whole component).
 void expect_same_balls(const Surface& m, const std::string& name) {
   const MeshTopology t(m);
-  const robust_detail::EdgeLengths lengths(m, t, 1);
-  robust_detail::RegionBall region(m.num_vertices());
+  const detail::EdgeLengths lengths(m, t, 1);
+  detail::RegionBall region(m.num_vertices());
   GeodesicBall ball(m.num_vertices());
   const double e = mean_edge_length(m, t);
   std::vector<Neighbor> got, want;

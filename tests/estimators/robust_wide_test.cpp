@@ -63,14 +63,14 @@ std::vector<float> wide_radius(const Case& c) {
 
 std::vector<Vec3> run(const Case& c, const std::vector<Vec3>& normals,
                       const std::vector<float>& radius, int threads) {
-  robust_detail::WideNormalsInput in;
+  detail::WideNormalsInput in;
   in.positions = &c.g.mesh.positions;
   in.normals = &normals;
   in.radius = &radius;
   in.spacing = &c.spacing;
   in.threads = threads;
   std::vector<Vec3> out;
-  robust_detail::wide_normals(in, out);
+  detail::wide_normals(in, out);
   return out;
 }
 
@@ -142,13 +142,13 @@ TEST(RobustWide, BallsStopAtACrease) {
   std::vector<float> radius;
   for (size_t i = 0; i < pos.size(); ++i)
     radius.push_back(static_cast<float>((crease_distance[i] <= 2.0 ? 3.0 : 12.0) * spacing[i]));
-  robust_detail::WideNormalsInput in;
+  detail::WideNormalsInput in;
   in.positions = &pos;
   in.normals = &nrm;
   in.radius = &radius;
   in.spacing = &spacing;
   std::vector<Vec3> out;
-  robust_detail::wide_normals(in, out);
+  detail::wide_normals(in, out);
   int checked = 0;
   for (size_t i = 0; i < pos.size(); ++i) {
     if (!(pos[i].x() <= -4.0 && pos[i].x() >= -8.0 && std::abs(pos[i].y()) <= 10.0)) continue;

@@ -104,7 +104,7 @@ struct Context {
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
   std::optional<PointIndex> index;             // clouds: radius queries
-  std::optional<robust_detail::EdgeLengths> lengths;  // meshes: for the bounded Dijkstra
+  std::optional<detail::EdgeLengths> lengths;  // meshes: for the bounded Dijkstra
   // Per point: mean distance to its 6 nearest other points (the scale of the operating region),
   // and for clouds those neighbours (-1 padded). Computed once instead of once per pass.
   std::vector<double> spacing;
@@ -152,7 +152,7 @@ void grow(std::vector<T>& v, int n) {
 // vertex to vertex, so a warm workspace allocates nothing. The sample arrays hold at least
 // samples() entries; only the first samples() are meaningful.
 struct Workspace {
-  std::optional<robust_detail::RegionBall> ball;
+  std::optional<detail::RegionBall> ball;
   std::vector<Neighbor> region;
   std::vector<int> local_of;  // vertex -> local point index, -1 elsewhere (reset after use)
 
@@ -209,8 +209,8 @@ struct Workspace {
   }
   int points() const { return static_cast<int>(pid.size()); }
   int samples() const { return ns; }
-  robust_detail::SampleView view(bool scaled) const {
-    robust_detail::SampleView s;
+  detail::SampleView view(bool scaled) const {
+    detail::SampleView s;
     s.n = ns;
     s.dpu = dpu.data();
     s.dpv = dpv.data();
@@ -543,14 +543,14 @@ Gather gather(const Context& ctx, Workspace& ws, int c, const std::vector<Vec3>&
 
 // Weighted least squares for the symmetric tensor (e, f, g) from its normal equations. False when
 // they are singular.
-bool solve_tensor(const robust_detail::NormalEquations& q, Tensor2& out) {
+bool solve_tensor(const detail::NormalEquations& q, Tensor2& out) {
   const double trace = q.a00 + q.a11 + q.a22;
   if (!(trace > 0.0) || !std::isfinite(trace)) return false;
   const double ridge = kRidge * trace;
   Eigen::Matrix3d A;
   A << q.a00 + ridge, q.a01, 0.0, q.a01, q.a11 + ridge, q.a01, 0.0, q.a01, q.a22 + ridge;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
     return false;
   const Eigen::Vector3d x = ldlt.solve(Eigen::Vector3d(q.b0, q.b1, q.b2));
   if (!x.allFinite()) return false;
@@ -576,14 +576,13 @@ std::pair<double, double> principal(const Tensor2& S) {
 // full weights in ws.w.
 //
 // The order of the work: the weights, the cost and the normal equations of one (residuals, scale)
-// are made in one pass (robust_detail::weigh); the final weights are those of the last such pass,
+// are made in one pass (detail::weigh); the final weights are those of the last such pass,
 // which is always at the residuals and scale the IRLS ends with.
 Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
-  namespace rd = robust_detail;
   Fit fit;
   const int n = ws.samples();
   const bool scaled = o.residual_scaling == ResidualScaling::length;
-  const rd::SampleView sv = ws.view(scaled);
+  const detail::SampleView sv = ws.view(scaled);
   grow(ws.r, n);
   grow(ws.r_new, n);
   grow(ws.w, n);
@@ -591,27 +590,27 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
   // Initial guess: the one-ring samples with their area weights; else all samples with priors.
   // Only samples (c, q) can have an initial weight, and they come first (the rows of a = 0):
   // the zero weights of the others would be skipped anyway.
-  rd::SampleView first = sv;
+  detail::SampleView first = sv;
   first.n = ws.centre_samples;
-  if (!solve_tensor(rd::accumulate(first, ws.init_w.data(), false), fit.S)) {
-    if (!solve_tensor(rd::accumulate(sv, ws.prior.data(), true), fit.S)) {
+  if (!solve_tensor(detail::accumulate(first, ws.init_w.data(), false), fit.S)) {
+    if (!solve_tensor(detail::accumulate(sv, ws.prior.data(), true), fit.S)) {
       fit.status = VertexStatus::ill_conditioned;
       ws.irls_ran = false;
       return fit;
     }
   }
-  rd::residuals(sv, fit.S.e, fit.S.f, fit.S.g, ws.r.data());
+  detail::residuals(sv, fit.S.e, fit.S.f, fit.S.g, ws.r.data());
   const double floor = std::max(kSigmaAbsFloor, kSigmaRelFloor * ws.dn_max);
   // The medians are exact whatever the hints (they only speed up the selection): the first one
   // starts from the previous vertex's, the later ones from the previous iterate's.
-  double med = rd::median_near(ws.r.data(), n, ws.hint_median, ws.hint_width, ws.tmp);
+  double med = detail::median_near(ws.r.data(), n, ws.hint_median, ws.hint_width, ws.tmp);
   ws.hint_median = med;
   double& width = ws.irls_width;
   fit.sigma0 = std::max(kMad * med, floor);
   fit.sigma = fit.sigma0;
   const double sigma_floor = std::max(o.sigma_floor * fit.sigma0, floor);
-  rd::NormalEquations eq;
-  double cost = rd::weigh(sv, ws.r.data(), fit.sigma, o.leverage_cutoff, ws.w.data(), eq);
+  detail::NormalEquations eq;
+  double cost = detail::weigh(sv, ws.r.data(), fit.sigma, o.leverage_cutoff, ws.w.data(), eq);
   if (trace) {
     trace->cost.push_back(cost);
     trace->k.push_back(principal(fit.S));
@@ -627,7 +626,7 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
       break;
     }
     // Accept the step if it does not raise the cost at the scale its weights were made with.
-    const double c_same = rd::residuals_cost(sv, S.e, S.f, S.g, fit.sigma, ws.r_new.data());
+    const double c_same = detail::residuals_cost(sv, S.e, S.f, S.g, fit.sigma, ws.r_new.data());
     if (c_same > cost) {  // the cost rose: keep the previous tensor
       fit.status = VertexStatus::ok;
       break;
@@ -636,14 +635,14 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
     std::swap(ws.r, ws.r_new);
     // Then re-estimate the scale, and the cost (with the next weights) at the new scale. After
     // the last iteration only the weights are needed (the final weights).
-    med = rd::median_near(ws.r.data(), n, med, width, ws.tmp);
+    med = detail::median_near(ws.r.data(), n, med, width, ws.tmp);
     const double sigma = std::max(kMad * med, sigma_floor);
     const bool done = cost - c_same <= o.tolerance * cost;
     double c = 0.0;
     if ((done || it == o.max_iterations) && !trace)
-      rd::weights(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data());
+      detail::weights(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data());
     else
-      c = rd::weigh(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data(), eq);
+      c = detail::weigh(sv, ws.r.data(), sigma, o.leverage_cutoff, ws.w.data(), eq);
     if (trace) {
       trace->cost.push_back(c);
       trace->k.push_back(principal(S));
@@ -668,8 +667,8 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
 void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
   const int n = ws.samples(), m = ws.points();
   const bool scaled = o.residual_scaling == ResidualScaling::length;
-  const robust_detail::NormalEquations q =
-      robust_detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
+  const detail::NormalEquations q =
+      detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
   auto& used = ws.local_valid;  // scratch (the derivative pass reassigns it after this)
   used.assign(static_cast<size_t>(m), 0);
   double rss = 0.0;
@@ -691,7 +690,7 @@ void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
   Eigen::Matrix3d A;
   A << q.a00, q.a01, 0.0, q.a01, q.a11, q.a01, 0.0, q.a01, q.a22;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
     return;
   const double s2 = rss / (2.0 * active - 3.0) * active / (points - 1.0);
   const Eigen::Matrix3d cov = s2 * ldlt.solve(Eigen::Matrix3d::Identity());
@@ -711,7 +710,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   // Equation (4): the normal difference (u, v, w components) as a linear function of dp, three
   // rows sharing one 2x2 least-squares matrix.
   double sums[9];
-  robust_detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(),
+  detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(),
                             sums);
   const double a00 = sums[0], a01 = sums[1], a11 = sums[2];
   const Eigen::Vector2d bu(sums[3], sums[4]), bv(sums[5], sums[6]), bw(sums[7], sums[8]);
@@ -720,7 +719,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   Eigen::Matrix2d A;
   A << a00 + kRidge * tr, a01, a01, a11 + kRidge * tr;
   const Eigen::LDLT<Eigen::Matrix2d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
     return nc;
   const Eigen::Vector2d mu = ldlt.solve(bu), mv = ldlt.solve(bv), mw = ldlt.solve(bw);
 
@@ -733,7 +732,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   const double* wt = ws.w.data();
   if (robust_only) {
     grow(ws.r_new, n);
-    robust_detail::divide(ws.w.data(), ws.prior.data(), n, ws.r_new.data());
+    detail::divide(ws.w.data(), ws.prior.data(), n, ws.r_new.data());
     wt = ws.r_new.data();
   }
   // Each point's sum in sample order. The samples come in runs of equal a (< b): the run's own
@@ -795,7 +794,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
       if (wsum[p] > 0.0) X.selfadjointView<Eigen::Lower>().rankUpdate(basis(p), wsum[p]);
     X = X.selfadjointView<Eigen::Lower>();
     const Eigen::LDLT<Mat6> xl(X);
-    if (xl.info() == Eigen::Success && robust_detail::rcond_above(xl, X.trace(), 1e-12)) {
+    if (xl.info() == Eigen::Success && detail::rcond_above(xl, X.trace(), 1e-12)) {
       // Intercept functional: b0 = g^T sum_p w_p f_p y_p with g = X^-1 e_0.
       const Vec6 g = xl.solve(Vec6::Unit(0));
       Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), rss = Eigen::Vector3d::Zero();
@@ -1100,14 +1099,14 @@ void refine_passes(const Context& ctx, WorkspacePool& pool, int passes, std::vec
     const double lo = static_cast<double>(pass) / passes, hi = (pass + 1.0) / passes;
     run_pass(ctx, pool, current, out, sub_progress(progress, lo, wide ? (lo + hi) / 2 : hi));
     if (wide) {  // the pass's normals, re-estimated over the wide balls, into `current`
-      robust_detail::WideNormalsInput in;
+      detail::WideNormalsInput in;
       in.positions = &ctx.surface.positions;
       in.normals = &next;
       in.radius = &wide_radius;
       in.spacing = &ctx.spacing;
       in.region_scale = o.region_scale;
       in.threads = o.threads;
-      robust_detail::wide_normals(in, current);
+      detail::wide_normals(in, current);
       if (progress) progress(hi);
     } else {
       std::swap(current, next);
@@ -1161,8 +1160,8 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
         const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
         grow(ws->r, sv.n);
         grow(ws->w, sv.n);
-        robust_detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
-        robust_detail::weights(sv, ws->r.data(), sigma, ctx.options.leverage_cutoff, ws->w.data());
+        detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
+        detail::weights(sv, ws->r.data(), sigma, ctx.options.leverage_cutoff, ws->w.data());
         Fit fit;
         fit.S = Sc;
         standard_errors(ctx.options, *ws, fit);
@@ -1213,7 +1212,7 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
       A(3, 2) = A(2, 3);
       A.diagonal().array() += kRidge * tr;
       const Eigen::LDLT<Eigen::Matrix4d> ldlt(A);
-      if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, A.trace(), kSingular))
+      if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
         continue;
       const Eigen::Vector4d x = ldlt.solve(b);
       if (!x.allFinite()) continue;

@@ -16,7 +16,7 @@
 #define CURV_ROBUST_AVX2 0
 #endif
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 namespace {
 
@@ -533,4 +533,4 @@ double median_near(const double* x, int n, double hint, double& width, std::vect
   return median_exact(x, n, tmp);
 }
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

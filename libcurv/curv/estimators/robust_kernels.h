@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 //! The samples of one vertex in structure-of-arrays form; all pointers address `n` values.
 struct SampleView {
@@ -84,4 +84,4 @@ double median_exact(const double* x, int n, std::vector<double>& tmp);
 //! result never depends on the hint or the width, only the time does.
 double median_near(const double* x, int n, double hint, double& width, std::vector<double>& tmp);
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

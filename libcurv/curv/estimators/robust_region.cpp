@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -126,4 +126,4 @@ void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths
   touched_.clear();
 }
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

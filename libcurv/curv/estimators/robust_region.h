@@ -11,7 +11,7 @@
 
 #include <vector>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 //! Length of every directed edge, in the order of MeshTopology::vertex_neighbors (slot s of the
 //! adjacency lists: s = &vertex_neighbors(v)[k] - &vertex_neighbors(0)[0]).
@@ -46,4 +46,4 @@ class RegionBall {
   std::vector<Entry> queue_;
 };
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

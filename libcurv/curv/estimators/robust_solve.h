@@ -3,7 +3,7 @@
 // their small least-squares systems without Eigen's estimate where the answer is already sure.
 #include <cmath>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 //! Whether an LDLT's reciprocal condition estimate (rcond()) exceeds `limit`; `trace` is the
 //! factorised matrix's trace. The estimate (it costs more than the factorisation and the solve)
@@ -31,4 +31,4 @@ bool rcond_above(const Ldlt& ldlt, double trace, double limit) {
   return ldlt.rcond() > limit;
 }
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

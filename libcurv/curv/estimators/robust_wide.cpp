@@ -18,7 +18,7 @@
 #include <numbers>
 #include <utility>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 namespace {
 
 // Points a ball is meant to hold: the coarsest level whose expected count reaches kTarget / 2
@@ -276,4 +276,4 @@ void wide_normals(const WideNormalsInput& in, std::vector<Vec3>& out) {
   });
 }
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

@@ -31,7 +31,7 @@
 
 #include <vector>
 
-namespace curv::robust_detail {
+namespace curv::detail {
 
 struct WideNormalsInput {
   const std::vector<Vec3>* positions = nullptr;
@@ -51,4 +51,4 @@ struct WideNormalsInput {
 //! points, or its regression is singular.
 void wide_normals(const WideNormalsInput& in, std::vector<Vec3>& out);
 
-}  // namespace curv::robust_detail
+}  // namespace curv::detail

@@ -132,7 +132,7 @@ bool fit_face_tensor(const Input& in, const Face& f, Eigen::Vector3d& x) {
   ata(1, 0) = ata(0, 1);
   ata(2, 1) = ata(1, 2);
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
-  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, ata.trace(), 1e-12))
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12))
     return false;
   x = ldlt.solve(atb);
   return x.allFinite();
@@ -238,7 +238,7 @@ bool fit_face_derivative(const Input& in, const std::vector<Tensor2>& vertex_ten
     atb += de * r0 + df * r1 + dg * r2;
   }
   const Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
-  if (ldlt.info() != Eigen::Success || !robust_detail::rcond_above(ldlt, ata.trace(), 1e-12))
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12))
     return false;
   const Eigen::Vector4d x = ldlt.solve(atb);
   if (!x.allFinite()) return false;

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 void Context::fail(std::string_view reason) const {
   std::string msg(name);
@@ -104,4 +104,4 @@ bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 //! What a format parser hands back to read.cpp.
 struct Parsed {
@@ -164,4 +164,4 @@ void parse_ply(const Context& ctx, Parsed& out);
 void parse_stl(const Context& ctx, Parsed& out);
 void parse_xyz(const Context& ctx, Parsed& out);
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

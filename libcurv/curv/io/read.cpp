@@ -27,8 +27,8 @@ namespace curv {
 
 namespace {
 
-using io_detail::Context;
-using io_detail::Parsed;
+using detail::Context;
+using detail::Parsed;
 
 // MemAvailable from /proc/meminfo in bytes, or the largest size_t when unknown.
 std::size_t available_memory() {
@@ -98,14 +98,14 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
 
   const std::string ext = lower_extension(name);
   void (*parse)(const Context&, Parsed&) = nullptr;
-  if (ext == ".off") parse = io_detail::parse_off;
-  else if (ext == ".obj") parse = io_detail::parse_obj;
-  else if (ext == ".ply") parse = io_detail::parse_ply;
-  else if (ext == ".stl") parse = io_detail::parse_stl;
-  else if (ext == ".xyz") parse = io_detail::parse_xyz;
+  if (ext == ".off") parse = detail::parse_off;
+  else if (ext == ".obj") parse = detail::parse_obj;
+  else if (ext == ".ply") parse = detail::parse_ply;
+  else if (ext == ".stl") parse = detail::parse_stl;
+  else if (ext == ".xyz") parse = detail::parse_xyz;
   else if (ext.empty()) ctx.fail("no file extension (expected .off, .obj, .ply, .stl or .xyz)");
   else
-    ctx.fail("unknown file extension " + io_detail::quote(ext) +
+    ctx.fail("unknown file extension " + detail::quote(ext) +
              " (expected .off, .obj, .ply, .stl or .xyz)");
   if (bytes.empty()) ctx.fail("empty file");
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 namespace {
 
@@ -221,4 +221,4 @@ void parse_obj(const Context& ctx, Parsed& out) {
   if (any_vn) adopt_vertex_normals(s, vn, face_vn);
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 namespace {
 
@@ -310,4 +310,4 @@ void parse_off(const Context& ctx, Parsed& out) {
   s.input_face_count = out.polygons;
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

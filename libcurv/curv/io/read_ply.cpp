@@ -10,7 +10,7 @@
 #include <cstring>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 namespace {
 
@@ -516,4 +516,4 @@ void parse_ply(const Context& ctx, Parsed& out) {
   s.input_face_count = out.polygons;
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 namespace {
 
@@ -221,4 +221,4 @@ void parse_stl(const Context& ctx, Parsed& out) {
   out.surface.input_face_count = out.polygons;
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

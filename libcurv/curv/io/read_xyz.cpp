@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-namespace curv::io_detail {
+namespace curv::detail {
 
 void parse_xyz(const Context& ctx, Parsed& out) {
   out.format = "xyz";
@@ -61,4 +61,4 @@ void parse_xyz(const Context& ctx, Parsed& out) {
   if (s.positions.empty()) ctx.fail("no points");
 }
 
-}  // namespace curv::io_detail
+}  // namespace curv::detail

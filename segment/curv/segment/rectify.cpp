@@ -242,18 +242,24 @@ int rectify(const MeshGeometry& g, const CurvatureField& curvature,
 
 }  // namespace
 
-namespace detail {
+}  // namespace curv::segment
+
+namespace curv::detail {
 
 int rectify_boundaries(const MeshGeometry& geometry, const CurvatureField& curvature,
                        const std::vector<unsigned char>& reliable_vertex,
                        const std::vector<Eigen::Vector2d>& label_descriptor,
-                       std::vector<int>& labels, const RectifyOptions& options, int threads) {
-  check_arguments(geometry.mesh, geometry.topo, curvature, geometry.sharp, reliable_vertex,
-                  label_descriptor, labels);
-  return rectify(geometry, curvature, reliable_vertex, label_descriptor, labels, options, threads);
+                       std::vector<int>& labels, const segment::RectifyOptions& options,
+                       int threads) {
+  segment::check_arguments(geometry.mesh, geometry.topo, curvature, geometry.sharp,
+                           reliable_vertex, label_descriptor, labels);
+  return segment::rectify(geometry, curvature, reliable_vertex, label_descriptor, labels, options,
+                          threads);
 }
 
-}  // namespace detail
+}  // namespace curv::detail
+
+namespace curv::segment {
 
 int rectify_boundaries(const Surface& mesh, const MeshTopology& topology,
                        const CurvatureField& curvature,

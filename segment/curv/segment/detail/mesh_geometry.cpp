@@ -2,7 +2,7 @@
 
 #include "curv/normals/normals.h"
 
-namespace curv::segment::detail {
+namespace curv::detail {
 
 MeshGeometry::MeshGeometry(const Surface& mesh_, const MeshTopology& topo_,
                            const std::vector<unsigned char>& sharp_)
@@ -37,4 +37,4 @@ MeshGeometry::MeshGeometry(const Surface& mesh_, const MeshTopology& topo_,
   }
 }
 
-}  // namespace curv::segment::detail
+}  // namespace curv::detail

@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace curv::segment::detail {
+namespace curv::detail {
 
 //! Refers to the mesh, its topology and its sharp-edge flags (which must outlive it) and holds
 //! the measures computed from them.
@@ -52,6 +52,7 @@ struct MeshGeometry {
 int rectify_boundaries(const MeshGeometry& geometry, const CurvatureField& curvature,
                        const std::vector<unsigned char>& reliable_vertex,
                        const std::vector<Eigen::Vector2d>& label_descriptor,
-                       std::vector<int>& labels, const RectifyOptions& options, int threads);
+                       std::vector<int>& labels, const segment::RectifyOptions& options,
+                       int threads);
 
-}  // namespace curv::segment::detail
+}  // namespace curv::detail

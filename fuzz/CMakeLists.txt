@@ -31,20 +31,20 @@ set(CURV_FUZZ_COMPILE_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-
 # with atomic_file.cpp). No
 # OpenMP: parallel.cpp is not needed by any reader.
 set(CURV_READER_SOURCES
-  ${CURV_ROOT}/libcurv/curv/io/read.cpp
-  ${CURV_ROOT}/libcurv/curv/io/detail_read.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_obj.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_off.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_ply.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_stl.cpp
-  ${CURV_ROOT}/libcurv/curv/io/read_xyz.cpp
-  ${CURV_ROOT}/libcurv/curv/io/write.cpp
-  ${CURV_ROOT}/libcurv/curv/io/atomic_file.cpp
-  ${CURV_ROOT}/libcurv/curv/core/curvature.cpp
-  ${CURV_ROOT}/libcurv/curv/core/surface.cpp
-  ${CURV_ROOT}/libcurv/curv/core/topology.cpp)
+  ${CURV_ROOT}/libcurv/src/curv/io/read.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/parse.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_obj.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_off.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_ply.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_stl.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_xyz.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/write.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/atomic_file.cpp
+  ${CURV_ROOT}/libcurv/src/curv/core/curvature.cpp
+  ${CURV_ROOT}/libcurv/src/curv/core/surface.cpp
+  ${CURV_ROOT}/libcurv/src/curv/core/topology.cpp)
 add_library(curv_fuzz_readers STATIC ${CURV_READER_SOURCES})
-target_include_directories(curv_fuzz_readers PUBLIC ${CURV_ROOT}/libcurv)
+target_include_directories(curv_fuzz_readers PUBLIC ${CURV_ROOT}/libcurv/include ${CURV_ROOT}/libcurv/src)
 target_link_libraries(curv_fuzz_readers PUBLIC Eigen3::Eigen)
 target_compile_options(curv_fuzz_readers PUBLIC ${CURV_FUZZ_COMPILE_FLAGS})
 
@@ -70,7 +70,7 @@ foreach(t curvature_csv truth_csv)
 endforeach()
 
 # The .seg reader of segment/ (written alongside; the target is built once its sources exist).
-set(CURV_SEG_SOURCES ${CURV_ROOT}/segment/curv/segment/seg_file.cpp ${CURV_ROOT}/segment/curv/segment/palette.cpp)
+set(CURV_SEG_SOURCES ${CURV_ROOT}/segment/src/curv/segment/seg_file.cpp ${CURV_ROOT}/segment/src/curv/segment/palette.cpp)
 set(_seg_ok TRUE)
 foreach(src ${CURV_SEG_SOURCES})
   if(NOT EXISTS ${src})
@@ -79,11 +79,11 @@ foreach(src ${CURV_SEG_SOURCES})
 endforeach()
 if(_seg_ok)
   add_library(curv_fuzz_seg_reader STATIC ${CURV_SEG_SOURCES})
-  target_include_directories(curv_fuzz_seg_reader PUBLIC ${CURV_ROOT}/segment)
+  target_include_directories(curv_fuzz_seg_reader PUBLIC ${CURV_ROOT}/segment/include ${CURV_ROOT}/segment/src)
   target_link_libraries(curv_fuzz_seg_reader PUBLIC curv_fuzz_readers)
   curv_fuzz_target(seg fuzz_seg.cpp curv_fuzz_seg_reader)
 else()
-  message(WARNING "segment/curv/segment/seg_file.cpp or palette.cpp missing: no fuzz_seg target")
+  message(WARNING "segment/src/curv/segment/seg_file.cpp or palette.cpp missing: no fuzz_seg target")
 endif()
 
 # The list scripts/fuzz.sh runs, one name a line.

@@ -1,4 +1,4 @@
-// libFuzzer target for one CSV reader of libcurv/curv/io/write.h (CURV_FUZZ_TARGET is
+// libFuzzer target for one CSV reader of libcurv/include/curv/io/write.h (CURV_FUZZ_TARGET is
 // "curvature_csv" or "truth_csv"). These readers take a path, so each input is written to one
 // file in a private temporary directory first (under /dev/shm unless TMPDIR is set).
 #include "harness_csv.h"

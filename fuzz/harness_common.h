@@ -28,7 +28,7 @@ inline std::string file_name_for(std::string_view target) {
 
 //! The guarantee every InputError message keeps: non-empty, starts with "<name>:", one line (no
 //! '\n' or '\r'), at most `max_length` bytes; with `printable` also no other control byte (the
-//! readers of libcurv/curv/io quote tokens, turning control bytes into '?').
+//! readers of libcurv/src/curv/io quote tokens, turning control bytes into '?').
 inline std::string check_message(const std::string& what, const std::string& name, bool printable,
                                  std::size_t max_length = 512) {
   if (what.rfind(name + ":", 0) != 0) return "message does not start with '" + name + ":': " + what;

@@ -1,7 +1,7 @@
 #pragma once
-//! \file The checks of the CSV readers of libcurv/curv/io/write.h (read_curvature_csv, the input of
-//! `curv segment --curvature-csv`, and read_truth_csv) for the fuzz targets curvature_csv and
-//! truth_csv. These readers take a path: the caller writes the input to a file first. See
+//! \file The checks of the CSV readers of libcurv/include/curv/io/write.h (read_curvature_csv, the
+//! input of `curv segment --curvature-csv`, and read_truth_csv) for the fuzz targets curvature_csv
+//! and truth_csv. These readers take a path: the caller writes the input to a file first. See
 //! harness_common.h.
 #include "harness_common.h"
 

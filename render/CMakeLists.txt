@@ -3,11 +3,13 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_package(glm 0.9.9 REQUIRED CONFIG)
 
-curv_add_library(curv_render EXPORT_NAME render)
-set_target_properties(curv_render PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_definitions(curv_render PRIVATE GL_GLEXT_PROTOTYPES)
-target_link_libraries(curv_render PUBLIC curv::curv
+# Public headers in include/curv/render/; sources and private headers (gl.h: OSMesa and OpenGL)
+# in src/curv/render/.
+curv_add_library(curv_render EXPORT_NAME render
+  PUBLIC curv::curv
   PRIVATE curv_warnings PkgConfig::OSMESA glm::glm OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+set_target_properties(curv_render PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(curv_render_objects PRIVATE GL_GLEXT_PROTOTYPES)
 
 # PNG through OpenImageIO, as a plugin that libcurv_render dlopens from its own directory on
 # first use: linking OpenImageIO directly would load its ~260 dependent libraries (~0.5 s of CPU)

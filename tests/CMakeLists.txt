@@ -5,11 +5,18 @@ set(CURV_TEST_EXTRA_LIBS_io curv_openmesh curv::segment)  # io: OpenMesh as an o
 set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
 set(CURV_TEST_EXTRA_LIBS_segment curv::segment)  # segment: the segmentation library
 set(CURV_TEST_EXTRA_LIBS_report curv::report curv::render curv::segment)  # report: the report library; colour maps, sheets, PNG reading; segmentations
+# The libcurv of each test executable: the shared library curv::curv, whose exported API is all
+# most suites use (so they also check that it is exported), or for the suites of private code
+# curv_objects, libcurv's object files (every symbol, and the private headers of libcurv/src/):
+# estimators (the robust kernels, region and wide step), surfaces (the random streams). A suite
+# on curv_objects links no library built on the shared libcurv (segment, render, report).
+set(CURV_TEST_LIBCURV_estimators curv_objects)
+set(CURV_TEST_LIBCURV_surfaces curv_objects)
 
 # Shared helpers for all test executables (paths to data and to the curv binary).
 add_library(curv_test_support STATIC support/test_support.cpp)
 target_include_directories(curv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(curv_test_support PUBLIC curv::curv GTest::gtest curv_warnings)
+target_link_libraries(curv_test_support PUBLIC GTest::gtest curv_warnings)
 target_compile_definitions(curv_test_support PUBLIC
   CURV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   CURV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -27,8 +34,16 @@ foreach(dir ${_test_dirs})
     continue()
   endif()
   set(exe curv_${dir}_tests)
+  set(_libcurv curv::curv)
+  if(DEFINED CURV_TEST_LIBCURV_${dir})
+    set(_libcurv ${CURV_TEST_LIBCURV_${dir}})
+    if(DEFINED CURV_TEST_EXTRA_LIBS_${dir})
+      message(FATAL_ERROR "tests/${dir} links ${_libcurv}: it cannot also link the shared "
+                          "libraries ${CURV_TEST_EXTRA_LIBS_${dir}}")
+    endif()
+  endif()
   add_executable(${exe} ${_srcs})
-  target_link_libraries(${exe} PRIVATE curv_test_support GTest::gtest_main curv_warnings
+  target_link_libraries(${exe} PRIVATE ${_libcurv} curv_test_support GTest::gtest_main curv_warnings
                         ${CURV_TEST_EXTRA_LIBS_${dir}})
   # Several suites run the real `curv` binary: build it before any test executable.
   add_dependencies(${exe} curv_app)

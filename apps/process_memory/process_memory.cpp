@@ -6,7 +6,7 @@
 // their own deletes.
 #include "process_memory.h"
 
-#include "curv/core/detail/huge_page_hint.h"
+#include "curv/core/huge_page_hint.h"
 
 #include <malloc.h>
 

@@ -2,7 +2,7 @@
 // quality of the mixed tessellation, Gauss-Bonnet with the exact curvature, determinism, noise.
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
-#include "curv/surfaces/detail/random.h"
+#include "curv/surfaces/random.h"
 #include "surface_test_util.h"
 
 #include <gtest/gtest.h>

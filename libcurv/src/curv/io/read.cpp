@@ -1,0 +1,243 @@
+// The validating front door: file loading, format dispatch, the checks common to all formats and
+// the report. The format parsers live in read_off.cpp, read_obj.cpp, read_ply.cpp, read_stl.cpp
+// and read_xyz.cpp; their shared helpers in parse.h / parse.cpp.
+#include "curv/io/read.h"
+
+#include "curv/core/error.h"
+#include "curv/core/parallel.h"
+#include "curv/core/topology.h"
+#include "curv/io/parse.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <numeric>
+#include <stdexcept>
+
+namespace curv {
+
+namespace {
+
+using detail::Context;
+using detail::Parsed;
+
+// MemAvailable from /proc/meminfo in bytes, or the largest size_t when unknown.
+std::size_t available_memory() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  unsigned long long kb = 0;
+  std::string unit;
+  while (in >> key >> kb) {
+    std::getline(in, unit);
+    if (key == "MemAvailable:") return static_cast<std::size_t>(kb) * 1024;
+  }
+  return SIZE_MAX;
+}
+
+std::string lower_extension(const std::string& name) {
+  const std::size_t slash = name.find_last_of('/');
+  const std::size_t dot = name.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = name.substr(dot);
+  for (char& c : ext)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return ext;
+}
+
+// Vertices whose exact position repeats an earlier vertex (-0 and +0 are the same position): the
+// number of positions equal to their predecessor in sorted order. A sorted copy of the positions,
+// not of their indices: the indirect comparisons' cache misses cost more than the copy. Large
+// inputs are sorted in two halves on two threads and merged; any sort gives the same count (the
+// order's equivalence classes are those of ==, and their order is the same).
+int count_duplicate_positions(const std::vector<Vec3>& p, int threads) {
+  std::vector<std::array<double, 3>> sorted(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) sorted[i] = {p[i].x(), p[i].y(), p[i].z()};
+  auto less = [](const std::array<double, 3>& u, const std::array<double, 3>& v) {
+    if (u[0] != v[0]) return u[0] < v[0];
+    if (u[1] != v[1]) return u[1] < v[1];
+    return u[2] < v[2];
+  };
+  if (resolve_threads(threads) >= 2 && sorted.size() >= (std::size_t{1} << 16)) {
+    const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+    parallel_for(2, 2, 1, [&](int begin, int) {
+      if (begin == 0) std::sort(sorted.begin(), mid, less);
+      else std::sort(mid, sorted.end(), less);
+    });
+    std::inplace_merge(sorted.begin(), mid, sorted.end(), less);
+  } else {
+    std::sort(sorted.begin(), sorted.end(), less);
+  }
+  int dup = 0;
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i][0] == sorted[i - 1][0] && sorted[i][1] == sorted[i - 1][1] &&
+        sorted[i][2] == sorted[i - 1][2])
+      ++dup;
+  return dup;
+}
+
+// Parses and checks `bytes`; the report is made by make_report, after the caller may have
+// released the bytes (so the topology of a large mesh can reuse the file's memory).
+Surface read_checked(const std::string& name, std::string_view bytes, const ReadOptions& options,
+                     Parsed& parsed) {
+  if (options.require_mesh && options.require_point_cloud)
+    throw UsageError("read_surface: require_mesh and require_point_cloud exclude each other");
+  Context ctx;
+  ctx.name = name;
+  ctx.data = bytes;
+  ctx.memory_limit = options.memory_limit != 0 ? options.memory_limit : available_memory();
+  ctx.threads = options.threads;
+
+  const std::string ext = lower_extension(name);
+  void (*parse)(const Context&, Parsed&) = nullptr;
+  if (ext == ".off") parse = detail::parse_off;
+  else if (ext == ".obj") parse = detail::parse_obj;
+  else if (ext == ".ply") parse = detail::parse_ply;
+  else if (ext == ".stl") parse = detail::parse_stl;
+  else if (ext == ".xyz") parse = detail::parse_xyz;
+  else if (ext.empty()) ctx.fail("no file extension (expected .off, .obj, .ply, .stl or .xyz)");
+  else
+    ctx.fail("unknown file extension " + detail::quote(ext) +
+             " (expected .off, .obj, .ply, .stl or .xyz)");
+  if (bytes.empty()) ctx.fail("empty file");
+
+  parse(ctx, parsed);
+  Surface& s = parsed.surface;
+  if (s.positions.empty()) ctx.fail("no vertices");
+  if (s.is_mesh() && s.faces.empty()) ctx.fail("no faces");
+  if (options.require_mesh && !s.is_mesh())
+    ctx.fail("a point cloud (no faces), but a mesh is required");
+  if (options.require_point_cloud && s.is_mesh())
+    ctx.fail("a mesh, but a point cloud is required");
+  s.source = name;
+  return std::move(s);
+}
+
+void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& options,
+                 ReadReport* report) {
+  if (report != nullptr) {
+    ReadReport r;
+    r.format = parsed.format;
+    r.polygons = parsed.polygons;
+    r.triangulated_polygons = parsed.triangulated_polygons;
+    r.normals_read = s.has_normals();
+    r.duplicate_positions = count_duplicate_positions(s.positions, options.threads);
+    if (s.is_mesh()) {
+      const bool edges = options.keep_topology && options.keep_topology_edges;
+      auto topo = std::make_shared<const MeshTopology>(
+          s, edges ? MeshTopology::Keep::all : MeshTopology::Keep::vertex_faces);
+      r.unreferenced_vertices = topo->num_unreferenced_vertices();
+      r.degenerate_faces = topo->num_degenerate_faces();
+      r.nonmanifold_edges = topo->num_nonmanifold_edges();
+      r.nonmanifold_vertices = topo->num_nonmanifold_vertices();
+      r.boundary_edges = topo->num_boundary_edges();
+      if (options.keep_topology) r.topology = std::move(topo);
+    }
+    *report = std::move(r);
+  }
+}
+
+// Reads the surface from `bytes`, calls `release()` (which may free them), then makes the report.
+template <class Release>
+Surface read_guarded(const std::string& name, std::string_view bytes, const ReadOptions& options,
+                     ReadReport* report, Release release) {
+  try {
+    Parsed parsed;
+    Surface s = read_checked(name, bytes, options, parsed);
+    release();
+    make_report(parsed, s, options, report);
+    return s;
+  } catch (const std::bad_alloc&) {
+    throw InputError(name + ": out of memory while reading");
+  } catch (const std::length_error&) {
+    throw InputError(name + ": out of memory while reading (array too large)");
+  }
+}
+
+// The whole file in memory, read straight into one buffer of the file's size (no copies through
+// a chunk, no growth: for a 100 MB mesh those cost more than parsing it). Non-regular files
+// (pipes, devices) are read up to the memory limit only, so an endless stream cannot exhaust the
+// machine.
+//
+// The file is read, not mapped: a mapping would spare the buffer's fresh pages, but a file that
+// another process truncates while it is parsed would then end the process with SIGBUS instead
+// of an error, and on the 1M torus a mapping measured no faster (1.09 s against 1.06 s wall for
+// the whole `curv estimate -m rusinkiewicz`, 10 pairs).
+struct FileBytes {
+  std::unique_ptr<char[]> data;
+  std::size_t size = 0;
+  std::string_view view() const { return {data.get(), size}; }
+};
+
+FileBytes load_file(const std::string& path, std::size_t limit) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(path + ": cannot stat (" + std::strerror(errno) + ")");
+  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory");
+  const bool regular = S_ISREG(st.st_mode);
+  // The whole file is held in memory: refuse one larger than the limit before allocating.
+  if (regular && static_cast<std::uintmax_t>(st.st_size) > limit)
+    throw InputError(path + ": file of " + std::to_string(st.st_size) +
+                     " bytes is larger than the memory limit of " + std::to_string(limit) + " bytes");
+  FileBytes out;
+  try {
+    // One byte more than a regular file's size, so its end is seen without a second buffer.
+    std::size_t cap = regular ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{1} << 16;
+    out.data.reset(new char[cap]);
+    for (;;) {
+      if (out.size == cap) {  // a stream, or a file that grew while read
+        // A stream's buffer never exceeds the limit by more than a byte (more is refused below).
+        const std::size_t grown = regular ? 2 * cap : std::min(2 * cap, std::max(limit, cap) + 1);
+        std::unique_ptr<char[]> bigger(new char[grown]);
+        std::memcpy(bigger.get(), out.data.get(), out.size);
+        out.data = std::move(bigger);
+        cap = grown;
+      }
+      const ssize_t got = ::read(fd, out.data.get() + out.size, cap - out.size);
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        throw InputError(path + ": read error (" + std::strerror(errno) + ")");
+      }
+      if (got == 0) break;
+      out.size += static_cast<std::size_t>(got);
+      if (!regular && out.size > limit)
+        throw InputError(path + ": file larger than the memory limit of " + std::to_string(limit) +
+                         " bytes");
+    }
+  } catch (const std::bad_alloc&) {
+    throw InputError(path + ": out of memory while loading the file");
+  }
+  return out;
+}
+
+}  // namespace
+
+Surface read_surface(const std::string& path, const ReadOptions& options, ReadReport* report) {
+  const std::size_t limit = options.memory_limit != 0 ? options.memory_limit : available_memory();
+  // Refuse unknown extensions before reading anything.
+  const std::string ext = lower_extension(path);
+  if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".xyz")
+    return read_guarded(path, {}, options, report, [] {});  // throws the extension error
+  FileBytes data = load_file(path, limit);
+  return read_guarded(path, data.view(), options, report, [&data] { data = FileBytes{}; });
+}
+
+Surface read_surface_from_memory(const std::string& name, const std::string& bytes,
+                                 const ReadOptions& options, ReadReport* report) {
+  return read_guarded(name, bytes, options, report, [] {});
+}
+
+}  // namespace curv

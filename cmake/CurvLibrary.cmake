@@ -5,8 +5,10 @@
 #                     include directory of the installed target;
 #   src/curv/...      its sources and, beside them, its private headers: never installed.
 # The sources (every src/curv/*.cpp) are compiled once, into the OBJECT library <target>_objects
-# (position-independent). The shared library <target> is linked from those object files; it is
-# aliased curv::<name>, versioned with the project and exported in curvTargets as curv::<name>.
+# (position-independent, hidden symbol visibility: the shared library exports only what the public
+# headers mark CURV_API, see include/curv/export.h). The shared library <target> is linked from
+# those object files; it is aliased curv::<name>, versioned with the project and exported in
+# curvTargets as curv::<name>.
 #
 # Code of the project that may use a library's internals (the tests of private code, curv_bench)
 # links <target>_objects instead of <target>: the same object files, every symbol, and src/ on
@@ -26,7 +28,9 @@ function(curv_add_library target)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${dir}/src/curv/*.cpp)
 
   add_library(${target}_objects OBJECT ${sources})
-  set_target_properties(${target}_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(${target}_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                                     CXX_VISIBILITY_PRESET hidden
+                                                     VISIBILITY_INLINES_HIDDEN ON)
   target_include_directories(${target}_objects PUBLIC ${dir}/include ${dir}/src)
   target_link_libraries(${target}_objects PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
 

@@ -14,6 +14,7 @@
 //!   fundamental form in the (d1, d2) frame; (a, b, c, d) = (C111, C112, C122, C222), so that for
 //!   w = u d1 + v d2, C(w, w, w) = a u^3 + 3 b u^2 v + 3 c u v^2 + d v^3.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <array>
 #include <cstdint>
@@ -35,7 +36,7 @@ enum class VertexStatus : std::uint8_t {
 inline constexpr int kVertexStatusCount = 6;
 
 //! Stable lowercase names used in CSV files and summaries ("ok", "too_few_samples", ...).
-std::string_view status_name(VertexStatus status);
+CURV_API std::string_view status_name(VertexStatus status);
 //! Whether k1, k2, d1, d2 of a vertex with this status are meaningful.
 inline bool status_has_estimate(VertexStatus s) {
   return s == VertexStatus::ok || s == VertexStatus::not_converged;
@@ -60,7 +61,7 @@ struct Diagnostics {
   std::vector<int> samples;         //!< number of samples used
 };
 
-struct CurvatureField {
+struct CURV_API CurvatureField {
   std::vector<VertexCurvature> vertices;
   bool has_derivatives = false;
   Diagnostics diagnostics;
@@ -77,10 +78,10 @@ struct CurvatureField {
 //! Builds (k1, k2, d1, d2) from a symmetric 2x2 tensor [[e, f], [f, g]] expressed in the
 //! orthonormal tangent frame (u, v) of `normal`: eigen-decomposes it, orders k1 >= k2, and makes
 //! (d1, d2, normal) right-handed.
-void set_principal_from_tensor(double e, double f, double g, const Vec3& u, const Vec3& v,
-                               const Vec3& normal, VertexCurvature& out);
+CURV_API void set_principal_from_tensor(double e, double f, double g, const Vec3& u, const Vec3& v,
+                                        const Vec3& normal, VertexCurvature& out);
 
 //! An orthonormal tangent frame (u, v) with cross(u, v) = n, for unit n; deterministic in n.
-void tangent_frame(const Vec3& n, Vec3& u, Vec3& v);
+CURV_API void tangent_frame(const Vec3& n, Vec3& u, Vec3& v);
 
 }  // namespace curv

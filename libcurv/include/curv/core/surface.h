@@ -2,6 +2,8 @@
 //! \file
 //! The surface types every estimator takes: a triangle mesh or a point cloud, held in plain
 //! arrays (no OpenMesh in public headers), in double precision.
+#include "curv/export.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -36,15 +38,15 @@ struct Surface {
 };
 
 //! Sets face_source to the identity and input_face_count to the face count (for generated meshes).
-void set_identity_face_source(Surface& surface);
+CURV_API void set_identity_face_source(Surface& surface);
 
 //! Axis-aligned bounding box diagonal length (0 for fewer than two distinct points).
-double bounding_box_diagonal(const std::vector<Vec3>& positions);
+CURV_API double bounding_box_diagonal(const std::vector<Vec3>& positions);
 
 //! Median length of the mesh's unique edges (0 when there are no faces).
-double median_edge_length(const Surface& mesh);
+CURV_API double median_edge_length(const Surface& mesh);
 
 //! Mean length of the mesh's unique edges (0 when there are no faces).
-double mean_edge_length(const Surface& mesh);
+CURV_API double mean_edge_length(const Surface& mesh);
 
 }  // namespace curv

@@ -4,6 +4,7 @@
 //! neighbours, unique edges with their faces, boundary and non-manifold flags. Works on any face
 //! soup, manifold or not: non-manifold configurations are reported, never rewritten.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <span>
 #include <vector>
@@ -16,7 +17,7 @@ struct Edge {
   int face_count = 0;    //!< 1 boundary, 2 interior, > 2 non-manifold
 };
 
-class MeshTopology {
+class CURV_API MeshTopology {
  public:
   //! What is kept after construction. `vertex_faces` keeps the vertex -> face lists, the vertex
   //! flags and the counts (all computed as with `all`) and frees the edge structures (edges,

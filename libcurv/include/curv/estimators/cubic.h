@@ -37,6 +37,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <vector>
 
@@ -63,7 +64,8 @@ struct CubicOptions {
 //! `ill_conditioned` when the neighbours do not determine the seven coefficients.
 //! \throw UsageError if the normals' count differs from the points', `topology` is null (or built
 //! for another vertex count) for a mesh, rings < 1, k < 3, or min_normal_z is not in [0, 1).
-CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topology,
-                               const std::vector<Vec3>& normals, const CubicOptions& options = {});
+CURV_API CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topology,
+                                        const std::vector<Vec3>& normals,
+                                        const CubicOptions& options = {});
 
 }  // namespace curv

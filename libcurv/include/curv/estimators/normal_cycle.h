@@ -49,6 +49,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <cstdint>
 #include <vector>
@@ -92,8 +93,8 @@ struct NormalCycleOptions {
 //! \throw UsageError if `mesh` is a point cloud, the normals' count differs from the vertices',
 //! `topology` was built for another vertex count, or the radius options are not finite and
 //! positive (ball region).
-CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
-                                      const std::vector<Vec3>& normals,
-                                      const NormalCycleOptions& options = {});
+CURV_API CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
+                                               const std::vector<Vec3>& normals,
+                                               const NormalCycleOptions& options = {});
 
 }  // namespace curv

@@ -98,6 +98,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 #include "curv/normals/normals.h"
 
 #include <cstdint>
@@ -142,14 +143,14 @@ enum class RobustNormalModel : std::uint8_t {
 
 //! "all-pairs", "edges"; "none", "length"; "sample", "point", "point-robust"; "linear",
 //! "corrected". \throw UsageError on an unknown name.
-RobustSampling parse_robust_sampling(std::string_view name);
-ResidualScaling parse_residual_scaling(std::string_view name);
-RobustNormalWeight parse_robust_normal_weight(std::string_view name);
-RobustNormalModel parse_robust_normal_model(std::string_view name);
-std::string_view name_of(RobustSampling s);
-std::string_view name_of(ResidualScaling s);
-std::string_view name_of(RobustNormalWeight w);
-std::string_view name_of(RobustNormalModel m);
+CURV_API RobustSampling parse_robust_sampling(std::string_view name);
+CURV_API ResidualScaling parse_residual_scaling(std::string_view name);
+CURV_API RobustNormalWeight parse_robust_normal_weight(std::string_view name);
+CURV_API RobustNormalModel parse_robust_normal_model(std::string_view name);
+CURV_API std::string_view name_of(RobustSampling s);
+CURV_API std::string_view name_of(ResidualScaling s);
+CURV_API std::string_view name_of(RobustNormalWeight w);
+CURV_API std::string_view name_of(RobustNormalModel m);
 
 struct RobustOptions {
   //! Sample pairs: all pairs of the region (paper's dense mode) or mesh edges only.
@@ -280,8 +281,9 @@ struct RobustOptions {
 //! \throw UsageError if the normals' count differs from the points', a mesh comes without its
 //! topology (or with one of a different size), edge sampling is asked on a point cloud, or an
 //! option is out of range.
-CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
-                                const std::vector<Vec3>& normals, const RobustOptions& options = {});
+CURV_API CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
+                                         const std::vector<Vec3>& normals,
+                                         const RobustOptions& options = {});
 
 //! Section 3 of the paper: normals re-estimated from the final M-estimation weights,
 //! n_c = unit(sum_p w_pc (n_p + dn_pc)) over the region's points p != c, where dn_pc is predicted
@@ -290,9 +292,9 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
 //! mean final weight of the samples containing p. Runs max(1, options.refine_normals) passes, each
 //! on the previous pass's normals. Points whose fit failed keep their input normal; zero normals
 //! stay zero. Same preconditions and exceptions as robust_curvature.
-std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
-                                 const std::vector<Vec3>& normals,
-                                 const RobustOptions& options = {});
+CURV_API std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
+                                          const std::vector<Vec3>& normals,
+                                          const RobustOptions& options = {});
 
 //! The IRLS of one vertex in full, for the paper's Figs. 6-8 and for tests. Uses the given normals
 //! as they are (refine_normals and derivatives are ignored).
@@ -328,8 +330,8 @@ struct IrlsTrace {
 };
 
 //! \throw UsageError as robust_curvature, or if `vertex` is out of range.
-IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
-                              const std::vector<Vec3>& normals, int vertex,
-                              const RobustOptions& options = {});
+CURV_API IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
+                                       const std::vector<Vec3>& normals, int vertex,
+                                       const RobustOptions& options = {});
 
 }  // namespace curv

@@ -10,6 +10,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <vector>
 
@@ -25,8 +26,8 @@ struct RusinkiewiczOptions {
 //! Vertices without faces get `unreferenced`; a zero normal gives `degenerate`; vertices whose
 //! incident faces are all degenerate get `too_few_samples`.
 //! \throw UsageError if `mesh` is a point cloud or the normals' count differs from the vertices'.
-CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& topology,
-                                      const std::vector<Vec3>& normals,
-                                      const RusinkiewiczOptions& options = {});
+CURV_API CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& topology,
+                                               const std::vector<Vec3>& normals,
+                                               const RusinkiewiczOptions& options = {});
 
 }  // namespace curv

@@ -3,6 +3,7 @@
 //! Accuracy of an estimate against analytic ground truth, the figures of `curv eval` and of
 //! the paper's Fig. 10: RMS error of k1 and k2 over interior vertices, gross errors, normal error.
 #include "curv/core/curvature.h"
+#include "curv/export.h"
 #include "curv/surfaces/ground_truth.h"
 
 #include <vector>
@@ -25,6 +26,7 @@ struct AccuracyStats {
 };
 
 //! \throw UsageError if the sizes differ.
-AccuracyStats measure_accuracy(const CurvatureField& estimate, const std::vector<TruthVertex>& truth);
+CURV_API AccuracyStats measure_accuracy(const CurvatureField& estimate,
+                                        const std::vector<TruthVertex>& truth);
 
 }  // namespace curv

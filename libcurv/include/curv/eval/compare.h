@@ -4,6 +4,7 @@
 //! distributions, disagreement with a reference estimate, rank correlations.
 #include "curv/core/curvature.h"
 #include "curv/eval/accuracy.h"
+#include "curv/export.h"
 
 #include <array>
 #include <string>
@@ -43,19 +44,21 @@ struct Comparison {
 };
 
 //! \throw UsageError if the fields have different sizes or there are none.
-Comparison compare_fields(const std::vector<std::string>& names,
-                          const std::vector<CurvatureField>& fields,
-                          const std::vector<double>& seconds, const ComparisonOptions& options = {});
+CURV_API Comparison compare_fields(const std::vector<std::string>& names,
+                                   const std::vector<CurvatureField>& fields,
+                                   const std::vector<double>& seconds,
+                                   const ComparisonOptions& options = {});
 
 //! The comparison as CSV, one row per method: method[,seconds],estimated,differs_fraction, the
 //! percentiles and mean of k1, k2 and the mean curvature (k1_p1 ... mean_mean), spearman_<m> for
 //! every method, and with `accuracy` (one entry per method) rms_k1, rms_k2, rms_mean,
 //! gross_fraction, failed, normal_error_mean_deg. Numbers as append_number writes them (shortest
 //! round-trip form). Leave `seconds` out for output that must not change from run to run.
-std::string comparison_csv(const Comparison& c, bool seconds, const std::vector<AccuracyStats>* accuracy = nullptr);
+CURV_API std::string comparison_csv(const Comparison& c, bool seconds,
+                                    const std::vector<AccuracyStats>* accuracy = nullptr);
 
 //! Spearman rank correlation of two equally long samples (average ranks for ties); 0 when either
 //! sample is constant.
-double spearman(const std::vector<double>& a, const std::vector<double>& b);
+CURV_API double spearman(const std::vector<double>& a, const std::vector<double>& b);
 
 }  // namespace curv

@@ -3,13 +3,15 @@
 //! Atomic output: write to a temporary file in the destination's directory, then rename it
 //! over the destination. A failure (exception, crash, Ctrl-C) never leaves a partial file under
 //! the destination's name.
+#include "curv/export.h"
+
 #include <cstdio>
 #include <string>
 #include <string_view>
 
 namespace curv {
 
-class AtomicFile {
+class CURV_API AtomicFile {
  public:
   //! Opens `<dir>/.<name>.tmp.<pid>.<n>` for binary writing.
   //! \throw OutputError if the temporary file cannot be created.
@@ -35,10 +37,10 @@ class AtomicFile {
 };
 
 //! Writes `contents` to `path` atomically.
-void write_file_atomically(const std::string& path, std::string_view contents);
+CURV_API void write_file_atomically(const std::string& path, std::string_view contents);
 
 //! Temporary files currently open, so an app's signal handler can unlink them before exiting
 //! (async-signal-safe: fills `out` with up to `max` C strings owned by the registry).
-int pending_temp_files(const char** out, int max);
+CURV_API int pending_temp_files(const char** out, int max);
 
 }  // namespace curv

@@ -14,6 +14,7 @@
 //! - non-manifold configurations are kept as they are and counted, never rewritten;
 //! - STL (a triangle soup) is welded by exact position equality, in order of first appearance.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <cstddef>
 #include <memory>
@@ -62,11 +63,12 @@ struct ReadReport {
 //! Reads a mesh or a point cloud, choosing the format by extension (.off .obj .ply .stl .xyz,
 //! case-insensitive) and, for PLY, by content (faces or not).
 //! \throw InputError on any malformed, truncated, non-finite or unusable input.
-Surface read_surface(const std::string& path, const ReadOptions& options = {},
-                     ReadReport* report = nullptr);
+CURV_API Surface read_surface(const std::string& path, const ReadOptions& options = {},
+                              ReadReport* report = nullptr);
 
 //! Parses from memory; `name` is used in messages and to pick the format by extension.
-Surface read_surface_from_memory(const std::string& name, const std::string& bytes,
-                                 const ReadOptions& options = {}, ReadReport* report = nullptr);
+CURV_API Surface read_surface_from_memory(const std::string& name, const std::string& bytes,
+                                          const ReadOptions& options = {},
+                                          ReadReport* report = nullptr);
 
 }  // namespace curv

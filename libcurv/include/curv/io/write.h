@@ -5,6 +5,7 @@
 //! shortest representation that reads back to the same double.
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
+#include "curv/export.h"
 #include "curv/surfaces/ground_truth.h"
 
 #include <string>
@@ -13,7 +14,7 @@
 namespace curv {
 
 //! Triangle mesh as OFF (ascii). \throw OutputError.
-void write_off(const std::string& path, const Surface& mesh);
+CURV_API void write_off(const std::string& path, const Surface& mesh);
 
 struct CurvaturePlyOptions {
   bool ascii = false;        //!< ascii instead of binary little-endian
@@ -27,46 +28,47 @@ struct CurvaturePlyOptions {
 //! flat, red convex) clamped symmetrically at the 95th percentile of |H|. Faces of meshes follow
 //! as `vertex_indices` in the input order (triangulated). Vertices without an estimate are written
 //! with zero curvature, grey colour. \throw OutputError.
-void write_curvature_ply(const std::string& path, const Surface& surface,
-                         const CurvatureField& field, const CurvaturePlyOptions& options = {});
+CURV_API void write_curvature_ply(const std::string& path, const Surface& surface,
+                                  const CurvatureField& field,
+                                  const CurvaturePlyOptions& options = {});
 
 //! CSV, header `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d][,se_k1,se_k2],status`, one row
 //! per vertex in input order (se_k1, se_k2 where the field has standard errors); status is
 //! status_name(). \throw OutputError.
-void write_curvature_csv(const std::string& path, const CurvatureField& field);
+CURV_API void write_curvature_csv(const std::string& path, const CurvatureField& field);
 
 //! Per-vertex diagnostics of iterative estimators as CSV, header
 //! `iterations,sigma,mean_weight,samples,status`. \throw UsageError if the field has none.
-void write_diagnostics_csv(const std::string& path, const CurvatureField& field);
+CURV_API void write_diagnostics_csv(const std::string& path, const CurvatureField& field);
 
 //! The surface with the given normals as a PLY (`x y z nx ny nz`, double; faces for meshes).
-void write_normals_ply(const std::string& path, const Surface& surface,
-                       const std::vector<Vec3>& normals, bool ascii = false);
+CURV_API void write_normals_ply(const std::string& path, const Surface& surface,
+                                const std::vector<Vec3>& normals, bool ascii = false);
 
 //! A scalar per vertex as a PLY a person can look at: `x y z` (double), `quality` = the value
 //! (double), `red green blue` on a sequential map from `lo` (dark blue) to `hi` (yellow); vertices
 //! whose value is NaN are grey with quality 0 (e.g. outside a region). Faces for meshes.
-void write_scalar_ply(const std::string& path, const Surface& surface,
-                      const std::vector<double>& values, double lo, double hi);
+CURV_API void write_scalar_ply(const std::string& path, const Surface& surface,
+                               const std::vector<double>& values, double lo, double hi);
 
 //! Reads a file written by write_curvature_csv. \throw InputError.
-CurvatureField read_curvature_csv(const std::string& path);
+CURV_API CurvatureField read_curvature_csv(const std::string& path);
 
 //! Ground truth CSV, header `k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid`
 //! (interior and dcurv_valid are 0/1). \throw OutputError.
-void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth);
+CURV_API void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth);
 
 //! Reads a file written by write_truth_csv. \throw InputError.
-std::vector<TruthVertex> read_truth_csv(const std::string& path);
+CURV_API std::vector<TruthVertex> read_truth_csv(const std::string& path);
 
 //! Shortest round-trip text of a double ("nan"/"inf" never occur in the suite's outputs: callers
 //! must not pass them). Appends to `out`.
-void append_number(std::string& out, double x);
+CURV_API void append_number(std::string& out, double x);
 
 //! The RGB colour the PLY writer gives a mean curvature h, with the clamp value `limit` > 0.
-std::array<unsigned char, 3> diverging_color(double h, double limit);
+CURV_API std::array<unsigned char, 3> diverging_color(double h, double limit);
 
 //! 95th percentile of |mean curvature| over vertices with an estimate (the PLY colour clamp).
-double robust_curvature_limit(const CurvatureField& field);
+CURV_API double robust_curvature_limit(const CurvatureField& field);
 
 }  // namespace curv

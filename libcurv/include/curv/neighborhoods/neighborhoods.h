@@ -5,6 +5,7 @@
 //! radius queries on points (nanoflann kd-tree).
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <memory>
 #include <vector>
@@ -20,7 +21,7 @@ struct Neighbor {
 //! Reusable workspace for bounded Dijkstra along mesh edges; one per thread. Queries cost
 //! O(k log k) in the number k of vertices reached, with no per-query allocation once warm (the
 //! internal arrays and `out` keep their capacity; only the entries a query touched are reset).
-class GeodesicBall {
+class CURV_API GeodesicBall {
  public:
   //! \throw UsageError if num_vertices < 0.
   explicit GeodesicBall(int num_vertices);
@@ -42,14 +43,14 @@ class GeodesicBall {
 //! `scratch_mark` must hold only zeros (or be empty: it is grown with zeros to the vertex count);
 //! it is left all zero, so one scratch array serves many calls. \throw UsageError if `center` is
 //! out of range or rings < 0.
-void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
-            std::vector<int>& scratch_mark);
+CURV_API void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
+                     std::vector<int>& scratch_mark);
 
 //! A kd-tree (nanoflann) over a fixed point set (the positions are copied). Queries are const and
 //! safe to run concurrently from several threads. Results are deterministic: the k nearest are
 //! the first k by (squared distance, index), whatever the tree's traversal order (exact ties are
 //! decided by index whenever the squared distances are computed exactly, e.g. on integer grids).
-class PointIndex {
+class CURV_API PointIndex {
  public:
   explicit PointIndex(const std::vector<Vec3>& points);
   ~PointIndex();
@@ -83,6 +84,6 @@ class PointIndex {
 //! the index, for i < num_points; 0 for a point with no other point. Runs in parallel (OpenMP),
 //! results independent of the thread count.
 //! \throw UsageError if num_points is negative or exceeds index.size(), or k <= 0.
-std::vector<double> mean_knn_distance(const PointIndex& index, int num_points, int k = 6);
+CURV_API std::vector<double> mean_knn_distance(const PointIndex& index, int num_points, int k = 6);
 
 }  // namespace curv

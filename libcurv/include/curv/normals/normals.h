@@ -3,6 +3,7 @@
 //! Vertex normals for meshes and point clouds, all unit length and outward.
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <string_view>
 #include <vector>
@@ -19,8 +20,8 @@ enum class NormalMethod : std::uint8_t {
 };
 
 //! "auto", "input", "max", "area", "angle", "pca". \throw UsageError on an unknown name.
-NormalMethod parse_normal_method(std::string_view name);
-std::string_view name_of(NormalMethod m);
+CURV_API NormalMethod parse_normal_method(std::string_view name);
+CURV_API std::string_view name_of(NormalMethod m);
 
 struct NormalOptions {
   NormalMethod method = NormalMethod::automatic;
@@ -48,11 +49,11 @@ struct NormalOptions {
 //! \throw UsageError for `input` without normals (or with a normal count that differs from the
 //! vertex count), for max1999/area/angle on a point cloud, for pca_neighbors < 3, or for a
 //! topology of another size.
-std::vector<Vec3> vertex_normals(const Surface& surface, const MeshTopology* topology,
-                                 const NormalOptions& options = {});
+CURV_API std::vector<Vec3> vertex_normals(const Surface& surface, const MeshTopology* topology,
+                                          const NormalOptions& options = {});
 
 //! Unit face normals following the winding (zero for degenerate faces: a repeated index, or
 //! |e1 x e2| <= 1e-12 x (longest edge)^2).
-std::vector<Vec3> face_normals(const Surface& mesh);
+CURV_API std::vector<Vec3> face_normals(const Surface& mesh);
 
 }  // namespace curv

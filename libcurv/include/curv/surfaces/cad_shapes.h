@@ -7,6 +7,7 @@
 //! Every triangle lies inside exactly one region (region borders are mesh edges), so the truth is
 //! exact per face.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 #include "curv/surfaces/ground_truth.h"
 
 #include <cstdint>
@@ -51,7 +52,7 @@ struct BoxOptions {
 //! Regions: the 6 faces first (-x, +x, -y, +y, -z, +z), then 12 fillets, then 8 corners.
 //! Deterministic. \throw UsageError for non-positive or non-finite sizes, a radius >= the smallest
 //! half extent, or more than 20 million triangles.
-LabeledSurface make_box(const BoxOptions& options = {});
+CURV_API LabeledSurface make_box(const BoxOptions& options = {});
 
 //! Region truth of a cylinder-cone from generate_surface (any tessellation, with or without noise:
 //! the truth normals are those before noise): region 0 the cylinder side (all three vertices'
@@ -59,6 +60,6 @@ LabeledSurface make_box(const BoxOptions& options = {});
 //! The surface is open at both ends, so it has no caps. Copies the mesh.
 //! \throw UsageError if `surface` is not a cylinder-cone (truth normals neither horizontal nor at
 //! 45 degrees, or sizes that do not match).
-LabeledSurface cylinder_cone_regions(const GeneratedSurface& surface);
+CURV_API LabeledSurface cylinder_cone_regions(const GeneratedSurface& surface);
 
 }  // namespace curv

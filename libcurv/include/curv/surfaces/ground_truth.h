@@ -5,6 +5,7 @@
 //! (docs/algorithms.md, section "Conventions").
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <cstdint>
 #include <optional>
@@ -103,10 +104,10 @@ inline constexpr double kCreaseMarginEdges = 2.0;
 //! "cylinder-cone", "gaussian-bump", "box", "rounded-box"; "regular", "irregular", "mixed",
 //! "slivers".
 //! \throw UsageError on an unknown name.
-AnalyticSurface parse_analytic_surface(std::string_view name);
-Tessellation parse_tessellation(std::string_view name);
-std::string_view name_of(AnalyticSurface s);
-std::string_view name_of(Tessellation t);
+CURV_API AnalyticSurface parse_analytic_surface(std::string_view name);
+CURV_API Tessellation parse_tessellation(std::string_view name);
+CURV_API std::string_view name_of(AnalyticSurface s);
+CURV_API std::string_view name_of(Tessellation t);
 
 //! Exact differential geometry at one surface point, in the conventions of curvature.h
 //! (outward normal, k1 >= k2, (d1, d2, n) right-handed, derivative tensor in the (d1, d2) frame).
@@ -154,12 +155,12 @@ struct GeneratedSurface {
 //! noise, mixed on a surface without it, sliver_fraction set for another tessellation than
 //! slivers or outside [0, 0.5]), or when the count is too small for a valid mesh of the surface's
 //! topology (checked: oriented 2-manifold, no degenerate triangle, Euler characteristic).
-GeneratedSurface generate_surface(const GenerateOptions& options);
+CURV_API GeneratedSurface generate_surface(const GenerateOptions& options);
 
 //! Moves every vertex by `noise x median edge length` along a uniform random unit direction
 //! (the project's noise model; the median is taken before any vertex moves). Deterministic for
 //! the seed (a random stream of its own: the same seed as the tessellation is fine).
 //! \throw UsageError if `mesh` has no faces or noise is negative or non-finite.
-void add_noise(Surface& mesh, double noise, std::uint64_t seed);
+CURV_API void add_noise(Surface& mesh, double noise, std::uint64_t seed);
 
 }  // namespace curv

@@ -185,7 +185,9 @@ constexpr std::uint32_t kNoExclude = std::numeric_limits<std::uint32_t>::max();
 
 }  // namespace
 
-struct PointIndex::Impl {
+// Hidden: nested in an exported class, the implementation would otherwise export the
+// thread-local scratch of knn() with it.
+struct __attribute__((visibility("hidden"))) PointIndex::Impl {
   std::vector<Vec3> points;
   PointCloudAdaptor adaptor;
   KdTree tree;

@@ -10,6 +10,7 @@
 //! height); the screen's up vector is the derivative of the eye position with respect to the
 //! elevation, so it is defined at every elevation, including straight above.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <Eigen/Core>
 
@@ -25,10 +26,10 @@ struct BoundingSphere {
 //! Centre of the axis-aligned bounding box and the largest distance from it to a point: simple,
 //! deterministic, and within sqrt(3) of the minimal sphere. Empty input gives radius 0.
 //! Only vertices used by a face count when `faces` is not empty.
-BoundingSphere bounding_sphere(const std::vector<Vec3>& positions,
-                               const std::vector<Face>& faces = {});
+CURV_API BoundingSphere bounding_sphere(const std::vector<Vec3>& positions,
+                                        const std::vector<Face>& faces = {});
 
-struct Camera {
+struct CURV_API Camera {
   Vec3 eye = Vec3(0, 0, 5);
   Vec3 target = Vec3::Zero();
   Vec3 up = Vec3(0, 1, 0);  //!< need not be orthogonal to the view axis; not parallel to it
@@ -63,20 +64,21 @@ inline constexpr double kDefaultElevation = 90.0;
 //! `framing x min(width, height)` pixels with the given field of view.
 //! \throw InputError on a sphere of radius 0 (a surface of zero extent); UsageError on a
 //! degenerate size or framing.
-double framing_distance(const BoundingSphere& sphere, int width, int height, double fov_y_degrees,
-                        double framing = kDefaultFraming);
+CURV_API double framing_distance(const BoundingSphere& sphere, int width, int height,
+                                 double fov_y_degrees, double framing = kDefaultFraming);
 
 //! Orbit camera about `sphere.center`: eye = center + distance x (cos el cos az, cos el sin az,
 //! sin el) (degrees); `distance` <= 0 picks framing_distance(). Near and far planes bracket the
 //! sphere. \throw InputError on a sphere of radius 0; UsageError on a degenerate size, or an eye
 //! inside the sphere's centre.
-Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double elevation_degrees,
-                    double distance, int width, int height, double fov_y_degrees = kDefaultFovY);
+CURV_API Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees,
+                             double elevation_degrees, double distance, int width, int height,
+                             double fov_y_degrees = kDefaultFovY);
 
 //! Look-at camera: eye at `eye`, looking at `center`, screen up as close to +z as possible (+y
 //! when looking along z). Near and far planes bracket `sphere`.
 //! \throw UsageError when eye == center or the size is degenerate.
-Camera lookat_camera(const Vec3& eye, const Vec3& center, const BoundingSphere& sphere, int width,
-                     int height, double fov_y_degrees = kDefaultFovY);
+CURV_API Camera lookat_camera(const Vec3& eye, const Vec3& center, const BoundingSphere& sphere,
+                              int width, int height, double fov_y_degrees = kDefaultFovY);
 
 }  // namespace curv::render

@@ -7,6 +7,7 @@
 //! blue (negative, concave) - white (0) - red (positive, convex), linear in each half, clamped
 //! symmetrically at +-limit. A map and its bar drawn with the same limit agree pixel for pixel:
 //! the bar's row for value v has exactly the colour a vertex of value v gets (before shading).
+#include "curv/export.h"
 #include "curv/render/image.h"
 
 #include <string>
@@ -19,11 +20,11 @@ inline constexpr Rgb kMissingColor{0.5, 0.5, 0.5};
 
 //! The diverging colour of `value` for the symmetric clamp `limit` (> 0), quantised to 8 bits as
 //! curv::diverging_color does. \throw UsageError when limit is not positive and finite.
-Rgb diverging(double value, double limit);
+CURV_API Rgb diverging(double value, double limit);
 
 //! diverging() of each value; NaN values get `missing`.
-std::vector<Rgb> diverging_colors(const std::vector<double>& values, double limit,
-                                  Rgb missing = kMissingColor);
+CURV_API std::vector<Rgb> diverging_colors(const std::vector<double>& values, double limit,
+                                           Rgb missing = kMissingColor);
 
 //! The colour-bar legend: a vertical gradient from +limit (top) to -limit (bottom) with a black
 //! frame, five ticks (+-limit, +-limit/2, 0) labelled with tick_label(), a title above and, when
@@ -38,10 +39,10 @@ struct ColorBar {
 };
 
 //! Text of a tick value: printf "%.3g" (e.g. "0.5", "-1.25", "3.2e-05" drawn as capitals).
-std::string tick_label(double v);
+CURV_API std::string tick_label(double v);
 
 //! Width in pixels the legend needs (bar, ticks, the widest label and margins).
-int color_bar_width(const ColorBar& bar);
+CURV_API int color_bar_width(const ColorBar& bar);
 
 //! Where draw_color_bar() put the gradient: its inner rectangle (inside the frame) in image
 //! pixels; row y of it shows the value limit x (1 - 2 (y - top + 0.5) / height).
@@ -52,10 +53,10 @@ struct BarRect {
 //! Draws the legend into the rectangle [x, x + color_bar_width) x [y, y + height) of `image`
 //! (height >= 8 text lines; clipped at the image's border) on a white background.
 //! \throw UsageError for a limit that is not positive and finite or a height too small.
-BarRect draw_color_bar(Image& image, int x, int y, int height, const ColorBar& bar);
+CURV_API BarRect draw_color_bar(Image& image, int x, int y, int height, const ColorBar& bar);
 
 //! `map` with a white strip of color_bar_width() on its right holding the legend, vertically
 //! centred over 80% of the height. `rect`, when given, receives the gradient's rectangle.
-Image with_color_bar(const Image& map, const ColorBar& bar, BarRect* rect = nullptr);
+CURV_API Image with_color_bar(const Image& map, const ColorBar& bar, BarRect* rect = nullptr);
 
 }  // namespace curv::render

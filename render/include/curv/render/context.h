@@ -4,6 +4,8 @@
 //! No window system, no GPU: works on any machine with libOSMesa. All drawing happens in
 //! framebuffer objects made by the caller (draw.h); the context's own buffer is a 1x1
 //! placeholder that OSMesaMakeCurrent needs.
+#include "curv/export.h"
+
 #include <memory>
 #include <string>
 
@@ -12,7 +14,7 @@ namespace curv::render {
 //! One OSMesa context, current on the calling thread from construction to destruction.
 //! Only one context may be current per thread at a time; create one per render job (or keep one
 //! and reuse it, as Renderer does).
-class GLContext {
+class CURV_API GLContext {
  public:
   //! Creates an OpenGL 4.5 core-profile context (llvmpipe) and makes it current.
   //! \throw std::runtime_error if OSMesa cannot create the context (an internal failure: the

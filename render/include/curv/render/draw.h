@@ -12,6 +12,7 @@
 //! frame is drawn at N times the size and box-filtered down. The image is composited on the CPU:
 //! background or shading, then the line types over it in the order boundaries, ridges, valleys,
 //! apparent ridges, suggestive contours, contours (contours on top).
+#include "curv/export.h"
 #include "curv/render/camera.h"
 #include "curv/render/context.h"
 #include "curv/render/image.h"
@@ -30,8 +31,8 @@ enum class Shading : std::uint8_t {
   toon,     //!< three bands of the same diffuse term
 };
 //! "none", "lambert", "toon". \throw UsageError on an unknown name.
-Shading parse_shading(std::string_view name);
-std::string_view name_of(Shading s);
+CURV_API Shading parse_shading(std::string_view name);
+CURV_API std::string_view name_of(Shading s);
 
 //! A pixel counts toward a line type when its coverage exceeds this (it changes an 8-bit PNG).
 inline constexpr double kPixelCoverageThreshold = 0.5 / 255.0;
@@ -59,7 +60,7 @@ struct DrawOptions {
 };
 
 //! The colour of a line type in coloured mode (contours green, suggestive blue, as in rtsc).
-Rgb line_color(LineType t);
+CURV_API Rgb line_color(LineType t);
 
 struct DrawResult {
   Image image;  //!< the composited picture, width x height
@@ -78,7 +79,7 @@ struct DrawResult {
 //! Owns the OpenGL context, shaders and framebuffers; draw() may be called many times (the
 //! comparison sheets reuse one Renderer). Not thread-safe; the context is current on the thread
 //! that constructed it.
-class Renderer {
+class CURV_API Renderer {
  public:
   //! \throw std::runtime_error if the OpenGL context or the shaders cannot be created.
   Renderer();

@@ -3,6 +3,8 @@
 //! 8-bit RGBA images, PNG output through OpenImageIO (atomic: a temporary file in the
 //! destination's directory renamed over it), PNG input for tests, side-by-side sheets with labels
 //! drawn in a small built-in bitmap font (no font files needed).
+#include "curv/export.h"
+
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -15,7 +17,7 @@ struct Rgb {
 };
 
 //! Rows top to bottom, 4 bytes per pixel (R, G, B, A).
-struct Image {
+struct CURV_API Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
 
@@ -29,33 +31,34 @@ struct Image {
 };
 
 //! Converts a [0, 1] value to a byte (rounded, clamped).
-std::uint8_t to_byte(double v);
+CURV_API std::uint8_t to_byte(double v);
 
 //! Writes an RGBA PNG atomically. `compression` is zlib's level (0-9; OpenImageIO's default is 6).
 //! \throw OutputError if the file cannot be written.
-void write_png(const std::string& path, const Image& image, int compression = 6);
+CURV_API void write_png(const std::string& path, const Image& image, int compression = 6);
 
 //! Reads a PNG (any channel count; converted to RGBA8). \throw InputError if it cannot be read.
-Image read_png(const std::string& path);
+CURV_API Image read_png(const std::string& path);
 
 //! PNG goes through OpenImageIO in a plugin (libcurv_render_oiio.so, beside this library) loaded
 //! on first use, because loading OpenImageIO's dependencies costs ~0.5 s of CPU. Calling this
 //! early (e.g. on a thread while curvature is estimated) takes that cost off the critical path.
 //! Thread-safe; returns whether the plugin is usable. write_png/read_png throw
 //! std::runtime_error when it is not.
-bool preload_png_codec();
+CURV_API bool preload_png_codec();
 
 //! Width in pixels of `text` in the built-in 5x7 font at integer `scale` (6 x scale per glyph).
-int text_width(std::string_view text, int scale);
+CURV_API int text_width(std::string_view text, int scale);
 //! Height in pixels of one line of text: 7 x scale.
-int text_height(int scale);
+CURV_API int text_height(int scale);
 //! Draws `text` with its top-left corner at (x, y). Letters are drawn in capitals; characters
 //! without a glyph are drawn as a small box. Clipped at the image's border.
-void draw_text(Image& image, int x, int y, std::string_view text, int scale, Rgb color);
+CURV_API void draw_text(Image& image, int x, int y, std::string_view text, int scale, Rgb color);
 
 //! Places the images side by side (left to right, top-aligned, `gap` pixels apart, white
 //! background) with each label centred in a strip above its image.
-Image side_by_side(const std::vector<Image>& images, const std::vector<std::string>& labels,
-                   int gap = 8, int label_scale = 2);
+CURV_API Image side_by_side(const std::vector<Image>& images,
+                            const std::vector<std::string>& labels, int gap = 8,
+                            int label_scale = 2);
 
 }  // namespace curv::render

@@ -25,6 +25,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 #include "curv/render/camera.h"
 
 #include <array>
@@ -45,9 +46,9 @@ enum class LineType : std::uint8_t {
 inline constexpr int kLineTypeCount = 6;
 
 //! "contours", "suggestive", "ridges", "valleys", "apparent", "boundaries" (the --lines names).
-std::string_view name_of(LineType t);
+CURV_API std::string_view name_of(LineType t);
 //! Accepts the names above (and the singular forms). \throw UsageError on an unknown name.
-LineType parse_line_type(std::string_view name);
+CURV_API LineType parse_line_type(std::string_view name);
 
 //! The three per-vertex quantities of one vertex for one camera position.
 struct VertexView {
@@ -59,7 +60,8 @@ struct VertexView {
 //! kr_s and D at one vertex from its curvature (k1, k2, d1, d2 and the derivative tensor),
 //! normal `n` (unit) and position `p`, camera at `eye`. When u^2 + v'^2 underflows (view along
 //! the normal) D is 0.
-VertexView vertex_view(const Vec3& p, const Vec3& n, const VertexCurvature& c, const Vec3& eye);
+CURV_API VertexView vertex_view(const Vec3& p, const Vec3& n, const VertexCurvature& c,
+                                const Vec3& eye);
 
 //! Smallest |cos(theta)| the view-dependent curvature uses: at the contour (n.v = 0) P^-1 is
 //! singular and q1 infinite; there q1 is evaluated as if |n.v| were this (q1 <= |k| / 1e-3).
@@ -78,7 +80,8 @@ struct ApparentVertex {
 //! (d1, d2) frame, with (u, w) the components of the unit view vector, the image metric of a
 //! tangent vector is G = I - (u, w)^T (u, w) (det G = cos^2 theta) and q1^2 is the largest
 //! root of det(S^2 - q^2 G) = 0. Returns q1 = 0 and t1 = 0 when eye == p.
-ApparentVertex apparent_curvature(const Vec3& p, const VertexCurvature& c, const Vec3& eye);
+CURV_API ApparentVertex apparent_curvature(const Vec3& p, const VertexCurvature& c,
+                                           const Vec3& eye);
 
 //! Per-vertex fields for the whole mesh (index = vertex).
 struct ViewFields {
@@ -90,8 +93,9 @@ struct ViewFields {
 //! Computes vertex_view() at every vertex, in parallel (`threads` 0: all cores; the result does
 //! not depend on it). `normals` are the rendering normals (unit; zero marks an unusable vertex).
 //! \throw UsageError if the sizes of positions, normals and field differ.
-ViewFields view_fields(const std::vector<Vec3>& positions, const std::vector<Vec3>& normals,
-                       const CurvatureField& field, const Vec3& eye, int threads = 0);
+CURV_API ViewFields view_fields(const std::vector<Vec3>& positions,
+                                const std::vector<Vec3>& normals, const CurvatureField& field,
+                                const Vec3& eye, int threads = 0);
 
 //! Per-vertex apparent-ridge fields for the whole mesh (index = vertex).
 struct ApparentFields {
@@ -109,9 +113,9 @@ struct ApparentFields {
 //! Computes the apparent-ridge fields at every vertex, in parallel (`threads` 0: all cores; the
 //! result does not depend on it). `fields` gives the usable vertices (view_fields() for the same
 //! eye). \throw UsageError if the sizes of the mesh, topology, fields and curvature differ.
-ApparentFields apparent_fields(const Surface& mesh, const MeshTopology& topology,
-                               const ViewFields& fields, const CurvatureField& field,
-                               const Vec3& eye, int threads = 0);
+CURV_API ApparentFields apparent_fields(const Surface& mesh, const MeshTopology& topology,
+                                        const ViewFields& fields, const CurvatureField& field,
+                                        const Vec3& eye, int threads = 0);
 
 //! The reference renderer's feature size: 0.01 / k10 capped at 0.05 x the bounding-sphere radius,
 //! k10 the 10th percentile of |k1| and |k2| over min(n, 500) vertices drawn by the LCG
@@ -119,7 +123,7 @@ ApparentFields apparent_fields(const Surface& mesh, const MeshTopology& topology
 //! whose source says "1% of the reciprocal of the 10-th percentile curvature"). Vertices without
 //! a usable estimate are skipped (their draws are not replaced). When k10 is 0 (a plane) or no
 //! vertex is usable, the cap is returned. \throw UsageError when the sphere's radius is not positive.
-double feature_size(const CurvatureField& field, const BoundingSphere& sphere);
+CURV_API double feature_size(const CurvatureField& field, const BoundingSphere& sphere);
 
 struct LineOptions {
   //! Which line types to extract, indexed by LineType. Default: contours, suggestive contours
@@ -177,8 +181,9 @@ struct LineSet {
 //! \throw UsageError if suggestive/ridge/valley/apparent lines are asked for without a positive
 //! feature size, if suggestive contours, ridges or valleys are asked for and the field has no
 //! derivatives, if apparent ridges are asked for without `apparent` fields, or sizes differ.
-LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const ViewFields& fields,
-                      const CurvatureField& field, const LineOptions& options,
-                      const ApparentFields* apparent = nullptr);
+CURV_API LineSet extract_lines(const Surface& mesh, const MeshTopology& topology,
+                               const ViewFields& fields, const CurvatureField& field,
+                               const LineOptions& options,
+                               const ApparentFields* apparent = nullptr);
 
 }  // namespace curv::render

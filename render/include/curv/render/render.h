@@ -5,6 +5,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 #include "curv/render/camera.h"
 #include "curv/render/draw.h"
 #include "curv/render/lines.h"
@@ -52,8 +53,9 @@ struct RenderOutput {
 //! rendering `normals` (unit, one per vertex:
 //! they give n.v and the shading). The camera's width x height is the image size.
 //! \throw UsageError as extract_lines() and Renderer::draw() do.
-RenderOutput render_lines(Renderer& renderer, const Surface& mesh, const MeshTopology& topology,
-                          const std::vector<Vec3>& normals, const CurvatureField& field,
-                          const Camera& camera, const RenderSettings& settings);
+CURV_API RenderOutput render_lines(Renderer& renderer, const Surface& mesh,
+                                   const MeshTopology& topology, const std::vector<Vec3>& normals,
+                                   const CurvatureField& field, const Camera& camera,
+                                   const RenderSettings& settings);
 
 }  // namespace curv::render

@@ -3,6 +3,7 @@
 //! Contact sheets: panels in a grid, each with its own label in a strip above it (the
 //! built-in 5x7 font), on a white background; the layout is returned so callers (and tests) know
 //! where each panel landed.
+#include "curv/export.h"
 #include "curv/render/image.h"
 
 #include <string>
@@ -30,7 +31,8 @@ struct SheetOptions {
 //! each label centred in the strip above its panel (labels longer than the panel are clipped by
 //! the sheet's border only). \throw UsageError when there are no panels, a label is missing
 //! (labels.size() != panels.size()) or an option is out of range.
-Sheet contact_sheet(const std::vector<Image>& panels, const std::vector<std::string>& labels,
-                    const SheetOptions& options = {});
+CURV_API Sheet contact_sheet(const std::vector<Image>& panels,
+                             const std::vector<std::string>& labels,
+                             const SheetOptions& options = {});
 
 }  // namespace curv::render

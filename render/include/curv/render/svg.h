@@ -1,6 +1,7 @@
 #pragma once
 //! \file
 //! Vector output: the visible parts of the extracted lines, chained into polylines, as SVG.
+#include "curv/export.h"
 #include "curv/render/camera.h"
 #include "curv/render/draw.h"
 #include "curv/render/lines.h"
@@ -24,13 +25,13 @@ struct Polyline {
 //! drawing (the line point's window depth <= the mesh depth at its pixel, from
 //! DrawResult::depth, plus a tolerance of 1e-6 for the float/double difference). Off-screen
 //! parts are dropped. Deterministic.
-std::vector<Polyline> visible_polylines(const LineSet& lines, const Camera& camera,
-                                        const DrawResult& drawn);
+CURV_API std::vector<Polyline> visible_polylines(const LineSet& lines, const Camera& camera,
+                                                 const DrawResult& drawn);
 
 //! Writes the polylines as an SVG of the camera's size (white background, one group per line
 //! type, round caps and joins, the drawing's line width and colours), atomically.
 //! \throw OutputError when the file cannot be written.
-void write_svg(const std::string& path, const std::vector<Polyline>& polylines, int width,
-               int height, const DrawOptions& options);
+CURV_API void write_svg(const std::string& path, const std::vector<Polyline>& polylines, int width,
+                        int height, const DrawOptions& options);
 
 }  // namespace curv::render

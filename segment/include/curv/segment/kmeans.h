@@ -4,6 +4,8 @@
 //! Arthur & Vassilvitskii 2007), with the project's own random generator: the same points, weights
 //! and seed give bitwise the same result on every platform, for any thread count, and for any
 //! order of the input points (they are sorted internally before seeding).
+#include "curv/export.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -33,7 +35,7 @@ struct KMeansResult {
 //! centre index. Points of zero weight are assigned but do not move centres.
 //! \throw UsageError if sizes differ, clusters < 1, a weight is negative or not finite, or a point
 //! is not finite.
-KMeansResult kmeans(const std::vector<Eigen::Vector2d>& points, const std::vector<double>& weights,
-                    const KMeansOptions& options = {});
+CURV_API KMeansResult kmeans(const std::vector<Eigen::Vector2d>& points,
+                             const std::vector<double>& weights, const KMeansOptions& options = {});
 
 }  // namespace curv::segment

@@ -24,6 +24,7 @@
 //!   conventions match the benchmark's values to the printed digits; GCE, LCE and CD follow the
 //!   paper's definitions and have no reference values here.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <vector>
 
@@ -47,11 +48,12 @@ struct ScoreOptions {
 //! maps triangles to input faces). Labels need not be compact.
 //! \throw UsageError if a size differs from mesh.input_face_count (or the triangle count when the
 //! mesh has no face_source), a label is negative, or the mesh has no area.
-SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int>& labels,
-                                      const std::vector<int>& reference, const ScoreOptions& options = {});
+CURV_API SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int>& labels,
+                                               const std::vector<int>& reference,
+                                               const ScoreOptions& options = {});
 
 //! The mean of each score over several references (CD over those where it is defined; NaN if
 //! none). `segments` is S1's; `reference_segments` the mean rounded.
-SegmentationScores mean_scores(const std::vector<SegmentationScores>& scores);
+CURV_API SegmentationScores mean_scores(const std::vector<SegmentationScores>& scores);
 
 }  // namespace curv::segment

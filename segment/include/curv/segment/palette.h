@@ -2,6 +2,8 @@
 //! \file
 //! Deterministic distinct colours for segment labels, for the coloured PLY and for the
 //! renderer (a segmentation is drawn by giving it per-face colours).
+#include "curv/export.h"
+
 #include <array>
 #include <vector>
 
@@ -13,12 +15,12 @@ using Rgb = std::array<unsigned char, 3>;
 //! does not depend on n). The first 20 are a fixed table of well-separated hues and lightnesses;
 //! later ones step the hue by the golden angle, cycling through three saturation/value levels.
 //! No colour is near white, black or grey (those are left for background and edges).
-std::vector<Rgb> region_palette(int n);
+CURV_API std::vector<Rgb> region_palette(int n);
 
 //! The colour of label i (i >= 0) in region_palette.
-Rgb region_color(int label);
+CURV_API Rgb region_color(int label);
 
 //! Per-face colours: region_color(labels[f]). \throw UsageError for a negative label.
-std::vector<Rgb> face_colors(const std::vector<int>& labels);
+CURV_API std::vector<Rgb> face_colors(const std::vector<int>& labels);
 
 }  // namespace curv::segment

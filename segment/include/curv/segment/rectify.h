@@ -14,6 +14,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <Eigen/Core>
 
@@ -34,10 +35,12 @@ struct RectifyOptions {
 //! them); `reliable_vertex` marks the vertices whose principal directions may be used;
 //! `label_descriptor[l]` is the mean descriptor of label l (segment.h).
 //! \throw UsageError if sizes do not match.
-int rectify_boundaries(const Surface& mesh, const MeshTopology& topology, const CurvatureField& curvature,
-                       const std::vector<unsigned char>& sharp_edge,
-                       const std::vector<unsigned char>& reliable_vertex,
-                       const std::vector<Eigen::Vector2d>& label_descriptor, std::vector<int>& labels,
-                       const RectifyOptions& options = {}, int threads = 0);
+CURV_API int rectify_boundaries(const Surface& mesh, const MeshTopology& topology,
+                                const CurvatureField& curvature,
+                                const std::vector<unsigned char>& sharp_edge,
+                                const std::vector<unsigned char>& reliable_vertex,
+                                const std::vector<Eigen::Vector2d>& label_descriptor,
+                                std::vector<int>& labels, const RectifyOptions& options = {},
+                                int threads = 0);
 
 }  // namespace curv::segment

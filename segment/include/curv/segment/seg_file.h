@@ -3,6 +3,7 @@
 //! Files of segmentations: the Princeton Segmentation Benchmark's .seg (one integer label per
 //! line, one line per face of the mesh in its face order) and a coloured PLY for MeshLab.
 #include "curv/core/surface.h"
+#include "curv/export.h"
 
 #include <string>
 #include <vector>
@@ -16,16 +17,17 @@ namespace curv::segment {
 //! out-of-range label, or a count of lines that differs from `expected_faces`; "<file>: ..." when
 //! the file cannot be read. Messages are one line: an offending token is cut at 40 bytes and bytes
 //! outside printable ASCII are shown as \xNN.
-std::vector<int> read_seg(const std::string& path, int expected_faces);
+CURV_API std::vector<int> read_seg(const std::string& path, int expected_faces);
 
 //! The same from memory; `name` is used in messages.
-std::vector<int> parse_seg(const std::string& name, const std::string& text, int expected_faces);
+CURV_API std::vector<int> parse_seg(const std::string& name, const std::string& text,
+                                    int expected_faces);
 
 //! Writes labels one per line, atomically. \throw OutputError, UsageError for a negative label.
-void write_seg(const std::string& path, const std::vector<int>& labels);
+CURV_API void write_seg(const std::string& path, const std::vector<int>& labels);
 
 //! The text write_seg writes.
-std::string format_seg(const std::vector<int>& labels);
+CURV_API std::string format_seg(const std::vector<int>& labels);
 
 struct ColoredPlyOptions {
   bool ascii = false;  //!< ascii instead of binary little-endian
@@ -35,7 +37,8 @@ struct ColoredPlyOptions {
 //! (list uchar int) and `red green blue` (uchar) from region_color(face_label[f]), one face per
 //! triangle of `mesh`, atomically. \throw OutputError, UsageError if sizes differ or a label is
 //! negative.
-void write_segmentation_ply(const std::string& path, const Surface& mesh, const std::vector<int>& face_label,
-                            const ColoredPlyOptions& options = {});
+CURV_API void write_segmentation_ply(const std::string& path, const Surface& mesh,
+                                     const std::vector<int>& face_label,
+                                     const ColoredPlyOptions& options = {});
 
 }  // namespace curv::segment

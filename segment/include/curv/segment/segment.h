@@ -34,6 +34,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/surface.h"
+#include "curv/export.h"
 #include "curv/segment/rectify.h"
 
 #include <Eigen/Core>
@@ -128,13 +129,14 @@ struct Segmentation {
 };
 
 //! The descriptor of one vertex: (tanh(k1 L / s), tanh(k2 L / s)).
-Eigen::Vector2d curvature_descriptor(double k1, double k2, double length_scale, double curvature_scale);
+CURV_API Eigen::Vector2d curvature_descriptor(double k1, double k2, double length_scale,
+                                              double curvature_scale);
 
 //! Segments a triangle mesh given its per-vertex curvature (any estimator of the suite).
 //! \throw UsageError if `mesh` is not a mesh, the field's size differs from the vertex count, or an
 //! option is out of range (clusters < 1, regions < 0, negative or non-finite threshold, angle or
 //! scale). \throw InputError if the mesh has no face of positive area.
-Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature,
-                          const SegmentOptions& options = {});
+CURV_API Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature,
+                                   const SegmentOptions& options = {});
 
 }  // namespace curv::segment

@@ -4,6 +4,7 @@
 //! a threshold), plus boundary and non-manifold edges, which always separate regions.
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
+#include "curv/export.h"
 
 #include <vector>
 
@@ -26,7 +27,8 @@ struct SharpEdgeOptions {
 //! (Surface::face_source) never are; an edge next to a degenerate face (zero normal) is not
 //! angle-sharp. Deterministic and independent of vertex and face order.
 //! \throw UsageError if `topology` does not describe `mesh`, or the angle is not finite or < 0.
-std::vector<unsigned char> detect_sharp_edges(const Surface& mesh, const MeshTopology& topology,
-                                              const SharpEdgeOptions& options = {});
+CURV_API std::vector<unsigned char> detect_sharp_edges(const Surface& mesh,
+                                                       const MeshTopology& topology,
+                                                       const SharpEdgeOptions& options = {});
 
 }  // namespace curv::segment

@@ -54,4 +54,4 @@ endforeach()
 add_test(NAME install_and_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
-set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 300)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)

@@ -1,5 +1,8 @@
-# ctest script: install the build tree into a temporary prefix, configure and build a downstream
-# project against it with find_package(curv), run it, and run the installed `curv` binary.
+# ctest script: install the build tree into a temporary prefix; check that the installed headers
+# are exactly the public ones (the include/ folders of libcurv/, segment/ and render/, nothing of
+# their src/); configure and build a downstream project against the prefix with
+# find_package(curv), which compiles every installed header on its own and links a program with
+# curv::curv only; run it, and run the installed `curv` binary.
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "${v} not set")
@@ -18,9 +21,31 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer
 if(rc)
   message(FATAL_ERROR "find_package(curv) from the installed prefix failed: ${rc}")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc OUTPUT_QUIET)
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE out)
 if(rc)
-  message(FATAL_ERROR "building the consumer failed: ${rc}")
+  message(FATAL_ERROR "building the consumer (or an installed header alone) failed: ${rc}\n${out}")
+endif()
+# The installed headers are the public ones: the include/ trees of the libraries, no more, no less.
+file(STRINGS ${WORK_DIR}/build/installed_headers.txt installed)
+set(public "")
+foreach(lib libcurv segment render)
+  file(GLOB_RECURSE found RELATIVE ${SOURCE_DIR}/${lib}/include ${SOURCE_DIR}/${lib}/include/curv/*.h)
+  list(APPEND public ${found})
+endforeach()
+list(SORT public)
+if(NOT installed STREQUAL public)
+  set(extra ${installed})
+  list(REMOVE_ITEM extra ${public})
+  set(missing ${public})
+  list(REMOVE_ITEM missing ${installed})
+  message(FATAL_ERROR "installed headers differ from the public ones; not public: ${extra}; "
+                      "not installed: ${missing}")
+endif()
+file(GLOB_RECURSE not_headers ${prefix}/include/*)
+list(FILTER not_headers EXCLUDE REGEX "\\.h$")
+if(not_headers)
+  message(FATAL_ERROR "installed files that are not headers: ${not_headers}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${prefix}/lib ${WORK_DIR}/build/consumer
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)

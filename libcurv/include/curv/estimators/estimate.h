@@ -1,0 +1,76 @@
+#pragma once
+//! \file
+//! One entry point for every curvature estimator of the suite, by name, so the apps and the
+//! comparisons treat them alike. Method names (a contract of the `curv` command):
+//! `robust` (the paper's dense estimator, meshes and clouds), `robust-edge` (its edge sampling,
+//! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`
+//! (meshes and clouds).
+#include "curv/core/curvature.h"
+#include "curv/core/parallel.h"
+#include "curv/estimators/cubic.h"
+#include "curv/estimators/normal_cycle.h"
+#include "curv/estimators/robust.h"
+#include "curv/export.h"
+#include "curv/normals/normals.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace curv {
+
+struct EstimateOptions {
+  std::string method = "robust";
+  NormalOptions normals;     //!< how the input normals of the estimator are obtained
+  //! Section 3 re-estimation of the input normals (`--normals robust:N`): -1 leaves each method
+  //! as configured (robust: `robust.refine_normals` passes; the others: none); N >= 0 makes robust
+  //! run N passes and gives every other method the normals after N passes of robust_normals()
+  //! (with the `robust` options), so all estimators can be compared on the same normals.
+  int robust_normal_passes = -1;
+  bool derivatives = false;  //!< also estimate the curvature derivative tensor
+  int threads = 0;           //!< 0: all cores; results never depend on it
+  ProgressFn progress;       //!< optional, fraction of work done
+  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name; threads, progress
+  //! taken from above).
+  NormalCycleOptions normal_cycle;
+  //! `cubic` (derivatives, threads, progress taken from above).
+  CubicOptions cubic;
+  //! `robust` / `robust-edge` (sampling set from the method name; derivatives, threads,
+  //! progress taken from above).
+  RobustOptions robust;
+};
+
+struct MethodInfo {
+  std::string_view name;
+  bool meshes = false;          //!< handles triangle meshes
+  bool point_clouds = false;    //!< handles point clouds
+  bool derivatives = false;     //!< can estimate the derivative tensor
+  std::string_view summary;     //!< one line for --help
+};
+
+//! All methods, in a fixed order.
+CURV_API const std::vector<MethodInfo>& available_methods();
+//! \throw UsageError for an unknown name.
+CURV_API const MethodInfo& method_info(std::string_view name);
+
+//! Whether estimate_curvature with these options uses the mesh topology's edge structures
+//! (MeshTopology::has_edges()): every method but `rusinkiewicz`, and the section 3 re-estimation
+//! of the input normals (`robust_normal_passes` > 0) for any method. The vertex normals use the
+//! vertex -> face lists only, so a topology built with MeshTopology::Keep::vertex_faces serves
+//! the rest.
+CURV_API bool estimate_uses_edges(const EstimateOptions& options);
+
+//! Estimates curvature at every vertex/point of `surface` with the named method.
+//! The normals are computed by `options.normals` first (they are returned in each vertex's
+//! `normal` unless the method re-estimates them).
+//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface, or
+//! `--normals input` on a surface without normals.
+CURV_API CurvatureField estimate_curvature(const Surface& surface,
+                                           const EstimateOptions& options = {});
+//! The same with the mesh's topology already built (`MeshTopology(surface)`, e.g. the reader's),
+//! so it is not built again; null for point clouds or to build it here. \throw UsageError also
+//! for a topology without edges where estimate_uses_edges(options).
+CURV_API CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* topology,
+                                           const EstimateOptions& options);
+
+}  // namespace curv

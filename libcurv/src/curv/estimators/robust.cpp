@@ -550,7 +550,7 @@ bool solve_tensor(const detail::NormalEquations& q, Tensor2& out) {
   const double ridge = kRidge * trace;
   const double a0 = q.a00 + ridge, b = q.a01, a1 = q.a11 + ridge, a2 = q.a22 + ridge;
   // A is tridiagonal, [a0 b 0; b a1 b; 0 b a2]: its LDL^T without pivoting, where its pivots
-  // show it well conditioned (the bound of robust_detail::rcond_above, which then holds for any
+  // show it well conditioned (the bound of detail::rcond_above, which then holds for any
   // factorisation of A); elsewhere Eigen's pivoted LDLT and condition estimate decide.
   {
     const double d0 = a0, l1 = b / d0, d1 = a1 - l1 * b, l2 = b / d1, d2 = a2 - l2 * b;

@@ -8,7 +8,7 @@
 #include "curv/eval/compare.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 #include "curv/render/camera.h"
 #include "curv/render/image.h"
 #include "curv/report/report.h"

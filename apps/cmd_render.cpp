@@ -8,7 +8,7 @@
 #include "curv/estimators/estimate.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 #include "curv/normals/normals.h"
 #include "curv/render/render.h"
 #include "curv/render/svg.h"

@@ -6,7 +6,7 @@
 #include "curv/estimators/estimate.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 #include "curv/segment/palette.h"
 #include "curv/segment/seg_file.h"
 #include "curv/segment/segment.h"

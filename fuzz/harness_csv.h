@@ -7,7 +7,7 @@
 
 #include "curv/core/curvature.h"
 #include "curv/core/error.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 #include "curv/surfaces/ground_truth.h"
 
 #include <array>

@@ -2,7 +2,7 @@
 #include "support/test_support.h"
 
 #include "curv/io/read.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 
 #include <gtest/gtest.h>
 

@@ -7,6 +7,7 @@
 #include "curv/estimators/estimate.h"
 #include "curv/estimators/robust.h"
 #include "curv/eval/accuracy.h"
+#include "curv/io/read_csv.h"
 #include "curv/io/write.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"

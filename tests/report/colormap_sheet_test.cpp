@@ -4,7 +4,7 @@
 #include "render/render_test_util.h"
 
 #include "curv/core/error.h"
-#include "curv/io/write.h"
+#include "curv/io/colormap.h"
 #include "curv/render/colormap.h"
 #include "curv/render/sheet.h"
 

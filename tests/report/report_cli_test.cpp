@@ -4,8 +4,9 @@
 // and the page opens in headless Chromium without errors (skipped where `chromium` is absent).
 #include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
+#include "curv/io/colormap.h"
 #include "curv/io/read.h"
-#include "curv/io/write.h"
+#include "curv/io/read_csv.h"
 #include "curv/render/colormap.h"
 #include "curv/render/image.h"
 #include "curv/render/lines.h"

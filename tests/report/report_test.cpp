@@ -6,7 +6,7 @@
 #include "curv/estimators/estimate.h"
 #include "curv/eval/accuracy.h"
 #include "curv/eval/compare.h"
-#include "curv/io/write.h"
+#include "curv/io/colormap.h"
 #include "curv/render/image.h"
 #include "curv/render/lines.h"
 #include "curv/report/report.h"

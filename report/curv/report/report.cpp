@@ -7,7 +7,7 @@
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
 #include "curv/io/atomic_file.h"
-#include "curv/io/write.h"
+#include "curv/io/colormap.h"
 #include "curv/normals/normals.h"
 #include "curv/render/colormap.h"
 #include "curv/render/render.h"

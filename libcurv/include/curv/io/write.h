@@ -51,24 +51,12 @@ CURV_API void write_normals_ply(const std::string& path, const Surface& surface,
 CURV_API void write_scalar_ply(const std::string& path, const Surface& surface,
                                const std::vector<double>& values, double lo, double hi);
 
-//! Reads a file written by write_curvature_csv. \throw InputError.
-CURV_API CurvatureField read_curvature_csv(const std::string& path);
-
 //! Ground truth CSV, header `k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid`
 //! (interior and dcurv_valid are 0/1). \throw OutputError.
 CURV_API void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth);
 
-//! Reads a file written by write_truth_csv. \throw InputError.
-CURV_API std::vector<TruthVertex> read_truth_csv(const std::string& path);
-
 //! Shortest round-trip text of a double ("nan"/"inf" never occur in the suite's outputs: callers
 //! must not pass them). Appends to `out`.
 CURV_API void append_number(std::string& out, double x);
-
-//! The RGB colour the PLY writer gives a mean curvature h, with the clamp value `limit` > 0.
-CURV_API std::array<unsigned char, 3> diverging_color(double h, double limit);
-
-//! 95th percentile of |mean curvature| over vertices with an estimate (the PLY colour clamp).
-CURV_API double robust_curvature_limit(const CurvatureField& field);
 
 }  // namespace curv

@@ -3,7 +3,7 @@
 //! Colour maps for per-vertex scalars (curvature maps, error maps) and the colour-bar legend
 //! drawn beside each map in the built-in 5x7 font.
 //!
-//! The diverging map is the one the curvature PLY uses (curv::diverging_color in io/write.h):
+//! The diverging map is the one the curvature PLY uses (curv::diverging_color in io/colormap.h):
 //! blue (negative, concave) - white (0) - red (positive, convex), linear in each half, clamped
 //! symmetrically at +-limit. A map and its bar drawn with the same limit agree pixel for pixel:
 //! the bar's row for value v has exactly the colour a vertex of value v gets (before shading).

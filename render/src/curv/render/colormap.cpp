@@ -1,7 +1,7 @@
 #include "curv/render/colormap.h"
 
 #include "curv/core/error.h"
-#include "curv/io/write.h"
+#include "curv/io/colormap.h"
 
 #include <algorithm>
 #include <array>

@@ -18,6 +18,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 get_filename_component(CURV_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
 
 # Every translation unit, project and target alike, is instrumented for coverage and checked by
 # ASan + UBSan; UB aborts (no recovery) so the fuzzer saves the input. Optimised a little for
@@ -27,9 +28,9 @@ set(CURV_FUZZ_COMPILE_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-
     -fno-sanitize-recover=undefined)
 
 # The readers and what they need (the linker's answer: read*.cpp need MeshTopology, the surface
-# helpers of surface.cpp and the status names of curvature.cpp; the CSV readers live in write.cpp
-# with atomic_file.cpp). No
-# OpenMP: parallel.cpp is not needed by any reader.
+# helpers of surface.cpp, the status names of curvature.cpp and parallel_for of parallel.cpp, with
+# OpenMP; the CSV readers are read_csv.cpp; the .seg reader's source file also writes, with
+# atomic_file.cpp, write.cpp and its colormap.cpp).
 set(CURV_READER_SOURCES
   ${CURV_ROOT}/libcurv/src/curv/io/read.cpp
   ${CURV_ROOT}/libcurv/src/curv/io/parse.cpp
@@ -38,14 +39,17 @@ set(CURV_READER_SOURCES
   ${CURV_ROOT}/libcurv/src/curv/io/read_ply.cpp
   ${CURV_ROOT}/libcurv/src/curv/io/read_stl.cpp
   ${CURV_ROOT}/libcurv/src/curv/io/read_xyz.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/write.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/read_csv.cpp
   ${CURV_ROOT}/libcurv/src/curv/io/atomic_file.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/write.cpp
+  ${CURV_ROOT}/libcurv/src/curv/io/colormap.cpp
   ${CURV_ROOT}/libcurv/src/curv/core/curvature.cpp
+  ${CURV_ROOT}/libcurv/src/curv/core/parallel.cpp
   ${CURV_ROOT}/libcurv/src/curv/core/surface.cpp
   ${CURV_ROOT}/libcurv/src/curv/core/topology.cpp)
 add_library(curv_fuzz_readers STATIC ${CURV_READER_SOURCES})
 target_include_directories(curv_fuzz_readers PUBLIC ${CURV_ROOT}/libcurv/include ${CURV_ROOT}/libcurv/src)
-target_link_libraries(curv_fuzz_readers PUBLIC Eigen3::Eigen)
+target_link_libraries(curv_fuzz_readers PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(curv_fuzz_readers PUBLIC ${CURV_FUZZ_COMPILE_FLAGS})
 
 # Warnings as errors for the targets themselves (the library's own warnings are the main build's).

@@ -85,9 +85,9 @@
 //! - Noise on the regular torus (p = 0.05 / 0.1 / 0.2 of the median edge): paper 0.025 / 0.053 /
 //!   0.124, defaults 0.007 / 0.010 / 0.025 (Rusinkiewicz 0.13 / 0.27 / 0.56); clean: paper 0.0010,
 //!   defaults 0.0014 (Rusinkiewicz 0.0006). The price: three estimation passes instead of one.
-//! Cost (docs/performance.md): with the defaults about 56 us of CPU per vertex on the project's
-//! machine (three passes of ~10 IRLS iterations over ~400 samples, and the wide step, about 3 us
-//! per point and pass where its balls are wide), ~28 us with edge sampling;
+//! Cost (docs/performance.md): with the defaults about 51 us of CPU per vertex on the project's
+//! machine (three passes of ~10 IRLS iterations over ~400 samples, and the wide step, about 2 us
+//! per point and pass where its balls are wide), ~25 us with edge sampling;
 //! linear in the number of points; results independent of the thread count and of the vector
 //! width of the kernels.
 //! Known limitation: a vertex whose one-ring reaches a crease (cylinder-cone, Fig. 7) has a

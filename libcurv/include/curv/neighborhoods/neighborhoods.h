@@ -19,7 +19,8 @@ struct Neighbor {
 };
 
 //! Reusable workspace for bounded Dijkstra along mesh edges; one per thread. Queries cost
-//! O(k log k) in the number k of vertices reached, with no per-query allocation once warm (the
+//! O(k log k) in the number k of vertices reached (a sorted array for the small frontiers of a
+//! few edge lengths, a binary heap beyond), with no per-query allocation once warm (the
 //! internal arrays and `out` keep their capacity; only the entries a query touched are reset).
 class CURV_API GeodesicBall {
  public:
@@ -34,9 +35,13 @@ class CURV_API GeodesicBall {
               std::vector<Neighbor>& out);
 
  private:
+  struct Entry {
+    double d;
+    int v;
+  };
   std::vector<double> dist_;
   std::vector<int> touched_;
-  std::vector<std::pair<double, int>> heap_;
+  std::vector<Entry> queue_;
 };
 
 //! Vertices within `rings` edge hops of `center` (centre excluded), in increasing index.

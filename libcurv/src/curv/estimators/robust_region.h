@@ -1,10 +1,9 @@
 #pragma once
-// Private to the robust estimator (robust.cpp): the bounded Dijkstra of the operating region with
-// the mesh's edge lengths computed once per call instead of once per relaxation.
-//
-// It returns exactly what GeodesicBall::gather (neighborhoods.h) returns: the same vertices in the
-// same order with the same distances (each edge length is the same expression,
-// (p_w - p_v).norm(), evaluated once per directed edge of the adjacency lists).
+// Private to the robust estimator (robust.cpp): the bounded Dijkstra of the operating region
+// (neighborhoods/bounded_dijkstra.h, as GeodesicBall::gather) with the mesh's edge lengths
+// computed once per call instead of once per relaxation. It returns exactly what GeodesicBall
+// returns: the same vertices in the same order with the same distances (each edge length is the
+// same expression, (p_w - p_v).norm(), evaluated once per directed edge of the adjacency lists).
 #include "curv/core/surface.h"
 #include "curv/core/topology.h"
 #include "curv/neighborhoods/neighborhoods.h"

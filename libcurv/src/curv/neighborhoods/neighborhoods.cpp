@@ -1,4 +1,5 @@
 #include "curv/neighborhoods/neighborhoods.h"
+#include "curv/neighborhoods/bounded_dijkstra.h"
 #include "curv/neighborhoods/radius_set.h"
 
 #include "curv/core/error.h"
@@ -7,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <string>
 
@@ -30,7 +30,7 @@ GeodesicBall::GeodesicBall(int num_vertices) {
   if (num_vertices < 0) throw UsageError("GeodesicBall: negative vertex count");
   dist_.assign(static_cast<size_t>(num_vertices), kInf);
   touched_.reserve(64);
-  heap_.reserve(64);
+  queue_.reserve(256);
 }
 
 void GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int center,
@@ -44,39 +44,11 @@ void GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int
     throw UsageError("GeodesicBall: centre " + std::to_string(center) + " out of range");
   if (!(radius >= 0.0)) throw UsageError("GeodesicBall: radius must be >= 0");
 
-  // Min-heap on (distance, index): pops in increasing distance, ties by index. Stale entries
-  // (a vertex reached again by a shorter path) are skipped when popped.
-  const auto cmp = std::greater<std::pair<double, int>>();
-  heap_.clear();
-  touched_.clear();
-  dist_[center] = 0.0;
-  touched_.push_back(center);
-  heap_.emplace_back(0.0, center);
   const auto& pos = mesh.positions;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [d, v] = heap_.back();
-    heap_.pop_back();
-    if (d > dist_[v]) continue;  // stale
-    out.push_back({v, d});
-    for (int w : topology.vertex_neighbors(v)) {
-      const double nd = d + (pos[w] - pos[v]).norm();
-      if (nd > radius || !(nd < dist_[w])) continue;
-      if (dist_[w] == kInf) touched_.push_back(w);
-      dist_[w] = nd;
-      heap_.emplace_back(nd, w);
-      std::push_heap(heap_.begin(), heap_.end(), cmp);
-    }
-  }
-  // A vertex popped twice is impossible (it is pushed only on strict improvement and popped
-  // entries with d > dist are skipped), but a later pop can have the same distance and a smaller
-  // index than an earlier one across zero-length edges: restore the documented order. The centre
-  // stays first even when coincident vertices share its distance 0.
-  if (!std::is_sorted(out.begin() + 1, out.end(), by_distance_then_index))
-    std::sort(out.begin() + 1, out.end(), by_distance_then_index);
-
-  for (int v : touched_) dist_[v] = kInf;
-  touched_.clear();
+  detail::bounded_dijkstra(
+      topology, center, radius,
+      [&](int v, std::size_t k) { return (pos[topology.vertex_neighbors(v)[k]] - pos[v]).norm(); },
+      dist_, touched_, queue_, out);
 }
 
 // ---------------------------------------------------------------------------------------------

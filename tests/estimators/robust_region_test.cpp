@@ -1,5 +1,8 @@
-// The robust estimator's bounded Dijkstra (robust_region.h) against GeodesicBall: the same
-// vertices in the same order with the same distance doubles, for every centre and several radii.
+// The robust estimator's bounded Dijkstra (robust_region.h) against GeodesicBall: one algorithm
+// (neighborhoods/bounded_dijkstra.h), so this checks that the edge lengths computed once per call
+// give the same vertices in the same order with the same distance doubles as the lengths computed
+// per relaxation, for every centre and several radii (GeodesicBall itself is checked against a
+// brute-force Dijkstra in neighborhoods_test.cpp).
 #include "curv/core/topology.h"
 #include "curv/estimators/robust_region.h"
 #include "curv/neighborhoods/neighborhoods.h"

@@ -112,3 +112,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/curvConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/curvConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/curvConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/curv)
+# pkg-config support (libcurv): relocatable, the prefix found from the file's own place.
+file(RELATIVE_PATH CURV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" CURV_PC_TO_PREFIX "${CURV_PC_TO_PREFIX}")
+configure_file(cmake/curv.pc.in ${CMAKE_CURRENT_BINARY_DIR}/curv.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/curv.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

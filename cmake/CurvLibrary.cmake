@@ -43,6 +43,9 @@ function(curv_add_library target)
     $<BUILD_INTERFACE:${dir}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${arg_PUBLIC} PRIVATE ${target}_objects)
+  # The public headers use C++20 (std::span, designated initialisers): consumers get it with the
+  # target, exported.
+  target_compile_features(${target} PUBLIC cxx_std_20)
 
   install(TARGETS ${target} EXPORT curvTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

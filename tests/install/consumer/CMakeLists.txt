@@ -1,8 +1,7 @@
 # A downstream project: finds the installed curv with find_package and links curv::curv only.
 cmake_minimum_required(VERSION 3.25)
 project(curv_consumer CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No C++ standard set here: curv::curv brings the one its headers need (C++20).
 find_package(curv 0.1 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE curv::curv)

@@ -4,6 +4,7 @@
 //! parsing and text scanning shared by the OFF, OBJ, PLY, STL and XYZ parsers. Not installed API
 //! (libcurv/src/): nothing outside libcurv/src/curv/io may include it.
 #include "curv/core/error.h"
+#include "curv/core/fan_triangulation.h"
 #include "curv/core/surface.h"
 #include "curv/io/read.h"
 
@@ -146,15 +147,6 @@ class LineReader {
 //! Length of a UTF-8 byte order mark at the start of `data` (0 or 3).
 inline std::size_t bom_length(std::string_view data) {
   return data.size() >= 3 && data.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
-}
-
-//! Appends the fan triangulation (c0, ci, ci+1) of polygon `corners[0..n)` to `s`, recording
-//! `polygon` in face_source. Precondition: n >= 3, indices valid.
-inline void add_polygon(Surface& s, const int* corners, std::size_t n, int polygon) {
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    s.faces.push_back({corners[0], corners[i], corners[i + 1]});
-    s.face_source.push_back(polygon);
-  }
 }
 
 // The format parsers. Each fills `out` or throws InputError.

@@ -25,22 +25,6 @@ std::string method_list() {
   return s;
 }
 
-// Whether the estimate uses the topology's edges (estimate_uses_edges; `--refine-normals` runs
-// the section 3 re-estimation, which does). Without them the reader keeps a smaller topology,
-// whose freed memory the estimate reuses (fewer fresh pages). Decided before reading; a bad flag
-// is reported after reading, as before, by apply_method_flags below.
-bool estimate_needs_edges(const EstimateArgs& a) {
-  if (!a.refined_normals.empty()) return true;
-  try {
-    EstimateOptions o;
-    apply_method_flags(*a.flags, o);
-    o.method = a.method;
-    return estimate_uses_edges(o);
-  } catch (const UsageError&) {
-    return true;
-  }
-}
-
 int run_estimate(const EstimateArgs& a, const Globals& g) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
     throw UsageError("nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
@@ -50,7 +34,6 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
-  read_options.keep_topology_edges = estimate_needs_edges(a);
   read_options.threads = a.flags->threads;
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);

@@ -1,6 +1,7 @@
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
+#include "curv/io/read.h"
 
 #include <gtest/gtest.h>
 
@@ -77,15 +78,22 @@ TEST(Topology, NonManifoldEdgeAndBowtie) {
   EXPECT_TRUE(b.is_nonmanifold_vertex(0));
 }
 
-TEST(Topology, VertexFacesOnlyKeepsTheListsFlagsAndCounts) {
-  // A fin (non-manifold edge), a bowtie, a degenerate face, a boundary and an unreferenced vertex.
-  const Surface s = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0},
-                               {-1, -1, 0}, {9, 9, 9}},
-                              {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 5, 6}, {5, 6, 6}});
+// A fin (non-manifold edge), a bowtie, a degenerate face, a boundary and an unreferenced vertex.
+const char* const kAwkwardOff =
+    "OFF\n8 5 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n-1 0 0\n-1 -1 0\n9 9 9\n"
+    "3 0 1 2\n3 1 0 3\n3 0 1 4\n3 0 5 6\n3 5 6 6\n";
+
+TEST(Topology, ReaderCountsBeforeTheEdgesMatchTheFullTopology) {
+  // The reader's topology has its counts from a transient copy of the edges and builds its edge
+  // structures on first use; `all` builds them first.
+  ReadOptions ro;
+  ro.keep_topology = true;
+  ReadReport report;
+  const Surface s = read_surface_from_memory("awkward.off", kAwkwardOff, ro, &report);
+  ASSERT_NE(report.topology, nullptr);
+  const MeshTopology& lean = *report.topology;
   const MeshTopology all(s);
-  const MeshTopology lean(s, MeshTopology::Keep::vertex_faces);
-  EXPECT_TRUE(all.has_edges());
-  EXPECT_FALSE(lean.has_edges());
+  EXPECT_FALSE(all.edges().empty());
   EXPECT_EQ(lean.num_vertices(), all.num_vertices());
   EXPECT_EQ(lean.num_edges(), all.num_edges());
   EXPECT_EQ(lean.num_boundary_edges(), all.num_boundary_edges());
@@ -103,6 +111,52 @@ TEST(Topology, VertexFacesOnlyKeepsTheListsFlagsAndCounts) {
     EXPECT_EQ(lean.is_referenced(v), all.is_referenced(v));
     EXPECT_EQ(lean.is_boundary_vertex(v), all.is_boundary_vertex(v));
     EXPECT_EQ(lean.is_nonmanifold_vertex(v), all.is_nonmanifold_vertex(v));
+  }
+  // Built later, the edge structures are the same.
+  ASSERT_EQ(lean.edges().size(), all.edges().size());
+  for (size_t e = 0; e < all.edges().size(); ++e) {
+    EXPECT_EQ(lean.edges()[e].v0, all.edges()[e].v0);
+    EXPECT_EQ(lean.edges()[e].v1, all.edges()[e].v1);
+    EXPECT_EQ(lean.edges()[e].f0, all.edges()[e].f0);
+    EXPECT_EQ(lean.edges()[e].f1, all.edges()[e].f1);
+    EXPECT_EQ(lean.edges()[e].face_count, all.edges()[e].face_count);
+  }
+  for (int f = 0; f < s.num_faces(); ++f) EXPECT_EQ(lean.face_edges(f), all.face_edges(f));
+}
+
+TEST(Topology, EdgesBuiltOnFirstUseFollowTheFaces) {
+  // Face edges opposite each corner, on the degenerate faces too: the topology rebuilds the faces'
+  // corner order from the vertex -> face lists and one byte a face. Copies before and after the
+  // build agree with the original.
+  const Surface s = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0},
+                               {-1, -1, 0}, {9, 9, 9}},
+                              {{0, 1, 2}, {1, 0, 3}, {4, 1, 0}, {6, 5, 0}, {5, 6, 6}, {6, 5, 6},
+                               {2, 2, 2}});
+  const MeshTopology t(s);
+  const MeshTopology before(t);
+  for (int f = 0; f < s.num_faces(); ++f) {
+    const Face& face = s.faces[f];
+    for (int i = 0; i < 3; ++i) {
+      const int x = face[(i + 1) % 3], y = face[(i + 2) % 3];
+      const int e = t.face_edges(f)[i];
+      if (x == y) {
+        EXPECT_EQ(e, -1) << f << " " << i;
+        continue;
+      }
+      ASSERT_GE(e, 0) << f << " " << i;
+      EXPECT_EQ(t.edges()[e].v0, std::min(x, y));
+      EXPECT_EQ(t.edges()[e].v1, std::max(x, y));
+      EXPECT_EQ(t.find_edge(x, y), e);
+    }
+  }
+  const MeshTopology after(t);
+  for (const MeshTopology* c : {&before, &after}) {
+    ASSERT_EQ(c->num_edges(), t.num_edges());
+    for (int f = 0; f < s.num_faces(); ++f) EXPECT_EQ(c->face_edges(f), t.face_edges(f));
+    for (int v = 0; v < s.num_vertices(); ++v) {
+      const auto a = t.vertex_neighbors(v), b = c->vertex_neighbors(v);
+      EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << v;
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 // convergence under refinement, rotation and scale covariance, derivatives, determinism.
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
+#include "curv/core/topology_access.h"
 #include "curv/estimators/estimate.h"
 #include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
@@ -165,23 +166,29 @@ TEST(Rusinkiewicz, ThreadCountDoesNotChangeResults) {
   test::expect_identical_fields(rusinkiewicz(g.mesh, true, 1), rusinkiewicz(g.mesh, true, 2));
 }
 
-TEST(Rusinkiewicz, LeanTopologyServesItAndIsRefusedWhereEdgesAreNeeded) {
+TEST(Rusinkiewicz, BuildsNoEdgeStructuresAndEveryMethodServesItself) {
+  // The topology builds its edges on first use: rusinkiewicz and the vertex normals use the
+  // vertex -> face lists alone, so a topology given to it keeps none (their memory is the
+  // estimate's); the other methods and the section 3 normals build them.
   const auto g = make(AnalyticSurface::torus, Tessellation::irregular, 4000, 0.02);
-  const MeshTopology full(g.mesh), lean(g.mesh, MeshTopology::Keep::vertex_faces);
+  const MeshTopology full(g.mesh), lazy(g.mesh);
+  EXPECT_FALSE(full.edges().empty());
   EstimateOptions o;
   o.method = "rusinkiewicz";
   o.derivatives = true;
-  EXPECT_FALSE(estimate_uses_edges(o));
-  test::expect_identical_fields(estimate_curvature(g.mesh, &full, o), estimate_curvature(g.mesh, &lean, o));
+  test::expect_identical_fields(estimate_curvature(g.mesh, &full, o), estimate_curvature(g.mesh, &lazy, o));
+  EXPECT_FALSE(detail::TopologyAccess::edges_built(lazy));
   for (const char* m : {"robust", "robust-edge", "normal-cycle", "cubic"}) {
     EstimateOptions e;
     e.method = m;
-    EXPECT_TRUE(estimate_uses_edges(e)) << m;
-    EXPECT_THROW(estimate_curvature(g.mesh, &lean, e), UsageError) << m;
+    const MeshTopology fresh(g.mesh);
+    test::expect_identical_fields(estimate_curvature(g.mesh, &fresh, e), estimate_curvature(g.mesh, &full, e));
+    EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << m;
   }
   o.robust_normal_passes = 1;  // section 3 normals use the edges
-  EXPECT_TRUE(estimate_uses_edges(o));
-  EXPECT_THROW(estimate_curvature(g.mesh, &lean, o), UsageError);
+  const MeshTopology fresh(g.mesh);
+  test::expect_identical_fields(estimate_curvature(g.mesh, &fresh, o), estimate_curvature(g.mesh, &full, o));
+  EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh));
 }
 
 TEST(Rusinkiewicz, StatusesForDegenerateInput) {

@@ -53,13 +53,6 @@ CURV_API const std::vector<MethodInfo>& available_methods();
 //! \throw UsageError for an unknown name.
 CURV_API const MethodInfo& method_info(std::string_view name);
 
-//! Whether estimate_curvature with these options uses the mesh topology's edge structures
-//! (MeshTopology::has_edges()): every method but `rusinkiewicz`, and the section 3 re-estimation
-//! of the input normals (`robust_normal_passes` > 0) for any method. The vertex normals use the
-//! vertex -> face lists only, so a topology built with MeshTopology::Keep::vertex_faces serves
-//! the rest.
-CURV_API bool estimate_uses_edges(const EstimateOptions& options);
-
 //! Estimates curvature at every vertex/point of `surface` with the named method.
 //! The normals are computed by `options.normals` first (they are returned in each vertex's
 //! `normal` unless the method re-estimates them).
@@ -68,8 +61,7 @@ CURV_API bool estimate_uses_edges(const EstimateOptions& options);
 CURV_API CurvatureField estimate_curvature(const Surface& surface,
                                            const EstimateOptions& options = {});
 //! The same with the mesh's topology already built (`MeshTopology(surface)`, e.g. the reader's),
-//! so it is not built again; null for point clouds or to build it here. \throw UsageError also
-//! for a topology without edges where estimate_uses_edges(options).
+//! so it is not built again; null for point clouds or to build it here.
 CURV_API CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* topology,
                                            const EstimateOptions& options);
 

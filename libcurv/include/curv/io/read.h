@@ -36,10 +36,6 @@ struct ReadOptions {
   //! Keep the MeshTopology the report's counts come from in ReadReport::topology, so the caller
   //! need not build it again (meshes, with a report only).
   bool keep_topology = false;
-  //! With keep_topology: keep its edge structures too. False keeps only what
-  //! MeshTopology::Keep::vertex_faces keeps (the counts are the same), for callers that need no
-  //! more; the memory of the rest is reused by what comes next.
-  bool keep_topology_edges = true;
   //! Threads for parsing large OFF files (0: all cores); the result does not depend on it.
   int threads = 0;
 };

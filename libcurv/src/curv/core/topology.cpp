@@ -2,6 +2,7 @@
 
 #include "curv/core/error.h"
 #include "curv/core/huge_page_hint.h"
+#include "curv/core/topology_access.h"
 #include "curv/core/union_find.h"
 
 #include <algorithm>
@@ -57,23 +58,25 @@ int count_degenerate_faces(const Surface& mesh) {
 //! smaller end is a (the edge opposite each corner of a's faces, degenerate corners excluded) are
 //! collected per vertex and sorted by (other end, face): no mesh-sized half-edge array. With
 //! `face_edges` (nf entries of -1) also the edge opposite each corner of each face.
-void build_edges(const Surface& mesh, const std::vector<int>& vf_offset, const std::vector<int>& vf,
-                 std::vector<std::array<int, 3>>* face_edges, std::vector<Edge>& edges) {
+void build_edges(std::span<const std::array<int, 3>> faces, const std::vector<int>& vf_offset,
+                 const std::vector<int>& vf, std::vector<std::array<int, 3>>* face_edges,
+                 std::vector<Edge>& edges) {
   struct HalfEdge {
     int b, face, corner;
   };
   {
     // At most three edges per face; untouched capacity costs no memory.
-    const size_t cap = 3 * static_cast<size_t>(mesh.num_faces()) + 1;
+    const size_t cap = 3 * faces.size() + 1;
     edges.reserve(cap);
     advise_huge(edges.data(), cap * sizeof(Edge));
   }
   std::vector<HalfEdge> half;
-  for (int a = 0; a < mesh.num_vertices(); ++a) {
+  const int nv = static_cast<int>(vf_offset.size()) - 1;
+  for (int a = 0; a < nv; ++a) {
     half.clear();
     for (int k = vf_offset[a]; k < vf_offset[a + 1]; ++k) {
       const int fi = vf[k];
-      const auto& f = mesh.faces[fi];
+      const auto& f = faces[fi];
       for (int i = 0; i < 3; ++i) {
         const int x = f[(i + 1) % 3], y = f[(i + 2) % 3];  // edge opposite corner i
         if (x != y && std::min(x, y) == a) half.push_back({std::max(x, y), fi, i});
@@ -143,53 +146,137 @@ bool several_fans(std::span<const int> faces, std::span<const int> vertex_edges,
   return roots > 1;
 }
 
+//! Per face, its corners as positions among its distinct vertices in increasing order (two bits
+//! each; see MeshTopology::corners_).
+unsigned char corner_code(const std::array<int, 3>& f) {
+  unsigned char code = 0;
+  for (int i = 0; i < 3; ++i) {
+    int rank = 0;  // distinct values of f below f[i]
+    for (int j = 0; j < 3; ++j) {
+      bool first = true;  // f[j] not seen at an earlier position
+      for (int k = 0; k < j; ++k) first = first && f[k] != f[j];
+      if (first && f[j] < f[i]) ++rank;
+    }
+    code = static_cast<unsigned char>(code | (rank << (2 * i)));
+  }
+  return code;
+}
+
 }  // namespace
 
-MeshTopology::MeshTopology(const Surface& mesh, Keep keep) {
+MeshTopology::MeshTopology(const Surface& mesh) : lazy_(std::make_unique<Lazy>()) {
   if (!mesh.is_mesh()) throw UsageError("mesh connectivity requested for a point cloud");
-  const int nv = mesh.num_vertices();
-  const int nf = mesh.num_faces();
-
   build_vertex_faces(mesh, vf_offset_, vf_);
   degenerate_faces_ = count_degenerate_faces(mesh);
-  // Keep::vertex_faces frees the face edges and the vertex neighbours at the end, and no count
-  // uses them: they are not built.
-  const bool all = keep == Keep::all;
-  if (all) assign_huge(fe_, static_cast<size_t>(nf), std::array<int, 3>{-1, -1, -1});
-  build_edges(mesh, vf_offset_, vf_, all ? &fe_ : nullptr, edges_);
-  build_vertex_edges(nv, edges_, all ? &vv_ : nullptr, vv_offset_, ve_);
+  for (int v = 0; v < num_vertices(); ++v) unreferenced_ += is_referenced(v) ? 0 : 1;
+  corners_.resize(mesh.faces.size());
+  for (size_t f = 0; f < corners_.size(); ++f) corners_[f] = corner_code(mesh.faces[f]);
+}
 
+MeshTopology::MeshTopology(const MeshTopology& other)
+    : vf_offset_(other.vf_offset_),
+      vf_(other.vf_),
+      corners_(other.corners_),
+      unreferenced_(other.unreferenced_),
+      degenerate_faces_(other.degenerate_faces_),
+      lazy_(std::make_unique<Lazy>()) {
+  if (!other.lazy_) return;
+  const std::lock_guard<std::mutex> lock(other.lazy_->mutex);
+  lazy_->edges = other.lazy_->edges;
+  lazy_->flags = other.lazy_->flags;
+  lazy_->edges_ready.store(other.lazy_->edges_ready.load());
+  lazy_->flags_ready.store(other.lazy_->flags_ready.load());
+}
+
+MeshTopology::MeshTopology(MeshTopology&& other) noexcept = default;
+
+MeshTopology& MeshTopology::operator=(const MeshTopology& other) {
+  if (this != &other) *this = MeshTopology(other);
+  return *this;
+}
+
+MeshTopology& MeshTopology::operator=(MeshTopology&& other) noexcept = default;
+
+MeshTopology::~MeshTopology() = default;
+
+std::vector<std::array<int, 3>> MeshTopology::faces() const {
+  // Each face's distinct vertices in increasing order: the vertices are visited in increasing
+  // order, and a face is listed once per distinct vertex.
+  const size_t nf = corners_.size();
+  std::vector<std::array<int, 3>> distinct;
+  std::vector<unsigned char> count(nf, 0);
+  detail::resize_huge(distinct, nf);
+  for (int v = 0; v < num_vertices(); ++v)
+    for (int f : vertex_faces(v)) distinct[f][count[f]++] = v;
+  for (size_t f = 0; f < nf; ++f) {
+    const std::array<int, 3> d = distinct[f];
+    for (int i = 0; i < 3; ++i) distinct[f][i] = d[(corners_[f] >> (2 * i)) & 3];
+  }
+  return distinct;
+}
+
+void MeshTopology::set_flags(const std::vector<Edge>& edges, std::span<const int> ve_offset,
+                             std::span<const int> ve) const {
+  const int nv = num_vertices();
+  Flags& fl = lazy_->flags;
+  fl.boundary_vertex.assign(static_cast<size_t>(nv), 0);
+  fl.nonmanifold_vertex.assign(static_cast<size_t>(nv), 0);
+  fl.num_edges = static_cast<int>(edges.size());
   // Boundary and non-manifold edges flag their vertices.
-  boundary_vertex_.assign(nv, 0);
-  nonmanifold_vertex_.assign(nv, 0);
-  for (const auto& e : edges_) {
+  for (const auto& e : edges) {
     if (e.face_count == 1) {
-      ++boundary_edges_;
-      boundary_vertex_[e.v0] = boundary_vertex_[e.v1] = 1;
+      ++fl.boundary_edges;
+      fl.boundary_vertex[e.v0] = fl.boundary_vertex[e.v1] = 1;
     } else if (e.face_count > 2) {
-      ++nonmanifold_edges_;
-      nonmanifold_vertex_[e.v0] = nonmanifold_vertex_[e.v1] = 1;
+      ++fl.nonmanifold_edges;
+      fl.nonmanifold_vertex[e.v0] = fl.nonmanifold_vertex[e.v1] = 1;
     }
   }
   // So does a vertex whose faces form more than one fan.
   detail::UnionFind fans;
   for (int v = 0; v < nv; ++v) {
-    if (vertex_faces(v).empty()) {
-      ++unreferenced_;
-      continue;
-    }
-    if (nonmanifold_vertex_[v]) continue;
-    if (several_fans(vertex_faces(v), vertex_edges(v), edges_, fans)) nonmanifold_vertex_[v] = 1;
+    if (!is_referenced(v) || fl.nonmanifold_vertex[v]) continue;
+    const auto incident = ve.subspan(ve_offset[v], ve_offset[v + 1] - ve_offset[v]);
+    if (several_fans(vertex_faces(v), incident, edges, fans)) fl.nonmanifold_vertex[v] = 1;
   }
-  for (int v = 0; v < nv; ++v) nonmanifold_vertices_ += nonmanifold_vertex_[v];
-  num_edges_ = static_cast<int>(edges_.size());
-  if (!all) {
-    has_edges_ = false;
-    std::vector<int>().swap(vv_offset_);  // vv_ and fe_ were never built
-    std::vector<int>().swap(ve_);
-    std::vector<Edge>().swap(edges_);
-  }
+  for (int v = 0; v < nv; ++v) fl.nonmanifold_vertices += fl.nonmanifold_vertex[v];
+  lazy_->flags_ready.store(true, std::memory_order_release);
 }
+
+void MeshTopology::build_edge_data() const {
+  const std::lock_guard<std::mutex> lock(lazy_->mutex);
+  if (lazy_->edges_ready.load(std::memory_order_relaxed)) return;  // built meanwhile
+  EdgeData& e = lazy_->edges;
+  {
+    const std::vector<std::array<int, 3>> f = faces();
+    assign_huge(e.fe, f.size(), std::array<int, 3>{-1, -1, -1});
+    build_edges(f, vf_offset_, vf_, &e.fe, e.edges);
+  }
+  build_vertex_edges(num_vertices(), e.edges, &e.vv, e.vv_offset, e.ve);
+  if (!lazy_->flags_ready.load(std::memory_order_relaxed)) set_flags(e.edges, e.vv_offset, e.ve);
+  lazy_->edges_ready.store(true, std::memory_order_release);
+}
+
+namespace detail {
+
+void TopologyAccess::make_flags(const MeshTopology& t,
+                                std::span<const std::array<int, 3>> faces) {
+  const std::lock_guard<std::mutex> lock(t.lazy_->mutex);
+  if (t.lazy_->flags_ready.load(std::memory_order_relaxed)) return;
+  // The edges and the vertex -> edge lists, without the face edges and the vertex neighbours,
+  // freed on return.
+  std::vector<Edge> edges;
+  std::vector<int> offset, vertex_edges;
+  build_edges(faces, t.vf_offset_, t.vf_, nullptr, edges);
+  build_vertex_edges(t.num_vertices(), edges, nullptr, offset, vertex_edges);
+  t.set_flags(edges, offset, vertex_edges);
+}
+
+bool TopologyAccess::edges_built(const MeshTopology& t) {
+  return t.lazy_->edges_ready.load(std::memory_order_acquire);
+}
+
+}  // namespace detail
 
 int MeshTopology::find_edge(int a, int b) const {
   auto nb = vertex_neighbors(a);

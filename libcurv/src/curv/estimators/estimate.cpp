@@ -2,6 +2,7 @@
 
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
+#include "curv/core/topology_access.h"
 #include "curv/estimators/rusinkiewicz.h"
 
 #include <optional>
@@ -34,10 +35,6 @@ const MethodInfo& method_info(std::string_view name) {
   throw UsageError("unknown method '" + std::string(name) + "' (known: " + known + ")");
 }
 
-bool estimate_uses_edges(const EstimateOptions& options) {
-  return options.method != "rusinkiewicz" || options.robust_normal_passes > 0;
-}
-
 CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options) {
   return estimate_curvature(surface, nullptr, options);
 }
@@ -58,10 +55,11 @@ CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* gi
   if (surface.is_mesh()) {
     if (given != nullptr && given->num_vertices() != surface.num_vertices())
       throw UsageError("estimate_curvature: the topology given is not this mesh's");
-    if (given != nullptr && !given->has_edges() && estimate_uses_edges(options))
-      throw UsageError("estimate_curvature: '" + options.method +
-                       "' needs the topology's edges (MeshTopology::Keep::all)");
     topology = given != nullptr ? given : &built.emplace(surface);
+    // Every method but rusinkiewicz, and the section 3 normals, use the edge structures (the
+    // vertex normals need only the vertex -> face lists): built first, before this call's arrays.
+    if (options.method != "rusinkiewicz" || options.robust_normal_passes > 0)
+      detail::TopologyAccess::ensure_edges(*topology);
   }
   const bool is_robust = options.method == "robust" || options.method == "robust-edge";
   NormalOptions normal_options = options.normals;

@@ -6,6 +6,7 @@
 #include "curv/core/error.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/core/topology_access.h"
 #include "curv/io/parse.h"
 
 #include <fcntl.h>
@@ -131,9 +132,11 @@ void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& opti
     r.normals_read = s.has_normals();
     r.duplicate_positions = count_duplicate_positions(s.positions, options.threads);
     if (s.is_mesh()) {
-      const bool edges = options.keep_topology && options.keep_topology_edges;
-      auto topo = std::make_shared<const MeshTopology>(
-          s, edges ? MeshTopology::Keep::all : MeshTopology::Keep::vertex_faces);
+      // The counts through a transient copy of the edges: the topology kept holds no edge
+      // structures until they are used (never, for `rusinkiewicz`), so the estimate reuses their
+      // memory.
+      auto topo = std::make_shared<const MeshTopology>(s);
+      detail::TopologyAccess::make_flags(*topo, s.faces);
       r.unreferenced_vertices = topo->num_unreferenced_vertices();
       r.degenerate_faces = topo->num_degenerate_faces();
       r.nonmanifold_edges = topo->num_nonmanifold_edges();

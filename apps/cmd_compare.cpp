@@ -136,13 +136,14 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   std::vector<double> seconds;
   for (const auto& m : methods) {
     EstimateOptions eo;
-    apply_method_flags(*a.flags, eo);
+    RunOptions run;
+    apply_method_flags(*a.flags, eo, run);
     eo.method = m;
-    eo.derivatives = want_derivatives && method_info(m).derivatives;
+    run.derivatives = want_derivatives && method_info(m).derivatives;
     Progress progress(g, "compare " + m);
-    eo.progress = progress.fn();
+    run.progress = progress.fn();
     const auto t0 = std::chrono::steady_clock::now();
-    fields.push_back(estimate_curvature(surface, eo));
+    fields.push_back(estimate_curvature(surface, eo, run));
     seconds.push_back(seconds_since(t0));
   }
   ComparisonOptions co;

@@ -51,9 +51,10 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (report.degenerate_faces) info(g, "  note: " + std::to_string(report.degenerate_faces) + " degenerate faces (skipped by estimators)");
   }
   EstimateOptions opt;
-  apply_method_flags(*a.flags, opt);
+  RunOptions run;
+  apply_method_flags(*a.flags, opt, run);
   opt.method = a.method;
-  opt.derivatives = a.derivatives;
+  run.derivatives = a.derivatives;
   opt.robust.diagnostics = !a.diagnostics.empty();
   if (!a.refined_normals.empty()) {
     // At least one re-estimation pass, so the written normals are the re-estimated ones.
@@ -64,9 +65,9 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (passes == 0) opt.robust_normal_passes = std::max(1, opt.robust.refine_normals);
   }
   Progress progress(g, "estimate " + a.method);
-  opt.progress = progress.fn();
+  run.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();
-  const CurvatureField field = estimate_curvature(surface, report.topology.get(), opt);
+  const CurvatureField field = estimate_curvature(surface, opt, run, report.topology.get());
   const double t_est = seconds_since(t1);
   report.topology.reset();
   process_memory::release_free_memory();  // the outputs' page cache reuses the freed heap

@@ -72,14 +72,15 @@ int run_eval(const EvalArgs& a, const Globals& g) {
           for (const auto& spec : normal_specs)
           for (const auto& m : methods) {
             EstimateOptions eo;
+            RunOptions run;
             MethodFlags flags = *a.flags;
             flags.normals = spec;
-            apply_method_flags(flags, eo);
+            apply_method_flags(flags, eo, run);
             eo.method = m;
             Progress progress(g, sname + " " + std::to_string(n) + " " + m);
-            eo.progress = progress.fn();
+            run.progress = progress.fn();
             const auto t0 = std::chrono::steady_clock::now();
-            const CurvatureField field = estimate_curvature(gen.mesh, eo);
+            const CurvatureField field = estimate_curvature(gen.mesh, eo, run);
             const double us = 1e6 * seconds_since(t0) / gen.mesh.num_vertices();
             const AccuracyStats st = measure_accuracy(field, gen.truth);
             std::printf("%-14s %-9s %8d %6.3f %-10s %-18s %10.3e %10.3e %7.2f %6d %8.3f %9.2f\n",

@@ -218,11 +218,12 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
   EstimateOptions eo;
   eo.method = m;
   eo.normals = sc.normal_options;
-  eo.derivatives = p.derivs;
-  eo.threads = a.threads;
+  RunOptions run;
+  run.derivatives = p.derivs;
+  run.threads = a.threads;
   Progress progress(g, "estimate " + m);
-  eo.progress = progress.fn();
-  return estimate_curvature(sc.surface, eo);
+  run.progress = progress.fn();
+  return estimate_curvature(sc.surface, eo, run);
 }
 
 //! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.

@@ -105,10 +105,11 @@ int run_segment(SegmentArgs& a, const Globals& g) {
     if (method.empty()) method = default_method();
     EstimateOptions eo;
     eo.method = method;
-    eo.threads = a.threads;
+    RunOptions run;
+    run.threads = a.threads;
     Progress progress(g, "curvature " + method);
-    eo.progress = progress.fn();
-    field = estimate_curvature(surface, eo);
+    run.progress = progress.fn();
+    field = estimate_curvature(surface, eo, run);
   }
   const double t_curv = seconds_since(t1);
   info(g, "curvature (" + method + "): " + std::to_string(t_curv) + " s");

@@ -61,11 +61,12 @@ int run_trace(const TraceArgs& a, const Globals& g) {
     throw UsageError("--vertex " + std::to_string(vertex) + " is out of range");
 
   EstimateOptions eo;
+  RunOptions run;
   MethodFlags flags = *a.flags;
   // The default normals are Max's (meshes); a point cloud has no faces for them: its own normals
   // when the file has them, else PCA, as everywhere else.
   if (!surface.is_mesh() && a.normals_option->count() == 0) flags.normals = "auto";
-  apply_method_flags(flags, eo);
+  apply_method_flags(flags, eo, run);
   RobustOptions ro = eo.robust;
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
   if (a.method != "robust" && a.method != "robust-edge") throw UsageError("trace follows robust or robust-edge");
@@ -76,9 +77,10 @@ int run_trace(const TraceArgs& a, const Globals& g) {
   if (passes > 0) {
     RobustOptions rn = ro;
     rn.refine_normals = passes;
-    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, rn);
+    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, rn, run);
   }
-  const IrlsTrace t = robust_trace_vertex(surface, topology ? &*topology : nullptr, normals, vertex, ro);
+  const IrlsTrace t =
+      robust_trace_vertex(surface, topology ? &*topology : nullptr, normals, vertex, ro, run);
 
   const Vec3& p = surface.positions[vertex];
   std::printf("vertex %d at (%.4f, %.4f, %.4f): %s, %d IRLS solves, sigma %.4g (initial %.4g), "

@@ -90,7 +90,7 @@ void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
   o.robust_normal_passes = -1;
 }
 
-void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
+void apply_method_flags(const MethodFlags& f, EstimateOptions& o, RunOptions& run) {
   if (f.paper) o.robust = RobustOptions::paper();
   if (f.region_scale == "auto") {
     o.robust.adapt_refinement_region();
@@ -125,7 +125,7 @@ void apply_method_flags(const MethodFlags& f, EstimateOptions& o) {
   if (f.nc_radius_abs > 0) o.normal_cycle.radius_abs = f.nc_radius_abs;
   if (f.cubic_k > 0) o.cubic.k = f.cubic_k;
   if (f.cubic_rings > 0) o.cubic.rings = f.cubic_rings;
-  o.threads = f.threads;
+  run.threads = f.threads;
   apply_normals_spec(f.normals, o);
 }
 

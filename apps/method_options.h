@@ -25,9 +25,9 @@ struct MethodFlags {
 //! Adds --normals, --threads and the method-specific flags (grouped in --help).
 std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub);
 
-//! Applies the flags to `options` (method and progress are the caller's).
-//! \throw UsageError for bad values.
-void apply_method_flags(const MethodFlags& flags, EstimateOptions& options);
+//! Applies the flags to `options` and the thread count to `run` (the method, the derivatives and
+//! the progress are the caller's). \throw UsageError for bad values.
+void apply_method_flags(const MethodFlags& flags, EstimateOptions& options, RunOptions& run);
 
 //! Applies one --normals value ("max", "robust", "robust:3", ...).
 void apply_normals_spec(const std::string& spec, EstimateOptions& options);

@@ -88,11 +88,12 @@ int run_child(const std::string& input, const std::string& method, int threads) 
   const double t_load = seconds_since(t0);
   curv::EstimateOptions opt;
   opt.method = method;
-  opt.threads = threads;
+  curv::RunOptions run;
+  run.threads = threads;
   const bool robust = method == "robust" || method == "robust-edge";
   opt.robust.diagnostics = robust;  // for the mean IRLS iteration count (negligible cost)
   const auto t1 = Clock::now();
-  const curv::CurvatureField field = curv::estimate_curvature(surface, opt);
+  const curv::CurvatureField field = curv::estimate_curvature(surface, opt, run);
   const double t_est = seconds_since(t1);
   double iterations = -1.0;
   if (robust && !field.diagnostics.iterations.empty()) {
@@ -246,7 +247,6 @@ int run_check() {
     std::vector<RobustOptions> variants;
     {
       RobustOptions o;
-      o.derivatives = true;
       o.diagnostics = true;
       variants.push_back(o);
       if (mesh) {
@@ -254,7 +254,6 @@ int run_check() {
         variants.push_back(o);
       }
       RobustOptions p = RobustOptions::paper();
-      p.derivatives = true;
       p.diagnostics = true;
       p.residual_scaling = ResidualScaling::length;
       variants.push_back(p);
@@ -262,12 +261,14 @@ int run_check() {
     for (auto o : variants) {
       const std::string what = c.name + ", " + std::string(name_of(o.sampling)) +
                                (o.refine_normals == 0 ? ", paper + length scaling" : "");
-      o.threads = 1;
+      RunOptions run;
+      run.derivatives = true;
+      run.threads = 1;
       detail::set_kernel_isa(detail::KernelIsa::automatic);
       const std::string wide = detail::kernel_isa_name();
-      const auto a = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
-      o.threads = 2;
-      const auto b = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
+      const auto a = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o, run);
+      run.threads = 2;
+      const auto b = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o, run);
       std::string why;
       ++checks;
       if (!same_field(a, b, why)) {
@@ -281,7 +282,7 @@ int run_check() {
         detail::set_kernel_isa(isa);
         const std::string narrow = detail::kernel_isa_name();
         if (narrow == wide) continue;  // the processor has no wider kernels
-        const auto s = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o);
+        const auto s = robust_curvature(c.surface, topo ? &*topo : nullptr, normals, o, run);
         ++checks;
         if (!same_field(b, s, why)) {
           ++failures;

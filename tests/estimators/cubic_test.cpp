@@ -47,14 +47,20 @@ std::vector<Vec3> truth_normals(const GeneratedSurface& g) {
   return n;
 }
 
-CurvatureField cubic(const Surface& s, const std::vector<Vec3>& normals, int threads = 0,
-                     CubicOptions o = {}) {
-  o.threads = threads;
+CurvatureField cubic(const Surface& s, const std::vector<Vec3>& normals, const RunOptions& run = {},
+                     const CubicOptions& o = {}) {
   if (s.is_mesh()) {
     const MeshTopology topo(s);
-    return cubic_curvature(s, &topo, normals, o);
+    return cubic_curvature(s, &topo, normals, o, run);
   }
-  return cubic_curvature(s, nullptr, normals, o);
+  return cubic_curvature(s, nullptr, normals, o, run);
+}
+
+RunOptions with_derivatives(int threads = 0) {
+  RunOptions run;
+  run.derivatives = true;
+  run.threads = threads;
+  return run;
 }
 
 Surface as_cloud(const Surface& mesh) {
@@ -92,9 +98,7 @@ TEST(Cubic, ExactOnACubicGraph) {
       m.faces.push_back({a, a + w + 1, a + w});
     }
   set_identity_face_source(m);
-  CubicOptions o;
-  o.derivatives = true;
-  const auto field = cubic(m, normals, 0, o);
+  const auto field = cubic(m, normals, with_derivatives());
   const auto& v = field.vertices[n * w + n];
   ASSERT_EQ(v.status, VertexStatus::ok);
   Eigen::Matrix2d S;
@@ -203,9 +207,7 @@ TEST(Cubic, DerivativesOnTorus) {
   // The only non-zero derivative on the torus is C122 (the change of the big-circle curvature
   // along the tube), RMS 0.19 over the surface; the others vanish by symmetry.
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
-  CubicOptions o;
-  o.derivatives = true;
-  const auto field = cubic(g.mesh, max_normals(g.mesh), 0, o);
+  const auto field = cubic(g.mesh, max_normals(g.mesh), with_derivatives());
   EXPECT_TRUE(field.has_derivatives);
   double se[4] = {0, 0, 0, 0};
   int n = 0;
@@ -279,9 +281,8 @@ TEST(Cubic, DeterministicAcrossThreadCounts) {
   const auto normals = max_normals(g.mesh);
   for (bool cloud : {false, true}) {
     const Surface s = cloud ? as_cloud(g.mesh) : g.mesh;
-    CubicOptions o;
-    o.derivatives = true;
-    test::expect_identical_fields(cubic(s, normals, 1, o), cubic(s, normals, 2, o));
+    test::expect_identical_fields(cubic(s, normals, with_derivatives(1)),
+                                  cubic(s, normals, with_derivatives(2)));
   }
 }
 
@@ -365,11 +366,8 @@ TEST(Cubic, RegisteredInEstimate) {
   EstimateOptions o;
   o.method = "cubic";
   o.normals.method = NormalMethod::max1999;
-  o.derivatives = true;
-  const auto via = estimate_curvature(g.mesh, o);
-  CubicOptions co;
-  co.derivatives = true;
-  const auto direct = cubic(g.mesh, max_normals(g.mesh), 0, co);
+  const auto via = estimate_curvature(g.mesh, o, with_derivatives());
+  const auto direct = cubic(g.mesh, max_normals(g.mesh), with_derivatives());
   EXPECT_TRUE(via.has_derivatives);
   for (int i = 0; i < g.mesh.num_vertices(); ++i) {
     ASSERT_EQ(via.vertices[i].k1, direct.vertices[i].k1);
@@ -378,7 +376,7 @@ TEST(Cubic, RegisteredInEstimate) {
   Surface cloud = as_cloud(g.mesh);
   cloud.normals = truth_normals(g);
   o.normals.method = NormalMethod::input;
-  const auto fc = estimate_curvature(cloud, o);
+  const auto fc = estimate_curvature(cloud, o, with_derivatives());
   EXPECT_EQ(fc.status_counts()[static_cast<int>(VertexStatus::ok)], cloud.num_vertices());
 }
 

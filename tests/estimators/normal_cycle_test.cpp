@@ -43,8 +43,9 @@ CurvatureField nc(const Surface& mesh, const std::vector<Vec3>& normals,
                   NormalCycleOptions o = {}) {
   const MeshTopology topo(mesh);
   o.region = region;
-  o.threads = threads;
-  return normal_cycle_curvature(mesh, topo, normals, o);
+  RunOptions run;
+  run.threads = threads;
+  return normal_cycle_curvature(mesh, topo, normals, o, run);
 }
 
 CurvatureField nc(const Surface& mesh, NormalCycleRegion region = NormalCycleRegion::one_ring) {
@@ -301,6 +302,10 @@ TEST(NormalCycle, PreconditionsThrow) {
   o.radius = 2.0;
   o.radius_abs = -1.0;
   EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, o), UsageError);
+  // The normal cycle gives no curvature derivatives.
+  RunOptions derivatives;
+  derivatives.derivatives = true;
+  EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, {}, derivatives), UsageError);
 }
 
 TEST(NormalCycle, RegisteredInEstimate) {
@@ -312,6 +317,9 @@ TEST(NormalCycle, RegisteredInEstimate) {
     o.method = name;
     o.normals.method = NormalMethod::max1999;
     const auto via = estimate_curvature(g.mesh, o);
+    RunOptions derivatives;
+    derivatives.derivatives = true;
+    EXPECT_THROW(estimate_curvature(g.mesh, o, derivatives), UsageError) << name;
     const auto direct = nc(g.mesh, std::string(name) == "normal-cycle"
                                        ? NormalCycleRegion::one_ring
                                        : NormalCycleRegion::ball);

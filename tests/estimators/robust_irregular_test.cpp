@@ -110,10 +110,11 @@ void expect_independent_of_the_thread_count(int n, bool adaptive) {
   const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, n, 0.02);
   EstimateOptions o;
   if (adaptive) o.robust.adapt_refinement_region();
-  o.threads = 1;
-  const CurvatureField a = estimate_curvature(g.mesh, o);
-  o.threads = 2;
-  const CurvatureField b = estimate_curvature(g.mesh, o);
+  RunOptions run;
+  run.threads = 1;
+  const CurvatureField a = estimate_curvature(g.mesh, o, run);
+  run.threads = 2;
+  const CurvatureField b = estimate_curvature(g.mesh, o, run);
   test::expect_identical_fields(a, b);
   EXPECT_EQ(a.standard_error, b.standard_error);
 }
@@ -255,8 +256,9 @@ TEST(RobustStandardErrors, FiniteScaleCovariantAndGrowingWithNoise) {
 TEST(RobustStandardErrors, CsvRoundTrip) {
   const auto g = make(AnalyticSurface::torus, Tessellation::irregular, 2000, 0.02);
   EstimateOptions o;
-  o.derivatives = true;
-  const CurvatureField f = estimate_curvature(g.mesh, o);
+  RunOptions run;
+  run.derivatives = true;
+  const CurvatureField f = estimate_curvature(g.mesh, o, run);
   const auto path = std::filesystem::temp_directory_path() / "curv_se_roundtrip.csv";
   write_curvature_csv(path.string(), f);
   const CurvatureField r = read_curvature_csv(path.string());

@@ -290,8 +290,9 @@ double derivative_error(const GeneratedSurface& g, const CurvatureField& f, int&
 }
 
 TEST(Robust, DerivativeTensorAgainstTruthAndConvergence) {
-  RobustOptions o;
-  o.derivatives = true;
+  const RobustOptions o;
+  RunOptions run;
+  run.derivatives = true;
   struct Case {
     AnalyticSurface surface;
     Tessellation tess;
@@ -305,7 +306,7 @@ TEST(Robust, DerivativeTensorAgainstTruthAndConvergence) {
       const auto g = make(c.surface, c.tess, n);
       const MeshTopology topo(g.mesh);
       const auto normals = max_normals(g.mesh, topo);
-      const auto f = robust_curvature(g.mesh, &topo, normals, o);
+      const auto f = robust_curvature(g.mesh, &topo, normals, o, run);
       ASSERT_TRUE(f.has_derivatives);
       int count = 0;
       const double rel = derivative_error(g, f, count);
@@ -313,11 +314,9 @@ TEST(Robust, DerivativeTensorAgainstTruthAndConvergence) {
       if (n == 10000) {
         EXPECT_LE(rel, c.tolerance) << name_of(c.surface);
         if (c.tess == Tessellation::irregular) {
-          RusinkiewiczOptions ro;
-          ro.derivatives = true;
           int rcount = 0;
           const double rrel =
-              derivative_error(g, rusinkiewicz_curvature(g.mesh, topo, normals, ro), rcount);
+              derivative_error(g, rusinkiewicz_curvature(g.mesh, topo, normals, run), rcount);
           EXPECT_LE(rel, 0.25 * rrel) << "rusinkiewicz " << rrel;
         }
       }
@@ -363,13 +362,14 @@ TEST(Robust, ThreadCountDoesNotChangeResults) {
       if (use_cloud && sampling == RobustSampling::edges) continue;
       RobustOptions o;
       o.sampling = sampling;
-      o.derivatives = true;
       o.diagnostics = true;
       const Surface& s = use_cloud ? cloud : g.mesh;
-      o.threads = 1;
-      const auto a = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o);
-      o.threads = 2;
-      const auto b = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o);
+      RunOptions run;
+      run.derivatives = true;
+      run.threads = 1;
+      const auto a = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o, run);
+      run.threads = 2;
+      const auto b = robust_curvature(s, use_cloud ? nullptr : &topo, normals, o, run);
       test::expect_identical_fields(a, b);
       for (int i = 0; i < a.size(); ++i) {
         ASSERT_EQ(a.diagnostics.iterations[i], b.diagnostics.iterations[i]);
@@ -439,6 +439,11 @@ TEST(Robust, StatusesAndPreconditions) {
   bad.region_scale = 0.0;
   EXPECT_THROW(robust_curvature(m, &topo, normals, bad), UsageError);
   EXPECT_THROW(robust_trace_vertex(m, &topo, normals, 5, {}), UsageError);
+  // Neither the normals nor the trace give curvature derivatives.
+  RunOptions derivatives;
+  derivatives.derivatives = true;
+  EXPECT_THROW(robust_normals(m, &topo, normals, {}, derivatives), UsageError);
+  EXPECT_THROW(robust_trace_vertex(m, &topo, normals, 0, {}, derivatives), UsageError);
   EXPECT_EQ(parse_robust_sampling("edges"), RobustSampling::edges);
   EXPECT_EQ(parse_residual_scaling(name_of(ResidualScaling::length)), ResidualScaling::length);
   EXPECT_THROW(parse_robust_sampling("dense"), UsageError);
@@ -456,18 +461,19 @@ TEST(Robust, EstimateCurvatureDispatch) {
   const auto g = make(AnalyticSurface::sphere, Tessellation::irregular, 2000);
   EstimateOptions o;
   o.method = "robust-edge";
-  o.derivatives = true;
-  const auto f = estimate_curvature(g.mesh, o);
+  RunOptions run;
+  run.derivatives = true;
+  const auto f = estimate_curvature(g.mesh, o, run);
   EXPECT_TRUE(f.has_derivatives);
   EXPECT_NEAR(f.vertices[0].k1, 1.0, 0.02);
   Surface cloud;
   cloud.kind = SurfaceKind::point_cloud;
   cloud.positions = g.mesh.positions;
-  EXPECT_THROW(estimate_curvature(cloud, o), UsageError);
+  EXPECT_THROW(estimate_curvature(cloud, o, run), UsageError);
   o.method = "robust";
-  o.derivatives = false;
+  run.derivatives = false;
   o.robust.diagnostics = true;
-  const auto fc = estimate_curvature(cloud, o);
+  const auto fc = estimate_curvature(cloud, o, run);
   EXPECT_EQ(fc.diagnostics.iterations.size(), cloud.positions.size());
   EXPECT_NEAR(fc.vertices[0].k1, 1.0, 0.05);
 }

@@ -28,9 +28,10 @@ CurvatureField rusinkiewicz(const Surface& mesh, bool derivatives = false, int t
   EstimateOptions o;
   o.method = "rusinkiewicz";
   o.normals.method = NormalMethod::max1999;
-  o.derivatives = derivatives;
-  o.threads = threads;
-  return estimate_curvature(mesh, o);
+  RunOptions run;
+  run.derivatives = derivatives;
+  run.threads = threads;
+  return estimate_curvature(mesh, o, run);
 }
 
 TEST(Rusinkiewicz, CleanRegularTorusMeetsTarget) {
@@ -175,19 +176,23 @@ TEST(Rusinkiewicz, BuildsNoEdgeStructuresAndEveryMethodServesItself) {
   EXPECT_FALSE(full.edges().empty());
   EstimateOptions o;
   o.method = "rusinkiewicz";
-  o.derivatives = true;
-  test::expect_identical_fields(estimate_curvature(g.mesh, &full, o), estimate_curvature(g.mesh, &lazy, o));
+  RunOptions run;
+  run.derivatives = true;
+  test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &full),
+                                estimate_curvature(g.mesh, o, run, &lazy));
   EXPECT_FALSE(detail::TopologyAccess::edges_built(lazy));
   for (const char* m : {"robust", "robust-edge", "normal-cycle", "cubic"}) {
     EstimateOptions e;
     e.method = m;
     const MeshTopology fresh(g.mesh);
-    test::expect_identical_fields(estimate_curvature(g.mesh, &fresh, e), estimate_curvature(g.mesh, &full, e));
+    test::expect_identical_fields(estimate_curvature(g.mesh, e, {}, &fresh),
+                                  estimate_curvature(g.mesh, e, {}, &full));
     EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << m;
   }
   o.robust_normal_passes = 1;  // section 3 normals use the edges
   const MeshTopology fresh(g.mesh);
-  test::expect_identical_fields(estimate_curvature(g.mesh, &fresh, o), estimate_curvature(g.mesh, &full, o));
+  test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &fresh),
+                                estimate_curvature(g.mesh, o, run, &full));
   EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh));
 }
 

@@ -203,9 +203,10 @@ TEST(DegenerateLibrary, EveryMeshMethodGivesEachVertexAStatus) {
     for (const std::string& m : kMeshMethods) {
       EstimateOptions o;
       o.method = m;
-      o.derivatives = method_info(m).derivatives;
+      RunOptions run;
+      run.derivatives = method_info(m).derivatives;
       try {
-        expect_statuses_and_finite(estimate_curvature(c.surface, o), c, m);
+        expect_statuses_and_finite(estimate_curvature(c.surface, o, run), c, m);
       } catch (const InputError& e) {
         // A clear refusal is allowed: one line.
         EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << c.name << " " << m;
@@ -219,9 +220,10 @@ TEST(DegenerateLibrary, EveryCloudMethodGivesEachPointAStatus) {
     for (const std::string& m : kCloudMethods) {
       EstimateOptions o;
       o.method = m;
-      o.derivatives = true;
+      RunOptions run;
+      run.derivatives = true;
       try {
-        expect_statuses_and_finite(estimate_curvature(c.surface, o), c, m);
+        expect_statuses_and_finite(estimate_curvature(c.surface, o, run), c, m);
       } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << c.name << " " << m;
       }

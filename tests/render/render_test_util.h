@@ -69,8 +69,9 @@ inline Scene estimated_scene(const Surface& mesh, const std::string& method = "r
   sc.normals = vertex_normals(mesh, &topo);
   EstimateOptions eo;
   eo.method = method;
-  eo.derivatives = true;
-  sc.field = estimate_curvature(mesh, eo);
+  RunOptions run;
+  run.derivatives = true;
+  sc.field = estimate_curvature(mesh, eo, run);
   return sc;
 }
 

@@ -117,8 +117,9 @@ std::vector<CurvatureField> estimates(const Surface& mesh) {
   for (const auto& m : kMethods) {
     EstimateOptions eo;
     eo.method = m;
-    eo.derivatives = method_info(m).derivatives;
-    out.push_back(estimate_curvature(mesh, eo));
+    RunOptions run;
+    run.derivatives = method_info(m).derivatives;
+    out.push_back(estimate_curvature(mesh, eo, run));
   }
   return out;
 }

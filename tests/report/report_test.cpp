@@ -48,8 +48,9 @@ struct Fixture {
     for (const auto& m : kMethods) {
       EstimateOptions eo;
       eo.method = m;
-      eo.derivatives = method_info(m).derivatives;
-      fields.push_back(estimate_curvature(torus.mesh, eo));
+      RunOptions run;
+      run.derivatives = method_info(m).derivatives;
+      fields.push_back(estimate_curvature(torus.mesh, eo, run));
       accuracy.push_back(measure_accuracy(fields.back(), torus.truth));
     }
     ComparisonOptions co;

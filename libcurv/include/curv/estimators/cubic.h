@@ -35,8 +35,8 @@
 //! neighbours'; seen with Max normals at near-coincident vertices of noisy irregular meshes), the
 //! neighbourhood is not a graph over c's tangent plane and the vertex gets `degenerate`.
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/estimators/run.h"
 #include "curv/export.h"
 
 #include <vector>
@@ -49,14 +49,12 @@ struct CubicOptions {
   //! Neighbours whose normal has |n_z| below this in c's frame (normal more than ~78 degrees from
   //! c's) contribute no slope equations. In [0, 1).
   double min_normal_z = 0.2;
-  bool derivatives = false;  //!< also return the derivative tensor from the cubic terms
-  int threads = 0;           //!< 0: all cores; results do not depend on it
-  ProgressFn progress;
 };
 
 //! Cubic-patch curvature at every vertex of a mesh or point of a cloud, from the given unit
 //! outward normals (one per vertex; they define each local frame and the slope equations).
-//! The result's normal is the given normal; k1 >= k2, (d1, d2, normal) right-handed.
+//! The result's normal is the given normal; k1 >= k2, (d1, d2, normal) right-handed. With
+//! `run.derivatives`, also the derivative tensor from the cubic terms.
 //! Statuses: `unreferenced` for mesh vertices without faces; `degenerate` for a zero or
 //! non-finite normal, neighbours all at c's position along the tangent plane, or a normal at odds
 //! with the neighbours' (see above);
@@ -66,6 +64,7 @@ struct CubicOptions {
 //! for another vertex count) for a mesh, rings < 1, k < 3, or min_normal_z is not in [0, 1).
 CURV_API CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topology,
                                         const std::vector<Vec3>& normals,
-                                        const CubicOptions& options = {});
+                                        const CubicOptions& options = {},
+                                        const RunOptions& run = {});
 
 }  // namespace curv

@@ -6,10 +6,11 @@
 //! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`
 //! (meshes and clouds).
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/estimators/cubic.h"
 #include "curv/estimators/normal_cycle.h"
 #include "curv/estimators/robust.h"
+#include "curv/estimators/run.h"
+#include "curv/estimators/rusinkiewicz.h"
 #include "curv/export.h"
 #include "curv/normals/normals.h"
 
@@ -27,16 +28,10 @@ struct EstimateOptions {
   //! run N passes and gives every other method the normals after N passes of robust_normals()
   //! (with the `robust` options), so all estimators can be compared on the same normals.
   int robust_normal_passes = -1;
-  bool derivatives = false;  //!< also estimate the curvature derivative tensor
-  int threads = 0;           //!< 0: all cores; results never depend on it
-  ProgressFn progress;       //!< optional, fraction of work done
-  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name; threads, progress
-  //! taken from above).
+  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name).
   NormalCycleOptions normal_cycle;
-  //! `cubic` (derivatives, threads, progress taken from above).
-  CubicOptions cubic;
-  //! `robust` / `robust-edge` (sampling set from the method name; derivatives, threads,
-  //! progress taken from above).
+  CubicOptions cubic;  //!< `cubic`
+  //! `robust` / `robust-edge` (sampling set from the method name).
   RobustOptions robust;
 };
 
@@ -53,16 +48,18 @@ CURV_API const std::vector<MethodInfo>& available_methods();
 //! \throw UsageError for an unknown name.
 CURV_API const MethodInfo& method_info(std::string_view name);
 
-//! Estimates curvature at every vertex/point of `surface` with the named method.
-//! The normals are computed by `options.normals` first (they are returned in each vertex's
-//! `normal` unless the method re-estimates them).
-//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface, or
-//! `--normals input` on a surface without normals.
+//! Estimates curvature at every vertex/point of `surface` with the method of `options`, with
+//! the derivatives, threads and progress of `run`. The normals are computed by `options.normals`
+//! first (they are returned in each vertex's `normal` unless the method re-estimates them).
+//! `topology`: the mesh's topology when the caller has it (`MeshTopology(surface)`, e.g. the
+//! reader's), so it is not built again; null (the default) builds it here; not used for point
+//! clouds.
+//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface or
+//! give the derivatives asked, `--normals input` on a surface without normals, or a topology of
+//! another mesh.
 CURV_API CurvatureField estimate_curvature(const Surface& surface,
-                                           const EstimateOptions& options = {});
-//! The same with the mesh's topology already built (`MeshTopology(surface)`, e.g. the reader's),
-//! so it is not built again; null for point clouds or to build it here.
-CURV_API CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* topology,
-                                           const EstimateOptions& options);
+                                           const EstimateOptions& options = {},
+                                           const RunOptions& run = {},
+                                           const MeshTopology* topology = nullptr);
 
 }  // namespace curv

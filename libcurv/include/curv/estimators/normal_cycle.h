@@ -47,8 +47,8 @@
 //! face, have no dihedral angle and contribute nothing: boundary vertices get an estimate, less
 //! accurate.
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/estimators/run.h"
 #include "curv/export.h"
 
 #include <cstdint>
@@ -80,8 +80,6 @@ struct NormalCycleOptions {
   //! Take the normal from T's eigenvector best aligned with the given normal (when separated)
   //! instead of the given normal; see the file comment.
   bool tensor_normal = false;
-  int threads = 0;  //!< 0: all cores; results do not depend on it
-  ProgressFn progress;
 };
 
 //! Normal-cycle curvature at every vertex of a triangle mesh. `normals` (unit, outward, one per
@@ -90,11 +88,13 @@ struct NormalCycleOptions {
 //! Statuses: `unreferenced` for vertices without faces; `degenerate` for a zero or non-finite
 //! normal, a zero region area or a non-finite tensor; `too_few_samples` when no edge of the region
 //! has a dihedral angle (an isolated triangle, a fan of boundary edges only).
-//! \throw UsageError if `mesh` is a point cloud, the normals' count differs from the vertices',
+//! \throw UsageError if `mesh` is a point cloud, `run.derivatives` is asked (the normal cycle gives
+//! no derivatives), the normals' count differs from the vertices',
 //! `topology` was built for another vertex count, or the radius options are not finite and
 //! positive (ball region).
 CURV_API CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
                                                const std::vector<Vec3>& normals,
-                                               const NormalCycleOptions& options = {});
+                                               const NormalCycleOptions& options = {},
+                                               const RunOptions& run = {});
 
 }  // namespace curv

@@ -96,8 +96,8 @@
 //! exceeded and the estimate is wrong there (k1 ~ 3 instead of 1 on the cylinder side); one row
 //! further away the cross-crease samples are rejected as the paper shows.
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/estimators/run.h"
 #include "curv/export.h"
 #include "curv/normals/normals.h"
 
@@ -210,9 +210,6 @@ struct RobustOptions {
   double prior_offset = 1.0;
   //! Residual measure (paper: none).
   ResidualScaling residual_scaling = ResidualScaling::none;
-  //! Also fit the symmetric 2x2x2 derivative tensor C to the curvature tensor variation samples
-  //! S(p2) - S(p1), each tensor re-expressed in c's frame, with the final M-estimation weights.
-  bool derivatives = false;
   //! Passes of the section 3 normal re-estimation before the final fit: each pass estimates the
   //! curvature of every point with the current normals and replaces them by the re-estimated ones
   //! (paper: 0 for the curvature figures; the normals of its Fig. 9 are one pass). Must be >= 0.
@@ -232,8 +229,6 @@ struct RobustOptions {
   //! with an edge of 1% of the median gets ~10^4 x the weight of the others, and under noise of 2%
   //! of the median edge its orientation is random; area weights give that face almost none.
   NormalMethod mesh_normals = NormalMethod::area;
-  int threads = 0;  //!< 0: all cores; results are bit-identical for any thread count
-  ProgressFn progress;  //!< optional, fraction of the whole call done
 
   //! The data-chosen radius of the normal re-estimation passes (`--region-scale auto`): after the
   //! first pass each vertex's radius is gamma sigma / max|k| (the radius where the normal field's
@@ -270,20 +265,24 @@ struct RobustOptions {
 };
 
 //! Robust curvature at every vertex (mesh) or point (cloud) from the given unit outward normals.
-//! `topology` must be the topology of `surface` when it is a mesh and is ignored (may be null)
-//! for point clouds. The returned normals are the ones the final fit used (the re-estimated ones
+//! `topology` must be the topology of `surface` when it is a mesh; for point clouds it is not used
+//! (may be null). The returned normals are the ones the final fit used (the re-estimated ones
 //! when refine_normals > 0). Statuses: `unreferenced` (mesh vertex without faces), `degenerate`
 //! (zero or non-finite normal), `too_few_samples` (fewer than 3 points left in the region, fewer
 //! than 3 samples, or fewer than min_fit_points points carrying weight in the final fit),
 //! `ill_conditioned` (singular normal equations, or a standard error above max_standard_error /
 //! spacing), `not_converged` (iteration cap reached; the estimate is valid). The field's
-//! standard_error holds se(k1), se(k2) per point (0 without an estimate). Derivatives are left at zero where their fit is singular.
+//! standard_error holds se(k1), se(k2) per point (0 without an estimate).
+//! With `run.derivatives`, also the symmetric 2x2x2 derivative tensor C, fitted to the curvature
+//! tensor variation samples S(p2) - S(p1), each tensor re-expressed in c's frame, with the final
+//! M-estimation weights; left at zero where that fit is singular.
 //! \throw UsageError if the normals' count differs from the points', a mesh comes without its
 //! topology (or with one of a different size), edge sampling is asked on a point cloud, or an
 //! option is out of range.
 CURV_API CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
                                          const std::vector<Vec3>& normals,
-                                         const RobustOptions& options = {});
+                                         const RobustOptions& options = {},
+                                         const RunOptions& run = {});
 
 //! Section 3 of the paper: normals re-estimated from the final M-estimation weights,
 //! n_c = unit(sum_p w_pc (n_p + dn_pc)) over the region's points p != c, where dn_pc is predicted
@@ -291,13 +290,15 @@ CURV_API CurvatureField robust_curvature(const Surface& surface, const MeshTopol
 //! and w_pc is the final weight of the sample (p, c), or where there is none (edge sampling) the
 //! mean final weight of the samples containing p. Runs max(1, options.refine_normals) passes, each
 //! on the previous pass's normals. Points whose fit failed keep their input normal; zero normals
-//! stay zero. Same preconditions and exceptions as robust_curvature.
+//! stay zero. Same preconditions and exceptions as robust_curvature, and UsageError for
+//! `run.derivatives`.
 CURV_API std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
                                           const std::vector<Vec3>& normals,
-                                          const RobustOptions& options = {});
+                                          const RobustOptions& options = {},
+                                          const RunOptions& run = {});
 
 //! The IRLS of one vertex in full, for the paper's Figs. 6-8 and for tests. Uses the given normals
-//! as they are (refine_normals and derivatives are ignored).
+//! as they are (refine_normals does not apply).
 struct IrlsTrace {
   VertexStatus status = VertexStatus::ok;
   //! Cost per iterate, each at its own scale sigma: [0] the initial guess, then each accepted
@@ -329,9 +330,11 @@ struct IrlsTrace {
   VertexCurvature result;  //!< the final estimate at the vertex
 };
 
-//! \throw UsageError as robust_curvature, or if `vertex` is out of range.
+//! \throw UsageError as robust_curvature, if `vertex` is out of range, or for
+//! `run.derivatives`.
 CURV_API IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
                                        const std::vector<Vec3>& normals, int vertex,
-                                       const RobustOptions& options = {});
+                                       const RobustOptions& options = {},
+                                       const RunOptions& run = {});
 
 }  // namespace curv

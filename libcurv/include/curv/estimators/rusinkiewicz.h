@@ -8,26 +8,21 @@
 //! normal equations (the reference implementation's solver bias of ~7% on a clean torus does not
 //! arise), k1 >= k2 signed (the reference orders by magnitude).
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/core/topology.h"
+#include "curv/estimators/run.h"
 #include "curv/export.h"
 
 #include <vector>
 
 namespace curv {
 
-struct RusinkiewiczOptions {
-  bool derivatives = false;  //!< also fit the curvature derivative tensor (a, b, c, d)
-  int threads = 0;           //!< 0: all cores; results do not depend on it
-  ProgressFn progress;
-};
-
 //! Curvature at every vertex of a triangle mesh from the given unit vertex normals (outward).
 //! Vertices without faces get `unreferenced`; a zero normal gives `degenerate`; vertices whose
-//! incident faces are all degenerate get `too_few_samples`.
+//! incident faces are all degenerate get `too_few_samples`. The method has no parameters of its
+//! own; with `run.derivatives` it also fits the curvature derivative tensor (a, b, c, d).
 //! \throw UsageError if `mesh` is a point cloud or the normals' count differs from the vertices'.
 CURV_API CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& topology,
                                                const std::vector<Vec3>& normals,
-                                               const RusinkiewiczOptions& options = {});
+                                               const RunOptions& run = {});
 
 }  // namespace curv

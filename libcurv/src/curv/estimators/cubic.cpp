@@ -39,7 +39,8 @@ using Mat7 = Eigen::Matrix<double, 7, 7>;
 }  // namespace
 
 CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topology,
-                               const std::vector<Vec3>& normals, const CubicOptions& options) {
+                               const std::vector<Vec3>& normals, const CubicOptions& options,
+                               const RunOptions& run) {
   const int nv = surface.num_vertices();
   const bool mesh = surface.is_mesh();
   if (static_cast<int>(normals.size()) != nv)
@@ -58,10 +59,10 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
 
   CurvatureField field;
   field.vertices.resize(nv);
-  field.has_derivatives = options.derivatives;
+  field.has_derivatives = run.derivatives;
   detail::WorkspacePool<Workspace> pool([] { return std::make_unique<Workspace>(); });
 
-  parallel_for(nv, options.threads, 512, [&](int begin, int end) {
+  parallel_for(nv, run.threads, 512, [&](int begin, int end) {
     std::unique_ptr<Workspace> ws = pool.acquire();
     for (int c = begin; c < end; ++c) {
       VertexCurvature& out = field.vertices[c];
@@ -166,7 +167,7 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
       }
       const double A = x(0) / s, B = x(1) / s, C = x(2) / s;
       set_principal_from_tensor(-A, -B, -C, u, v, n, out);
-      if (options.derivatives) {
+      if (run.derivatives) {
         const double s_2 = s * s;
         const Tensor3 cuv{-6.0 * x(3) / s_2, -2.0 * x(4) / s_2, -2.0 * x(5) / s_2, -6.0 * x(6) / s_2};
         out.dcurv = rotate_tensor(cuv, out.d1.dot(u), out.d1.dot(v));
@@ -174,7 +175,7 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
       out.status = VertexStatus::ok;
     }
     pool.release(std::move(ws));
-  }, options.progress);
+  }, run.progress);
   return field;
 }
 

@@ -35,19 +35,15 @@ const MethodInfo& method_info(std::string_view name) {
   throw UsageError("unknown method '" + std::string(name) + "' (known: " + known + ")");
 }
 
-CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options) {
-  return estimate_curvature(surface, nullptr, options);
-}
-
-CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* given,
-                                  const EstimateOptions& options) {
+CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions& options,
+                                  const RunOptions& run, const MeshTopology* given) {
   const MethodInfo& info = method_info(options.method);
   if (surface.is_mesh() && !info.meshes)
     throw UsageError("method '" + options.method + "' does not handle triangle meshes");
   if (!surface.is_mesh() && !info.point_clouds)
     throw UsageError("method '" + options.method +
                      "' needs a triangle mesh; the input is a point cloud");
-  if (options.derivatives && !info.derivatives)
+  if (run.derivatives && !info.derivatives)
     throw UsageError("method '" + options.method + "' does not estimate curvature derivatives");
 
   std::optional<MeshTopology> built;
@@ -70,41 +66,24 @@ CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* gi
   if (options.robust_normal_passes > 0 && !is_robust) {
     RobustOptions ro = options.robust;
     ro.refine_normals = options.robust_normal_passes;
-    ro.derivatives = false;
     ro.diagnostics = false;
-    ro.threads = options.threads;
-    normals = robust_normals(surface, topology, normals, ro);
+    RunOptions rn;
+    rn.threads = run.threads;
+    normals = robust_normals(surface, topology, normals, ro, rn);
   }
 
-  if (options.method == "rusinkiewicz") {
-    RusinkiewiczOptions ro;
-    ro.derivatives = options.derivatives;
-    ro.threads = options.threads;
-    ro.progress = options.progress;
-    return rusinkiewicz_curvature(surface, *topology, normals, ro);
-  }
+  if (options.method == "rusinkiewicz") return rusinkiewicz_curvature(surface, *topology, normals, run);
   if (options.method == "normal-cycle" || options.method == "normal-cycle-ball") {
     NormalCycleOptions no = options.normal_cycle;
     no.region = options.method == "normal-cycle" ? NormalCycleRegion::one_ring : NormalCycleRegion::ball;
-    no.threads = options.threads;
-    no.progress = options.progress;
-    return normal_cycle_curvature(surface, *topology, normals, no);
+    return normal_cycle_curvature(surface, *topology, normals, no, run);
   }
-  if (options.method == "cubic") {
-    CubicOptions co = options.cubic;
-    co.derivatives = options.derivatives;
-    co.threads = options.threads;
-    co.progress = options.progress;
-    return cubic_curvature(surface, topology, normals, co);
-  }
+  if (options.method == "cubic") return cubic_curvature(surface, topology, normals, options.cubic, run);
   if (is_robust) {
     RobustOptions ro = options.robust;
     if (options.robust_normal_passes >= 0) ro.refine_normals = options.robust_normal_passes;
     ro.sampling = options.method == "robust" ? RobustSampling::all_pairs : RobustSampling::edges;
-    ro.derivatives = options.derivatives;
-    ro.threads = options.threads;
-    ro.progress = options.progress;
-    return robust_curvature(surface, topology, normals, ro);
+    return robust_curvature(surface, topology, normals, ro, run);
   }
   throw UsageError("method '" + options.method + "' is not implemented");
 }

@@ -315,8 +315,9 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals,
 
 CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
                                       const std::vector<Vec3>& normals,
-                                      const NormalCycleOptions& options) {
+                                      const NormalCycleOptions& options, const RunOptions& run) {
   if (!mesh.is_mesh()) throw UsageError("normal-cycle needs a triangle mesh, not a point cloud");
+  if (run.derivatives) throw UsageError("normal-cycle does not estimate curvature derivatives");
   const int nv = mesh.num_vertices();
   if (static_cast<int>(normals.size()) != nv)
     throw UsageError("normal-cycle: one normal per vertex is required");
@@ -324,20 +325,20 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
     throw UsageError("normal-cycle: the topology was built for another mesh");
   const bool ball = options.region == NormalCycleRegion::ball;
   const double radius = ball_radius(mesh, options);
-  const Geometry g(mesh, topology, options.threads);
+  const Geometry g(mesh, topology, run.threads);
 
   CurvatureField field;
   field.vertices.resize(nv);
   const int pool_nv = ball ? nv : 0;
   detail::WorkspacePool<BallWorkspace> pool(
       [pool_nv] { return std::make_unique<BallWorkspace>(pool_nv); });
-  parallel_for(nv, options.threads, 1024, [&](int begin, int end) {
+  parallel_for(nv, run.threads, 1024, [&](int begin, int end) {
     std::unique_ptr<BallWorkspace> ws;
     if (ball) ws = pool.acquire();
     for (int v = begin; v < end; ++v)
       estimate_vertex(g, normals, options, radius, ws.get(), v, field.vertices[v]);
     if (ws) pool.release(std::move(ws));
-  }, options.progress);
+  }, run.progress);
   return field;
 }
 

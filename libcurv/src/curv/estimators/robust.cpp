@@ -1,6 +1,7 @@
 #include "curv/estimators/robust.h"
 #include "curv/estimators/robust_kernels.h"
 #include "curv/core/huge_page_hint.h"
+#include "curv/core/progress.h"
 #include "curv/core/workspace_pool.h"
 #include "curv/estimators/robust_region.h"
 #include "curv/estimators/robust_wide.h"
@@ -101,6 +102,7 @@ struct Context {
   const Surface& surface;
   const MeshTopology* topology = nullptr;  // null for clouds
   RobustOptions options;
+  int threads = 0;  // RunOptions::threads
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
   std::optional<PointIndex> index;             // clouds: radius queries
@@ -110,12 +112,12 @@ struct Context {
   std::vector<double> spacing;
   std::vector<std::array<int, kNearest>> nearest;
 
-  Context(const Surface& s, const MeshTopology* t, const RobustOptions& o)
-      : surface(s), topology(s.is_mesh() ? t : nullptr), options(o) {
+  Context(const Surface& s, const MeshTopology* t, const RobustOptions& o, int nthreads)
+      : surface(s), topology(s.is_mesh() ? t : nullptr), options(o), threads(nthreads) {
     if (s.is_mesh()) {
       corners = corner_areas(s);
       face_normals = curv::face_normals(s);
-      lengths.emplace(s, *t, o.threads);
+      lengths.emplace(s, *t, threads);
     }
     const int n = s.num_vertices();
     const bool cloud = !s.is_mesh();
@@ -123,7 +125,7 @@ struct Context {
     if (cloud) nearest.assign(static_cast<size_t>(n), {-1, -1, -1, -1, -1, -1});
     {
       PointIndex kd(s.positions);
-      parallel_for(n, o.threads, 1024, [&](int begin, int end) {
+      parallel_for(n, threads, 1024, [&](int begin, int end) {
         std::vector<Neighbor> nb;
         for (int c = begin; c < end; ++c) {
           if (!s.positions[c].allFinite()) continue;  // never estimated (degenerate)
@@ -1009,11 +1011,6 @@ std::vector<Vec3> unit_normals(const std::vector<Vec3>& normals) {
   return out;
 }
 
-ProgressFn sub_progress(const ProgressFn& p, double lo, double hi) {
-  if (!p) return {};
-  return [p, lo, hi](double x) { p(lo + (hi - lo) * x); };
-}
-
 // What a pass keeps of each vertex's fit: the re-estimated normals (refinement passes), or the
 // curvature with the diagnostics and, for the derivative pass, each tensor and scale (final pass).
 struct PassOutput {
@@ -1054,7 +1051,7 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
   if (out.next && out.next->size() != static_cast<size_t>(n))
     detail::resize_huge(*out.next, static_cast<size_t>(n));
   const bool diagnostics = out.field && ctx.options.diagnostics;
-  parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
+  parallel_for(n, ctx.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     const RobustOptions& o = ctx.options;
     const bool refine = out.next != nullptr;
@@ -1121,7 +1118,7 @@ void refine_passes(const Context& ctx, WorkspacePool& pool, int passes, std::vec
     }
     if (wide) out.wide_radius = &wide_radius;
     const double lo = static_cast<double>(pass) / passes, hi = (pass + 1.0) / passes;
-    run_pass(ctx, pool, current, out, sub_progress(progress, lo, wide ? (lo + hi) / 2 : hi));
+    run_pass(ctx, pool, current, out, detail::progress_part(progress, lo, wide ? (lo + hi) / 2 : hi));
     if (wide) {  // the pass's normals, re-estimated over the wide balls, into `current`
       detail::WideNormalsInput in;
       in.positions = &ctx.surface.positions;
@@ -1129,7 +1126,7 @@ void refine_passes(const Context& ctx, WorkspacePool& pool, int passes, std::vec
       in.radius = &wide_radius;
       in.spacing = &ctx.spacing;
       in.region_scale = o.region_scale;
-      in.threads = o.threads;
+      in.threads = ctx.threads;
       detail::wide_normals(in, current);
       if (progress) progress(hi);
     } else {
@@ -1164,7 +1161,7 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
                      std::vector<double>& sigmas, std::vector<Tensor3>& dcurv,
                      const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
-  parallel_for(n, ctx.options.threads, kChunk, [&](int begin, int end) {
+  parallel_for(n, ctx.threads, kChunk, [&](int begin, int end) {
     auto ws = pool.acquire();
     ws->region_scale = ctx.options.region_scale;
     ws->widen_by_edges = false;
@@ -1253,20 +1250,21 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
 }  // namespace
 
 CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topology,
-                                const std::vector<Vec3>& normals, const RobustOptions& options) {
+                                const std::vector<Vec3>& normals, const RobustOptions& options,
+                                const RunOptions& run) {
   check_inputs(surface, topology, normals, options);
-  auto ctx = std::make_unique<const Context>(surface, topology, options);
+  auto ctx = std::make_unique<const Context>(surface, topology, options, run.threads);
   auto pool = std::make_unique<WorkspacePool>(workspace_maker(*ctx));
-  const int passes = options.refine_normals + 1 + (options.derivatives ? 1 : 0);
+  const int passes = options.refine_normals + 1 + (run.derivatives ? 1 : 0);
   const double step = 1.0 / passes;
   const int n = surface.num_vertices();
 
   std::vector<Vec3> current = unit_normals(normals);
   refine_passes(*ctx, *pool, options.refine_normals, current,
-                sub_progress(options.progress, 0.0, options.refine_normals * step));
+                detail::progress_part(run.progress, 0.0, options.refine_normals * step));
 
   CurvatureField field;
-  field.has_derivatives = options.derivatives;
+  field.has_derivatives = run.derivatives;
   if (options.diagnostics) {
     auto& d = field.diagnostics;
     d.iterations.resize(static_cast<size_t>(n));
@@ -1280,32 +1278,32 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   out.field = &field;
   out.tensors = &tensors;
   const int r = options.refine_normals;
-  const ProgressFn final_progress = sub_progress(options.progress, r * step, (r + 1) * step);
+  const ProgressFn final_progress = detail::progress_part(run.progress, r * step, (r + 1) * step);
   // The final pass keeps each tensor and status (25 bytes a vertex; with derivatives also the
   // scale, 8 more), and the curvature (128 bytes a vertex) is made from them once the context's
   // arrays are freed: the same function of the same tensor, frame and normal as in fit_vertex,
   // so the same values.
   std::vector<VertexStatus> statuses(static_cast<size_t>(n), VertexStatus::ok);
   std::vector<double> sigmas;
-  if (options.derivatives) detail::resize_huge(sigmas, static_cast<size_t>(n));
+  if (run.derivatives) detail::resize_huge(sigmas, static_cast<size_t>(n));
   out.curvature = false;
   out.statuses = &statuses;
   // With derivatives the derivative pass makes the standard errors (in `sigmas`, see there).
-  if (!options.derivatives) {
+  if (!run.derivatives) {
     detail::assign_huge(field.standard_error, static_cast<size_t>(n),
                         std::array<float, 2>{0.0f, 0.0f});
     out.standard_errors = &field.standard_error;
   }
-  if (options.derivatives) out.sigmas = &sigmas;
+  if (run.derivatives) out.sigmas = &sigmas;
   run_pass(*ctx, *pool, current, out, final_progress);
   std::vector<Tensor3> dcurv;
-  if (options.derivatives) {
+  if (run.derivatives) {
     // The derivative pass needs every vertex's tensor, status and scale, and the context.
     detail::assign_huge(dcurv, static_cast<size_t>(n), Tensor3{0.0, 0.0, 0.0, 0.0});
     derivative_pass(*ctx, *pool, current, statuses, tensors, sigmas, dcurv,
-                    sub_progress(options.progress, (r + 1) * step, 1.0));
+                    detail::progress_part(run.progress, (r + 1) * step, 1.0));
   }
-  const int threads = options.threads;
+  const int threads = run.threads;
   pool.reset();
   ctx.reset();
   detail::resize_huge(field.vertices, static_cast<size_t>(n));
@@ -1323,7 +1321,7 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
       if (!dcurv.empty()) vc.dcurv = dcurv[c];
     }
   });
-  if (options.derivatives) {  // after the curvature, which takes the context's freed memory
+  if (run.derivatives) {  // after the curvature, which takes the context's freed memory
     detail::resize_huge(field.standard_error, static_cast<size_t>(n));
     for (int c = 0; c < n; ++c)
       field.standard_error[c] = status_has_estimate(statuses[c])
@@ -1334,22 +1332,25 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
 }
 
 std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopology* topology,
-                                 const std::vector<Vec3>& normals, const RobustOptions& options) {
+                                 const std::vector<Vec3>& normals, const RobustOptions& options,
+                                 const RunOptions& run) {
   check_inputs(surface, topology, normals, options);
-  const Context ctx(surface, topology, options);
+  if (run.derivatives) throw UsageError("robust_normals estimates no curvature derivatives");
+  const Context ctx(surface, topology, options, run.threads);
   WorkspacePool pool(workspace_maker(ctx));
   std::vector<Vec3> current = unit_normals(normals);
-  refine_passes(ctx, pool, std::max(1, options.refine_normals), current, options.progress);
+  refine_passes(ctx, pool, std::max(1, options.refine_normals), current, run.progress);
   return current;
 }
 
 IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topology,
                               const std::vector<Vec3>& normals, int vertex,
-                              const RobustOptions& options) {
+                              const RobustOptions& options, const RunOptions& run) {
   check_inputs(surface, topology, normals, options);
   if (vertex < 0 || vertex >= surface.num_vertices())
     throw UsageError("robust_trace_vertex: vertex " + std::to_string(vertex) + " out of range");
-  const Context ctx(surface, topology, options);
+  if (run.derivatives) throw UsageError("robust_trace_vertex estimates no curvature derivatives");
+  const Context ctx(surface, topology, options, run.threads);
   Workspace ws(ctx);
   const std::vector<Vec3> unit = unit_normals(normals);
   IrlsTrace t;

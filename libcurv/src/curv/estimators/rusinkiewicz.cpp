@@ -3,6 +3,7 @@
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
 #include "curv/core/huge_page_hint.h"
+#include "curv/core/progress.h"
 #include "curv/core/tensor_frames.h"
 #include "curv/estimators/robust_solve.h"
 
@@ -304,32 +305,29 @@ void compute_vertex_derivatives(const Input& in, const std::vector<Tensor3>& fac
 // of the derivative steps (48 bytes a vertex).
 CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& topology,
                                       const std::vector<Vec3>& normals,
-                                      const RusinkiewiczOptions& options) {
+                                      const RunOptions& run) {
   if (!mesh.is_mesh()) throw UsageError("rusinkiewicz needs a triangle mesh, not a point cloud");
   if (normals.size() != mesh.positions.size())
     throw UsageError("rusinkiewicz: one normal per vertex is required");
   const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   const auto corners = corner_areas(mesh);
   const auto areas = vertex_areas(mesh, corners);
-  const Input in{mesh, topology, normals, corners, options.threads};
-  auto progress_part = [&](double lo, double hi) -> ProgressFn {
-    if (!options.progress) return {};
-    return [&, lo, hi](double x) { options.progress(lo + (hi - lo) * x); };
-  };
-  const double pass = options.derivatives ? 0.25 : 0.5;
+  const Input in{mesh, topology, normals, corners, run.threads};
+  auto progress_part = [&](double lo, double hi) { return detail::progress_part(run.progress, lo, hi); };
+  const double pass = run.derivatives ? 0.25 : 0.5;
 
-  FaceTensors face_tensor(nf, options.derivatives);
+  FaceTensors face_tensor(nf, run.derivatives);
   std::vector<unsigned char> face_ok(nf, 0);
   compute_face_curvatures(in, face_tensor, face_ok, progress_part(0.0, pass));
 
   CurvatureField field;
   detail::resize_huge(field.vertices, static_cast<size_t>(nv));
-  field.has_derivatives = options.derivatives;
+  field.has_derivatives = run.derivatives;
   std::vector<Tensor2> vertex_tensor;  // kept only for the derivative steps
-  if (options.derivatives) detail::resize_huge(vertex_tensor, static_cast<size_t>(nv));
+  if (run.derivatives) detail::resize_huge(vertex_tensor, static_cast<size_t>(nv));
   compute_vertex_curvatures(in, face_tensor, face_ok, areas, field, vertex_tensor,
                             progress_part(pass, 2 * pass));
-  if (!options.derivatives) return field;
+  if (!run.derivatives) return field;
 
   std::vector<Tensor3>& face_dcurv = face_tensor.derivative_storage();  // read where dface_ok
   std::vector<unsigned char> dface_ok(nf, 0);

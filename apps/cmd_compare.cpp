@@ -138,8 +138,8 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     EstimateOptions eo;
     RunOptions run;
     apply_method_flags(*a.flags, eo, run);
-    eo.method = m;
-    run.derivatives = want_derivatives && method_info(m).derivatives;
+    eo.method = parse_method(m);
+    run.derivatives = want_derivatives && method_info(eo.method).derivatives;
     Progress progress(g, "compare " + m);
     run.progress = progress.fn();
     const auto t0 = std::chrono::steady_clock::now();

@@ -14,7 +14,8 @@ namespace curv::app {
 
 namespace {
 struct EstimateArgs {
-  std::string input, output, csv, method = EstimateOptions{}.method, diagnostics, refined_normals;
+  std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)), diagnostics,
+                                  refined_normals;
   bool derivatives = false, ascii = false;
   std::shared_ptr<MethodFlags> flags;
 };
@@ -53,7 +54,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   EstimateOptions opt;
   RunOptions run;
   apply_method_flags(*a.flags, opt, run);
-  opt.method = a.method;
+  opt.method = parse_method(a.method);
   run.derivatives = a.derivatives;
   opt.robust.diagnostics = !a.diagnostics.empty();
   if (!a.refined_normals.empty()) {

@@ -39,7 +39,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
   for (const auto& s : split_list(a.vertices)) counts.push_back(std::stoi(s));
   std::vector<double> noises;
   for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
-  for (const auto& m : methods) method_info(m);  // fail early on unknown names
+  for (const auto& m : methods) parse_method(m);  // fail early on unknown names
   const bool slivers_given = a.slivers_option->count() > 0;
   if (slivers_given &&
       std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())
@@ -76,7 +76,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
             MethodFlags flags = *a.flags;
             flags.normals = spec;
             apply_method_flags(flags, eo, run);
-            eo.method = m;
+            eo.method = parse_method(m);
             Progress progress(g, sname + " " + std::to_string(n) + " " + m);
             run.progress = progress.fn();
             const auto t0 = std::chrono::steady_clock::now();

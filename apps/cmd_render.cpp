@@ -132,7 +132,7 @@ std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
 //! file's columns are checked once read).
 void check_methods(const std::vector<std::string>& methods, bool derivs) {
   for (const auto& m : methods) {
-    const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
+    const MethodInfo& mi = method_info(parse_method(m));  // throws UsageError for unknown names
     if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
     if (derivs && !mi.derivatives)
       throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
@@ -216,7 +216,7 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
     return field;
   }
   EstimateOptions eo;
-  eo.method = m;
+  eo.method = parse_method(m);
   eo.normals = sc.normal_options;
   RunOptions run;
   run.derivatives = p.derivs;

@@ -104,7 +104,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   } else {
     if (method.empty()) method = default_method();
     EstimateOptions eo;
-    eo.method = method;
+    eo.method = parse_method(method);
     RunOptions run;
     run.threads = a.threads;
     Progress progress(g, "curvature " + method);

@@ -87,7 +87,7 @@ int run_child(const std::string& input, const std::string& method, int threads) 
   const curv::Surface surface = curv::read_surface(input);
   const double t_load = seconds_since(t0);
   curv::EstimateOptions opt;
-  opt.method = method;
+  opt.method = curv::parse_method(method);
   curv::RunOptions run;
   run.threads = threads;
   const bool robust = method == "robust" || method == "robust-edge";

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -39,11 +40,12 @@ void print_summary(const curv::CurvatureField& field) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  curv::EstimateOptions options;  // method "robust": Kalogerakis et al. 2007 with its defaults
+  curv::EstimateOptions options;  // Method::robust: Kalogerakis et al. 2007 with its defaults
   if (argc > 1) {
     const curv::Surface surface = curv::read_surface(argv[1]);
     const curv::CurvatureField field = curv::estimate_curvature(surface, options);
-    std::printf("%s: %d vertices, method %s\n", argv[1], field.size(), options.method.c_str());
+    const std::string name(curv::name_of(options.method));
+    std::printf("%s: %d vertices, method %s\n", argv[1], field.size(), name.c_str());
     print_summary(field);
     return 0;
   }
@@ -56,11 +58,12 @@ int main(int argc, char** argv) try {
   const curv::GeneratedSurface sphere = curv::generate_surface(g);
   std::printf("unit sphere, %d vertices, noise 0.1 x median edge; exact k1 = k2 = 1\n",
               sphere.mesh.num_vertices());
-  for (const char* method : {"robust", "rusinkiewicz"}) {
+  for (const curv::Method method : {curv::Method::robust, curv::Method::rusinkiewicz}) {
     options.method = method;
     const curv::CurvatureField field = curv::estimate_curvature(sphere.mesh, options);
     const curv::AccuracyStats acc = curv::measure_accuracy(field, sphere.truth);
-    std::printf("%s: RMS error k1 %.4f, k2 %.4f; normals %.2f deg off on average\n", method,
+    const std::string name(curv::name_of(method));
+    std::printf("%s: RMS error k1 %.4f, k2 %.4f; normals %.2f deg off on average\n", name.c_str(),
                 acc.rms_k1, acc.rms_k2, acc.normal_error_mean_deg);
     print_summary(field);
   }

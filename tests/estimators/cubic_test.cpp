@@ -359,12 +359,12 @@ TEST(Cubic, PreconditionsThrow) {
 }
 
 TEST(Cubic, RegisteredInEstimate) {
-  EXPECT_TRUE(method_info("cubic").meshes);
-  EXPECT_TRUE(method_info("cubic").point_clouds);
-  EXPECT_TRUE(method_info("cubic").derivatives);
+  EXPECT_TRUE(method_info(Method::cubic).meshes);
+  EXPECT_TRUE(method_info(Method::cubic).point_clouds);
+  EXPECT_TRUE(method_info(Method::cubic).derivatives);
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   EstimateOptions o;
-  o.method = "cubic";
+  o.method = Method::cubic;
   o.normals.method = NormalMethod::max1999;
   const auto via = estimate_curvature(g.mesh, o, with_derivatives());
   const auto direct = cubic(g.mesh, max_normals(g.mesh), with_derivatives());

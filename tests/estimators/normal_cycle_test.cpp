@@ -310,11 +310,12 @@ TEST(NormalCycle, PreconditionsThrow) {
 
 TEST(NormalCycle, RegisteredInEstimate) {
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500);
-  for (const char* name : {"normal-cycle", "normal-cycle-ball"}) {
-    EXPECT_TRUE(method_info(name).meshes);
-    EXPECT_FALSE(method_info(name).point_clouds);
+  for (Method m : {Method::normal_cycle, Method::normal_cycle_ball}) {
+    const std::string_view name = name_of(m);
+    EXPECT_TRUE(method_info(m).meshes);
+    EXPECT_FALSE(method_info(m).point_clouds);
     EstimateOptions o;
-    o.method = name;
+    o.method = m;
     o.normals.method = NormalMethod::max1999;
     const auto via = estimate_curvature(g.mesh, o);
     RunOptions derivatives;
@@ -331,7 +332,7 @@ TEST(NormalCycle, RegisteredInEstimate) {
   cloud.positions = g.mesh.positions;
   cloud.normals = g.mesh.positions;
   EstimateOptions o;
-  o.method = "normal-cycle";
+  o.method = Method::normal_cycle;
   EXPECT_THROW(estimate_curvature(cloud, o), UsageError);
 }
 

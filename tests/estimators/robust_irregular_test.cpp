@@ -38,7 +38,7 @@ constexpr int kMinGrownPoints = 12;
 CurvatureField estimate(const Surface& m, const std::string& method = "robust",
                         bool adaptive = false) {
   EstimateOptions o;
-  o.method = method;
+  o.method = parse_method(method);
   if (adaptive) o.robust.adapt_refinement_region();
   return estimate_curvature(m, o);
 }

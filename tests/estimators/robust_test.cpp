@@ -460,7 +460,7 @@ TEST(Robust, StatusesAndPreconditions) {
 TEST(Robust, EstimateCurvatureDispatch) {
   const auto g = make(AnalyticSurface::sphere, Tessellation::irregular, 2000);
   EstimateOptions o;
-  o.method = "robust-edge";
+  o.method = Method::robust_edge;
   RunOptions run;
   run.derivatives = true;
   const auto f = estimate_curvature(g.mesh, o, run);
@@ -470,7 +470,7 @@ TEST(Robust, EstimateCurvatureDispatch) {
   cloud.kind = SurfaceKind::point_cloud;
   cloud.positions = g.mesh.positions;
   EXPECT_THROW(estimate_curvature(cloud, o, run), UsageError);
-  o.method = "robust";
+  o.method = Method::robust;
   run.derivatives = false;
   o.robust.diagnostics = true;
   const auto fc = estimate_curvature(cloud, o, run);

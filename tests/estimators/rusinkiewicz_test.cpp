@@ -26,7 +26,7 @@ constexpr double kTorusRmsTarget = 1e-3;
 
 CurvatureField rusinkiewicz(const Surface& mesh, bool derivatives = false, int threads = 0) {
   EstimateOptions o;
-  o.method = "rusinkiewicz";
+  o.method = Method::rusinkiewicz;
   o.normals.method = NormalMethod::max1999;
   RunOptions run;
   run.derivatives = derivatives;
@@ -175,19 +175,19 @@ TEST(Rusinkiewicz, BuildsNoEdgeStructuresAndEveryMethodServesItself) {
   const MeshTopology full(g.mesh), lazy(g.mesh);
   EXPECT_FALSE(full.edges().empty());
   EstimateOptions o;
-  o.method = "rusinkiewicz";
+  o.method = Method::rusinkiewicz;
   RunOptions run;
   run.derivatives = true;
   test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &full),
                                 estimate_curvature(g.mesh, o, run, &lazy));
   EXPECT_FALSE(detail::TopologyAccess::edges_built(lazy));
-  for (const char* m : {"robust", "robust-edge", "normal-cycle", "cubic"}) {
+  for (Method m : {Method::robust, Method::robust_edge, Method::normal_cycle, Method::cubic}) {
     EstimateOptions e;
     e.method = m;
     const MeshTopology fresh(g.mesh);
     test::expect_identical_fields(estimate_curvature(g.mesh, e, {}, &fresh),
                                   estimate_curvature(g.mesh, e, {}, &full));
-    EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << m;
+    EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << name_of(m);
   }
   o.robust_normal_passes = 1;  // section 3 normals use the edges
   const MeshTopology fresh(g.mesh);

@@ -202,9 +202,9 @@ TEST(DegenerateLibrary, EveryMeshMethodGivesEachVertexAStatus) {
   for (const Case& c : mesh_cases()) {
     for (const std::string& m : kMeshMethods) {
       EstimateOptions o;
-      o.method = m;
+      o.method = parse_method(m);
       RunOptions run;
-      run.derivatives = method_info(m).derivatives;
+      run.derivatives = method_info(o.method).derivatives;
       try {
         expect_statuses_and_finite(estimate_curvature(c.surface, o, run), c, m);
       } catch (const InputError& e) {
@@ -219,7 +219,7 @@ TEST(DegenerateLibrary, EveryCloudMethodGivesEachPointAStatus) {
   for (const Case& c : cloud_cases()) {
     for (const std::string& m : kCloudMethods) {
       EstimateOptions o;
-      o.method = m;
+      o.method = parse_method(m);
       RunOptions run;
       run.derivatives = true;
       try {
@@ -239,7 +239,7 @@ TEST(DegenerateLibrary, KitchenSinkStatusesWhereTheyAreKnown) {
   const int interior = 4 * 7 + 3;  // grid vertex (3, 4): all its neighbours are regular
   for (const std::string& m : kMeshMethods) {
     EstimateOptions o;
-    o.method = m;
+    o.method = parse_method(m);
     const CurvatureField f = estimate_curvature(c.surface, o);
     EXPECT_TRUE(status_has_estimate(f.vertices[interior].status)) << m << ": " << status_name(f.vertices[interior].status);
     EXPECT_EQ(f.vertices[c.unreferenced[0]].status, VertexStatus::unreferenced) << m;

@@ -68,7 +68,7 @@ inline Scene estimated_scene(const Surface& mesh, const std::string& method = "r
   const MeshTopology topo(mesh);
   sc.normals = vertex_normals(mesh, &topo);
   EstimateOptions eo;
-  eo.method = method;
+  eo.method = parse_method(method);
   RunOptions run;
   run.derivatives = true;
   sc.field = estimate_curvature(mesh, eo, run);

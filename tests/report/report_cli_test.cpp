@@ -116,9 +116,9 @@ std::vector<CurvatureField> estimates(const Surface& mesh) {
   std::vector<CurvatureField> out;
   for (const auto& m : kMethods) {
     EstimateOptions eo;
-    eo.method = m;
+    eo.method = parse_method(m);
     RunOptions run;
-    run.derivatives = method_info(m).derivatives;
+    run.derivatives = method_info(eo.method).derivatives;
     out.push_back(estimate_curvature(mesh, eo, run));
   }
   return out;
@@ -316,14 +316,14 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
   const json j = read_json(rep.dir / "report.json");
   const Surface mesh = read_surface(inputs().torus.string());
   EstimateOptions eo;
-  eo.method = "robust";
+  eo.method = Method::robust;
   const double fsize = render::feature_size(estimate_curvature(mesh, eo), render::bounding_sphere(mesh.positions, mesh.faces));
   EXPECT_NEAR(j["contours"]["feature_size"].get<double>(), fsize, kSameNumber * fsize);
   for (const auto& p : j["contours"]["panels"]) {
     const std::string m = p["method"];
     EXPECT_EQ(p["feature_size"].get<double>(), j["contours"]["feature_size"].get<double>()) << m;
     std::vector<std::string> lines = p["lines"];
-    const bool derivs = method_info(m).derivatives;
+    const bool derivs = method_info(parse_method(m)).derivatives;
     EXPECT_EQ(std::find(lines.begin(), lines.end(), "suggestive") != lines.end(), derivs) << m;
     EXPECT_EQ(p["label"].get<std::string>().find("CONTOURS ONLY") != std::string::npos, !derivs) << m;
     EXPECT_GT(p["types"]["contours"]["pixels"].get<long long>(), 100) << m;

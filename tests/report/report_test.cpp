@@ -47,9 +47,9 @@ struct Fixture {
     torus = generate_surface(g);
     for (const auto& m : kMethods) {
       EstimateOptions eo;
-      eo.method = m;
+      eo.method = parse_method(m);
       RunOptions run;
-      run.derivatives = method_info(m).derivatives;
+      run.derivatives = method_info(eo.method).derivatives;
       fields.push_back(estimate_curvature(torus.mesh, eo, run));
       accuracy.push_back(measure_accuracy(fields.back(), torus.truth));
     }

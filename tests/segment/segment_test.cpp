@@ -26,7 +26,7 @@ constexpr double kMinAccuracy = 0.99;
 
 CurvatureField curvature_of(const Surface& mesh, const std::string& method) {
   EstimateOptions eo;
-  eo.method = method;
+  eo.method = parse_method(method);
   return estimate_curvature(mesh, eo);
 }
 

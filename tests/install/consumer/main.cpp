@@ -11,7 +11,7 @@ int main() {
   g.vertices = 2000;
   const auto s = curv::generate_surface(g);
   curv::EstimateOptions o;
-  o.method = "rusinkiewicz";
+  o.method = curv::Method::rusinkiewicz;
   const auto f = curv::estimate_curvature(s.mesh, o);
   for (const auto& v : f.vertices)
     if (std::abs(v.k1 - 1.0) > 1e-6) return 1;

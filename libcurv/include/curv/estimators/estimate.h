@@ -1,10 +1,8 @@
 #pragma once
 //! \file
-//! One entry point for every curvature estimator of the suite, by name, so the apps and the
-//! comparisons treat them alike. Method names (a contract of the `curv` command):
-//! `robust` (the paper's dense estimator, meshes and clouds), `robust-edge` (its edge sampling,
-//! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`
-//! (meshes and clouds).
+//! One entry point for every curvature estimator of the suite, chosen by a Method, so the apps
+//! and the comparisons treat them alike. The methods' names (name_of, parse_method) are a
+//! contract of the `curv` command, which parses them; the library takes the enum.
 #include "curv/core/curvature.h"
 #include "curv/estimators/cubic.h"
 #include "curv/estimators/normal_cycle.h"
@@ -14,14 +12,29 @@
 #include "curv/export.h"
 #include "curv/normals/normals.h"
 
-#include <string>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
 namespace curv {
 
+//! The estimators of the suite.
+enum class Method : std::uint8_t {
+  robust,             //!< `robust`: the paper's estimator over all pairs (meshes and clouds)
+  robust_edge,        //!< `robust-edge`: the same over mesh-edge samples (meshes)
+  rusinkiewicz,       //!< `rusinkiewicz` (meshes)
+  normal_cycle,       //!< `normal-cycle`: the normal cycle over the one-ring (meshes)
+  normal_cycle_ball,  //!< `normal-cycle-ball`: the normal cycle over a ball (meshes)
+  cubic,              //!< `cubic` (meshes and clouds)
+};
+
+//! "robust", "robust-edge", "rusinkiewicz", "normal-cycle", "normal-cycle-ball", "cubic".
+//! \throw UsageError on an unknown name (the message lists the known ones).
+CURV_API Method parse_method(std::string_view name);
+CURV_API std::string_view name_of(Method m);
+
 struct EstimateOptions {
-  std::string method = "robust";
+  Method method = Method::robust;
   NormalOptions normals;     //!< how the input normals of the estimator are obtained
   //! Section 3 re-estimation of the input normals (`--normals robust:N`): -1 leaves each method
   //! as configured (robust: `robust.refine_normals` passes; the others: none); N >= 0 makes robust
@@ -36,17 +49,17 @@ struct EstimateOptions {
 };
 
 struct MethodInfo {
-  std::string_view name;
+  Method method = Method::robust;
+  std::string_view name;        //!< name_of(method)
   bool meshes = false;          //!< handles triangle meshes
   bool point_clouds = false;    //!< handles point clouds
   bool derivatives = false;     //!< can estimate the derivative tensor
   std::string_view summary;     //!< one line for --help
 };
 
-//! All methods, in a fixed order.
+//! All methods, in the order of the enum.
 CURV_API const std::vector<MethodInfo>& available_methods();
-//! \throw UsageError for an unknown name.
-CURV_API const MethodInfo& method_info(std::string_view name);
+CURV_API const MethodInfo& method_info(Method m);
 
 //! Estimates curvature at every vertex/point of `surface` with the method of `options`, with
 //! the derivatives, threads and progress of `run`. The normals are computed by `options.normals`
@@ -54,7 +67,7 @@ CURV_API const MethodInfo& method_info(std::string_view name);
 //! `topology`: the mesh's topology when the caller has it (`MeshTopology(surface)`, e.g. the
 //! reader's), so it is not built again; null (the default) builds it here; not used for point
 //! clouds.
-//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface or
+//! \throw UsageError for a method that cannot handle this kind of surface or
 //! give the derivatives asked, `--normals input` on a surface without normals, or a topology of
 //! another mesh.
 CURV_API CurvatureField estimate_curvature(const Surface& surface,

@@ -26,6 +26,21 @@ std::string method_list() {
   return s;
 }
 
+// --refine-normals: at least one re-estimation pass, so the written normals are the re-estimated
+// ones. Where the method would run none (a baseline without --normals robust[:N], or N = 0), every
+// method's input normals get the passes the flags other than --normals configure, at least one.
+void ensure_refined_normals(const MethodFlags& flags, EstimateOptions& opt) {
+  const bool robust = opt.method == Method::robust || opt.method == Method::robust_edge;
+  if ((robust || opt.robust_input_normals) && opt.robust.refine_normals > 0) return;
+  MethodFlags without_normals = flags;
+  without_normals.normals = "auto";
+  EstimateOptions configured;
+  RunOptions unused;
+  apply_method_flags(without_normals, configured, unused);
+  opt.robust.refine_normals = std::max(1, configured.robust.refine_normals);
+  opt.robust_input_normals = true;
+}
+
 int run_estimate(const EstimateArgs& a, const Globals& g) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
     throw UsageError("nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
@@ -57,14 +72,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   opt.method = parse_method(a.method);
   run.derivatives = a.derivatives;
   opt.robust.diagnostics = !a.diagnostics.empty();
-  if (!a.refined_normals.empty()) {
-    // At least one re-estimation pass, so the written normals are the re-estimated ones.
-    const bool robust = a.method == "robust" || a.method == "robust-edge";
-    const int passes = opt.robust_normal_passes >= 0 ? opt.robust_normal_passes
-                       : robust                      ? opt.robust.refine_normals
-                                                     : 0;
-    if (passes == 0) opt.robust_normal_passes = std::max(1, opt.robust.refine_normals);
-  }
+  if (!a.refined_normals.empty()) ensure_refined_normals(*a.flags, opt);
   Progress progress(g, "estimate " + a.method);
   run.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();

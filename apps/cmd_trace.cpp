@@ -69,16 +69,13 @@ int run_trace(const TraceArgs& a, const Globals& g) {
   apply_method_flags(flags, eo, run);
   RobustOptions ro = eo.robust;
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
+  // The fit on the --normals ones, re-estimated by the trace's own passes only with robust[:N].
+  if (!eo.robust_input_normals) ro.refine_normals = 0;
   if (a.method != "robust" && a.method != "robust-edge") throw UsageError("trace follows robust or robust-edge");
   std::optional<MeshTopology> topology;
   if (surface.is_mesh()) topology.emplace(surface);
-  std::vector<Vec3> normals = vertex_normals(surface, topology ? &*topology : nullptr, eo.normals);
-  const int passes = eo.robust_normal_passes >= 0 ? eo.robust_normal_passes : 0;
-  if (passes > 0) {
-    RobustOptions rn = ro;
-    rn.refine_normals = passes;
-    normals = robust_normals(surface, topology ? &*topology : nullptr, normals, rn, run);
-  }
+  const std::vector<Vec3> normals =
+      vertex_normals(surface, topology ? &*topology : nullptr, eo.normals);
   const IrlsTrace t =
       robust_trace_vertex(surface, topology ? &*topology : nullptr, normals, vertex, ro, run);
 

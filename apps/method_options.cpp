@@ -71,23 +71,24 @@ void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
   if (spec.rfind("robust", 0) == 0) {
     o.normals.method = NormalMethod::automatic;
     if (spec == "robust") {
-      o.robust_normal_passes = std::max(1, o.robust.refine_normals);
+      o.robust.refine_normals = std::max(1, o.robust.refine_normals);
     } else if (spec.size() > 7 && spec[6] == ':') {
       try {
         size_t used = 0;
         const int n = std::stoi(spec.substr(7), &used);
         if (used != spec.size() - 7 || n < 0 || n > 100) throw std::invalid_argument(spec);
-        o.robust_normal_passes = n;
+        o.robust.refine_normals = n;
       } catch (const std::exception&) {
         throw UsageError("--normals " + spec + ": expected robust or robust:N with 0 <= N <= 100");
       }
     } else {
       throw UsageError("--normals " + spec + ": expected robust or robust:N");
     }
+    o.robust_input_normals = true;
     return;
   }
   o.normals.method = parse_normal_method(spec);
-  o.robust_normal_passes = -1;
+  o.robust_input_normals = false;
 }
 
 void apply_method_flags(const MethodFlags& f, EstimateOptions& o, RunOptions& run) {
@@ -121,8 +122,8 @@ void apply_method_flags(const MethodFlags& f, EstimateOptions& o, RunOptions& ru
   if (!f.residual_scaling.empty()) o.robust.residual_scaling = parse_residual_scaling(f.residual_scaling);
   if (!f.normal_weight.empty()) o.robust.normal_weight = parse_robust_normal_weight(f.normal_weight);
   if (!f.normal_model.empty()) o.robust.normal_model = parse_robust_normal_model(f.normal_model);
-  if (f.nc_radius > 0) o.normal_cycle.radius = f.nc_radius;
-  if (f.nc_radius_abs > 0) o.normal_cycle.radius_abs = f.nc_radius_abs;
+  if (f.nc_radius > 0) o.normal_cycle_ball.radius = f.nc_radius;
+  if (f.nc_radius_abs > 0) o.normal_cycle_ball.radius_abs = f.nc_radius_abs;
   if (f.cubic_k > 0) o.cubic.k = f.cubic_k;
   if (f.cubic_rings > 0) o.cubic.rings = f.cubic_rings;
   run.threads = f.threads;

@@ -29,7 +29,8 @@ std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub);
 //! the progress are the caller's). \throw UsageError for bad values.
 void apply_method_flags(const MethodFlags& flags, EstimateOptions& options, RunOptions& run);
 
-//! Applies one --normals value ("max", "robust", "robust:3", ...).
+//! Applies one --normals value ("max", "robust", "robust:3", ...): robust[:N] sets
+//! robust.refine_normals (N, or the configured passes, at least one) and robust_input_normals.
 void apply_normals_spec(const std::string& spec, EstimateOptions& options);
 
 //! The methods that handle this kind of surface, comma-separated.

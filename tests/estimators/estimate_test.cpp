@@ -1,6 +1,9 @@
 // estimate_curvature's method enum: names, parsing, the table of methods.
 #include "curv/core/error.h"
+#include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
+#include "field_checks.h"
+#include "surfaces/surface_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -41,6 +44,28 @@ TEST(Estimate, UnknownMethodNameListsTheKnownOnes) {
         EXPECT_NE(what.find(std::string(m.name)), std::string::npos) << what;
     }
   }
+}
+
+TEST(Estimate, RobustInputNormalsAreThoseOfTheRobustPasses) {
+  // A baseline with robust_input_normals runs on robust_normals() of its normals, with the
+  // robust options' refine_normals passes; with 0 passes, or without the flag, on its normals.
+  const auto g = test::make(AnalyticSurface::torus, Tessellation::irregular, 2000, 0.05);
+  const MeshTopology topo(g.mesh);
+  const auto max = test::max_normals(g.mesh, topo);
+  EstimateOptions o;
+  o.method = Method::rusinkiewicz;
+  o.normals.method = NormalMethod::max1999;
+  o.robust_input_normals = true;
+  o.robust.refine_normals = 1;
+  const auto refined = robust_normals(g.mesh, &topo, max, o.robust);
+  test::expect_identical_fields(estimate_curvature(g.mesh, o),
+                                rusinkiewicz_curvature(g.mesh, topo, refined));
+  const auto plain = rusinkiewicz_curvature(g.mesh, topo, max);
+  o.robust.refine_normals = 0;
+  test::expect_identical_fields(estimate_curvature(g.mesh, o), plain);
+  o.robust.refine_normals = 1;
+  o.robust_input_normals = false;
+  test::expect_identical_fields(estimate_curvature(g.mesh, o), plain);
 }
 
 }  // namespace

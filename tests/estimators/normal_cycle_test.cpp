@@ -38,17 +38,20 @@ constexpr double kBallTorusRmsK2 = 2.5e-2;
 // Rounding-level agreement between transformed copies of one computation.
 constexpr double kCovariance = 1e-9;
 
+// The two regions: normal_cycle_curvature and normal_cycle_ball_curvature.
+enum class Region { one_ring, ball };
+
 CurvatureField nc(const Surface& mesh, const std::vector<Vec3>& normals,
-                  NormalCycleRegion region = NormalCycleRegion::one_ring, int threads = 0,
-                  NormalCycleOptions o = {}) {
+                  Region region = Region::one_ring, int threads = 0,
+                  const NormalCycleBallOptions& ball = {}) {
   const MeshTopology topo(mesh);
-  o.region = region;
   RunOptions run;
   run.threads = threads;
-  return normal_cycle_curvature(mesh, topo, normals, o, run);
+  if (region == Region::ball) return normal_cycle_ball_curvature(mesh, topo, normals, ball, run);
+  return normal_cycle_curvature(mesh, topo, normals, {}, run);
 }
 
-CurvatureField nc(const Surface& mesh, NormalCycleRegion region = NormalCycleRegion::one_ring) {
+CurvatureField nc(const Surface& mesh, Region region = Region::one_ring) {
   return nc(mesh, max_normals(mesh), region);
 }
 
@@ -112,10 +115,10 @@ TEST(NormalCycle, TorusConventionSignedOrderedRightHanded) {
 
 TEST(NormalCycle, CylinderDirectionRunsAroundTheCircle) {
   const auto g = make(AnalyticSurface::cylinder, Tessellation::regular, 10000);
-  for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
+  for (auto region : {Region::one_ring, Region::ball}) {
     const auto field = nc(g.mesh, region);
     // The ball's lattice bias (see kBallTorusRmsK1) is ~5% on this mesh too.
-    const double tol = region == NormalCycleRegion::one_ring ? 2e-4 : 6e-2;
+    const double tol = region == Region::one_ring ? 2e-4 : 6e-2;
     int checked = 0;
     for (int i = 0; i < g.mesh.num_vertices(); ++i) {
       const auto& v = field.vertices[i];
@@ -177,7 +180,7 @@ TEST(NormalCycle, ConvergesUnderRefinement) {
 
 TEST(NormalCycleBall, TorusAccuracyAndConvention) {
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000);
-  const auto field = nc(g.mesh, NormalCycleRegion::ball);
+  const auto field = nc(g.mesh, Region::ball);
   const auto st = measure_accuracy(field, g.truth);
   std::printf("normal-cycle-ball torus 10K: rms k1 %.3e k2 %.3e\n", st.rms_k1, st.rms_k2);
   EXPECT_EQ(st.failed, 0);
@@ -195,14 +198,14 @@ TEST(NormalCycleBall, TorusAccuracyAndConvention) {
 TEST(NormalCycleBall, FixedAbsoluteRadiusConvergesToTheSmoothedValue) {
   // With a fixed absolute radius the lattice term shrinks as the mesh is refined (the ball holds
   // more and more edges): the error at 10K is well below the error at 2.5K.
-  NormalCycleOptions o;
+  NormalCycleBallOptions o;
   o.radius_abs = 0.6;
   const auto coarse = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   const auto fine = make(AnalyticSurface::torus, Tessellation::regular, 10000);
   const auto a = measure_accuracy(
-      nc(coarse.mesh, max_normals(coarse.mesh), NormalCycleRegion::ball, 0, o), coarse.truth);
+      nc(coarse.mesh, max_normals(coarse.mesh), Region::ball, 0, o), coarse.truth);
   const auto b = measure_accuracy(
-      nc(fine.mesh, max_normals(fine.mesh), NormalCycleRegion::ball, 0, o), fine.truth);
+      nc(fine.mesh, max_normals(fine.mesh), Region::ball, 0, o), fine.truth);
   std::printf("normal-cycle-ball r=0.6: 2.5K rms %.3e %.3e, 10K rms %.3e %.3e\n", a.rms_k1,
               a.rms_k2, b.rms_k1, b.rms_k2);
   EXPECT_LT(b.rms_k1, a.rms_k1);
@@ -213,7 +216,7 @@ TEST(NormalCycleBall, SmallerThanNoiseErrorOfOneRing) {
   // Under 10% noise the one-ring is unusable while the ball averages the noise out.
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000, 0.1);
   const auto one = measure_accuracy(nc(g.mesh), g.truth);
-  const auto ball = measure_accuracy(nc(g.mesh, NormalCycleRegion::ball), g.truth);
+  const auto ball = measure_accuracy(nc(g.mesh, Region::ball), g.truth);
   std::printf("noise 0.1: one-ring rms %.3e %.3e, ball rms %.3e %.3e\n", one.rms_k1, one.rms_k2,
               ball.rms_k1, ball.rms_k2);
   EXPECT_LT(ball.rms_k1, 0.5 * one.rms_k1);
@@ -237,7 +240,7 @@ TEST(NormalCycle, RotationAndScaleCovariance) {
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500, 0.05);
   const auto normals = max_normals(g.mesh);
   const Eigen::Matrix3d q = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
+  for (auto region : {Region::one_ring, Region::ball}) {
     const auto base = nc(g.mesh, normals, region);
     for (double scale : {1e-3, 1e3}) {
       const test::MovedInput m = test::moved(g.mesh, normals, scale, q);
@@ -249,7 +252,7 @@ TEST(NormalCycle, RotationAndScaleCovariance) {
 TEST(NormalCycle, DeterministicAcrossThreadCounts) {
   const auto g = make(AnalyticSurface::torus, Tessellation::regular, 10000, 0.1);
   const auto normals = max_normals(g.mesh);
-  for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
+  for (auto region : {Region::one_ring, Region::ball}) {
     test::expect_identical_fields(nc(g.mesh, normals, region, 1), nc(g.mesh, normals, region, 2));
   }
 }
@@ -266,7 +269,7 @@ TEST(NormalCycle, DegenerateNeighbourhoodsGetAStatus) {
   const Vec3 centroid = (m.positions[4] + m.positions[5] + m.positions[6] + m.positions[7]) / 4.0;
   for (int i = 5; i < 8; ++i) normals[i] = (m.positions[i] - centroid).normalized();
   normals[4] = Vec3::Zero();
-  for (auto region : {NormalCycleRegion::one_ring, NormalCycleRegion::ball}) {
+  for (auto region : {Region::one_ring, Region::ball}) {
     const auto f = nc(m, normals, region);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(f.vertices[i].status, VertexStatus::too_few_samples);
     EXPECT_EQ(f.vertices[3].status, VertexStatus::unreferenced);
@@ -293,19 +296,19 @@ TEST(NormalCycle, PreconditionsThrow) {
   cloud.kind = SurfaceKind::point_cloud;
   cloud.positions = g.mesh.positions;
   EXPECT_THROW(normal_cycle_curvature(cloud, topo, normals), UsageError);
-  NormalCycleOptions o;
-  o.region = NormalCycleRegion::ball;
+  NormalCycleBallOptions o;
   o.radius = 0.0;
-  EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, o), UsageError);
+  EXPECT_THROW(normal_cycle_ball_curvature(g.mesh, topo, normals, o), UsageError);
   o.radius = std::nan("");
-  EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, o), UsageError);
+  EXPECT_THROW(normal_cycle_ball_curvature(g.mesh, topo, normals, o), UsageError);
   o.radius = 2.0;
   o.radius_abs = -1.0;
-  EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, o), UsageError);
+  EXPECT_THROW(normal_cycle_ball_curvature(g.mesh, topo, normals, o), UsageError);
   // The normal cycle gives no curvature derivatives.
   RunOptions derivatives;
   derivatives.derivatives = true;
   EXPECT_THROW(normal_cycle_curvature(g.mesh, topo, normals, {}, derivatives), UsageError);
+  EXPECT_THROW(normal_cycle_ball_curvature(g.mesh, topo, normals, {}, derivatives), UsageError);
 }
 
 TEST(NormalCycle, RegisteredInEstimate) {
@@ -321,9 +324,7 @@ TEST(NormalCycle, RegisteredInEstimate) {
     RunOptions derivatives;
     derivatives.derivatives = true;
     EXPECT_THROW(estimate_curvature(g.mesh, o, derivatives), UsageError) << name;
-    const auto direct = nc(g.mesh, std::string(name) == "normal-cycle"
-                                       ? NormalCycleRegion::one_ring
-                                       : NormalCycleRegion::ball);
+    const auto direct = nc(g.mesh, m == Method::normal_cycle ? Region::one_ring : Region::ball);
     for (int i = 0; i < g.mesh.num_vertices(); ++i)
       ASSERT_EQ(via.vertices[i].k1, direct.vertices[i].k1);
   }

@@ -162,10 +162,12 @@ TEST(RobustIrregular, NearDuplicateClusterGetsAGrownRegion) {
   const auto normals = vertex_normals(g.mesh, &topo, no);
   int grown = 0, checked = 0;
   for (int c = g.mesh.num_vertices() - 40; c < g.mesh.num_vertices(); ++c) {
-    RobustOptions fixed = RobustOptions{};
+    RobustOptions growing;
+    growing.refine_normals = 0;  // the fits on the area normals
+    RobustOptions fixed = growing;
     fixed.min_region_points = 0;
     const IrlsTrace small = robust_trace_vertex(g.mesh, &topo, normals, c, fixed);
-    const IrlsTrace t = robust_trace_vertex(g.mesh, &topo, normals, c, RobustOptions{});
+    const IrlsTrace t = robust_trace_vertex(g.mesh, &topo, normals, c, growing);
     ++checked;
     EXPECT_GE(t.points.size(), static_cast<size_t>(kMinGrownPoints)) << "vertex " << c;
     EXPECT_GE(t.radius, small.radius) << "vertex " << c;

@@ -157,7 +157,8 @@ TEST(Robust, StructuredOutliersAcrossTheCreaseLoseTheirWeight) {
     }
   }
   ASSERT_GE(centre, 0);
-  for (const RobustOptions& o : {RobustOptions::paper(), RobustOptions{}}) {
+  for (RobustOptions o : {RobustOptions::paper(), RobustOptions{}}) {
+    o.refine_normals = 0;  // the fit on the given normals
     const auto t = robust_trace_vertex(g.mesh, &topo, normals, centre, o);
     ASSERT_TRUE(status_has_estimate(t.status));
     ASSERT_EQ(t.point_mean_robust_weight.size(), t.points.size());
@@ -193,8 +194,7 @@ TEST(Robust, Fig8OuterEquatorVertexUnderTwentyPercentNoise) {
   ASSERT_NEAR(g.truth[centre].k2, 0.2, 1e-3);
   // The default pipeline: normals re-estimated (refine_normals passes), then the traced fit.
   const RobustOptions o;
-  const auto normals = robust_normals(g.mesh, &topo, max_normals(g.mesh, topo), o);
-  const auto t = robust_trace_vertex(g.mesh, &topo, normals, centre, o);
+  const auto t = robust_trace_vertex(g.mesh, &topo, max_normals(g.mesh, topo), centre, o);
   ASSERT_TRUE(status_has_estimate(t.status));
   EXPECT_LE(t.iterations, kFig8Iterations);
   ASSERT_GE(t.cost.size(), 2u);
@@ -215,6 +215,26 @@ TEST(Robust, Fig8OuterEquatorVertexUnderTwentyPercentNoise) {
   }
   ASSERT_GT(total, 10);
   EXPECT_GE(near, 0.8 * total) << near << " of " << total;
+}
+
+TEST(Robust, TraceRunsTheRefinementPassesFirst) {
+  // refine_normals passes of robust_normals(), then the fit, as robust_curvature's final one.
+  const auto g = make(AnalyticSurface::torus, Tessellation::regular, 2500, 0.1);
+  const MeshTopology topo(g.mesh);
+  const auto input = max_normals(g.mesh, topo);
+  RobustOptions o;
+  o.refine_normals = 1;
+  RobustOptions given = o;
+  given.refine_normals = 0;
+  const auto refined = robust_normals(g.mesh, &topo, input, o);
+  for (int c : {0, 777, 1500}) {
+    const IrlsTrace a = robust_trace_vertex(g.mesh, &topo, input, c, o);
+    const IrlsTrace b = robust_trace_vertex(g.mesh, &topo, refined, c, given);
+    EXPECT_EQ(a.cost, b.cost) << c;
+    EXPECT_EQ(a.k, b.k) << c;
+    EXPECT_EQ(a.result.normal, b.result.normal) << c;
+    EXPECT_EQ(a.final_weight, b.final_weight) << c;
+  }
 }
 
 TEST(Robust, Fig9ReestimatedNormalsHalveTheNormalError) {

@@ -189,7 +189,8 @@ TEST(Rusinkiewicz, BuildsNoEdgeStructuresAndEveryMethodServesItself) {
                                   estimate_curvature(g.mesh, e, {}, &full));
     EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << name_of(m);
   }
-  o.robust_normal_passes = 1;  // section 3 normals use the edges
+  o.robust_input_normals = true;  // section 3 normals use the edges
+  o.robust.refine_normals = 1;
   const MeshTopology fresh(g.mesh);
   test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &fresh),
                                 estimate_curvature(g.mesh, o, run, &full));

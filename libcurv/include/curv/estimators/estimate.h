@@ -35,16 +35,19 @@ CURV_API std::string_view name_of(Method m);
 
 struct EstimateOptions {
   Method method = Method::robust;
-  NormalOptions normals;     //!< how the input normals of the estimator are obtained
-  //! Section 3 re-estimation of the input normals (`--normals robust:N`): -1 leaves each method
-  //! as configured (robust: `robust.refine_normals` passes; the others: none); N >= 0 makes robust
-  //! run N passes and gives every other method the normals after N passes of robust_normals()
-  //! (with the `robust` options), so all estimators can be compared on the same normals.
-  int robust_normal_passes = -1;
-  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name).
-  NormalCycleOptions normal_cycle;
+  NormalOptions normals;  //!< how the input normals of the estimator are obtained
+  //! The section 3 normals for every method (`--normals robust[:N]`): the methods other than
+  //! robust and robust-edge take as input normals those of `robust.refine_normals` passes of
+  //! robust_normals() (with the `robust` options) over the `normals` ones (none when it is 0),
+  //! the passes robust and robust-edge run themselves before their final fit, so all estimators
+  //! can be compared on the same normals. False: only robust and robust-edge run them.
+  bool robust_input_normals = false;
+  NormalCycleOptions normal_cycle;            //!< `normal-cycle`
+  NormalCycleBallOptions normal_cycle_ball;  //!< `normal-cycle-ball`
   CubicOptions cubic;  //!< `cubic`
-  //! `robust` / `robust-edge` (sampling set from the method name).
+  //! `robust` / `robust-edge`, which differ by their sampling: estimate_curvature runs robust with
+  //! `sampling` all_pairs and robust-edge with edges. `refine_normals` is the number of section 3
+  //! passes, also for the other methods' input normals with `robust_input_normals`.
   RobustOptions robust;
 };
 

@@ -12,8 +12,9 @@
 //! cylinder, the edges along the axis carry all the dihedral angle, while the curvature runs
 //! around the circle). The convex/concave sign is kept (a torus's inner equator gets k2 < 0).
 //!
-//! Regions (NormalCycleRegion):
-//! - `one_ring`: the edges of the faces incident to the vertex. The spokes (edges at the vertex)
+//! Regions, one entry point each:
+//! - the one-ring (normal_cycle_curvature, method `normal-cycle`): the edges of the faces incident
+//!   to the vertex. The spokes (edges at the vertex)
 //!   count with their full length, the outer edges (opposite the vertex, shared with faces outside
 //!   the star) with half their length, and |B| is the area of the incident faces. The half weight
 //!   keeps the density of edges per unit area right (1.5 edges per face in a triangulation): full
@@ -23,12 +24,13 @@
 //!   against 4.9e-4 on the 10K torus). On meshes with irregular local structure (the latitude
 //!   ring stack of the regular sphere, random Delaunay meshes) the one-ring is exact only on
 //!   average: it converges as a measure, not pointwise (errors up to 1/3 at the sphere's poles).
-//! - `ball`: the part of the surface inside the Euclidean ball of radius r around the vertex,
+//! - a ball (normal_cycle_ball_curvature, method `normal-cycle-ball`): the part of the surface
+//!   inside the Euclidean ball of radius r around the vertex,
 //!   restricted to the vertices reached from it along edges within path length 2 r (so another
 //!   sheet of the surface passing nearby is not picked up). Every edge incident to a reached vertex
 //!   is clipped to the ball (|e intersect B| is the length of its segment inside the sphere of
 //!   radius r); |B| is either pi r^2 or the area of the incident faces clipped to the ball
-//!   (`ball_area`). Measured on the clean regular torus of 10K vertices, r = 2 x mean edge
+//!   (NormalCycleBallOptions::ball_area). Measured on the clean regular torus of 10K vertices, r = 2 x mean edge
 //!   length: RMS (k1, k2) = (4.8e-2, 1.6e-2) with `faces`, (5.0e-2, 1.6e-2) with `disc`. The edge
 //!   sum over a ball only a few edges wide carries a lattice bias (~5%) that does not shrink under
 //!   refinement at a fixed radius-to-edge ratio, only with a larger ratio or a fixed absolute
@@ -56,45 +58,51 @@
 
 namespace curv {
 
-enum class NormalCycleRegion : std::uint8_t {
-  one_ring,  //!< edges of the incident faces (outer ones at half length), |B| = their area
-  ball,      //!< edges clipped to a Euclidean ball of radius r, reached along edges (<= 2 r)
-};
-
-//! What |B| is in the `ball` region.
+//! What |B| is in the ball region.
 enum class NormalCycleBallArea : std::uint8_t {
   disc,   //!< pi r^2
   faces,  //!< area of the faces around the vertex clipped to the ball (exact triangle-ball area)
 };
 
+//! `normal-cycle`: the one-ring region.
 struct NormalCycleOptions {
-  //! The region B. `estimate_curvature` sets it from the method name (`normal-cycle`: one_ring,
-  //! `normal-cycle-ball`: ball) and ignores this field.
-  NormalCycleRegion region = NormalCycleRegion::one_ring;
-  //! Ball radius as a multiple of the mesh's mean edge length (ball region only). > 0.
-  double radius = 2.0;
-  //! Absolute ball radius; overrides `radius` when > 0 (ball region only).
-  double radius_abs = 0.0;
-  //! |B| of the ball region.
-  NormalCycleBallArea ball_area = NormalCycleBallArea::faces;
   //! Take the normal from T's eigenvector best aligned with the given normal (when separated)
   //! instead of the given normal; see the file comment.
   bool tensor_normal = false;
 };
 
-//! Normal-cycle curvature at every vertex of a triangle mesh. `normals` (unit, outward, one per
-//! vertex) choose the tangent plane and the outward side; the result's normal is that normal (or
-//! T's eigenvector with `tensor_normal`), and (d1, d2, normal) is right-handed with k1 >= k2.
-//! Statuses: `unreferenced` for vertices without faces; `degenerate` for a zero or non-finite
-//! normal, a zero region area or a non-finite tensor; `too_few_samples` when no edge of the region
-//! has a dihedral angle (an isolated triangle, a fan of boundary edges only).
+//! `normal-cycle-ball`: the ball region.
+struct NormalCycleBallOptions {
+  //! Ball radius as a multiple of the mesh's mean edge length. Finite, > 0.
+  double radius = 2.0;
+  //! Absolute ball radius; overrides `radius` when > 0. Finite, >= 0.
+  double radius_abs = 0.0;
+  //! |B|: the area of the faces clipped to the ball, or of the disc.
+  NormalCycleBallArea ball_area = NormalCycleBallArea::faces;
+  //! As NormalCycleOptions::tensor_normal.
+  bool tensor_normal = false;
+};
+
+//! Normal-cycle curvature at every vertex of a triangle mesh, over the one-ring. `normals` (unit,
+//! outward, one per vertex) choose the tangent plane and the outward side; the result's normal is
+//! that normal (or T's eigenvector with `tensor_normal`), and (d1, d2, normal) is right-handed
+//! with k1 >= k2. Statuses: `unreferenced` for vertices without faces; `degenerate` for a zero or
+//! non-finite normal, a zero region area or a non-finite tensor; `too_few_samples` when no edge
+//! of the region has a dihedral angle (an isolated triangle, a fan of boundary edges only).
 //! \throw UsageError if `mesh` is a point cloud, `run.derivatives` is asked (the normal cycle gives
-//! no derivatives), the normals' count differs from the vertices',
-//! `topology` was built for another vertex count, or the radius options are not finite and
-//! positive (ball region).
+//! no derivatives), the normals' count differs from the vertices', or `topology` was built for
+//! another vertex count.
 CURV_API CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
                                                const std::vector<Vec3>& normals,
                                                const NormalCycleOptions& options = {},
                                                const RunOptions& run = {});
+
+//! The same over a ball (see the file comment). \throw UsageError also if the radius options are
+//! not finite, `radius` not positive or `radius_abs` negative.
+CURV_API CurvatureField normal_cycle_ball_curvature(const Surface& mesh,
+                                                    const MeshTopology& topology,
+                                                    const std::vector<Vec3>& normals,
+                                                    const NormalCycleBallOptions& options = {},
+                                                    const RunOptions& run = {});
 
 }  // namespace curv

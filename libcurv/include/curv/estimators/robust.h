@@ -297,8 +297,9 @@ CURV_API std::vector<Vec3> robust_normals(const Surface& surface, const MeshTopo
                                           const RobustOptions& options = {},
                                           const RunOptions& run = {});
 
-//! The IRLS of one vertex in full, for the paper's Figs. 6-8 and for tests. Uses the given normals
-//! as they are (refine_normals does not apply).
+//! The IRLS of one vertex in full, for the paper's Figs. 6-8 and for tests: the fit of `vertex` on
+//! the given normals or, with refine_normals > 0, on the normals of that many passes of
+//! robust_normals() (made unit again), as robust_curvature's final fit.
 struct IrlsTrace {
   VertexStatus status = VertexStatus::ok;
   //! Cost per iterate, each at its own scale sigma: [0] the initial guess, then each accepted

@@ -62,20 +62,21 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     if (given != nullptr && given->num_vertices() != surface.num_vertices())
       throw UsageError("estimate_curvature: the topology given is not this mesh's");
     topology = given != nullptr ? given : &built.emplace(surface);
-    // Every method but rusinkiewicz, and the section 3 normals, use the edge structures (the
-    // vertex normals need only the vertex -> face lists): built first, before this call's arrays.
-    if (options.method != Method::rusinkiewicz || options.robust_normal_passes > 0)
-      detail::TopologyAccess::ensure_edges(*topology);
   }
   const bool is_robust = options.method == Method::robust || options.method == Method::robust_edge;
+  const bool robust_input = !is_robust && options.robust_input_normals &&
+                            options.robust.refine_normals > 0;
+  // Every method but rusinkiewicz, and the section 3 normals, use the edge structures (the
+  // vertex normals need only the vertex -> face lists): built first, before this call's arrays.
+  if (topology != nullptr && (options.method != Method::rusinkiewicz || robust_input))
+    detail::TopologyAccess::ensure_edges(*topology);
   NormalOptions normal_options = options.normals;
   if (is_robust && normal_options.method == NormalMethod::automatic && surface.is_mesh() &&
       !surface.has_normals())
     normal_options.method = options.robust.mesh_normals;
   std::vector<Vec3> normals = vertex_normals(surface, topology, normal_options);
-  if (options.robust_normal_passes > 0 && !is_robust) {
+  if (robust_input) {
     RobustOptions ro = options.robust;
-    ro.refine_normals = options.robust_normal_passes;
     ro.diagnostics = false;
     RunOptions rn;
     rn.threads = run.threads;
@@ -86,18 +87,15 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     case Method::robust:
     case Method::robust_edge: {
       RobustOptions ro = options.robust;
-      if (options.robust_normal_passes >= 0) ro.refine_normals = options.robust_normal_passes;
       ro.sampling = options.method == Method::robust ? RobustSampling::all_pairs : RobustSampling::edges;
       return robust_curvature(surface, topology, normals, ro, run);
     }
     case Method::rusinkiewicz: return rusinkiewicz_curvature(surface, *topology, normals, run);
     case Method::normal_cycle:
-    case Method::normal_cycle_ball: {
-      NormalCycleOptions no = options.normal_cycle;
-      no.region = options.method == Method::normal_cycle ? NormalCycleRegion::one_ring
-                                                         : NormalCycleRegion::ball;
-      return normal_cycle_curvature(surface, *topology, normals, no, run);
-    }
+      return normal_cycle_curvature(surface, *topology, normals, options.normal_cycle, run);
+    case Method::normal_cycle_ball:
+      return normal_cycle_ball_curvature(surface, *topology, normals, options.normal_cycle_ball,
+                                         run);
     case Method::cubic: return cubic_curvature(surface, topology, normals, options.cubic, run);
   }
   throw UsageError("estimate_curvature: not a Method");

@@ -99,10 +99,8 @@ double clipped_triangle_area(const Vec3& p0, const Vec3& p1, const Vec3& p2, con
 
 namespace {
 
-// The ball's radius (normal-cycle-ball: radius_abs, else radius x the mean edge length); 0 for
-// the one-ring. Checks the options.
-double ball_radius(const Surface& mesh, const NormalCycleOptions& options) {
-  if (options.region != NormalCycleRegion::ball) return 0.0;
+// The ball's radius: radius_abs, else radius x the mean edge length. Checks the options.
+double ball_radius(const Surface& mesh, const NormalCycleBallOptions& options) {
   if (!std::isfinite(options.radius_abs) || options.radius_abs < 0.0)
     throw UsageError("normal-cycle-ball: radius_abs must be finite and >= 0");
   if (options.radius_abs > 0.0) return options.radius_abs;
@@ -267,10 +265,17 @@ Vec3 tensor_normal(const Eigen::Matrix3d& T, const Vec3& n) {
   return normal;
 }
 
+// What a region is: the one-ring, or a ball of `radius` with its area measure.
+struct Region {
+  bool ball = false;
+  double radius = 0.0;
+  NormalCycleBallArea ball_area = NormalCycleBallArea::faces;
+  bool tensor_normal = false;
+};
+
 // One vertex: the sum over its region, normalised by the area, and its principal curvatures.
-void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals,
-                     const NormalCycleOptions& options, double radius, BallWorkspace* ws, int v,
-                     VertexCurvature& out) {
+void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals, const Region& region,
+                     BallWorkspace* ws, int v, VertexCurvature& out) {
   if (!g.topology.is_referenced(v)) {
     out.status = VertexStatus::unreferenced;
     return;
@@ -286,7 +291,7 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals,
   if (!ws)
     one_ring_sum(g, v, sum);
   else
-    ball_sum(g, v, radius, options.ball_area, *ws, sum);
+    ball_sum(g, v, region.radius, region.ball_area, *ws, sum);
 
   out.normal = n;
   if (!(sum.area > 0.0) || !std::isfinite(sum.area)) {
@@ -302,7 +307,7 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals,
     out.status = VertexStatus::degenerate;
     return;
   }
-  const Vec3 normal = options.tensor_normal ? tensor_normal(T, n) : n;
+  const Vec3 normal = region.tensor_normal ? tensor_normal(T, n) : n;
   Vec3 u, w;
   tangent_frame(normal, u, w);
   const double e = u.dot(T * u), f = u.dot(T * w), gg = w.dot(T * w);
@@ -311,11 +316,9 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals,
   out.status = VertexStatus::ok;
 }
 
-}  // namespace
-
-CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
-                                      const std::vector<Vec3>& normals,
-                                      const NormalCycleOptions& options, const RunOptions& run) {
+// Checks the inputs (shared by both regions).
+void check_inputs(const Surface& mesh, const MeshTopology& topology,
+                  const std::vector<Vec3>& normals, const RunOptions& run) {
   if (!mesh.is_mesh()) throw UsageError("normal-cycle needs a triangle mesh, not a point cloud");
   if (run.derivatives) throw UsageError("normal-cycle does not estimate curvature derivatives");
   const int nv = mesh.num_vertices();
@@ -323,8 +326,14 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
     throw UsageError("normal-cycle: one normal per vertex is required");
   if (topology.num_vertices() != nv)
     throw UsageError("normal-cycle: the topology was built for another mesh");
-  const bool ball = options.region == NormalCycleRegion::ball;
-  const double radius = ball_radius(mesh, options);
+}
+
+// Every vertex over its region.
+CurvatureField estimate_all(const Surface& mesh, const MeshTopology& topology,
+                            const std::vector<Vec3>& normals, const Region& region,
+                            const RunOptions& run) {
+  const int nv = mesh.num_vertices();
+  const bool ball = region.ball;
   const Geometry g(mesh, topology, run.threads);
 
   CurvatureField field;
@@ -336,10 +345,34 @@ CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& t
     std::unique_ptr<BallWorkspace> ws;
     if (ball) ws = pool.acquire();
     for (int v = begin; v < end; ++v)
-      estimate_vertex(g, normals, options, radius, ws.get(), v, field.vertices[v]);
+      estimate_vertex(g, normals, region, ws.get(), v, field.vertices[v]);
     if (ws) pool.release(std::move(ws));
   }, run.progress);
   return field;
+}
+
+}  // namespace
+
+CurvatureField normal_cycle_curvature(const Surface& mesh, const MeshTopology& topology,
+                                      const std::vector<Vec3>& normals,
+                                      const NormalCycleOptions& options, const RunOptions& run) {
+  check_inputs(mesh, topology, normals, run);
+  Region region;
+  region.tensor_normal = options.tensor_normal;
+  return estimate_all(mesh, topology, normals, region, run);
+}
+
+CurvatureField normal_cycle_ball_curvature(const Surface& mesh, const MeshTopology& topology,
+                                           const std::vector<Vec3>& normals,
+                                           const NormalCycleBallOptions& options,
+                                           const RunOptions& run) {
+  check_inputs(mesh, topology, normals, run);
+  Region region;
+  region.ball = true;
+  region.radius = ball_radius(mesh, options);
+  region.ball_area = options.ball_area;
+  region.tensor_normal = options.tensor_normal;
+  return estimate_all(mesh, topology, normals, region, run);
 }
 
 }  // namespace curv

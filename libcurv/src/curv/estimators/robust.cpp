@@ -1351,8 +1351,13 @@ IrlsTrace robust_trace_vertex(const Surface& surface, const MeshTopology* topolo
     throw UsageError("robust_trace_vertex: vertex " + std::to_string(vertex) + " out of range");
   if (run.derivatives) throw UsageError("robust_trace_vertex estimates no curvature derivatives");
   const Context ctx(surface, topology, options, run.threads);
+  std::vector<Vec3> unit = unit_normals(normals);
+  if (options.refine_normals > 0) {  // robust_normals(), then unit as given normals are
+    WorkspacePool pool(workspace_maker(ctx));
+    refine_passes(ctx, pool, options.refine_normals, unit, run.progress);
+    unit = unit_normals(unit);
+  }
   Workspace ws(ctx);
-  const std::vector<Vec3> unit = unit_normals(normals);
   IrlsTrace t;
   const VertexFit fit = fit_vertex(ctx, ws, vertex, unit, nullptr, &t);
   t.status = fit.vc.status;

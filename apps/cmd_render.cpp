@@ -223,7 +223,7 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
   run.threads = a.threads;
   Progress progress(g, "estimate " + m);
   run.progress = progress.fn();
-  return estimate_curvature(sc.surface, eo, run);
+  return estimate_curvature(sc.surface, eo, run, &sc.topology);
 }
 
 //! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.
@@ -255,7 +255,7 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
     settings.lines.feature_size = d.fs_used;
     const auto tr = clock::now();
     render::RenderOutput out =
-        render::render_lines(renderer, sc.surface, sc.topology, sc.normals, field, sc.camera, settings);
+        render::render_lines(renderer, sc.surface, sc.normals, field, sc.camera, settings, &sc.topology);
     const double t_render = seconds_since(tr);
     if (n == 1) d.fs_source = out.stats.feature_size_auto ? "auto" : d.fs_source;
     info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
@@ -329,7 +329,7 @@ int run_render(const RenderArgs& a, const Globals& g) {
     ~Joiner() { if (t.joinable()) t.join(); }
   } joiner{png_preload};
   const Surface surface = read_mesh(a.input, g);
-  const MeshTopology topology(surface);
+  const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
   NormalOptions no;
   no.method = parse_normal_method(a.normals);
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);

@@ -35,13 +35,13 @@ struct SegmentArgs {
 
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
 //! library is given per-face colours), with contours and boundaries drawn over it.
-void render_segmentation(const SegmentArgs& a, const Surface& surface, const std::vector<int>& labels) {
+void render_segmentation(const SegmentArgs& a, const Surface& surface, const MeshTopology& topology,
+                         const std::vector<int>& labels) {
   const auto view = split_list(a.view);
   const auto size = a.size.find('x');
   if (view.size() < 2 || view.size() > 3 || size == std::string::npos)
     throw UsageError("--view takes AZ,EL[,DIST] and --size WxH");
   const int width = std::stoi(a.size.substr(0, size)), height = std::stoi(a.size.substr(size + 1));
-  const MeshTopology topology(surface);
   NormalOptions no;
   no.method = NormalMethod::max1999;
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
@@ -60,7 +60,7 @@ void render_segmentation(const SegmentArgs& a, const Surface& surface, const std
                                                      view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0,
                                                      width, height);
   render::Renderer renderer;
-  const auto out = render::render_lines(renderer, surface, topology, normals, flat, camera, settings);
+  const auto out = render::render_lines(renderer, surface, normals, flat, camera, settings, &topology);
   render::write_png(a.png, out.draw.image);
 }
 
@@ -79,9 +79,11 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
   ro.require_mesh = true;
+  ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
   const Surface surface = read_surface(a.input, ro, &report);
   if (!surface.is_mesh()) throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
+  const MeshTopology& topology = *report.topology;
   const double t_read = seconds_since(t0);
   {
     std::ostringstream s;
@@ -109,7 +111,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
     run.threads = a.threads;
     Progress progress(g, "curvature " + method);
     run.progress = progress.fn();
-    field = estimate_curvature(surface, eo, run);
+    field = estimate_curvature(surface, eo, run, &topology);
   }
   const double t_curv = seconds_since(t1);
   info(g, "curvature (" + method + "): " + std::to_string(t_curv) + " s");
@@ -122,7 +124,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   {
     Progress progress(g, "segment");
     opt.progress = progress.fn();
-    seg = segment::segment_mesh(surface, field, opt);
+    seg = segment::segment_mesh(surface, field, opt, &topology);
   }
   {
     std::ostringstream s;
@@ -136,7 +138,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t2 = std::chrono::steady_clock::now();
   if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
   if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
-  if (!a.png.empty()) render_segmentation(a, surface, seg.face_label);
+  if (!a.png.empty()) render_segmentation(a, surface, topology, seg.face_label);
   const double t_write = seconds_since(t2);
   if (!a.json.empty()) {
     nlohmann::json j;

@@ -2,6 +2,7 @@
 // pixels and on the extracted lines, hidden lines, invariances.
 #include "render/render_test_util.h"
 
+#include "curv/core/error.h"
 #include "curv/render/svg.h"
 #include "support/test_support.h"
 
@@ -319,6 +320,22 @@ TEST(RenderDrawing, SameInputTwiceGivesIdenticalPngs) {
   ASSERT_GT(bytes[0].size(), 1000u);
   EXPECT_EQ(bytes[0], bytes[1]);
   EXPECT_EQ(bytes[0], bytes[2]);
+}
+
+TEST(RenderDrawing, AGivenTopologyChangesNoPixel) {
+  // The topology the estimate used, given to render_lines, draws the same image; another mesh's
+  // is refused.
+  const Scene sc = estimated_scene(generate(AnalyticSurface::torus, 10000).mesh);
+  const auto cam = default_camera(sc.mesh, kW, kH, 30.0, 15.0);
+  render::Renderer r;
+  const MeshTopology topology(sc.mesh);
+  const auto a = render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, {});
+  const auto b = render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, {}, &topology);
+  ASSERT_GT(pixels(a, LineType::contour), 100);
+  EXPECT_EQ(a.draw.image.rgba, b.draw.image.rgba);
+  const Surface other = generate(AnalyticSurface::torus, 2000).mesh;
+  const MeshTopology wrong(other);
+  EXPECT_THROW(render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, {}, &wrong), UsageError);
 }
 
 // Raising the suggestive-contour threshold never adds ink: not in total, not at any pixel.

@@ -78,8 +78,7 @@ inline Scene estimated_scene(const Surface& mesh, const std::string& method = "r
 inline render::RenderOutput render_scene(render::Renderer& r, const Scene& sc,
                                          const render::Camera& cam,
                                          const render::RenderSettings& settings) {
-  const MeshTopology topo(sc.mesh);
-  return render::render_lines(r, sc.mesh, topo, sc.normals, sc.field, cam, settings);
+  return render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, settings);
 }
 
 inline render::Camera default_camera(const Surface& mesh, int w, int h, double az = render::kDefaultAzimuth,

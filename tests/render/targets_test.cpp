@@ -70,7 +70,8 @@ TEST(RenderTargets, DISABLED_MillionTriangleRenderTiming) {
   const auto path = (temp_dir() / "million.png").string();
   for (int run = 0; run < 3; ++run) {
     const auto t1 = clock::now();
-    const auto out = render::render_lines(r, sc.mesh, topo, sc.normals, sc.field, cam, render::RenderSettings{});
+    const auto out =
+        render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, render::RenderSettings{}, &topo);
     const auto t2 = clock::now();
     render::write_png(path, out.draw.image);
     const auto t3 = clock::now();

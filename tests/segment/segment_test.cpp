@@ -190,6 +190,27 @@ TEST(SegmentInvariance, VertexRenumbering) {
   EXPECT_GE(matched_accuracy(again.face_label, ref.face_label), 0.999);
 }
 
+TEST(SegmentDeterminism, OneTopologyForTheEstimateAndTheSegmentation) {
+  // The topology the estimate used, given to segment_mesh, changes nothing; another mesh's is
+  // refused.
+  LabeledSurface s = box(0.2, 0.04);
+  add_noise(s.mesh, 0.05, 8);
+  const MeshTopology topology(s.mesh);
+  EstimateOptions eo;
+  eo.method = Method::rusinkiewicz;
+  const CurvatureField field = estimate_curvature(s.mesh, eo, {}, &topology);
+  const Segmentation a = segment::segment_mesh(s.mesh, field);
+  const Segmentation b = segment::segment_mesh(s.mesh, field, {}, &topology);
+  EXPECT_EQ(a.face_label, b.face_label);
+  EXPECT_EQ(a.input_face_label, b.input_face_label);
+  EXPECT_EQ(a.sharp_edge, b.sharp_edge);
+  const LabeledSurface other = box(0.3, 0.05);
+  const MeshTopology wrong(other.mesh);
+  ASSERT_NE(wrong.num_vertices(), s.mesh.num_vertices());
+  EXPECT_THROW(segment::segment_mesh(s.mesh, field, {}, &wrong), UsageError);
+  EXPECT_THROW(estimate_curvature(s.mesh, eo, {}, &wrong), UsageError);
+}
+
 TEST(SegmentDeterminism, SameInputSameLabelsAnyThreadCount) {
   LabeledSurface s = box(0.2, 0.04);
   add_noise(s.mesh, 0.05, 8);

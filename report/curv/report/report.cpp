@@ -543,8 +543,8 @@ void add_line_drawings(Report& r) {
     for (size_t m = 0; m < r.methods.size(); ++m) {
       const bool derivs = r.fields[m].has_derivatives;
       const render::RenderSettings st = drawing_settings(derivs, fsize, r.o.threads);
-      render::RenderOutput out = render::render_lines(sc.renderer, r.surface, sc.topology,
-                                                      sc.normals, r.fields[m], sc.camera, st);
+      render::RenderOutput out = render::render_lines(sc.renderer, r.surface, sc.normals,
+                                                      r.fields[m], sc.camera, st, &sc.topology);
       labels.push_back(upper(r.methods[m]) + (derivs ? "" : " (CONTOURS ONLY)"));
       if (!derivs) without.push_back(r.methods[m]);
       json types = json::object();
@@ -639,7 +639,8 @@ void add_segmentations(Report& r) {
     std::vector<std::string> labels, counts;
     json panels = json::array();
     for (size_t m = 0; m < r.methods.size(); ++m) {
-      const segment::Segmentation seg = segment::segment_mesh(r.surface, r.fields[m], so);
+      const segment::Segmentation seg =
+          segment::segment_mesh(r.surface, r.fields[m], so, &r.scene->topology);
       const render::LineSet borders = region_borders(*r.scene, seg);
       images.push_back(segmentation_image(*r.scene, seg, borders));
       const std::string regions = std::to_string(seg.num_regions());

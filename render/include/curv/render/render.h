@@ -52,10 +52,13 @@ struct RenderOutput {
 //! suggestive contours, ridges and valleys; apparent ridges need only k1, k2, d1, d2) and the
 //! rendering `normals` (unit, one per vertex:
 //! they give n.v and the shading). The camera's width x height is the image size.
-//! \throw UsageError as extract_lines() and Renderer::draw() do.
+//! `topology`: the mesh's when the caller has it (the one its estimate used), so it is not built
+//! again; null (the default) builds it here.
+//! \throw UsageError as extract_lines() and Renderer::draw() do, and for a topology of another
+//! mesh.
 CURV_API RenderOutput render_lines(Renderer& renderer, const Surface& mesh,
-                                   const MeshTopology& topology, const std::vector<Vec3>& normals,
-                                   const CurvatureField& field, const Camera& camera,
-                                   const RenderSettings& settings);
+                                   const std::vector<Vec3>& normals, const CurvatureField& field,
+                                   const Camera& camera, const RenderSettings& settings,
+                                   const MeshTopology* topology = nullptr);
 
 }  // namespace curv::render

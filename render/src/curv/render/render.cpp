@@ -3,16 +3,22 @@
 #include "curv/core/error.h"
 
 #include <chrono>
+#include <optional>
 
 namespace curv::render {
 
-RenderOutput render_lines(Renderer& renderer, const Surface& mesh, const MeshTopology& topology,
+RenderOutput render_lines(Renderer& renderer, const Surface& mesh,
                           const std::vector<Vec3>& normals, const CurvatureField& field,
-                          const Camera& camera, const RenderSettings& settings) {
+                          const Camera& camera, const RenderSettings& settings,
+                          const MeshTopology* given) {
   using clock = std::chrono::steady_clock;
   if (!mesh.is_mesh()) throw UsageError("line drawings need a triangle mesh, not a point cloud");
   if (normals.size() != mesh.positions.size())
     throw UsageError("render: one normal per vertex expected");
+  if (given != nullptr && given->num_vertices() != mesh.num_vertices())
+    throw UsageError("render: the topology given is not this mesh's");
+  std::optional<MeshTopology> built;
+  const MeshTopology& topology = given != nullptr ? *given : built.emplace(mesh);
   RenderOutput out;
   LineOptions lo = settings.lines;
   out.stats.feature_size_auto = !(lo.feature_size > 0.0);

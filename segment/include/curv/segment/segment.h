@@ -34,6 +34,7 @@
 #include "curv/core/curvature.h"
 #include "curv/core/parallel.h"
 #include "curv/core/surface.h"
+#include "curv/core/topology.h"
 #include "curv/export.h"
 #include "curv/segment/rectify.h"
 
@@ -66,7 +67,7 @@ struct SegmentOptions {
   double convex_sharp_weight = 0.1;
   //! Interior edges whose face normals differ by more than this many degrees are sharp.
   double sharp_angle = 30.0;
-  //! Sharp feature lines with fewer edges are ignored (noise). See SharpEdgeOptions.
+  //! Sharp feature lines with fewer edges are dropped as noise. See SharpEdgeOptions.
   int min_sharp_line_edges = 4;
   //! Vertices up to this many rings from a sharp edge are not clustered either (estimators smear
   //! a crease over their support). -1: automatic, from how the 90th percentile of |descriptor|
@@ -133,10 +134,14 @@ CURV_API Eigen::Vector2d curvature_descriptor(double k1, double k2, double lengt
                                               double curvature_scale);
 
 //! Segments a triangle mesh given its per-vertex curvature (any estimator of the suite).
-//! \throw UsageError if `mesh` is not a mesh, the field's size differs from the vertex count, or an
-//! option is out of range (clusters < 1, regions < 0, negative or non-finite threshold, angle or
-//! scale). \throw InputError if the mesh has no face of positive area.
+//! `topology`: the mesh's when the caller has it (the one its estimate used), so it is not built
+//! again; null (the default) builds it here.
+//! \throw UsageError if `mesh` is not a mesh, the field's size differs from the vertex count, the
+//! topology is another mesh's, or an option is out of range (clusters < 1, regions < 0, negative
+//! or non-finite threshold, angle or scale). \throw InputError if the mesh has no face of
+//! positive area.
 CURV_API Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature,
-                                   const SegmentOptions& options = {});
+                                   const SegmentOptions& options = {},
+                                   const MeshTopology* topology = nullptr);
 
 }  // namespace curv::segment

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <queue>
 
 namespace curv::segment {
@@ -951,9 +952,11 @@ Vec2 curvature_descriptor(double k1, double k2, double length_scale, double curv
 
 // The steps of segment.h, in order; each one's time goes to out.timings.
 Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature,
-                          const SegmentOptions& opt) {
+                          const SegmentOptions& opt, const MeshTopology* topology) {
   const auto t_start = Clock::now();
   check_arguments(mesh, curvature, opt);
+  if (topology != nullptr && topology->num_vertices() != mesh.num_vertices())
+    throw UsageError("segment_mesh: the topology given is not this mesh's");
   auto report = [&](double f) {
     if (opt.progress) opt.progress(f);
   };
@@ -961,7 +964,8 @@ Segmentation segment_mesh(const Surface& mesh, const CurvatureField& curvature,
 
   // 1. Sharp edges; the vertices on them and near them are left out of the clustering.
   auto t0 = Clock::now();
-  const MeshTopology topo(mesh);
+  std::optional<MeshTopology> built;
+  const MeshTopology& topo = topology != nullptr ? *topology : built.emplace(mesh);
   SharpEdgeOptions so;
   so.angle_degrees = opt.sharp_angle;
   so.min_line_edges = opt.min_sharp_line_edges;

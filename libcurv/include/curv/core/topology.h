@@ -1,7 +1,7 @@
 #pragma once
 //! \file
-//! Mesh connectivity built once from a Surface's face list: vertex -> faces, vertex ->
-//! neighbours, unique edges with their faces, boundary and non-manifold flags. Works on any face
+//! Mesh connectivity from a Surface's face list: vertex -> faces, vertex -> neighbours, unique
+//! edges with their faces, boundary and non-manifold flags (all but the first built on first use). Works on any face
 //! soup, manifold or not: non-manifold configurations are reported, never rewritten.
 #include "curv/core/surface.h"
 #include "curv/export.h"
@@ -37,6 +37,7 @@ class CURV_API MeshTopology {
   //! \throw UsageError if `mesh` is not a mesh.
   explicit MeshTopology(const Surface& mesh);
   MeshTopology(const MeshTopology& other);
+  //! A moved-from topology may only be assigned to or destroyed.
   MeshTopology(MeshTopology&& other) noexcept;
   MeshTopology& operator=(const MeshTopology& other);
   MeshTopology& operator=(MeshTopology&& other) noexcept;

@@ -45,9 +45,9 @@ struct EstimateOptions {
   NormalCycleOptions normal_cycle;            //!< `normal-cycle`
   NormalCycleBallOptions normal_cycle_ball;  //!< `normal-cycle-ball`
   CubicOptions cubic;  //!< `cubic`
-  //! `robust` / `robust-edge`, which differ by their sampling: estimate_curvature runs robust with
-  //! `sampling` all_pairs and robust-edge with edges. `refine_normals` is the number of section 3
-  //! passes, also for the other methods' input normals with `robust_input_normals`.
+  //! `robust` and `robust-edge`, which differ by their sampling only: the method gives it
+  //! (all_pairs, edges); `sampling` as set here is that of the other methods' robust input
+  //! normals. `refine_normals` counts the section 3 passes of both (see robust_input_normals).
   RobustOptions robust;
 };
 

@@ -1,8 +1,9 @@
 #pragma once
 //! \file
 //! Mesh connectivity from a Surface's face list: vertex -> faces, vertex -> neighbours, unique
-//! edges with their faces, boundary and non-manifold flags (all but the first built on first use). Works on any face
-//! soup, manifold or not: non-manifold configurations are reported, never rewritten.
+//! edges with their faces, boundary and non-manifold flags (all but the first built on first
+//! use). Works on any face soup, manifold or not: non-manifold configurations are reported, never
+//! rewritten.
 #include "curv/core/surface.h"
 #include "curv/export.h"
 

@@ -30,12 +30,12 @@
 //!   sheet of the surface passing nearby is not picked up). Every edge incident to a reached vertex
 //!   is clipped to the ball (|e intersect B| is the length of its segment inside the sphere of
 //!   radius r); |B| is either pi r^2 or the area of the incident faces clipped to the ball
-//!   (NormalCycleBallOptions::ball_area). Measured on the clean regular torus of 10K vertices, r = 2 x mean edge
-//!   length: RMS (k1, k2) = (4.8e-2, 1.6e-2) with `faces`, (5.0e-2, 1.6e-2) with `disc`. The edge
-//!   sum over a ball only a few edges wide carries a lattice bias (~5%) that does not shrink under
-//!   refinement at a fixed radius-to-edge ratio, only with a larger ratio or a fixed absolute
-//!   radius. Under noise the ball is far more stable than the one-ring (RMS 0.10 against 0.45 at
-//!   10% noise).
+//!   (NormalCycleBallOptions::ball_area). Measured on the clean regular torus of 10K vertices,
+//!   r = 2 x mean edge length: RMS (k1, k2) = (4.8e-2, 1.6e-2) with `faces`, (5.0e-2, 1.6e-2)
+//!   with `disc`. The edge sum over a ball only a few edges wide carries a lattice bias (~5%)
+//!   that does not shrink under refinement at a fixed radius-to-edge ratio, only with a larger
+//!   ratio or a fixed absolute radius. Under noise the ball is far more stable than the one-ring
+//!   (RMS 0.10 against 0.45 at 10% noise).
 //!
 //! The tangent plane: by default T is restricted to the tangent plane of the given vertex normal
 //! (robust when two eigenvalues of T are close: on a cylinder T has rank one and its eigenvectors

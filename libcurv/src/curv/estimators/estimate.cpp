@@ -76,18 +76,17 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     normal_options.method = options.robust.mesh_normals;
   std::vector<Vec3> normals = vertex_normals(surface, topology, normal_options);
   if (robust_input) {
-    RobustOptions ro = options.robust;
-    ro.diagnostics = false;
-    RunOptions rn;
+    RunOptions rn;  // the threads; the derivatives and the progress are the method's
     rn.threads = run.threads;
-    normals = robust_normals(surface, topology, normals, ro, rn);
+    normals = robust_normals(surface, topology, normals, options.robust, rn);
   }
 
   switch (options.method) {
     case Method::robust:
     case Method::robust_edge: {
       RobustOptions ro = options.robust;
-      ro.sampling = options.method == Method::robust ? RobustSampling::all_pairs : RobustSampling::edges;
+      ro.sampling =
+          options.method == Method::robust ? RobustSampling::all_pairs : RobustSampling::edges;
       return robust_curvature(surface, topology, normals, ro, run);
     }
     case Method::rusinkiewicz: return rusinkiewicz_curvature(surface, *topology, normals, run);

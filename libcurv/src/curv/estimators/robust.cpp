@@ -1118,7 +1118,8 @@ void refine_passes(const Context& ctx, WorkspacePool& pool, int passes, std::vec
     }
     if (wide) out.wide_radius = &wide_radius;
     const double lo = static_cast<double>(pass) / passes, hi = (pass + 1.0) / passes;
-    run_pass(ctx, pool, current, out, detail::progress_part(progress, lo, wide ? (lo + hi) / 2 : hi));
+    run_pass(ctx, pool, current, out,
+             detail::progress_part(progress, lo, wide ? (lo + hi) / 2 : hi));
     if (wide) {  // the pass's normals, re-estimated over the wide balls, into `current`
       detail::WideNormalsInput in;
       in.positions = &ctx.surface.positions;

@@ -313,7 +313,9 @@ CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& t
   const auto corners = corner_areas(mesh);
   const auto areas = vertex_areas(mesh, corners);
   const Input in{mesh, topology, normals, corners, run.threads};
-  auto progress_part = [&](double lo, double hi) { return detail::progress_part(run.progress, lo, hi); };
+  auto progress_part = [&](double lo, double hi) {
+    return detail::progress_part(run.progress, lo, hi);
+  };
   const double pass = run.derivatives ? 0.25 : 0.5;
 
   FaceTensors face_tensor(nf, run.derivatives);

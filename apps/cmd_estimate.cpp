@@ -14,7 +14,8 @@ namespace curv::app {
 
 namespace {
 struct EstimateArgs {
-  std::string input, output, csv, method = EstimateOptions{}.method, diagnostics, refined_normals;
+  std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)), diagnostics,
+                                  refined_normals;
   bool derivatives = false, ascii = false;
   std::shared_ptr<MethodFlags> flags;
 };
@@ -25,20 +26,19 @@ std::string method_list() {
   return s;
 }
 
-// Whether the estimate uses the topology's edges (estimate_uses_edges; `--refine-normals` runs
-// the section 3 re-estimation, which does). Without them the reader keeps a smaller topology,
-// whose freed memory the estimate reuses (fewer fresh pages). Decided before reading; a bad flag
-// is reported after reading, as before, by apply_method_flags below.
-bool estimate_needs_edges(const EstimateArgs& a) {
-  if (!a.refined_normals.empty()) return true;
-  try {
-    EstimateOptions o;
-    apply_method_flags(*a.flags, o);
-    o.method = a.method;
-    return estimate_uses_edges(o);
-  } catch (const UsageError&) {
-    return true;
-  }
+// --refine-normals: at least one re-estimation pass, so the written normals are the re-estimated
+// ones. Where the method would run none (a baseline without --normals robust[:N], or N = 0), every
+// method's input normals get the passes the flags other than --normals configure, at least one.
+void ensure_refined_normals(const MethodFlags& flags, EstimateOptions& opt) {
+  const bool robust = opt.method == Method::robust || opt.method == Method::robust_edge;
+  if ((robust || opt.robust_input_normals) && opt.robust.refine_normals > 0) return;
+  MethodFlags without_normals = flags;
+  without_normals.normals = "auto";
+  EstimateOptions configured;
+  RunOptions unused;
+  apply_method_flags(without_normals, configured, unused);
+  opt.robust.refine_normals = std::max(1, configured.robust.refine_normals);
+  opt.robust_input_normals = true;
 }
 
 int run_estimate(const EstimateArgs& a, const Globals& g) {
@@ -50,7 +50,6 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
-  read_options.keep_topology_edges = estimate_needs_edges(a);
   read_options.threads = a.flags->threads;
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
@@ -68,22 +67,16 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (report.degenerate_faces) info(g, "  note: " + std::to_string(report.degenerate_faces) + " degenerate faces (skipped by estimators)");
   }
   EstimateOptions opt;
-  apply_method_flags(*a.flags, opt);
-  opt.method = a.method;
-  opt.derivatives = a.derivatives;
+  RunOptions run;
+  apply_method_flags(*a.flags, opt, run);
+  opt.method = parse_method(a.method);
+  run.derivatives = a.derivatives;
   opt.robust.diagnostics = !a.diagnostics.empty();
-  if (!a.refined_normals.empty()) {
-    // At least one re-estimation pass, so the written normals are the re-estimated ones.
-    const bool robust = a.method == "robust" || a.method == "robust-edge";
-    const int passes = opt.robust_normal_passes >= 0 ? opt.robust_normal_passes
-                       : robust                      ? opt.robust.refine_normals
-                                                     : 0;
-    if (passes == 0) opt.robust_normal_passes = std::max(1, opt.robust.refine_normals);
-  }
+  if (!a.refined_normals.empty()) ensure_refined_normals(*a.flags, opt);
   Progress progress(g, "estimate " + a.method);
-  opt.progress = progress.fn();
+  run.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();
-  const CurvatureField field = estimate_curvature(surface, report.topology.get(), opt);
+  const CurvatureField field = estimate_curvature(surface, opt, run, report.topology.get());
   const double t_est = seconds_since(t1);
   report.topology.reset();
   process_memory::release_free_memory();  // the outputs' page cache reuses the freed heap

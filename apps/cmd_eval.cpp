@@ -39,7 +39,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
   for (const auto& s : split_list(a.vertices)) counts.push_back(std::stoi(s));
   std::vector<double> noises;
   for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
-  for (const auto& m : methods) method_info(m);  // fail early on unknown names
+  for (const auto& m : methods) parse_method(m);  // fail early on unknown names
   const bool slivers_given = a.slivers_option->count() > 0;
   if (slivers_given &&
       std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())
@@ -72,14 +72,15 @@ int run_eval(const EvalArgs& a, const Globals& g) {
           for (const auto& spec : normal_specs)
           for (const auto& m : methods) {
             EstimateOptions eo;
+            RunOptions run;
             MethodFlags flags = *a.flags;
             flags.normals = spec;
-            apply_method_flags(flags, eo);
-            eo.method = m;
+            apply_method_flags(flags, eo, run);
+            eo.method = parse_method(m);
             Progress progress(g, sname + " " + std::to_string(n) + " " + m);
-            eo.progress = progress.fn();
+            run.progress = progress.fn();
             const auto t0 = std::chrono::steady_clock::now();
-            const CurvatureField field = estimate_curvature(gen.mesh, eo);
+            const CurvatureField field = estimate_curvature(gen.mesh, eo, run);
             const double us = 1e6 * seconds_since(t0) / gen.mesh.num_vertices();
             const AccuracyStats st = measure_accuracy(field, gen.truth);
             std::printf("%-14s %-9s %8d %6.3f %-10s %-18s %10.3e %10.3e %7.2f %6d %8.3f %9.2f\n",

@@ -132,7 +132,7 @@ std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
 //! file's columns are checked once read).
 void check_methods(const std::vector<std::string>& methods, bool derivs) {
   for (const auto& m : methods) {
-    const MethodInfo& mi = method_info(m);  // throws UsageError for unknown names
+    const MethodInfo& mi = method_info(parse_method(m));  // throws UsageError for unknown names
     if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
     if (derivs && !mi.derivatives)
       throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
@@ -216,13 +216,14 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
     return field;
   }
   EstimateOptions eo;
-  eo.method = m;
+  eo.method = parse_method(m);
   eo.normals = sc.normal_options;
-  eo.derivatives = p.derivs;
-  eo.threads = a.threads;
+  RunOptions run;
+  run.derivatives = p.derivs;
+  run.threads = a.threads;
   Progress progress(g, "estimate " + m);
-  eo.progress = progress.fn();
-  return estimate_curvature(sc.surface, eo);
+  run.progress = progress.fn();
+  return estimate_curvature(sc.surface, eo, run, &sc.topology);
 }
 
 //! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.
@@ -254,7 +255,7 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
     settings.lines.feature_size = d.fs_used;
     const auto tr = clock::now();
     render::RenderOutput out =
-        render::render_lines(renderer, sc.surface, sc.topology, sc.normals, field, sc.camera, settings);
+        render::render_lines(renderer, sc.surface, sc.normals, field, sc.camera, settings, &sc.topology);
     const double t_render = seconds_since(tr);
     if (n == 1) d.fs_source = out.stats.feature_size_auto ? "auto" : d.fs_source;
     info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
@@ -328,7 +329,7 @@ int run_render(const RenderArgs& a, const Globals& g) {
     ~Joiner() { if (t.joinable()) t.join(); }
   } joiner{png_preload};
   const Surface surface = read_mesh(a.input, g);
-  const MeshTopology topology(surface);
+  const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
   NormalOptions no;
   no.method = parse_normal_method(a.normals);
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);

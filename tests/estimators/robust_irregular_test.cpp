@@ -39,7 +39,7 @@ constexpr int kMinGrownPoints = 12;
 CurvatureField estimate(const Surface& m, const std::string& method = "robust",
                         bool adaptive = false) {
   EstimateOptions o;
-  o.method = method;
+  o.method = parse_method(method);
   if (adaptive) o.robust.adapt_refinement_region();
   return estimate_curvature(m, o);
 }
@@ -111,10 +111,11 @@ void expect_independent_of_the_thread_count(int n, bool adaptive) {
   const auto g = make(AnalyticSurface::helicoid, Tessellation::slivers, n, 0.02);
   EstimateOptions o;
   if (adaptive) o.robust.adapt_refinement_region();
-  o.threads = 1;
-  const CurvatureField a = estimate_curvature(g.mesh, o);
-  o.threads = 2;
-  const CurvatureField b = estimate_curvature(g.mesh, o);
+  RunOptions run;
+  run.threads = 1;
+  const CurvatureField a = estimate_curvature(g.mesh, o, run);
+  run.threads = 2;
+  const CurvatureField b = estimate_curvature(g.mesh, o, run);
   test::expect_identical_fields(a, b);
   EXPECT_EQ(a.standard_error, b.standard_error);
 }
@@ -162,10 +163,12 @@ TEST(RobustIrregular, NearDuplicateClusterGetsAGrownRegion) {
   const auto normals = vertex_normals(g.mesh, &topo, no);
   int grown = 0, checked = 0;
   for (int c = g.mesh.num_vertices() - 40; c < g.mesh.num_vertices(); ++c) {
-    RobustOptions fixed = RobustOptions{};
+    RobustOptions growing;
+    growing.refine_normals = 0;  // the fits on the area normals
+    RobustOptions fixed = growing;
     fixed.min_region_points = 0;
     const IrlsTrace small = robust_trace_vertex(g.mesh, &topo, normals, c, fixed);
-    const IrlsTrace t = robust_trace_vertex(g.mesh, &topo, normals, c, RobustOptions{});
+    const IrlsTrace t = robust_trace_vertex(g.mesh, &topo, normals, c, growing);
     ++checked;
     EXPECT_GE(t.points.size(), static_cast<size_t>(kMinGrownPoints)) << "vertex " << c;
     EXPECT_GE(t.radius, small.radius) << "vertex " << c;
@@ -256,8 +259,9 @@ TEST(RobustStandardErrors, FiniteScaleCovariantAndGrowingWithNoise) {
 TEST(RobustStandardErrors, CsvRoundTrip) {
   const auto g = make(AnalyticSurface::torus, Tessellation::irregular, 2000, 0.02);
   EstimateOptions o;
-  o.derivatives = true;
-  const CurvatureField f = estimate_curvature(g.mesh, o);
+  RunOptions run;
+  run.derivatives = true;
+  const CurvatureField f = estimate_curvature(g.mesh, o, run);
   const auto path = std::filesystem::temp_directory_path() / "curv_se_roundtrip.csv";
   write_curvature_csv(path.string(), f);
   const CurvatureField r = read_curvature_csv(path.string());

@@ -2,6 +2,7 @@
 // convergence under refinement, rotation and scale covariance, derivatives, determinism.
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
+#include "curv/core/topology_access.h"
 #include "curv/estimators/estimate.h"
 #include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
@@ -25,11 +26,12 @@ constexpr double kTorusRmsTarget = 1e-3;
 
 CurvatureField rusinkiewicz(const Surface& mesh, bool derivatives = false, int threads = 0) {
   EstimateOptions o;
-  o.method = "rusinkiewicz";
+  o.method = Method::rusinkiewicz;
   o.normals.method = NormalMethod::max1999;
-  o.derivatives = derivatives;
-  o.threads = threads;
-  return estimate_curvature(mesh, o);
+  RunOptions run;
+  run.derivatives = derivatives;
+  run.threads = threads;
+  return estimate_curvature(mesh, o, run);
 }
 
 TEST(Rusinkiewicz, CleanRegularTorusMeetsTarget) {
@@ -165,23 +167,34 @@ TEST(Rusinkiewicz, ThreadCountDoesNotChangeResults) {
   test::expect_identical_fields(rusinkiewicz(g.mesh, true, 1), rusinkiewicz(g.mesh, true, 2));
 }
 
-TEST(Rusinkiewicz, LeanTopologyServesItAndIsRefusedWhereEdgesAreNeeded) {
+TEST(Rusinkiewicz, BuildsNoEdgeStructuresAndEveryMethodServesItself) {
+  // The topology builds its edges on first use: rusinkiewicz and the vertex normals use the
+  // vertex -> face lists alone, so a topology given to it keeps none (their memory is the
+  // estimate's); the other methods and the section 3 normals build them.
   const auto g = make(AnalyticSurface::torus, Tessellation::irregular, 4000, 0.02);
-  const MeshTopology full(g.mesh), lean(g.mesh, MeshTopology::Keep::vertex_faces);
+  const MeshTopology full(g.mesh), lazy(g.mesh);
+  EXPECT_FALSE(full.edges().empty());
   EstimateOptions o;
-  o.method = "rusinkiewicz";
-  o.derivatives = true;
-  EXPECT_FALSE(estimate_uses_edges(o));
-  test::expect_identical_fields(estimate_curvature(g.mesh, &full, o), estimate_curvature(g.mesh, &lean, o));
-  for (const char* m : {"robust", "robust-edge", "normal-cycle", "cubic"}) {
+  o.method = Method::rusinkiewicz;
+  RunOptions run;
+  run.derivatives = true;
+  test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &full),
+                                estimate_curvature(g.mesh, o, run, &lazy));
+  EXPECT_FALSE(detail::TopologyAccess::edges_built(lazy));
+  for (Method m : {Method::robust, Method::robust_edge, Method::normal_cycle, Method::cubic}) {
     EstimateOptions e;
     e.method = m;
-    EXPECT_TRUE(estimate_uses_edges(e)) << m;
-    EXPECT_THROW(estimate_curvature(g.mesh, &lean, e), UsageError) << m;
+    const MeshTopology fresh(g.mesh);
+    test::expect_identical_fields(estimate_curvature(g.mesh, e, {}, &fresh),
+                                  estimate_curvature(g.mesh, e, {}, &full));
+    EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh)) << name_of(m);
   }
-  o.robust_normal_passes = 1;  // section 3 normals use the edges
-  EXPECT_TRUE(estimate_uses_edges(o));
-  EXPECT_THROW(estimate_curvature(g.mesh, &lean, o), UsageError);
+  o.robust_input_normals = true;  // section 3 normals use the edges
+  o.robust.refine_normals = 1;
+  const MeshTopology fresh(g.mesh);
+  test::expect_identical_fields(estimate_curvature(g.mesh, o, run, &fresh),
+                                estimate_curvature(g.mesh, o, run, &full));
+  EXPECT_TRUE(detail::TopologyAccess::edges_built(fresh));
 }
 
 TEST(Rusinkiewicz, StatusesForDegenerateInput) {

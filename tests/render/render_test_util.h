@@ -68,17 +68,17 @@ inline Scene estimated_scene(const Surface& mesh, const std::string& method = "r
   const MeshTopology topo(mesh);
   sc.normals = vertex_normals(mesh, &topo);
   EstimateOptions eo;
-  eo.method = method;
-  eo.derivatives = true;
-  sc.field = estimate_curvature(mesh, eo);
+  eo.method = parse_method(method);
+  RunOptions run;
+  run.derivatives = true;
+  sc.field = estimate_curvature(mesh, eo, run);
   return sc;
 }
 
 inline render::RenderOutput render_scene(render::Renderer& r, const Scene& sc,
                                          const render::Camera& cam,
                                          const render::RenderSettings& settings) {
-  const MeshTopology topo(sc.mesh);
-  return render::render_lines(r, sc.mesh, topo, sc.normals, sc.field, cam, settings);
+  return render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, settings);
 }
 
 inline render::Camera default_camera(const Surface& mesh, int w, int h, double az = render::kDefaultAzimuth,

@@ -1,76 +1,81 @@
 #pragma once
 //! \file
-//! One entry point for every curvature estimator of the suite, by name, so the apps and the
-//! comparisons treat them alike. Method names (a contract of the `curv` command):
-//! `robust` (the paper's dense estimator, meshes and clouds), `robust-edge` (its edge sampling,
-//! meshes), `rusinkiewicz` (meshes), `normal-cycle`, `normal-cycle-ball` (meshes), `cubic`
-//! (meshes and clouds).
+//! One entry point for every curvature estimator of the suite, chosen by a Method, so the apps
+//! and the comparisons treat them alike. The methods' names (name_of, parse_method) are a
+//! contract of the `curv` command, which parses them; the library takes the enum.
 #include "curv/core/curvature.h"
-#include "curv/core/parallel.h"
 #include "curv/estimators/cubic.h"
 #include "curv/estimators/normal_cycle.h"
 #include "curv/estimators/robust.h"
+#include "curv/estimators/run.h"
+#include "curv/estimators/rusinkiewicz.h"
 #include "curv/export.h"
 #include "curv/normals/normals.h"
 
-#include <string>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
 namespace curv {
 
+//! The estimators of the suite.
+enum class Method : std::uint8_t {
+  robust,             //!< `robust`: the paper's estimator over all pairs (meshes and clouds)
+  robust_edge,        //!< `robust-edge`: the same over mesh-edge samples (meshes)
+  rusinkiewicz,       //!< `rusinkiewicz` (meshes)
+  normal_cycle,       //!< `normal-cycle`: the normal cycle over the one-ring (meshes)
+  normal_cycle_ball,  //!< `normal-cycle-ball`: the normal cycle over a ball (meshes)
+  cubic,              //!< `cubic` (meshes and clouds)
+};
+
+//! "robust", "robust-edge", "rusinkiewicz", "normal-cycle", "normal-cycle-ball", "cubic".
+//! \throw UsageError on an unknown name (the message lists the known ones).
+CURV_API Method parse_method(std::string_view name);
+CURV_API std::string_view name_of(Method m);
+
 struct EstimateOptions {
-  std::string method = "robust";
-  NormalOptions normals;     //!< how the input normals of the estimator are obtained
-  //! Section 3 re-estimation of the input normals (`--normals robust:N`): -1 leaves each method
-  //! as configured (robust: `robust.refine_normals` passes; the others: none); N >= 0 makes robust
-  //! run N passes and gives every other method the normals after N passes of robust_normals()
-  //! (with the `robust` options), so all estimators can be compared on the same normals.
-  int robust_normal_passes = -1;
-  bool derivatives = false;  //!< also estimate the curvature derivative tensor
-  int threads = 0;           //!< 0: all cores; results never depend on it
-  ProgressFn progress;       //!< optional, fraction of work done
-  //! `normal-cycle` / `normal-cycle-ball` (region set from the method name; threads, progress
-  //! taken from above).
-  NormalCycleOptions normal_cycle;
-  //! `cubic` (derivatives, threads, progress taken from above).
-  CubicOptions cubic;
-  //! `robust` / `robust-edge` (sampling set from the method name; derivatives, threads,
-  //! progress taken from above).
+  Method method = Method::robust;
+  NormalOptions normals;  //!< how the input normals of the estimator are obtained
+  //! The section 3 normals for every method (`--normals robust[:N]`): the methods other than
+  //! robust and robust-edge take as input normals those of `robust.refine_normals` passes of
+  //! robust_normals() (with the `robust` options) over the `normals` ones (none when it is 0),
+  //! the passes robust and robust-edge run themselves before their final fit, so all estimators
+  //! can be compared on the same normals. False: only robust and robust-edge run them.
+  bool robust_input_normals = false;
+  NormalCycleOptions normal_cycle;            //!< `normal-cycle`
+  NormalCycleBallOptions normal_cycle_ball;  //!< `normal-cycle-ball`
+  CubicOptions cubic;  //!< `cubic`
+  //! `robust` and `robust-edge`, which differ by their sampling only: the method gives it
+  //! (all_pairs, edges); `sampling` as set here is that of the other methods' robust input
+  //! normals. `refine_normals` counts the section 3 passes of both (see robust_input_normals).
   RobustOptions robust;
 };
 
 struct MethodInfo {
-  std::string_view name;
+  Method method = Method::robust;
+  std::string_view name;        //!< name_of(method)
   bool meshes = false;          //!< handles triangle meshes
   bool point_clouds = false;    //!< handles point clouds
   bool derivatives = false;     //!< can estimate the derivative tensor
   std::string_view summary;     //!< one line for --help
 };
 
-//! All methods, in a fixed order.
+//! All methods, in the order of the enum.
 CURV_API const std::vector<MethodInfo>& available_methods();
-//! \throw UsageError for an unknown name.
-CURV_API const MethodInfo& method_info(std::string_view name);
+CURV_API const MethodInfo& method_info(Method m);
 
-//! Whether estimate_curvature with these options uses the mesh topology's edge structures
-//! (MeshTopology::has_edges()): every method but `rusinkiewicz`, and the section 3 re-estimation
-//! of the input normals (`robust_normal_passes` > 0) for any method. The vertex normals use the
-//! vertex -> face lists only, so a topology built with MeshTopology::Keep::vertex_faces serves
-//! the rest.
-CURV_API bool estimate_uses_edges(const EstimateOptions& options);
-
-//! Estimates curvature at every vertex/point of `surface` with the named method.
-//! The normals are computed by `options.normals` first (they are returned in each vertex's
-//! `normal` unless the method re-estimates them).
-//! \throw UsageError for an unknown method, a method that cannot handle this kind of surface, or
-//! `--normals input` on a surface without normals.
+//! Estimates curvature at every vertex/point of `surface` with the method of `options`, with
+//! the derivatives, threads and progress of `run`. The normals are computed by `options.normals`
+//! first (they are returned in each vertex's `normal` unless the method re-estimates them).
+//! `topology`: the mesh's topology when the caller has it (`MeshTopology(surface)`, e.g. the
+//! reader's), so it is not built again; null (the default) builds it here; not used for point
+//! clouds.
+//! \throw UsageError for a method that cannot handle this kind of surface or
+//! give the derivatives asked, `--normals input` on a surface without normals, or a topology of
+//! another mesh.
 CURV_API CurvatureField estimate_curvature(const Surface& surface,
-                                           const EstimateOptions& options = {});
-//! The same with the mesh's topology already built (`MeshTopology(surface)`, e.g. the reader's),
-//! so it is not built again; null for point clouds or to build it here. \throw UsageError also
-//! for a topology without edges where estimate_uses_edges(options).
-CURV_API CurvatureField estimate_curvature(const Surface& surface, const MeshTopology* topology,
-                                           const EstimateOptions& options);
+                                           const EstimateOptions& options = {},
+                                           const RunOptions& run = {},
+                                           const MeshTopology* topology = nullptr);
 
 }  // namespace curv

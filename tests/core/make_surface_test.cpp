@@ -1,6 +1,10 @@
-// The factories of caller-built surfaces (core/make_surface.h) and validate_surface.
+// The factories of caller-built surfaces (core/make_surface.h) and validate_surface, and that
+// the library's entry points refuse a hand-built mesh with a bad face index (an InputError, not a
+// crash: the topology every mesh method builds checks its indices).
 #include "curv/core/make_surface.h"
 #include "curv/core/topology.h"
+#include "curv/estimators/estimate.h"
+#include "curv/normals/normals.h"
 
 #include <gtest/gtest.h>
 
@@ -120,6 +124,25 @@ TEST(ValidateSurface, AcceptsWellFormedAndNamesTheFirstFault) {
   cloud.faces.push_back({0, 1, 2});
   EXPECT_NE(input_error([&] { validate_surface(cloud); }).find("a point cloud with 1 faces"),
             std::string::npos);
+}
+
+TEST(ValidateSurface, EntryPointsRefuseAHandBuiltMeshWithABadIndex) {
+  for (int bad : {1000000, -1, 4}) {
+    Surface s;
+    s.positions = square();
+    s.faces = {{0, 1, 2}, {0, 2, bad}};
+    const std::string msg = "face 1: vertex index " + std::to_string(bad) + " out of range";
+    EXPECT_NE(input_error([&] { MeshTopology t(s); }).find(msg), std::string::npos) << bad;
+    for (Method m : {Method::robust, Method::rusinkiewicz, Method::cubic, Method::normal_cycle}) {
+      EstimateOptions o;
+      o.method = m;
+      EXPECT_NE(input_error([&] { estimate_curvature(s, o); }).find(msg), std::string::npos)
+          << name_of(m) << " " << bad;
+    }
+    EXPECT_NE(input_error([&] { vertex_normals(s, nullptr, NormalOptions{}); }).find(msg),
+              std::string::npos)
+        << bad;
+  }
 }
 
 }  // namespace

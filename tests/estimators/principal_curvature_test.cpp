@@ -55,9 +55,10 @@ TEST(PrincipalCurvature, TheWholeFieldAsMatrices) {
   g.vertices = 2000;
   const GeneratedSurface t = generate_surface(g);
   EstimateOptions o;
-  o.method = "rusinkiewicz";
-  o.derivatives = true;
-  const CurvatureField f = estimate_curvature(t.mesh, o);
+  o.method = Method::rusinkiewicz;
+  RunOptions run;
+  run.derivatives = true;
+  const CurvatureField f = estimate_curvature(t.mesh, o, run);
   const CurvatureMatrices m = to_matrices(f);
   const auto n = static_cast<Eigen::Index>(f.vertices.size());
   ASSERT_EQ(m.N.rows(), n);

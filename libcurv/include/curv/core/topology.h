@@ -35,7 +35,8 @@ struct Edge {
 //! Surface it was built from.
 class CURV_API MeshTopology {
  public:
-  //! \throw UsageError if `mesh` is not a mesh.
+  //! \throw UsageError if `mesh` is not a mesh, InputError for a face index outside
+  //! [0, num_vertices()) (a caller-built mesh; the readers refuse such files).
   explicit MeshTopology(const Surface& mesh);
   MeshTopology(const MeshTopology& other);
   //! A moved-from topology may only be assigned to or destroyed.

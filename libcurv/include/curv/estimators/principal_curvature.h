@@ -32,13 +32,15 @@ CURV_API CurvatureMatrices to_matrices(const CurvatureField& field);
 //! Principal curvature of the triangle mesh (V n x 3 of any arithmetic type, F m x 3 of any
 //! integer type), shaped as libigl's igl::principal_curvature: PD1 / PD2 the directions of the
 //! larger / smaller curvature, PV1 >= PV2 the curvatures. The estimator is options.method
-//! (default `robust`, the project's defaults). NaN rows where a vertex has no estimate.
+//! (default Method::robust, the project's defaults), run as `run` says. NaN rows where a vertex
+//! has no estimate.
 //! \throw InputError for malformed matrices (make_mesh), UsageError as estimate_curvature.
 template <class DV, class DF>
 void principal_curvature(const Eigen::MatrixBase<DV>& V, const Eigen::MatrixBase<DF>& F,
                          Eigen::MatrixXd& PD1, Eigen::MatrixXd& PD2, Eigen::VectorXd& PV1,
-                         Eigen::VectorXd& PV2, const EstimateOptions& options = {}) {
-  CurvatureMatrices m = to_matrices(estimate_curvature(make_mesh(V, F), options));
+                         Eigen::VectorXd& PV2, const EstimateOptions& options = {},
+                         const RunOptions& run = {}) {
+  CurvatureMatrices m = to_matrices(estimate_curvature(make_mesh(V, F), options, run));
   PD1 = std::move(m.PD1);
   PD2 = std::move(m.PD2);
   PV1 = std::move(m.PV1);

@@ -48,7 +48,7 @@ struct NormalOptions {
 //! Results do not depend on the number of threads. 1M points take about 3.5 s on two cores.
 //! \throw UsageError for `input` without normals (or with a normal count that differs from the
 //! vertex count), for max1999/area/angle on a point cloud, for pca_neighbors < 3, or for a
-//! topology of another size.
+//! topology of another size; InputError for a face index out of range (a caller-built mesh).
 CURV_API std::vector<Vec3> vertex_normals(const Surface& surface, const MeshTopology* topology,
                                           const NormalOptions& options = {});
 

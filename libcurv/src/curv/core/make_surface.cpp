@@ -1,6 +1,7 @@
 #include "curv/core/make_surface.h"
 
 #include "curv/core/fan_triangulation.h"
+#include "curv/core/validate.h"
 
 #include <string>
 #include <utility>
@@ -15,6 +16,15 @@ std::string vec_text(const Vec3& p) {
 }
 
 }  // namespace
+
+void detail::check_face_indices(const Surface& mesh) {
+  const int n = mesh.num_vertices();
+  for (size_t t = 0; t < mesh.faces.size(); ++t)
+    for (int v : mesh.faces[t])
+      if (v < 0 || v >= n)
+        throw InputError("face " + std::to_string(t) + ": vertex index " + std::to_string(v) +
+                         " out of range (" + std::to_string(n) + " vertices)");
+}
 
 void validate_surface(const Surface& s) {
   const int n = s.num_vertices();
@@ -36,11 +46,7 @@ void validate_surface(const Surface& s) {
       throw InputError("a point cloud with " + std::to_string(s.faces.size()) + " faces");
     return;
   }
-  for (size_t t = 0; t < s.faces.size(); ++t)
-    for (int v : s.faces[t])
-      if (v < 0 || v >= n)
-        throw InputError("face " + std::to_string(t) + ": vertex index " + std::to_string(v) +
-                         " out of range (" + std::to_string(n) + " vertices)");
+  detail::check_face_indices(s);
   if (!s.face_source.empty()) {
     if (s.face_source.size() != s.faces.size())
       throw InputError(std::to_string(s.face_source.size()) + " face sources for " +

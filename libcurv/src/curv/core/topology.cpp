@@ -4,6 +4,7 @@
 #include "curv/core/huge_page_hint.h"
 #include "curv/core/topology_access.h"
 #include "curv/core/union_find.h"
+#include "curv/core/validate.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -166,6 +167,7 @@ unsigned char corner_code(const std::array<int, 3>& f) {
 
 MeshTopology::MeshTopology(const Surface& mesh) : lazy_(std::make_unique<Lazy>()) {
   if (!mesh.is_mesh()) throw UsageError("mesh connectivity requested for a point cloud");
+  detail::check_face_indices(mesh);  // a caller-built mesh may hold any index
   build_vertex_faces(mesh, vf_offset_, vf_);
   degenerate_faces_ = count_degenerate_faces(mesh);
   for (int v = 0; v < num_vertices(); ++v) unreferenced_ += is_referenced(v) ? 0 : 1;

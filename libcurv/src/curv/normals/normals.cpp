@@ -1,6 +1,7 @@
 #include "curv/normals/normals.h"
 
 #include "curv/core/error.h"
+#include "curv/core/validate.h"
 #include "curv/neighborhoods/neighborhoods.h"
 
 #include <Eigen/Eigenvalues>
@@ -472,6 +473,7 @@ std::vector<Vec3> vertex_normals(const Surface& surface, const MeshTopology* top
   if (topology && topology->num_vertices() != surface.num_vertices())
     throw UsageError("vertex_normals: topology of " + std::to_string(topology->num_vertices()) +
                      " vertices for a surface of " + std::to_string(surface.num_vertices()));
+  if (!topology && surface.is_mesh()) detail::check_face_indices(surface);  // caller-built mesh
   NormalMethod method = options.method;
   if (method == NormalMethod::automatic)
     method = surface.has_normals() ? NormalMethod::input

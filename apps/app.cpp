@@ -20,8 +20,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 Progress::Progress(const Globals& g, std::string label)
-    : quiet_(g.quiet), label_(std::move(label)), tty_(::isatty(2) != 0),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : quiet_(g.quiet),
+      label_(std::move(label)),
+      tty_(::isatty(2) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 Progress::~Progress() {
   if (printed_ && tty_) std::fprintf(stderr, "\r%s: done      \n", label_.c_str());
@@ -84,8 +87,8 @@ Size parse_size(const std::string& s, const char* what, int lo, int hi, const ch
       used = 0;
     }
     if (used != t.size() || t.empty() || v < lo || v > hi)
-      throw UsageError(std::string(what) + ": expected WxH with " + std::to_string(lo) + " <= W, H <= " +
-                       std::to_string(hi) + ", got '" + s + "'");
+      throw UsageError(std::string(what) + ": expected WxH with " + std::to_string(lo) +
+                       " <= W, H <= " + std::to_string(hi) + ", got '" + s + "'");
     return static_cast<int>(v);
   };
   if (x == std::string::npos)

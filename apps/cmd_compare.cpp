@@ -47,7 +47,8 @@ std::vector<std::string> default_methods(const Surface& s) {
 void print_distribution(const char* what, const std::vector<MethodSummary>& ms,
                         Distribution MethodSummary::*field) {
   std::printf("\n%s percentiles\n%-18s", what, "method");
-  for (double p : kComparePercentiles) std::printf(" %10s", ("p" + std::to_string(static_cast<int>(p))).c_str());
+  for (double p : kComparePercentiles)
+    std::printf(" %10s", ("p" + std::to_string(static_cast<int>(p))).c_str());
   std::printf("\n");
   for (const auto& m : ms) {
     std::printf("%-18s", m.method.c_str());
@@ -110,7 +111,9 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   if (!a.output.empty()) png_preload = std::thread([] { render::preload_png_codec(); });
   struct Joiner {
     std::thread& t;
-    ~Joiner() { if (t.joinable()) t.join(); }
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
   } joiner{png_preload};
 
   const Surface surface = read_surface(a.input);
@@ -123,8 +126,10 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   }
   // Line drawings need the derivatives of the methods that estimate them (k1, k2 do not change).
   const bool want_derivatives =
-      !a.output.empty() && surface.is_mesh() && std::find(ro.kinds.begin(), ro.kinds.end(), "contours") != ro.kinds.end();
-  const std::vector<std::string> methods = a.methods.empty() ? default_methods(surface) : split_list(a.methods);
+      !a.output.empty() && surface.is_mesh() &&
+      std::find(ro.kinds.begin(), ro.kinds.end(), "contours") != ro.kinds.end();
+  const std::vector<std::string> methods =
+      a.methods.empty() ? default_methods(surface) : split_list(a.methods);
   int reference = 0;
   const std::string ref_name = !a.reference.empty() ? a.reference : "robust";
   for (size_t i = 0; i < methods.size(); ++i)
@@ -152,8 +157,8 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   const Comparison c = compare_fields(methods, fields, seconds, co);
 
   std::printf("%s: %d vertices; reference %s; differs = |k - k_ref| > %.4g (%.2f x p95 |k_ref|)\n",
-              a.input.c_str(), surface.num_vertices(), methods[reference].c_str(), c.threshold_value,
-              a.threshold);
+              a.input.c_str(), surface.num_vertices(), methods[reference].c_str(),
+              c.threshold_value, a.threshold);
   std::printf("\n%-18s %10s %10s %10s %10s %10s %10s\n", "method", "seconds", "us/vertex",
               "estimated", "mean k1", "mean k2", "differs%");
   for (const auto& m : c.methods)
@@ -173,13 +178,15 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   }
   std::vector<AccuracyStats> accuracy;
   if (!truth.empty()) {
-    std::printf("\nAccuracy against %s (interior vertices)\n%-18s %10s %10s %10s %8s %7s %9s\n", a.truth.c_str(),
-                "method", "rms_k1", "rms_k2", "rms_H", "gross%", "failed", "n_err");
+    std::printf("\nAccuracy against %s (interior vertices)\n%-18s %10s %10s %10s %8s %7s %9s\n",
+                a.truth.c_str(), "method", "rms_k1", "rms_k2", "rms_H", "gross%", "failed",
+                "n_err");
     for (size_t i = 0; i < methods.size(); ++i) {
       accuracy.push_back(measure_accuracy(fields[i], truth));
       const AccuracyStats& st = accuracy.back();
-      std::printf("%-18s %10.4g %10.4g %10.4g %8.2f %7d %9.3f\n", methods[i].c_str(), st.rms_k1, st.rms_k2,
-                  st.rms_mean, 100.0 * st.gross_fraction, st.failed, st.normal_error_mean_deg);
+      std::printf("%-18s %10.4g %10.4g %10.4g %8.2f %7d %9.3f\n", methods[i].c_str(), st.rms_k1,
+                  st.rms_k2, st.rms_mean, 100.0 * st.gross_fraction, st.failed,
+                  st.normal_error_mean_deg);
     }
   }
   std::fflush(stdout);
@@ -208,33 +215,53 @@ int run_compare(const CompareArgs& a, const Globals& g) {
 
 Runner register_compare(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<CompareArgs>();
-  sub.footer("Runs each method on the same input and normals; prints per method the time, the\n"
-             "percentiles of k1, k2 and mean curvature, the share of vertices that differ from the\n"
-             "reference estimate (robust when listed) and the pairwise Spearman rank correlation.\n"
-             "With -o REPORT_DIR also a report: curvature maps (H, k1, k2 on one shared colour scale),\n"
-             "line drawings (one shared feature size), segmentations (one K and R), error maps with\n"
-             "--truth, stats.csv, report.json and index.html (a self-contained page). Same input and\n"
-             "options give byte-identical report files.");
+  sub.footer(
+      "Runs each method on the same input and normals; prints per method the time, the\n"
+      "percentiles of k1, k2 and mean curvature, the share of vertices that differ from the\n"
+      "reference estimate (robust when listed) and the pairwise Spearman rank correlation.\n"
+      "With -o REPORT_DIR also a report: curvature maps (H, k1, k2 on one shared colour scale),\n"
+      "line drawings (one shared feature size), segmentations (one K and R), error maps with\n"
+      "--truth, stats.csv, report.json and index.html (a self-contained page). Same input and\n"
+      "options give byte-identical report files.");
   sub.add_option("input", a->input, "Mesh or point cloud")->required();
   sub.add_option("-m,--methods", a->methods, "Methods, comma-separated (default: all that apply)");
-  sub.add_option("--reference", a->reference, "Reference method for 'differs' (default: robust if listed, else the first)");
-  sub.add_option("--threshold", a->threshold, "Difference threshold as a fraction of the reference's p95 |k|")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub.add_option("--reference", a->reference,
+                 "Reference method for 'differs' (default: robust if listed, else the first)");
+  sub.add_option("--threshold", a->threshold,
+                 "Difference threshold as a fraction of the reference's p95 |k|")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
-  sub.add_option("--truth", a->truth, "Ground truth CSV (`curv generate --truth`): adds RMS errors (and error maps to the report)");
+  sub.add_option(
+      "--truth", a->truth,
+      "Ground truth CSV (`curv generate --truth`): adds RMS errors (and error maps to the report)");
   const std::string r = "Report (-o)";
-  sub.add_option("-o,--output", a->output, "Write a report into this directory: contact sheets, stats.csv, report.json, index.html")
+  sub.add_option(
+         "-o,--output", a->output,
+         "Write a report into this directory: contact sheets, stats.csv, report.json, index.html")
       ->group(r);
-  sub.add_option("--what", a->what, "Pictures: curvature,contours,segments (default: all)")->group(r);
-  sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] as `curv render` (default -90,90: from +z)")->group(r);
-  sub.add_option("--size", a->size, "Rendered size WxH of each panel")->capture_default_str()->group(r);
-  sub.add_option("--clamp", a->clamp, "Curvature colour scale +-C (default: 95th percentile of |H| of the reference)")
-      ->check(CLI::PositiveNumber)->group(r);
-  sub.add_option("--clusters", a->clusters, "Segmentations: K-means clusters K (the same for every method)")
-      ->capture_default_str()->check(CLI::PositiveNumber)->group(r);
-  sub.add_option("--regions", a->regions, "Segmentations: merge down to R regions (default: by the merge threshold)")
-      ->check(CLI::PositiveNumber)->group(r);
+  sub.add_option("--what", a->what, "Pictures: curvature,contours,segments (default: all)")
+      ->group(r);
+  sub.add_option("--view", a->view,
+                 "Orbit view AZ,EL[,DIST] as `curv render` (default -90,90: from +z)")
+      ->group(r);
+  sub.add_option("--size", a->size, "Rendered size WxH of each panel")
+      ->capture_default_str()
+      ->group(r);
+  sub.add_option("--clamp", a->clamp,
+                 "Curvature colour scale +-C (default: 95th percentile of |H| of the reference)")
+      ->check(CLI::PositiveNumber)
+      ->group(r);
+  sub.add_option("--clusters", a->clusters,
+                 "Segmentations: K-means clusters K (the same for every method)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->group(r);
+  sub.add_option("--regions", a->regions,
+                 "Segmentations: merge down to R regions (default: by the merge threshold)")
+      ->check(CLI::PositiveNumber)
+      ->group(r);
   return [a, &g] { return run_compare(*a, g); };
 }
 

@@ -14,15 +14,16 @@ namespace curv::app {
 
 namespace {
 struct EstimateArgs {
-  std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)), diagnostics,
-                                  refined_normals;
+  std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)),
+                                  diagnostics, refined_normals;
   bool derivatives = false, ascii = false;
   std::shared_ptr<MethodFlags> flags;
 };
 
 std::string method_list() {
   std::string s;
-  for (const auto& m : available_methods()) s += "  " + std::string(m.name) + ": " + std::string(m.summary) + "\n";
+  for (const auto& m : available_methods())
+    s += "  " + std::string(m.name) + ": " + std::string(m.summary) + "\n";
   return s;
 }
 
@@ -43,7 +44,8 @@ void ensure_refined_normals(const MethodFlags& flags, EstimateOptions& opt) {
 
 int run_estimate(const EstimateArgs& a, const Globals& g) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
-    throw UsageError("nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
+    throw UsageError(
+        "nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
   if (!a.diagnostics.empty() && a.method != "robust" && a.method != "robust-edge")
     throw UsageError("--diagnostics is recorded by the robust methods only");
   const auto t0 = std::chrono::steady_clock::now();
@@ -60,11 +62,16 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (surface.is_mesh()) s << ", " << surface.num_faces() << " triangles";
     s << " (" << report.format << ", read in " << t_read << " s)";
     info(g, s.str());
-    if (report.unreferenced_vertices) info(g, "  note: " + std::to_string(report.unreferenced_vertices) + " unreferenced vertices (status 'unreferenced')");
+    if (report.unreferenced_vertices)
+      info(g, "  note: " + std::to_string(report.unreferenced_vertices) +
+                  " unreferenced vertices (status 'unreferenced')");
     if (report.nonmanifold_edges || report.nonmanifold_vertices)
-      info(g, "  note: non-manifold input: " + std::to_string(report.nonmanifold_edges) + " edges, " +
-                  std::to_string(report.nonmanifold_vertices) + " vertices (kept as they are)");
-    if (report.degenerate_faces) info(g, "  note: " + std::to_string(report.degenerate_faces) + " degenerate faces (skipped by estimators)");
+      info(g, "  note: non-manifold input: " + std::to_string(report.nonmanifold_edges) +
+                  " edges, " + std::to_string(report.nonmanifold_vertices) +
+                  " vertices (kept as they are)");
+    if (report.degenerate_faces)
+      info(g, "  note: " + std::to_string(report.degenerate_faces) +
+                  " degenerate faces (skipped by estimators)");
   }
   EstimateOptions opt;
   RunOptions run;
@@ -103,16 +110,20 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
 
 Runner register_estimate(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<EstimateArgs>();
-  sub.footer("Methods:\n" + method_list() +
-             "PLY vertex properties: x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z [a b c d] quality red green blue\n"
-             "CSV columns: k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status (input vertex order)\n"
-             "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.\n"
-             "Diagnostics CSV: iterations,sigma,mean_weight,samples,status");
-  sub.add_option("input", a->input, "Mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ)")->required();
+  sub.footer(
+      "Methods:\n" + method_list() +
+      "PLY vertex properties: x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z [a b c d] quality red "
+      "green blue\n"
+      "CSV columns: k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status (input vertex order)\n"
+      "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.\n"
+      "Diagnostics CSV: iterations,sigma,mean_weight,samples,status");
+  sub.add_option("input", a->input, "Mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ)")
+      ->required();
   sub.add_option("-o,--output", a->output, "Output PLY with curvature per vertex");
   sub.add_option("--csv", a->csv, "Output CSV with curvature per vertex");
   sub.add_option("-m,--method", a->method, "Estimator (see below)")->capture_default_str();
-  sub.add_flag("--derivatives", a->derivatives, "Also estimate the curvature derivative tensor (a, b, c, d)");
+  sub.add_flag("--derivatives", a->derivatives,
+               "Also estimate the curvature derivative tensor (a, b, c, d)");
   sub.add_option("--diagnostics", a->diagnostics,
                  "robust: write per-vertex IRLS iterations, final sigma, mean final weight and "
                  "sample count to this CSV");

@@ -42,22 +42,31 @@ int run_generate(const GenerateArgs& a, const Globals& g) {
 
 Runner register_generate(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<GenerateArgs>();
-  sub.footer("Surfaces: sphere, ellipsoid, torus (R=4, r=1), cylinder, helicoid, monkey-saddle,\n"
-             "cylinder-cone, gaussian-bump, box, rounded-box. Tessellations: regular, irregular,\n"
-             "mixed (monkey-saddle, sphere, ellipsoid), slivers (irregular, then --slivers F of the\n"
-             "vertices inserted as near-duplicates 1-5% of the median edge from a vertex: slivers\n"
-             "and valence-3 vertices, every vertex on the surface).\n"
-             "Noise: each vertex moved by P x median edge length in a uniform random direction.\n"
-             "Truth CSV: k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid");
+  sub.footer(
+      "Surfaces: sphere, ellipsoid, torus (R=4, r=1), cylinder, helicoid, monkey-saddle,\n"
+      "cylinder-cone, gaussian-bump, box, rounded-box. Tessellations: regular, irregular,\n"
+      "mixed (monkey-saddle, sphere, ellipsoid), slivers (irregular, then --slivers F of the\n"
+      "vertices inserted as near-duplicates 1-5% of the median edge from a vertex: slivers\n"
+      "and valence-3 vertices, every vertex on the surface).\n"
+      "Noise: each vertex moved by P x median edge length in a uniform random direction.\n"
+      "Truth CSV: k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid");
   sub.add_option("-s,--surface", a->surface, "Analytic surface")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellation, "regular, irregular, mixed or slivers")->capture_default_str();
-  sub.add_option("-n,--vertices", a->vertices, "Target vertex count")->capture_default_str()->check(CLI::Range(16, 50000000));
-  sub.add_option("--noise", a->noise, "Noise as a fraction of the median edge length")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sub.add_option("-t,--tessellation", a->tessellation, "regular, irregular, mixed or slivers")
+      ->capture_default_str();
+  sub.add_option("-n,--vertices", a->vertices, "Target vertex count")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 50000000));
+  sub.add_option("--noise", a->noise, "Noise as a fraction of the median edge length")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   sub.add_option("--seed", a->seed, "Random seed (tessellation and noise)")->capture_default_str();
-  a->slivers_option = sub.add_option("--slivers", a->slivers, "slivers: share of near-duplicate vertices, in [0, 0.5]")->capture_default_str();
+  a->slivers_option = sub.add_option("--slivers", a->slivers,
+                                     "slivers: share of near-duplicate vertices, in [0, 0.5]")
+                          ->capture_default_str();
   sub.add_option("-o,--output", a->output, "Output mesh (OFF)")->required();
   sub.add_option("--truth", a->truth, "Output ground truth CSV, one row per vertex");
-  sub.add_option("--regions", a->regions, "Output the true region of each face (.seg: one label per line)");
+  sub.add_option("--regions", a->regions,
+                 "Output the true region of each face (.seg: one label per line)");
   return [a, &g] { return run_generate(*a, g); };
 }
 

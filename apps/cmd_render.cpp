@@ -1,6 +1,7 @@
 // curv render: a line drawing of a mesh (contours, suggestive contours, ridges, valleys,
-// apparent ridges, boundaries) from estimated curvature, rendered headless on OSMesa; or a comparison sheet of
-// several estimators drawn with the same camera, normals, thresholds and feature size.
+// apparent ridges, boundaries) from estimated curvature, rendered headless on OSMesa; or a
+// comparison sheet of several estimators drawn with the same camera, normals, thresholds and
+// feature size.
 #include "app.h"
 
 #include "curv/core/error.h"
@@ -29,8 +30,8 @@ constexpr const char* kDefaultRenderMethod = "robust";
 
 struct RenderArgs {
   std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,
-                         lines = "contours,suggestive,boundaries", feature = "auto", shade = "none",
-                         svg, stats, normals = "auto", curvature_csv;
+                             lines = "contours,suggestive,boundaries", feature = "auto",
+                             shade = "none", svg, stats, normals = "auto", curvature_csv;
   double sc_threshold = 0.01, ar_threshold = 0.1, line_width = 2.5, fov = render::kDefaultFovY;
   bool no_fade = false, colored = false;
   int supersample = 1, threads = 0;
@@ -78,7 +79,7 @@ std::string summary(const std::string& label, const render::RenderStats& st) {
 struct RenderPlan {
   int width = 0, height = 0;
   render::RenderSettings settings;
-  double fixed_fs = 0.0;  // --feature-size, or 0 for auto
+  double fixed_fs = 0.0;   // --feature-size, or 0 for auto
   bool from_file = false;  // --curvature: the field is read, not estimated
   bool derivs = false;     // a line type needs curvature derivatives
   std::vector<std::string> methods;
@@ -87,7 +88,8 @@ struct RenderPlan {
 void check_ranges(const RenderArgs& a) {
   if (!a.view.empty() && !a.lookat.empty()) throw UsageError("give --view or --lookat, not both");
   if (a.supersample < 1 || a.supersample > 4) throw UsageError("--supersample must be in 1..4");
-  if (!(a.line_width > 0.0) || a.line_width > 100.0) throw UsageError("--line-width must be in (0, 100]");
+  if (!(a.line_width > 0.0) || a.line_width > 100.0)
+    throw UsageError("--line-width must be in (0, 100]");
   if (!(a.sc_threshold >= 0.0)) throw UsageError("--sc-threshold must be non-negative");
   if (!(a.ar_threshold >= 0.0) || !std::isfinite(a.ar_threshold))
     throw UsageError("--ar-threshold must be non-negative");
@@ -113,18 +115,22 @@ render::RenderSettings render_settings(const RenderArgs& a) {
 double fixed_feature_size(const RenderArgs& a) {
   if (a.feature == "auto") return 0.0;
   const auto v = parse_numbers(a.feature, "--feature-size");
-  if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--feature-size: 'auto' or a positive number");
+  if (v.size() != 1 || !(v[0] > 0.0))
+    throw UsageError("--feature-size: 'auto' or a positive number");
   return v[0];
 }
 
 //! The fields drawn: the curvature file's, the one method's, or the --compare list's.
 std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
-  if (from_file && !a.compare.empty()) throw UsageError("--curvature and --compare exclude each other");
-  if (from_file && a.method_option->count() > 0) throw UsageError("--curvature and --method exclude each other");
-  std::vector<std::string> methods = from_file            ? std::vector<std::string>{"file:" + a.curvature_csv}
+  if (from_file && !a.compare.empty())
+    throw UsageError("--curvature and --compare exclude each other");
+  if (from_file && a.method_option->count() > 0)
+    throw UsageError("--curvature and --method exclude each other");
+  std::vector<std::string> methods = from_file ? std::vector<std::string>{"file:" + a.curvature_csv}
                                      : a.compare.empty() ? std::vector<std::string>{a.method}
                                                          : split_list(a.compare);
-  if (!a.compare.empty() && !a.svg.empty()) throw UsageError("--svg is for single renders, not --compare");
+  if (!a.compare.empty() && !a.svg.empty())
+    throw UsageError("--svg is for single renders, not --compare");
   return methods;
 }
 
@@ -135,8 +141,9 @@ void check_methods(const std::vector<std::string>& methods, bool derivs) {
     const MethodInfo& mi = method_info(parse_method(m));  // throws UsageError for unknown names
     if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
     if (derivs && !mi.derivatives)
-      throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
-                       "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
+      throw UsageError(
+          "method '" + m + "' does not estimate curvature derivatives, which " +
+          "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
   }
 }
 
@@ -166,17 +173,19 @@ Surface read_mesh(const std::string& input, const Globals& g) {
   const double t_read = seconds_since(t0);
   if (surface.num_faces() == 0) throw InputError(input + ": no faces to draw");
   info(g, input + ": " + std::to_string(surface.num_vertices()) + " vertices, " +
-              std::to_string(surface.num_faces()) + " triangles (read in " + std::to_string(t_read) + " s)");
+              std::to_string(surface.num_faces()) + " triangles (read in " +
+              std::to_string(t_read) + " s)");
   return surface;
 }
 
 //! --lookat, --view or the default orbit.
-render::Camera make_camera(const RenderArgs& a, const render::BoundingSphere& sphere, int width, int height) {
+render::Camera make_camera(const RenderArgs& a, const render::BoundingSphere& sphere, int width,
+                           int height) {
   if (!a.lookat.empty()) {
     const auto v = parse_numbers(a.lookat, "--lookat");
     if (v.size() != 6) throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
-    return render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width, height,
-                                 a.fov);
+    return render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width,
+                                 height, a.fov);
   }
   double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
   if (!a.view.empty()) {
@@ -203,15 +212,17 @@ struct Scene {
 };
 
 //! Method `m`'s curvature: estimated, or read from --curvature and checked against the mesh.
-CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderPlan& p, const Scene& sc,
-                            const std::string& m) {
+CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderPlan& p,
+                            const Scene& sc, const std::string& m) {
   if (p.from_file) {
     CurvatureField field = read_curvature_csv(a.curvature_csv);
     if (field.size() != sc.surface.num_vertices())
-      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
-                       std::to_string(sc.surface.num_vertices()) + " vertices");
+      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) +
+                       " rows, the mesh has " + std::to_string(sc.surface.num_vertices()) +
+                       " vertices");
     if (p.derivs && !field.has_derivatives)
-      throw InputError(a.curvature_csv + ": no derivative columns (a,b,c,d), which suggestive contours, "
+      throw InputError(a.curvature_csv +
+                       ": no derivative columns (a,b,c,d), which suggestive contours, "
                        "ridges and valleys need (write it with curv estimate --derivatives --csv)");
     return field;
   }
@@ -254,8 +265,8 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
     }
     settings.lines.feature_size = d.fs_used;
     const auto tr = clock::now();
-    render::RenderOutput out =
-        render::render_lines(renderer, sc.surface, sc.normals, field, sc.camera, settings, &sc.topology);
+    render::RenderOutput out = render::render_lines(renderer, sc.surface, sc.normals, field,
+                                                    sc.camera, settings, &sc.topology);
     const double t_render = seconds_since(tr);
     if (n == 1) d.fs_source = out.stats.feature_size_auto ? "auto" : d.fs_source;
     info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
@@ -287,8 +298,8 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
 }
 
 //! --stats: the input, camera, settings and each drawing's statistics as JSON.
-void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc, render::Renderer& renderer,
-                 const Drawn& d) {
+void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc,
+                 render::Renderer& renderer, const Drawn& d) {
   const Surface& surface = sc.surface;
   const render::Camera& camera = sc.camera;
   const render::BoundingSphere& sphere = sc.sphere;
@@ -326,7 +337,9 @@ int run_render(const RenderArgs& a, const Globals& g) {
   std::thread png_preload([] { render::preload_png_codec(); });
   struct Joiner {
     std::thread& t;
-    ~Joiner() { if (t.joinable()) t.join(); }
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
   } joiner{png_preload};
   const Surface surface = read_mesh(a.input, g);
   const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
@@ -362,28 +375,36 @@ Runner register_render(CLI::App& sub, Globals& g) {
       "ink (sum of coverage x alpha), pixels (coverage > 0.5/255); timings.");
   sub.add_option("input", a->input, "Triangle mesh (OFF, OBJ, PLY, STL)")->required();
   sub.add_option("-o,--output", a->output, "Output PNG (the sheet with --compare)")->required();
-  a->method_option = sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
+  a->method_option =
+      sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
   sub.add_option("--compare", a->compare, "Comma-separated estimators drawn side by side");
-  sub.add_option("--curvature", a->curvature_csv,
-                 "Use this curvature CSV (from `curv estimate --derivatives --csv`) instead of estimating");
+  sub.add_option(
+      "--curvature", a->curvature_csv,
+      "Use this curvature CSV (from `curv estimate --derivatives --csv`) instead of estimating");
   sub.add_option("--size", a->size, "Image size WxH")->capture_default_str();
   sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] (degrees, bounding-sphere radii)");
   sub.add_option("--lookat", a->lookat, "Look-at view EX,EY,EZ,CX,CY,CZ (world units)");
   sub.add_option("--fov", a->fov, "Vertical field of view (degrees)")->capture_default_str();
   sub.add_option("--lines", a->lines, "contours,suggestive,ridges,valleys,apparent,boundaries")
       ->capture_default_str();
-  sub.add_option("--sc-threshold", a->sc_threshold, "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)")
+  sub.add_option("--sc-threshold", a->sc_threshold,
+                 "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)")
       ->capture_default_str();
   sub.add_option("--ar-threshold", a->ar_threshold, "Apparent-ridge threshold AR (keep q1 > AR/fs)")
       ->capture_default_str();
-  sub.add_flag("--no-fade", a->no_fade, "Draw suggestive contours, ridges and apparent ridges without fading");
-  sub.add_option("--feature-size", a->feature, "auto (rtsc's 1%/k10 rule) or a length in world units")
+  sub.add_flag("--no-fade", a->no_fade,
+               "Draw suggestive contours, ridges and apparent ridges without fading");
+  sub.add_option("--feature-size", a->feature,
+                 "auto (rtsc's 1%/k10 rule) or a length in world units")
       ->capture_default_str();
-  sub.add_option("--shade", a->shade, "Surface shading: none, lambert, toon")->capture_default_str();
+  sub.add_option("--shade", a->shade, "Surface shading: none, lambert, toon")
+      ->capture_default_str();
   sub.add_option("--line-width", a->line_width, "Line width in pixels")->capture_default_str();
-  sub.add_option("--supersample", a->supersample, "Draw at N x the size and filter down")->capture_default_str();
+  sub.add_option("--supersample", a->supersample, "Draw at N x the size and filter down")
+      ->capture_default_str();
   sub.add_flag("--colors", a->colored, "Each line type in its own colour");
-  sub.add_option("--normals", a->normals, "Normals: auto, input, max, area, angle")->capture_default_str();
+  sub.add_option("--normals", a->normals, "Normals: auto, input, max, area, angle")
+      ->capture_default_str();
   sub.add_option("--svg", a->svg, "Also write the visible lines as SVG polylines");
   sub.add_option("--stats", a->stats, "Write statistics as JSON");
   sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")

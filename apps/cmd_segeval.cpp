@@ -40,8 +40,10 @@ nlohmann::json score_json(const segment::SegmentationScores& s) {
 std::string row(const std::string& name, const segment::SegmentationScores& s) {
   char buf[512];
   char cd[32];
-  if (std::isfinite(s.cut_discrepancy)) std::snprintf(cd, sizeof cd, "%9.6f", s.cut_discrepancy);
-  else std::snprintf(cd, sizeof cd, "%9s", "-");
+  if (std::isfinite(s.cut_discrepancy))
+    std::snprintf(cd, sizeof cd, "%9.6f", s.cut_discrepancy);
+  else
+    std::snprintf(cd, sizeof cd, "%9s", "-");
   std::snprintf(buf, sizeof buf, "%-28s %9.6g %9.6g %9.6g %9.6g %9.6g %9.6g %s %5d\n", name.c_str(),
                 s.rand_index_error, s.hamming, s.missing_rate, s.false_alarm_rate, s.gce, s.lce, cd,
                 s.reference_segments);
@@ -63,13 +65,15 @@ int run_segeval(const SegevalArgs& a, const Globals& g) {
 
   std::string table;
   char head[512];
-  std::snprintf(head, sizeof head, "%-28s %9s %9s %9s %9s %9s %9s %9s %5s\n", "reference", "1-RI", "HD", "Rm", "Rf",
-                "GCE", "LCE", "CD", "segs");
+  std::snprintf(head, sizeof head, "%-28s %9s %9s %9s %9s %9s %9s %9s %5s\n", "reference", "1-RI",
+                "HD", "Rm", "Rf", "GCE", "LCE", "CD", "segs");
   table += head;
   for (std::size_t i = 0; i < scores.size(); ++i)
     table += row(std::filesystem::path(a.references[i]).filename().string(), scores[i]);
-  if (scores.size() > 1) table += row("mean (" + std::to_string(scores.size()) + " references)", mean);
-  std::cout << a.labels << ": " << labels.size() << " faces, " << mean.segments << " segments\n" << table;
+  if (scores.size() > 1)
+    table += row("mean (" + std::to_string(scores.size()) + " references)", mean);
+  std::cout << a.labels << ": " << labels.size() << " faces, " << mean.segments << " segments\n"
+            << table;
 
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -95,15 +99,19 @@ int run_segeval(const SegevalArgs& a, const Globals& g) {
 Runner register_segeval(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<SegevalArgs>();
   sub.footer(
-      "Metrics (Chen, Golovinskiy & Funkhouser 2009): 1-RI = 1 - Rand index over faces; HD = Hamming\n"
+      "Metrics (Chen, Golovinskiy & Funkhouser 2009): 1-RI = 1 - Rand index over faces; HD = "
+      "Hamming\n"
       "distance (Rm + Rf) / 2, area-weighted (Rm missing rate, Rf false alarm rate); GCE, LCE =\n"
-      "consistency errors (area-weighted); CD = cut discrepancy over avgRadius ('-' when a side has\n"
+      "consistency errors (area-weighted); CD = cut discrepancy over avgRadius ('-' when a side "
+      "has\n"
       "no cut). The last row averages over the references. Lower is better everywhere.");
   sub.add_option("mesh", a->mesh, "The mesh the labels refer to (its face order)")->required();
-  sub.add_option("labels", a->labels, "Segmentation to score (.seg, one label per face)")->required();
+  sub.add_option("labels", a->labels, "Segmentation to score (.seg, one label per face)")
+      ->required();
   sub.add_option("references", a->references, "Reference segmentations (.seg)")->required();
   sub.add_option("--json", a->json, "Also write the scores as JSON");
-  sub.add_flag("--no-cut-discrepancy", a->no_cut, "Skip the cut discrepancy (the only metric needing distances)");
+  sub.add_flag("--no-cut-discrepancy", a->no_cut,
+               "Skip the cut discrepancy (the only metric needing distances)");
   return [a, &g] { return run_segeval(*a, g); };
 }
 

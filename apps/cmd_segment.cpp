@@ -1,5 +1,6 @@
 // curv segment: curvature-clustering segmentation of a mesh (Lavoue, Dupont & Baskurt 2005 style),
-// written as a Princeton Segmentation Benchmark .seg file, optionally a coloured PLY and a JSON summary.
+// written as a Princeton Segmentation Benchmark .seg file, optionally a coloured PLY and a JSON
+// summary.
 #include "app.h"
 
 #include "curv/core/error.h"
@@ -26,7 +27,8 @@ namespace curv::app {
 
 namespace {
 struct SegmentArgs {
-  std::string input, output, ply, json, curvature_csv, method, png, view = "-90,90", size = "800x800";
+  std::string input, output, ply, json, curvature_csv, method, png, view = "-90,90",
+                                                                    size = "800x800";
   segment::SegmentOptions opt;
   double merge_threshold = segment::SegmentOptions{}.merge_threshold;
   bool no_rectify = false, ascii = false;
@@ -56,11 +58,12 @@ void render_segmentation(const SegmentArgs& a, const Surface& surface, const Mes
   CurvatureField flat;  // contours need only n.v: zero curvature keeps every contour segment
   flat.vertices.resize(surface.positions.size());
   const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
-  const render::Camera camera = render::orbit_camera(sphere, std::stod(view[0]), std::stod(view[1]),
-                                                     view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0,
-                                                     width, height);
+  const render::Camera camera = render::orbit_camera(
+      sphere, std::stod(view[0]), std::stod(view[1]),
+      view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0, width, height);
   render::Renderer renderer;
-  const auto out = render::render_lines(renderer, surface, normals, flat, camera, settings, &topology);
+  const auto out =
+      render::render_lines(renderer, surface, normals, flat, camera, settings, &topology);
   render::write_png(a.png, out.draw.image);
 }
 
@@ -71,7 +74,9 @@ std::string default_method() {
   return "rusinkiewicz";
 }
 
-nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
 
 int run_segment(SegmentArgs& a, const Globals& g) {
   if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
@@ -82,13 +87,16 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
   const Surface surface = read_surface(a.input, ro, &report);
-  if (!surface.is_mesh()) throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
+  if (!surface.is_mesh())
+    throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
   const MeshTopology& topology = *report.topology;
   const double t_read = seconds_since(t0);
   {
     std::ostringstream s;
-    s << a.input << ": " << surface.num_vertices() << " vertices, " << surface.num_faces() << " triangles";
-    if (surface.input_face_count != surface.num_faces()) s << " from " << surface.input_face_count << " polygons";
+    s << a.input << ": " << surface.num_vertices() << " vertices, " << surface.num_faces()
+      << " triangles";
+    if (surface.input_face_count != surface.num_faces())
+      s << " from " << surface.input_face_count << " polygons";
     s << " (read in " << t_read << " s)";
     info(g, s.str());
   }
@@ -100,8 +108,9 @@ int run_segment(SegmentArgs& a, const Globals& g) {
     if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
     field = read_curvature_csv(a.curvature_csv);
     if (field.size() != surface.num_vertices())
-      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) + " rows, the mesh has " +
-                       std::to_string(surface.num_vertices()) + " vertices");
+      throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) +
+                       " rows, the mesh has " + std::to_string(surface.num_vertices()) +
+                       " vertices");
     method = "file:" + a.curvature_csv;
   } else {
     if (method.empty()) method = default_method();
@@ -128,10 +137,12 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   }
   {
     std::ostringstream s;
-    s << "segment: " << seg.num_regions() << " regions (" << seg.initial_regions << " before merging, "
-      << seg.cluster_centers.size() << " clusters) in " << seg.timings.total << " s";
+    s << "segment: " << seg.num_regions() << " regions (" << seg.initial_regions
+      << " before merging, " << seg.cluster_centers.size() << " clusters) in " << seg.timings.total
+      << " s";
     if (opt.regions > 0 && seg.num_regions() != opt.regions)
-      s << "; note: " << opt.regions << " regions were asked for (the mesh's connected pieces allow no fewer)";
+      s << "; note: " << opt.regions
+        << " regions were asked for (the mesh's connected pieces allow no fewer)";
     info(g, s.str());
   }
 
@@ -200,8 +211,10 @@ int run_segment(SegmentArgs& a, const Globals& g) {
 Runner register_segment(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<SegmentArgs>();
   sub.footer(
-      "Pipeline: sharp edges -> K-means of per-vertex (tanh(k1 L/s), tanh(k2 L/s)), L = sqrt(area) ->\n"
-      "triangle labels and connected regions -> greedy merging (to R regions, or while the cost is\n"
+      "Pipeline: sharp edges -> K-means of per-vertex (tanh(k1 L/s), tanh(k2 L/s)), L = sqrt(area) "
+      "->\n"
+      "triangle labels and connected regions -> greedy merging (to R regions, or while the cost "
+      "is\n"
       "below the threshold) -> border relaxation -> rectification along principal directions.\n"
       "LABELS.seg: one label per input face (Princeton Segmentation Benchmark format), 0..n-1.\n"
       "Same input, options and seed give byte-identical outputs for any thread count.");
@@ -209,15 +222,21 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   sub.add_option("-o,--output", a->output, "Output labels, one per input face (.seg)");
   sub.add_option("-m,--method", a->method,
                  "Curvature estimator (default: robust when available, else rusinkiewicz)");
-  sub.add_option("--curvature", a->curvature_csv, "Use this curvature CSV (from `curv estimate --csv`) instead of estimating");
-  sub.add_option("-k,--clusters", a->opt.clusters, "K-means clusters K")->capture_default_str()->check(CLI::PositiveNumber);
-  auto* regions = sub.add_option("-r,--regions", a->opt.regions, "Merge down to R regions (default: by threshold)")
+  sub.add_option("--curvature", a->curvature_csv,
+                 "Use this curvature CSV (from `curv estimate --csv`) instead of estimating");
+  sub.add_option("-k,--clusters", a->opt.clusters, "K-means clusters K")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  auto* regions = sub.add_option("-r,--regions", a->opt.regions,
+                                 "Merge down to R regions (default: by threshold)")
                       ->check(CLI::PositiveNumber);
-  auto* thr = sub.add_option("-t,--merge-threshold", a->merge_threshold, "Merge while the cheapest pair costs less")
+  auto* thr = sub.add_option("-t,--merge-threshold", a->merge_threshold,
+                             "Merge while the cheapest pair costs less")
                   ->capture_default_str()
                   ->check(CLI::NonNegativeNumber);
   regions->excludes(thr);
-  sub.add_option("--sharp-angle", a->opt.sharp_angle, "Dihedral angle (degrees) above which an edge is sharp")
+  sub.add_option("--sharp-angle", a->opt.sharp_angle,
+                 "Dihedral angle (degrees) above which an edge is sharp")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 180.0));
   sub.add_option("--curvature-scale", a->opt.curvature_scale, "s of the descriptor tanh(k L / s)")
@@ -226,12 +245,15 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   sub.add_flag("--no-rectify", a->no_rectify, "Skip boundary rectification");
   sub.add_option("--seed", a->opt.seed, "Seed of the k-means++ draws")->capture_default_str();
   sub.add_option("--ply", a->ply, "Also write a PLY with one colour per region (face colours)");
-  sub.add_option("--png", a->png, "Also write a picture of the regions (flat-shaded, one colour each)");
-  sub.add_option("--view", a->view, "--png camera: AZ,EL[,DIST] (degrees; DIST in bounding-sphere radii)")
+  sub.add_option("--png", a->png,
+                 "Also write a picture of the regions (flat-shaded, one colour each)");
+  sub.add_option("--view", a->view,
+                 "--png camera: AZ,EL[,DIST] (degrees; DIST in bounding-sphere radii)")
       ->capture_default_str();
   sub.add_option("--size", a->size, "--png size WxH")->capture_default_str();
   sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
-  sub.add_option("--json", a->json, "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
+  sub.add_option("--json", a->json,
+                 "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
   sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   return [a, &g] { return run_segment(*a, g); };

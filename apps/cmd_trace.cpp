@@ -5,11 +5,11 @@
 
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
-#include "curv/normals/normals.h"
 #include "curv/estimators/robust.h"
 #include "curv/io/atomic_file.h"
 #include "curv/io/read.h"
 #include "curv/io/write.h"
+#include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
 
 #include <cmath>
@@ -22,7 +22,7 @@ namespace curv::app {
 namespace {
 struct TraceArgs {
   std::string input, surface = "torus", tessellation = "regular", near = "5,0,0", csv, weights,
-              method = "robust";
+                     method = "robust";
   int vertices = 10000, vertex = -1;
   double noise = 0.2, slivers = kDefaultSliverFraction;
   std::uint64_t seed = 1;
@@ -71,7 +71,8 @@ int run_trace(const TraceArgs& a, const Globals& g) {
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
   // The fit on the --normals ones, re-estimated by the trace's own passes only with robust[:N].
   if (!eo.robust_input_normals) ro.refine_normals = 0;
-  if (a.method != "robust" && a.method != "robust-edge") throw UsageError("trace follows robust or robust-edge");
+  if (a.method != "robust" && a.method != "robust-edge")
+    throw UsageError("trace follows robust or robust-edge");
   std::optional<MeshTopology> topology;
   if (surface.is_mesh()) topology.emplace(surface);
   const std::vector<Vec3> normals =
@@ -80,10 +81,11 @@ int run_trace(const TraceArgs& a, const Globals& g) {
       robust_trace_vertex(surface, topology ? &*topology : nullptr, normals, vertex, ro, run);
 
   const Vec3& p = surface.positions[vertex];
-  std::printf("vertex %d at (%.4f, %.4f, %.4f): %s, %d IRLS solves, sigma %.4g (initial %.4g), "
-              "radius %.4g, %zu points, %zu samples\n",
-              vertex, p.x(), p.y(), p.z(), std::string(status_name(t.status)).c_str(), t.iterations,
-              t.sigma, t.initial_sigma, t.radius, t.points.size(), t.samples.size());
+  std::printf(
+      "vertex %d at (%.4f, %.4f, %.4f): %s, %d IRLS solves, sigma %.4g (initial %.4g), "
+      "radius %.4g, %zu points, %zu samples\n",
+      vertex, p.x(), p.y(), p.z(), std::string(status_name(t.status)).c_str(), t.iterations,
+      t.sigma, t.initial_sigma, t.radius, t.points.size(), t.samples.size());
   std::printf("%9s %14s %10s %10s\n", "iteration", "cost", "k1", "k2");
   std::string csv = "iteration,cost,k1,k2\n";
   for (size_t i = 0; i < t.cost.size(); ++i) {
@@ -113,22 +115,31 @@ int run_trace(const TraceArgs& a, const Globals& g) {
 
 Runner register_trace(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<TraceArgs>();
-  sub.footer("Without INPUT a surface is generated (default: the torus of the paper's Fig. 8 with\n"
-             "20% noise, at the outer-equator vertex nearest (5, 0, 0)). CSV: iteration,cost,k1,k2.\n"
-             "--weights writes a PLY coloured by the mean final Geman-McLure weight of the samples\n"
-             "containing each vertex (grey outside the operating region), as in Figs. 6 and 7.");
+  sub.footer(
+      "Without INPUT a surface is generated (default: the torus of the paper's Fig. 8 with\n"
+      "20% noise, at the outer-equator vertex nearest (5, 0, 0)). CSV: iteration,cost,k1,k2.\n"
+      "--weights writes a PLY coloured by the mean final Geman-McLure weight of the samples\n"
+      "containing each vertex (grey outside the operating region), as in Figs. 6 and 7.");
   sub.add_option("input", a->input, "Mesh or point cloud (instead of a generated surface)");
   sub.add_option("-m,--method", a->method, "robust or robust-edge")->capture_default_str();
   sub.add_option("-s,--surface", a->surface, "Generated surface")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellation, "Tessellation: regular, irregular, mixed or slivers")->capture_default_str();
-  sub.add_option("-n,--vertices", a->vertices, "Vertex count")->capture_default_str()->check(CLI::Range(16, 50000000));
-  sub.add_option("--noise", a->noise, "Noise (fraction of the median edge length)")->capture_default_str();
+  sub.add_option("-t,--tessellation", a->tessellation,
+                 "Tessellation: regular, irregular, mixed or slivers")
+      ->capture_default_str();
+  sub.add_option("-n,--vertices", a->vertices, "Vertex count")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 50000000));
+  sub.add_option("--noise", a->noise, "Noise (fraction of the median edge length)")
+      ->capture_default_str();
   sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
-  a->slivers_option = sub.add_option("--slivers", a->slivers, "slivers: share of near-duplicate vertices, in [0, 0.5]")->capture_default_str();
+  a->slivers_option = sub.add_option("--slivers", a->slivers,
+                                     "slivers: share of near-duplicate vertices, in [0, 0.5]")
+                          ->capture_default_str();
   sub.add_option("--vertex", a->vertex, "Vertex index (default: nearest to --near)");
   sub.add_option("--near", a->near, "Pick the vertex nearest to X,Y,Z")->capture_default_str();
   sub.add_option("--csv", a->csv, "Write the per-iteration table as CSV");
-  sub.add_option("--weights", a->weights, "Write the final weights around the vertex as a coloured PLY");
+  sub.add_option("--weights", a->weights,
+                 "Write the final weights around the vertex as a coloured PLY");
   a->flags = add_method_flags(sub);
   a->normals_option = sub.get_option("--normals");
   a->normals_option->default_val("max");  // sets the value and the default --help shows

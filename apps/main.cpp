@@ -32,10 +32,11 @@ int main(int argc, char** argv) {
   std::signal(SIGHUP, on_signal);
 
   using namespace curv::app;
-  CLI::App app{"curv: robust statistical curvature estimation on meshes and point clouds\n"
-               "(Kalogerakis, Simari, Nowrouzezahrai & Singh, SGP 2007) and its baselines.\n"
-               "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 internal failure.",
-               "curv"};
+  CLI::App app{
+      "curv: robust statistical curvature estimation on meshes and point clouds\n"
+      "(Kalogerakis, Simari, Nowrouzezahrai & Singh, SGP 2007) and its baselines.\n"
+      "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 internal failure.",
+      "curv"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show help for all subcommands");
   Globals globals;
@@ -52,8 +53,7 @@ int main(int argc, char** argv) {
       register_generate);
   add("eval", "Measure estimators against analytic ground truth (the paper's Fig. 10)",
       register_eval);
-  add("compare", "Run several estimators on one input and compare their outputs",
-      register_compare);
+  add("compare", "Run several estimators on one input and compare their outputs", register_compare);
   add("trace", "Follow the robust IRLS at one vertex (cost per iteration, final weights)",
       register_trace);
   add("methods", "List the curvature estimators", register_methods);
@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
       register_segment);
   add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
       register_segeval);
-  add("render", "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
+  add("render",
+      "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
       register_render);
 
   try {

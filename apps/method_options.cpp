@@ -26,44 +26,67 @@ std::shared_ptr<MethodFlags> add_method_flags(CLI::App& sub) {
       ->group(g);
   sub.add_option("--refine-region-scale", f->refine_region_scale,
                  "robust: operating radius / mean 6-NN distance of the normal re-estimation passes")
-      ->check(CLI::PositiveNumber)->group(g);
+      ->check(CLI::PositiveNumber)
+      ->group(g);
   sub.add_option("--refine-sampling", f->refine_sampling,
                  "robust: all-pairs or edges, the samples of the normal re-estimation passes")
       ->group(g);
   sub.add_option("--refine-curvature-radius", f->refine_curvature_radius,
                  "robust: bound of the re-estimation radius in radii of curvature (0: none)")
-      ->check(CLI::NonNegativeNumber)->group(g);
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   sub.add_option("--refine-noise-radius", f->refine_noise_radius,
                  "robust: bound of the re-estimation radius in sigma / |k| (0: none)")
-      ->check(CLI::NonNegativeNumber)->group(g);
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   sub.add_option("--wide-region-scale", f->wide_region_scale,
                  "robust: largest radius / mean 6-NN distance of the wide normal step after each "
                  "re-estimation pass (default 24; 0: no wide step)")
-      ->check(CLI::NonNegativeNumber)->group(g);
-  sub.add_option("--wide-curvature-radius", f->wide_curvature_radius,
-                 "robust: bound of the wide step's radius in radii of curvature (default 0.4; 0: none)")
-      ->check(CLI::NonNegativeNumber)->group(g);
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
+  sub.add_option(
+         "--wide-curvature-radius", f->wide_curvature_radius,
+         "robust: bound of the wide step's radius in radii of curvature (default 0.4; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   sub.add_option("--wide-noise-radius", f->wide_noise_radius,
                  "robust: bound of the wide step's radius in sigma / |k| (default 30; 0: none)")
-      ->check(CLI::NonNegativeNumber)->group(g);
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   sub.add_option("--max-iterations", f->max_iterations, "robust: IRLS iteration cap")
-      ->check(CLI::PositiveNumber)->group(g);
-  sub.add_option("--leverage-cutoff", f->leverage_cutoff, "robust: zero weight beyond this many sigmas (0: off)")
-      ->check(CLI::NonNegativeNumber)->group(g);
-  sub.add_option("--prior-offset", f->prior_offset, "robust: constant term of the distance prior (paper: 0)")
-      ->check(CLI::NonNegativeNumber)->group(g);
-  sub.add_option("--residual-scaling", f->residual_scaling, "robust: none (paper) or length")->group(g);
-  sub.add_option("--normal-weight", f->normal_weight, "robust: neighbour weights of the normal re-estimation")->group(g);
-  sub.add_option("--normal-model", f->normal_model, "robust: normal-field model of the re-estimation")->group(g);
+      ->check(CLI::PositiveNumber)
+      ->group(g);
+  sub.add_option("--leverage-cutoff", f->leverage_cutoff,
+                 "robust: zero weight beyond this many sigmas (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
+  sub.add_option("--prior-offset", f->prior_offset,
+                 "robust: constant term of the distance prior (paper: 0)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
+  sub.add_option("--residual-scaling", f->residual_scaling, "robust: none (paper) or length")
+      ->group(g);
+  sub.add_option("--normal-weight", f->normal_weight,
+                 "robust: neighbour weights of the normal re-estimation")
+      ->group(g);
+  sub.add_option("--normal-model", f->normal_model,
+                 "robust: normal-field model of the re-estimation")
+      ->group(g);
   const std::string b = "Baselines";
-  sub.add_option("--radius", f->nc_radius, "normal-cycle-ball: radius as a multiple of the mean edge length (default 2)")
-      ->check(CLI::PositiveNumber)->group(b);
-  sub.add_option("--radius-abs", f->nc_radius_abs, "normal-cycle-ball: absolute radius (overrides --radius)")
-      ->check(CLI::PositiveNumber)->group(b);
+  sub.add_option("--radius", f->nc_radius,
+                 "normal-cycle-ball: radius as a multiple of the mean edge length (default 2)")
+      ->check(CLI::PositiveNumber)
+      ->group(b);
+  sub.add_option("--radius-abs", f->nc_radius_abs,
+                 "normal-cycle-ball: absolute radius (overrides --radius)")
+      ->check(CLI::PositiveNumber)
+      ->group(b);
   sub.add_option("--k", f->cubic_k, "cubic on point clouds: neighbours (default 20)")
-      ->check(CLI::Range(3, 10000))->group(b);
+      ->check(CLI::Range(3, 10000))
+      ->group(b);
   sub.add_option("--rings", f->cubic_rings, "cubic on meshes: neighbourhood rings (default 2)")
-      ->check(CLI::Range(1, 10))->group(b);
+      ->check(CLI::Range(1, 10))
+      ->group(b);
   return f;
 }
 
@@ -119,8 +142,10 @@ void apply_method_flags(const MethodFlags& f, EstimateOptions& o, RunOptions& ru
   if (f.max_iterations > 0) o.robust.max_iterations = f.max_iterations;
   if (f.leverage_cutoff >= 0) o.robust.leverage_cutoff = f.leverage_cutoff;
   if (f.prior_offset >= 0) o.robust.prior_offset = f.prior_offset;
-  if (!f.residual_scaling.empty()) o.robust.residual_scaling = parse_residual_scaling(f.residual_scaling);
-  if (!f.normal_weight.empty()) o.robust.normal_weight = parse_robust_normal_weight(f.normal_weight);
+  if (!f.residual_scaling.empty())
+    o.robust.residual_scaling = parse_residual_scaling(f.residual_scaling);
+  if (!f.normal_weight.empty())
+    o.robust.normal_weight = parse_robust_normal_weight(f.normal_weight);
   if (!f.normal_model.empty()) o.robust.normal_model = parse_robust_normal_model(f.normal_model);
   if (f.nc_radius > 0) o.normal_cycle_ball.radius = f.nc_radius;
   if (f.nc_radius_abs > 0) o.normal_cycle_ball.radius_abs = f.nc_radius_abs;

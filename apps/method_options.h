@@ -15,8 +15,8 @@ struct MethodFlags {
   bool paper = false;
   std::string region_scale;  // a number, or auto
   double wide_region_scale = -1, wide_curvature_radius = -1, wide_noise_radius = -1;
-  double refine_region_scale = 0, refine_curvature_radius = -1,
-         refine_noise_radius = -1, leverage_cutoff = -1, prior_offset = -1, nc_radius = 0, nc_radius_abs = 0;
+  double refine_region_scale = 0, refine_curvature_radius = -1, refine_noise_radius = -1,
+         leverage_cutoff = -1, prior_offset = -1, nc_radius = 0, nc_radius_abs = 0;
   int max_iterations = 0, cubic_k = 0, cubic_rings = 0;
   std::string residual_scaling, normal_weight, normal_model, refine_sampling;
   int threads = 0;

@@ -151,7 +151,8 @@ Sample spawn_child(const std::string& exe, const std::string& input, const std::
   }
   std::string out;
   char buf[4096];
-  for (ssize_t got; (got = ::read(fd[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(got));
+  for (ssize_t got; (got = ::read(fd[0], buf, sizeof buf)) > 0;)
+    out.append(buf, static_cast<size_t>(got));
   ::close(fd[0]);
   int status = 0;
   struct rusage ru;
@@ -206,7 +207,8 @@ bool same_field(const curv::CurvatureField& a, const curv::CurvatureField& b, st
   const auto &da = a.diagnostics, &db = b.diagnostics;
   if (da.iterations != db.iterations || da.samples != db.samples ||
       std::memcmp(da.sigma.data(), db.sigma.data(), da.sigma.size() * sizeof(double)) != 0 ||
-      std::memcmp(da.mean_weight.data(), db.mean_weight.data(), da.mean_weight.size() * sizeof(double)) != 0) {
+      std::memcmp(da.mean_weight.data(), db.mean_weight.data(),
+                  da.mean_weight.size() * sizeof(double)) != 0) {
     why = "diagnostics differ";
     return false;
   }
@@ -229,12 +231,15 @@ int run_check() {
     Surface surface;
   };
   std::vector<Case> cases;
-  cases.push_back({"torus regular 3K noise 0.05", make(AnalyticSurface::torus, Tessellation::regular, 3000, 0.05)});
-  cases.push_back({"helicoid irregular 3K noise 0.05", make(AnalyticSurface::helicoid, Tessellation::irregular, 3000, 0.05)});
+  cases.push_back({"torus regular 3K noise 0.05",
+                   make(AnalyticSurface::torus, Tessellation::regular, 3000, 0.05)});
+  cases.push_back({"helicoid irregular 3K noise 0.05",
+                   make(AnalyticSurface::helicoid, Tessellation::irregular, 3000, 0.05)});
   {
     Surface cloud;
     cloud.kind = SurfaceKind::point_cloud;
-    cloud.positions = make(AnalyticSurface::ellipsoid, Tessellation::irregular, 3000, 0.02).positions;
+    cloud.positions =
+        make(AnalyticSurface::ellipsoid, Tessellation::irregular, 3000, 0.02).positions;
     cases.push_back({"ellipsoid cloud 3K noise 0.02", cloud});
   }
   for (const auto& c : cases) {
@@ -303,7 +308,8 @@ int run_check() {
 void usage() {
   std::puts(
       "usage: curv_bench [options]\n"
-      "  --sizes LIST     generated regular tori with 2% noise, vertex counts (default 100000,1000000)\n"
+      "  --sizes LIST     generated regular tori with 2% noise, vertex counts (default "
+      "100000,1000000)\n"
       "  --meshes LIST    real meshes: files, or 'default' (the dragon and the armadillo of\n"
       "                   ../shared/data/meshes), or 'none' (default: default)\n"
       "  --methods LIST   estimators (default rusinkiewicz,normal-cycle,cubic,robust-edge,robust)\n"
@@ -334,7 +340,8 @@ int main(int argc, char** argv) {
   }
   std::vector<int> sizes = {100000, 1000000};
   std::string meshes = "default", csv, work = "/tmp/curv_bench";
-  std::vector<std::string> methods = {"rusinkiewicz", "normal-cycle", "cubic", "robust-edge", "robust"};
+  std::vector<std::string> methods = {"rusinkiewicz", "normal-cycle", "cubic", "robust-edge",
+                                      "robust"};
   int threads = 0, repeat = 3;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -396,8 +403,10 @@ int main(int argc, char** argv) {
   if (meshes == "default") {
     const std::string dir = std::string(CURV_SHARED_DATA_DIR) + "/meshes/";
     for (const char* f : {"stanford_dragon_vrip.ply", "armadillo_cc2_synthetic.ply"})
-      if (exists(dir + f)) inputs.push_back({f, dir + f});
-      else std::fprintf(stderr, "note: %s%s not found, skipped\n", dir.c_str(), f);
+      if (exists(dir + f))
+        inputs.push_back({f, dir + f});
+      else
+        std::fprintf(stderr, "note: %s%s not found, skipped\n", dir.c_str(), f);
   } else if (meshes != "none") {
     for (const auto& f : split(meshes)) inputs.push_back({f.substr(f.find_last_of('/') + 1), f});
   }
@@ -406,9 +415,10 @@ int main(int argc, char** argv) {
               cpu_model().c_str(), std::thread::hardware_concurrency(), threads,
               curv::detail::kernel_isa_name());
   std::printf("load average at start: %s\n", first_line("/proc/loadavg").c_str());
-  std::printf("medians of %d runs; estimate = topology + input normals + estimator (as curv estimate,\n"
-              "without writing); total = the child process's wall time (load + estimate + exit)\n\n",
-              repeat);
+  std::printf(
+      "medians of %d runs; estimate = topology + input normals + estimator (as curv estimate,\n"
+      "without writing); total = the child process's wall time (load + estimate + exit)\n\n",
+      repeat);
   std::printf("%-28s %9s %-17s %4s %7s %9s %9s %8s %8s %8s %6s %9s %9s\n", "input", "vertices",
               "method", "reps", "load_s", "estim_s", "s/Mvert", "cpu_s", "total_s", "peak_MB",
               "irls", "x_rus_est", "x_rus_tot");
@@ -463,10 +473,10 @@ int main(int argc, char** argv) {
     std::ofstream out(csv);
     out << "input,vertices,method,reps,load_s,estimate_s,s_per_mvert,cpu_s,total_s,peak_mb,irls\n";
     for (const auto& r : rows)
-      out << r.input << ',' << r.vertices << ',' << r.method << ',' << r.reps << ',' << r.load << ','
-          << r.estimate << ',' << r.estimate / (1e-6 * std::max(1, r.vertices)) << ',' << r.cpu
-          << ',' << r.total << ',' << static_cast<double>(r.peak_kb) / 1024.0 << ',' << r.irls
-          << '\n';
+      out << r.input << ',' << r.vertices << ',' << r.method << ',' << r.reps << ',' << r.load
+          << ',' << r.estimate << ',' << r.estimate / (1e-6 * std::max(1, r.vertices)) << ','
+          << r.cpu << ',' << r.total << ',' << static_cast<double>(r.peak_kb) / 1024.0 << ','
+          << r.irls << '\n';
   }
   return 0;
 }

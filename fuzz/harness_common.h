@@ -11,9 +11,8 @@ namespace curv::fuzz {
 
 //! The fuzz targets. Each reads its input as a file called file_name_for(target); the regression
 //! corpus of a target lives in fuzz/regressions/<target>/.
-inline constexpr std::string_view kSurfaceTargets[] = {"off",           "obj",           "ply_ascii",
-                                                       "ply_binary_le", "ply_binary_be", "stl_ascii",
-                                                       "stl_binary",    "xyz"};
+inline constexpr std::string_view kSurfaceTargets[] = {
+    "off", "obj", "ply_ascii", "ply_binary_le", "ply_binary_be", "stl_ascii", "stl_binary", "xyz"};
 inline constexpr std::string_view kSegTarget = "seg";
 inline constexpr std::string_view kCsvTargets[] = {"curvature_csv", "truth_csv"};
 

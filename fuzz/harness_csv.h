@@ -49,8 +49,8 @@ inline std::string check_truth_csv_file(const std::string& path) {
   try {
     const std::vector<TruthVertex> truth = read_truth_csv(path);
     for (const TruthVertex& t : truth) {
-      if (!std::isfinite(t.k1) || !std::isfinite(t.k2) || !t.normal.allFinite() || !t.d1.allFinite() ||
-          !t.d2.allFinite())
+      if (!std::isfinite(t.k1) || !std::isfinite(t.k2) || !t.normal.allFinite() ||
+          !t.d1.allFinite() || !t.d2.allFinite())
         return "non-finite value accepted";
       for (double c : t.dcurv)
         if (!std::isfinite(c)) return "non-finite derivative accepted";

@@ -34,7 +34,8 @@ inline std::string check_seg_input(const std::string& bytes) {
   const int expected = seg_expected_faces(bytes);
   try {
     const std::vector<int> labels = segment::parse_seg(name, bytes, expected);
-    if (labels.size() != static_cast<std::size_t>(expected)) return "label count differs from the face count";
+    if (labels.size() != static_cast<std::size_t>(expected))
+      return "label count differs from the face count";
     for (int l : labels)
       if (l < 0) return "negative label accepted";
     return "";

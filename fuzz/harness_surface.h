@@ -57,7 +57,8 @@ inline std::string check_surface(const std::string& name, const Surface& s, cons
     if (r.unreferenced_vertices != unreferenced) return "report.unreferenced_vertices is wrong";
     if (r.degenerate_faces != degenerate) return "report.degenerate_faces is wrong";
     const long long edge_bound = 3 * static_cast<long long>(nf);
-    if (r.boundary_edges < 0 || r.boundary_edges > edge_bound) return "report.boundary_edges out of range";
+    if (r.boundary_edges < 0 || r.boundary_edges > edge_bound)
+      return "report.boundary_edges out of range";
     if (r.nonmanifold_edges < 0 || r.nonmanifold_edges > edge_bound)
       return "report.nonmanifold_edges out of range";
     if (r.nonmanifold_vertices < 0 || static_cast<std::size_t>(r.nonmanifold_vertices) > nv)

@@ -19,9 +19,11 @@ void set_error(char* err, int len, const std::string& msg) {
 extern "C" {
 
 // Writes an RGBA8 image (rows top to bottom) as PNG. Returns 1 on success.
-__attribute__((visibility("default"))) int curv_oiio_write_png(const char* path, int width, int height,
-                                                               const unsigned char* rgba, int compression,
-                                                               char* err, int errlen) {
+__attribute__((visibility("default"))) int curv_oiio_write_png(const char* path, int width,
+                                                               int height,
+                                                               const unsigned char* rgba,
+                                                               int compression, char* err,
+                                                               int errlen) {
   try {
     auto out = OIIO::ImageOutput::create("png");
     if (!out) {
@@ -47,8 +49,9 @@ __attribute__((visibility("default"))) int curv_oiio_write_png(const char* path,
 }
 
 // Reads any image OpenImageIO knows as RGBA8 (malloc'ed into *rgba; free with curv_oiio_free).
-__attribute__((visibility("default"))) int curv_oiio_read_rgba(const char* path, int* width, int* height,
-                                                               unsigned char** rgba, char* err, int errlen) {
+__attribute__((visibility("default"))) int curv_oiio_read_rgba(const char* path, int* width,
+                                                               int* height, unsigned char** rgba,
+                                                               char* err, int errlen) {
   try {
     auto in = OIIO::ImageInput::open(path);
     if (!in) {

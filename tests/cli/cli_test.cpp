@@ -44,8 +44,8 @@ TEST(Cli, HelpOnEverySubcommand) {
 TEST(Cli, HelpShowsTheDefaultsInUse) {
   // `curv estimate` takes a file's own normals where it has them (auto); `curv trace` uses Max's
   // on a mesh: each help must show the default that command really uses.
-  for (const auto& [sub, shown] : {std::pair{"estimate", "--normals TEXT=auto"},
-                                   std::pair{"trace", "--normals TEXT=max"}}) {
+  for (const auto& [sub, shown] :
+       {std::pair{"estimate", "--normals TEXT=auto"}, std::pair{"trace", "--normals TEXT=max"}}) {
     const auto r = run_curv(std::string(sub) + " --help");
     ASSERT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find(shown), std::string::npos) << sub << ":\n" << r.out;
@@ -56,7 +56,9 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(run_curv("").exit_code, 1);
   EXPECT_EQ(run_curv("no-such-command").exit_code, 1);
   EXPECT_EQ(run_curv("estimate").exit_code, 1);  // missing input
-  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " -o x.ply --method no-such").exit_code, 1);
+  EXPECT_EQ(
+      run_curv("estimate " + shell_quoted(torus().mesh) + " -o x.ply --method no-such").exit_code,
+      1);
   EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh)).exit_code, 1);  // nothing to write
   EXPECT_EQ(run_curv("generate --surface klein-bottle -o x.off").exit_code, 1);
 }
@@ -66,30 +68,35 @@ TEST(Cli, UsageErrorsExitOne) {
 TEST(Cli, SliversFractionOnlyForTheSliversTessellation) {
   const fs::path dir = temp_dir();
   const fs::path mesh = dir / "s.off", truth = dir / "s.csv";
-  const auto r = run_curv("generate -s helicoid -t slivers -n 2000 --slivers 0.2 -o " + shell_quoted(mesh) +
-                          " --truth " + shell_quoted(truth) + " --quiet");
+  const auto r = run_curv("generate -s helicoid -t slivers -n 2000 --slivers 0.2 -o " +
+                          shell_quoted(mesh) + " --truth " + shell_quoted(truth) + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_surface(mesh.string()).num_vertices(), 2000);
   const std::string out = " -o " + shell_quoted(dir / "x.off") + " --quiet";
   EXPECT_EQ(run_curv("generate -t slivers -n 2000 --slivers 0.6" + out).exit_code, 1);
   EXPECT_EQ(run_curv("generate -t slivers -n 2000 --slivers -0.1" + out).exit_code, 1);
   EXPECT_EQ(run_curv("generate -t irregular -n 2000 --slivers 0.1" + out).exit_code, 1);
-  EXPECT_EQ(run_curv("eval -t irregular -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code, 1);
+  EXPECT_EQ(run_curv("eval -t irregular -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code,
+            1);
   EXPECT_EQ(run_curv("trace -t regular -n 2000 --slivers 0.1 --quiet").exit_code, 1);
-  EXPECT_EQ(run_curv("eval -t irregular,slivers -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code, 0);
+  EXPECT_EQ(
+      run_curv("eval -t irregular,slivers -n 2000 --slivers 0.1 -m rusinkiewicz --quiet").exit_code,
+      0);
 }
 
 TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
   const fs::path dir = temp_dir();
   const fs::path ply = dir / "t.ply", csv = dir / "t.csv";
-  const auto r = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(ply) + " --csv " + shell_quoted(csv) +
-                          " --method rusinkiewicz --derivatives --quiet");
+  const auto r =
+      run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(ply) + " --csv " +
+               shell_quoted(csv) + " --method rusinkiewicz --derivatives --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet must silence stderr: " << r.err;
   const std::string header = read_file(ply).substr(0, 1200);
   for (const char* prop : {"x", "y", "z", "nx", "ny", "nz", "k1", "k2", "d1x", "d1y", "d1z", "d2x",
                            "d2y", "d2z", "a", "b", "c", "d", "quality"})
-    EXPECT_NE(header.find(std::string("property double ") + prop + "\n"), std::string::npos) << prop;
+    EXPECT_NE(header.find(std::string("property double ") + prop + "\n"), std::string::npos)
+        << prop;
   EXPECT_NE(header.find("property uchar red"), std::string::npos);
   EXPECT_NE(header.find("element face"), std::string::npos);
   // The PLY reads back through the front door with the same vertices and faces.
@@ -100,7 +107,8 @@ TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
   for (int i = 0; i < orig.num_vertices(); ++i) ASSERT_EQ(back.positions[i], orig.positions[i]);
   // The CSV: header contract, one row per vertex, plausible torus values.
   const std::string text = read_file(csv);
-  EXPECT_EQ(text.substr(0, text.find('\n')), "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz,a,b,c,d,status");
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz,a,b,c,d,status");
   EXPECT_EQ(count_lines(text), orig.num_vertices() + 1);
   const CurvatureField field = read_curvature_csv(csv.string());
   const auto truth = read_truth_csv(torus().truth.string());
@@ -114,12 +122,15 @@ TEST(Cli, EstimateWritesPlyAndCsvInInputOrder) {
 
 TEST(Cli, AsciiPlyAndThreadsGiveIdenticalResults) {
   const fs::path dir = temp_dir();
-  const auto a = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "1.csv") + " -j 1 -q");
-  const auto b = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "2.csv") + " -j 2 -q");
+  const auto a = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " +
+                          shell_quoted(dir / "1.csv") + " -j 1 -q");
+  const auto b = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " +
+                          shell_quoted(dir / "2.csv") + " -j 2 -q");
   ASSERT_EQ(a.exit_code, 0);
   ASSERT_EQ(b.exit_code, 0);
   EXPECT_EQ(read_file(dir / "1.csv"), read_file(dir / "2.csv"));
-  const auto c = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " + shell_quoted(dir / "a.ply") + " --ascii -q");
+  const auto c = run_curv("estimate " + shell_quoted(torus().mesh) + " -o " +
+                          shell_quoted(dir / "a.ply") + " --ascii -q");
   ASSERT_EQ(c.exit_code, 0);
   EXPECT_NE(read_file(dir / "a.ply").find("format ascii 1.0"), std::string::npos);
   EXPECT_EQ(read_surface((dir / "a.ply").string()).num_vertices(),
@@ -129,18 +140,23 @@ TEST(Cli, AsciiPlyAndThreadsGiveIdenticalResults) {
 TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
   const fs::path dir = temp_dir();
   for (const char* name : {"a", "b"}) {
-    const auto r = run_curv("generate --surface helicoid --tessellation irregular --vertices 1500 "
-                            "--noise 0.02 --seed 5 -q -o " + shell_quoted(dir / (std::string(name) + ".off")) +
-                            " --truth " + shell_quoted(dir / (std::string(name) + ".csv")));
+    const auto r = run_curv(
+        "generate --surface helicoid --tessellation irregular --vertices 1500 "
+        "--noise 0.02 --seed 5 -q -o " +
+        shell_quoted(dir / (std::string(name) + ".off")) + " --truth " +
+        shell_quoted(dir / (std::string(name) + ".csv")));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(read_file(dir / "a.off"), read_file(dir / "b.off"));
   EXPECT_EQ(read_file(dir / "a.csv"), read_file(dir / "b.csv"));
   EXPECT_EQ(read_file(dir / "a.csv").substr(0, 60),
-            std::string("k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n").substr(0, 60));
+            std::string("k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n")
+                .substr(0, 60));
 
-  const auto e = run_curv("eval --surface torus --tessellation regular --vertices 2000 --noise 0,0.1 "
-                          "--methods rusinkiewicz -q --csv " + shell_quoted(dir / "eval.csv"));
+  const auto e = run_curv(
+      "eval --surface torus --tessellation regular --vertices 2000 --noise 0,0.1 "
+      "--methods rusinkiewicz -q --csv " +
+      shell_quoted(dir / "eval.csv"));
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("rms_k1"), std::string::npos);
   const std::string csv = read_file(dir / "eval.csv");
@@ -150,9 +166,10 @@ TEST(Cli, GenerateIsDeterministicAndEvalPrintsTheTable) {
 
 TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "r.csv") +
-                          " --diagnostics " + shell_quoted(dir / "d.csv") + " --refine-normals " +
-                          shell_quoted(dir / "n.ply") + " --region-scale 4 -q");
+  const auto r =
+      run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "r.csv") +
+               " --diagnostics " + shell_quoted(dir / "d.csv") + " --refine-normals " +
+               shell_quoted(dir / "n.ply") + " --region-scale 4 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string diag = read_file(dir / "d.csv");
   EXPECT_EQ(diag.substr(0, diag.find('\n')), "iterations,sigma,mean_weight,samples,status");
@@ -160,14 +177,22 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
   const Surface refined = read_surface((dir / "n.ply").string());
   ASSERT_TRUE(refined.has_normals());
   const CurvatureField field = read_curvature_csv((dir / "r.csv").string());
-  for (int i = 0; i < field.size(); ++i) EXPECT_NEAR((refined.normals[i] - field.vertices[i].normal).norm(), 0.0, 1e-12);
+  for (int i = 0; i < field.size(); ++i)
+    EXPECT_NEAR((refined.normals[i] - field.vertices[i].normal).norm(), 0.0, 1e-12);
   // Diagnostics belong to the robust methods only.
-  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "x.csv") +
-                     " --method rusinkiewicz --diagnostics " + shell_quoted(dir / "y.csv")).exit_code, 1);
-  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "x.csv") + " --normals robust:x").exit_code, 1);
+  EXPECT_EQ(
+      run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " + shell_quoted(dir / "x.csv") +
+               " --method rusinkiewicz --diagnostics " + shell_quoted(dir / "y.csv"))
+          .exit_code,
+      1);
+  EXPECT_EQ(run_curv("estimate " + shell_quoted(torus().mesh) + " --csv " +
+                     shell_quoted(dir / "x.csv") + " --normals robust:x")
+                .exit_code,
+            1);
   // The paper's Fig. 8: IRLS converges at the outer-equator vertex of a noisy torus.
-  const auto t = run_curv("trace -s torus -n 4000 --noise 0.2 --csv " + shell_quoted(dir / "t.csv") +
-                          " --weights " + shell_quoted(dir / "w.ply") + " -q");
+  const auto t =
+      run_curv("trace -s torus -n 4000 --noise 0.2 --csv " + shell_quoted(dir / "t.csv") +
+               " --weights " + shell_quoted(dir / "w.ply") + " -q");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("iteration"), std::string::npos);
   EXPECT_GT(count_lines(read_file(dir / "t.csv")), 2);
@@ -179,7 +204,8 @@ TEST(Cli, RobustOptionsDiagnosticsRefinedNormalsAndTrace) {
 
 TEST(Cli, CompareTableAndCsv) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("compare " + shell_quoted(torus().mesh) + " --methods robust,rusinkiewicz,normal-cycle -q --csv " +
+  const auto r = run_curv("compare " + shell_quoted(torus().mesh) +
+                          " --methods robust,rusinkiewicz,normal-cycle -q --csv " +
                           shell_quoted(dir / "c.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Spearman"), std::string::npos);
@@ -189,14 +215,18 @@ TEST(Cli, CompareTableAndCsv) {
 
 TEST(Cli, SegmentWritesLabelsAndAPicture) {
   const fs::path dir = temp_dir();
-  const auto r = run_curv("segment " + shell_quoted(torus().mesh) + " --method rusinkiewicz -o " + shell_quoted(dir / "t.seg") +
-                          " --png " + shell_quoted(dir / "t.png") + " --size 200x150 -q");
+  const auto r = run_curv("segment " + shell_quoted(torus().mesh) + " --method rusinkiewicz -o " +
+                          shell_quoted(dir / "t.seg") + " --png " + shell_quoted(dir / "t.png") +
+                          " --size 200x150 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(count_lines(read_file(dir / "t.seg")), read_surface(torus().mesh.string()).num_faces());
   const std::string png = read_file(dir / "t.png");
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(run_curv("segment " + shell_quoted(torus().mesh) + " --png " + shell_quoted(dir / "x.png") + " --size 200").exit_code, 1);
+  EXPECT_EQ(run_curv("segment " + shell_quoted(torus().mesh) + " --png " +
+                     shell_quoted(dir / "x.png") + " --size 200")
+                .exit_code,
+            1);
 }
 
 TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
@@ -206,7 +236,8 @@ TEST(Cli, PointCloudWithMeshOnlyMethodIsAUsageError) {
     std::ofstream out(xyz);
     for (int i = 0; i < 50; ++i) out << i * 0.1 << " " << (i % 7) * 0.1 << " 0\n";
   }
-  const auto r = run_curv("estimate " + shell_quoted(xyz) + " -o " + shell_quoted(dir / "c.ply") + " --method rusinkiewicz");
+  const auto r = run_curv("estimate " + shell_quoted(xyz) + " -o " + shell_quoted(dir / "c.ply") +
+                          " --method rusinkiewicz");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("point cloud"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "c.ply"));
@@ -225,8 +256,10 @@ TEST(Cli, MalformedCorpusFailsFastWithExitTwo) {
     const std::string name = line.substr(0, line.find('\t'));
     const fs::path out = temp_dir() / "out.ply";
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_curv("estimate " + shell_quoted(corpus / name) + " -o " + shell_quoted(out) + " -q");
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto r =
+        run_curv("estimate " + shell_quoted(corpus / name) + " -o " + shell_quoted(out) + " -q");
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << name << ": " << r.err;
     EXPECT_NE(r.err.find(name), std::string::npos) << "message must name the file: " << r.err;

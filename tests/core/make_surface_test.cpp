@@ -103,8 +103,9 @@ TEST(MakeSurface, BadShapesAndIndicesAreInputErrors) {
   F << 0, 1, 2;
   EXPECT_NE(input_error([&] { make_mesh(V, F); }).find("vertex 2: position is not finite"),
             std::string::npos);
-  EXPECT_NE(input_error([&] { make_point_cloud(square(), {Vec3(0, 0, 1)}); })
-                .find("1 normals for 4 vertices"),
+  EXPECT_NE(input_error([&] {
+              make_point_cloud(square(), {Vec3(0, 0, 1)});
+            }).find("1 normals for 4 vertices"),
             std::string::npos);
 }
 

@@ -1,6 +1,6 @@
+#include "curv/core/topology.h"
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
-#include "curv/core/topology.h"
 #include "curv/io/read.h"
 
 #include <gtest/gtest.h>
@@ -56,7 +56,8 @@ TEST(Topology, UnreferencedBoundaryAndDegenerate) {
   EXPECT_TRUE(t.is_referenced(0));
   EXPECT_EQ(t.num_unreferenced_vertices(), 1);
   EXPECT_EQ(t.num_degenerate_faces(), 1);
-  EXPECT_EQ(t.num_boundary_edges(), 2);  // (0,2) and (1,2); (0,1) is shared with the degenerate face
+  EXPECT_EQ(t.num_boundary_edges(),
+            2);  // (0,2) and (1,2); (0,1) is shared with the degenerate face
   EXPECT_TRUE(t.is_boundary_vertex(2));
 }
 
@@ -70,8 +71,8 @@ TEST(Topology, NonManifoldEdgeAndBowtie) {
   EXPECT_TRUE(t.is_nonmanifold_vertex(1));
   EXPECT_FALSE(t.is_nonmanifold_vertex(2));
   // Two triangles sharing only vertex 0: a bowtie.
-  const Surface bowtie = make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
-                                   {{0, 1, 2}, {0, 3, 4}});
+  const Surface bowtie =
+      make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
   const MeshTopology b(bowtie);
   EXPECT_EQ(b.num_nonmanifold_edges(), 0);
   EXPECT_EQ(b.num_nonmanifold_vertices(), 1);
@@ -128,10 +129,9 @@ TEST(Topology, EdgesBuiltOnFirstUseFollowTheFaces) {
   // Face edges opposite each corner, on the degenerate faces too: the topology rebuilds the faces'
   // corner order from the vertex -> face lists and one byte a face. Copies before and after the
   // build agree with the original.
-  const Surface s = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0},
-                               {-1, -1, 0}, {9, 9, 9}},
-                              {{0, 1, 2}, {1, 0, 3}, {4, 1, 0}, {6, 5, 0}, {5, 6, 6}, {6, 5, 6},
-                               {2, 2, 2}});
+  const Surface s = make_mesh(
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0}, {-1, -1, 0}, {9, 9, 9}},
+      {{0, 1, 2}, {1, 0, 3}, {4, 1, 0}, {6, 5, 0}, {5, 6, 6}, {6, 5, 6}, {2, 2, 2}});
   const MeshTopology t(s);
   const MeshTopology before(t);
   for (int f = 0; f < s.num_faces(); ++f) {

@@ -2,9 +2,9 @@
 // cubic graph, accuracy per vertex on sphere, cylinder and torus, the sign and direction
 // conventions, convergence, the point-cloud path (exact and PCA normals), derivatives, statuses
 // of degenerate neighbourhoods, determinism, rotation/scale covariance.
+#include "curv/estimators/cubic.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
-#include "curv/estimators/cubic.h"
 #include "curv/estimators/estimate.h"
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
@@ -112,9 +112,11 @@ TEST(Cubic, ExactOnACubicGraph) {
     const double t = 0.4 * k, c = std::cos(t), s = std::sin(t);
     const Vec3 dir = c * v.d1 + s * v.d2;
     const auto& q = v.dcurv;
-    const double model = q[0] * c * c * c + 3 * q[1] * c * c * s + 3 * q[2] * c * s * s + q[3] * s * s * s;
+    const double model =
+        q[0] * c * c * c + 3 * q[1] * c * c * s + 3 * q[2] * c * s * s + q[3] * s * s * s;
     const double x = dir.x(), y = dir.y();
-    EXPECT_NEAR(model, -6.0 * (D * x * x * x + E * x * x * y + F * x * y * y + G * y * y * y), kExact);
+    EXPECT_NEAR(model, -6.0 * (D * x * x * x + E * x * x * y + F * x * y * y + G * y * y * y),
+                kExact);
   }
 }
 

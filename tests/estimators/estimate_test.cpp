@@ -1,7 +1,7 @@
 // estimate_curvature's method enum: names, parsing, the table of methods.
+#include "curv/estimators/estimate.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
-#include "curv/estimators/estimate.h"
 #include "field_checks.h"
 #include "surfaces/surface_test_util.h"
 

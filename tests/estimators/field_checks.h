@@ -37,8 +37,8 @@ inline void expect_identical_fields(const CurvatureField& a, const CurvatureFiel
     const VertexCurvature& y = b.vertices[i];
     const bool same = x.status == y.status && x.k1 == y.k1 && x.k2 == y.k2 && x.d1 == y.d1 &&
                       x.normal == y.normal && x.dcurv == y.dcurv;
-    ASSERT_TRUE(same) << "vertex " << i << ": k1 " << x.k1 << " vs " << y.k1 << ", k2 " << x.k2 << " vs "
-                      << y.k2;
+    ASSERT_TRUE(same) << "vertex " << i << ": k1 " << x.k1 << " vs " << y.k1 << ", k2 " << x.k2
+                      << " vs " << y.k2;
   }
 }
 
@@ -58,8 +58,8 @@ inline MovedInput moved(const Surface& s, const std::vector<Vec3>& normals, doub
 //! `after` was estimated on the input moved by p -> scale q p: same statuses, curvatures divided
 //! by `scale` (within `tolerance` relative to 1 + |k|), and, where k1 and k2 are distinct, d1
 //! rotated by q (up to its sign).
-inline void expect_covariant(const CurvatureField& before, const CurvatureField& after, double scale,
-                             const Eigen::Matrix3d& q, double tolerance) {
+inline void expect_covariant(const CurvatureField& before, const CurvatureField& after,
+                             double scale, const Eigen::Matrix3d& q, double tolerance) {
   ASSERT_EQ(before.size(), after.size());
   for (int i = 0; i < before.size(); ++i) {
     const VertexCurvature& a = before.vertices[i];

@@ -1,10 +1,10 @@
 // Normal cycle (Cohen-Steiner & Morvan 2003), one-ring and ball regions, against analytic truth:
 // accuracy per vertex, the sign and direction conventions (cylinder, torus), convergence under
 // refinement, statuses of degenerate neighbourhoods, determinism, rotation/scale covariance.
+#include "curv/estimators/normal_cycle.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
-#include "curv/estimators/normal_cycle.h"
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
 #include "curv/surfaces/ground_truth.h"
@@ -130,9 +130,9 @@ TEST(NormalCycle, CylinderDirectionRunsAroundTheCircle) {
       ++checked;
       ASSERT_EQ(v.status, VertexStatus::ok);
       EXPECT_NEAR(v.k1, 1.0, tol) << i;
-      EXPECT_NEAR(v.k2, 0.0, 1e-9) << i;  // circle and diagonal edges are flat exactly
-      EXPECT_LT(std::abs(v.d1.z()), 1e-9) << i;             // d1 around the circle ...
-      EXPECT_GT(std::abs(v.d2.z()), 1.0 - 1e-9) << i;       // ... d2 along the axis
+      EXPECT_NEAR(v.k2, 0.0, 1e-9) << i;               // circle and diagonal edges are flat exactly
+      EXPECT_LT(std::abs(v.d1.z()), 1e-9) << i;        // d1 around the circle ...
+      EXPECT_GT(std::abs(v.d2.z()), 1.0 - 1e-9) << i;  // ... d2 along the axis
       EXPECT_GT(v.normal.dot(g.truth[i].normal), 1.0 - 1e-9);
     }
     EXPECT_GT(checked, 8000);
@@ -202,10 +202,10 @@ TEST(NormalCycleBall, FixedAbsoluteRadiusConvergesToTheSmoothedValue) {
   o.radius_abs = 0.6;
   const auto coarse = make(AnalyticSurface::torus, Tessellation::regular, 2500);
   const auto fine = make(AnalyticSurface::torus, Tessellation::regular, 10000);
-  const auto a = measure_accuracy(
-      nc(coarse.mesh, max_normals(coarse.mesh), Region::ball, 0, o), coarse.truth);
-  const auto b = measure_accuracy(
-      nc(fine.mesh, max_normals(fine.mesh), Region::ball, 0, o), fine.truth);
+  const auto a =
+      measure_accuracy(nc(coarse.mesh, max_normals(coarse.mesh), Region::ball, 0, o), coarse.truth);
+  const auto b =
+      measure_accuracy(nc(fine.mesh, max_normals(fine.mesh), Region::ball, 0, o), fine.truth);
   std::printf("normal-cycle-ball r=0.6: 2.5K rms %.3e %.3e, 10K rms %.3e %.3e\n", a.rms_k1,
               a.rms_k2, b.rms_k1, b.rms_k2);
   EXPECT_LT(b.rms_k1, a.rms_k1);
@@ -261,7 +261,7 @@ TEST(NormalCycle, DegenerateNeighbourhoodsGetAStatus) {
   // An isolated triangle (all edges on the boundary: no dihedral angle), an unreferenced vertex,
   // and a tetrahedron vertex given a zero normal.
   Surface m;
-  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5},  // triangle + unreferenced
+  m.positions = {{0, 0, 0},  {1, 0, 0},  {0, 1, 0},  {5, 5, 5},    // triangle + unreferenced
                  {10, 0, 0}, {11, 0, 0}, {10, 1, 0}, {10, 0, 1}};  // tetrahedron
   m.faces = {{0, 1, 2}, {4, 6, 5}, {4, 5, 7}, {4, 7, 6}, {5, 6, 7}};
   set_identity_face_source(m);

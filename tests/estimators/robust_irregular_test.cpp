@@ -66,9 +66,9 @@ double check_per_vertex(const CurvatureField& f, const std::vector<TruthVertex>&
       continue;
     }
     const double err = std::max(std::abs(v.k1 - truth[i].k1), std::abs(v.k2 - truth[i].k2));
-    EXPECT_LE(err, kWildFactor * kmax) << what << ": vertex " << i << " k = (" << v.k1 << ", "
-                                       << v.k2 << "), truth (" << truth[i].k1 << ", "
-                                       << truth[i].k2 << "), status " << status_name(v.status);
+    EXPECT_LE(err, kWildFactor * kmax)
+        << what << ": vertex " << i << " k = (" << v.k1 << ", " << v.k2 << "), truth ("
+        << truth[i].k1 << ", " << truth[i].k2 << "), status " << status_name(v.status);
     gross += err > 0.5 * kmax;
   }
   EXPECT_LE(gross, kGrossShare * interior) << what << ": " << gross << " gross of " << interior;
@@ -84,7 +84,8 @@ TEST(RobustIrregular, SliversAndNearDuplicatesLeaveNoWildVertex) {
     const std::string what = std::string(name_of(s)) + " slivers 32K";
     EXPECT_LE(check_per_vertex(estimate(g.mesh), g.truth, what), kIrregularRms) << what;
     EXPECT_LE(check_per_vertex(estimate(g.mesh, "robust", true), g.truth, what + " auto"),
-              kIrregularRms) << what;
+              kIrregularRms)
+        << what;
   }
 }
 
@@ -95,8 +96,8 @@ void expect_targets_and_convergence(bool adaptive) {
     double previous = 0.0;
     for (int n : {8000, 32000}) {
       const auto g = make(s, Tessellation::irregular, n, 0.02);
-      const std::string what = std::string(name_of(s)) + " irregular " + std::to_string(n) +
-                               (adaptive ? " auto" : "");
+      const std::string what =
+          std::string(name_of(s)) + " irregular " + std::to_string(n) + (adaptive ? " auto" : "");
       const double rms = check_per_vertex(estimate(g.mesh, "robust", adaptive), g.truth, what);
       EXPECT_LE(rms, kIrregularRms) << what;
       if (previous > 0.0) {

@@ -89,8 +89,8 @@ void add_equation_terms(const SampleView& s, int i, double lw, NormalEquations& 
   q.b2 += wv * dv;
 }
 
-double reference_weigh(const SampleView& s, const double* r, double sigma, double cutoff,
-                       double* w, NormalEquations& q) {
+double reference_weigh(const SampleView& s, const double* r, double sigma, double cutoff, double* w,
+                       NormalEquations& q) {
   const double s2 = sigma * sigma, lim = cutoff * sigma;
   q = {};
   double c = 0.0;
@@ -107,7 +107,8 @@ double reference_weigh(const SampleView& s, const double* r, double sigma, doubl
 
 NormalEquations reference_accumulate(const SampleView& s, const double* w, bool scale) {
   NormalEquations q;
-  for (int i = 0; i < s.n; ++i) add_equation_terms(s, i, scale && s.lscale ? w[i] * s.lscale[i] : w[i], q);
+  for (int i = 0; i < s.n; ++i)
+    add_equation_terms(s, i, scale && s.lscale ? w[i] * s.lscale[i] : w[i], q);
   return q;
 }
 
@@ -146,8 +147,8 @@ TEST_P(RobustKernels, BitIdenticalToTheStraightforwardLoops) {
       // finite: the kernels leave out the zero-weight mask (their terms are then +-0).
       SampleView s = data.view(scaled);
       s.finite = variant >= 2;
-      const std::string what = "n " + std::to_string(n) + (scaled ? " scaled" : "") +
-                               (s.finite ? " unmasked" : "");
+      const std::string what =
+          "n " + std::to_string(n) + (scaled ? " scaled" : "") + (s.finite ? " unmasked" : "");
       const double e = 0.7, f = -0.2, g = 0.3;
       std::vector<double> r(n + 1), rr(n + 1);
       residuals(s, e, f, g, r.data());
@@ -198,7 +199,7 @@ TEST_P(RobustKernels, MedianNearIsTheExactMedianWhateverTheHint) {
       for (double& v : x) {
         v = ex(rng);
         if (kind == 1) v = std::round(v * 8.0) / 8.0;  // many ties
-        if (kind == 2 && rng() % 4 == 0) v = 0.0;     // zero residuals
+        if (kind == 2 && rng() % 4 == 0) v = 0.0;      // zero residuals
       }
       if (kind == 3) x[n / 3] = std::numeric_limits<double>::quiet_NaN();
       const double exact = median_exact(x.data(), n, tmp);
@@ -210,8 +211,8 @@ TEST_P(RobustKernels, MedianNearIsTheExactMedianWhateverTheHint) {
             if (std::isnan(exact)) {
               EXPECT_TRUE(std::isnan(m));
             } else {
-              ASSERT_EQ(bits(m), bits(exact)) << "n " << n << " kind " << kind << " hint " << hint
-                                              << " width " << width0;
+              ASSERT_EQ(bits(m), bits(exact))
+                  << "n " << n << " kind " << kind << " hint " << hint << " width " << width0;
             }
             EXPECT_GE(width, 1.0 / 1024);
             EXPECT_LE(width, 8.0);

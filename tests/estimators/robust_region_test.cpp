@@ -3,8 +3,8 @@
 // give the same vertices in the same order with the same distance doubles as the lengths computed
 // per relaxation, for every centre and several radii (GeodesicBall itself is checked against a
 // brute-force Dijkstra in neighborhoods_test.cpp).
-#include "curv/core/topology.h"
 #include "curv/estimators/robust_region.h"
+#include "curv/core/topology.h"
 #include "curv/neighborhoods/neighborhoods.h"
 #include "curv/surfaces/ground_truth.h"
 
@@ -37,15 +37,15 @@ void expect_same_balls(const Surface& m, const std::string& name) {
   int mismatches = 0;
   const double inf = std::numeric_limits<double>::infinity();
   for (double r : {0.0, 0.7 * e, 1.0 * e, 2.5 * e, 4.0 * e, 8.0 * e, 30.0 * e, inf}) {
-    for (int c = 0; c < m.num_vertices(); c += r > 8.0 * e ? 7 : 1) {
+    for (int c = 0; c<m.num_vertices(); c += r> 8.0 * e ? 7 : 1) {
       region.gather(t, lengths, c, r, got);
       ball.gather(m, t, c, r, want);
       bool same = got.size() == want.size();
       for (size_t i = 0; same && i < got.size(); ++i)
         same = got[i].index == want[i].index && got[i].distance == want[i].distance;
       if (!same && ++mismatches <= 5)
-        ADD_FAILURE() << name << ": centre " << c << " radius " << r << ": " << got.size()
-                      << " vs " << want.size() << " vertices";
+        ADD_FAILURE() << name << ": centre " << c << " radius " << r << ": " << got.size() << " vs "
+                      << want.size() << " vertices";
     }
   }
   EXPECT_EQ(mismatches, 0) << name;
@@ -68,8 +68,8 @@ TEST(RegionBall, MatchesGeodesicBallOnGeneratedMeshes) {
     o.noise = k.noise;
     o.vertices = 3000;
     const GeneratedSurface g = generate_surface(o);
-    expect_same_balls(g.mesh, std::string(name_of(k.surface)) + " " +
-                                  std::string(name_of(k.tessellation)));
+    expect_same_balls(g.mesh,
+                      std::string(name_of(k.surface)) + " " + std::string(name_of(k.tessellation)));
   }
 }
 

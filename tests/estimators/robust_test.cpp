@@ -2,10 +2,10 @@
 // accuracy on clean surfaces, the torus convention, noise (versus Rusinkiewicz), structured
 // outliers at a crease (Fig. 7), the IRLS of one vertex (Fig. 8), normal re-estimation (Fig. 9),
 // point clouds, derivatives, determinism, rotation and scale covariance, statuses.
+#include "curv/estimators/robust.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
-#include "curv/estimators/robust.h"
 #include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
 #include "curv/normals/normals.h"
@@ -280,7 +280,8 @@ TEST(Robust, PointCloudSphereExactNormalsAndTorusPcaNormals) {
   NormalOptions no;
   no.method = NormalMethod::pca;
   const auto normals = vertex_normals(cloud, nullptr, no);
-  const auto paper = measure_accuracy(robust_curvature(cloud, nullptr, normals, RobustOptions::paper()), g.truth);
+  const auto paper =
+      measure_accuracy(robust_curvature(cloud, nullptr, normals, RobustOptions::paper()), g.truth);
   const auto f = robust_curvature(cloud, nullptr, normals, {});
   const auto st = measure_accuracy(f, g.truth);
   EXPECT_EQ(st.failed, 0);
@@ -318,9 +319,9 @@ TEST(Robust, DerivativeTensorAgainstTruthAndConvergence) {
     Tessellation tess;
     double tolerance;
   };
-  for (const Case& c : {Case{AnalyticSurface::torus, Tessellation::regular, kDerivativeTorus},
-                        Case{AnalyticSurface::ellipsoid, Tessellation::irregular,
-                             kDerivativeEllipsoid}}) {
+  for (const Case& c :
+       {Case{AnalyticSurface::torus, Tessellation::regular, kDerivativeTorus},
+        Case{AnalyticSurface::ellipsoid, Tessellation::irregular, kDerivativeEllipsoid}}) {
     double previous = 1e9;
     for (int n : {2500, 10000}) {
       const auto g = make(c.surface, c.tess, n);
@@ -366,7 +367,8 @@ TEST(Robust, FarOutlierRegionIsBounded) {
   EXPECT_LE(f.diagnostics.samples[outlier], kMaxSamples);
   EXPECT_GT(f.diagnostics.samples[outlier], 1000);  // it did gather a (capped) region
   int good = 0;
-  for (int i = 0; i < outlier; ++i) good += std::abs(f.vertices[i].k1 - 1.0) < 0.05 && std::abs(f.vertices[i].k2 - 1.0) < 0.05;
+  for (int i = 0; i < outlier; ++i)
+    good += std::abs(f.vertices[i].k1 - 1.0) < 0.05 && std::abs(f.vertices[i].k2 - 1.0) < 0.05;
   EXPECT_GT(good, 2900);
 }
 
@@ -467,8 +469,8 @@ TEST(Robust, StatusesAndPreconditions) {
   EXPECT_EQ(parse_robust_sampling("edges"), RobustSampling::edges);
   EXPECT_EQ(parse_residual_scaling(name_of(ResidualScaling::length)), ResidualScaling::length);
   EXPECT_THROW(parse_robust_sampling("dense"), UsageError);
-  for (auto w : {RobustNormalWeight::sample, RobustNormalWeight::point,
-                 RobustNormalWeight::point_robust})
+  for (auto w :
+       {RobustNormalWeight::sample, RobustNormalWeight::point, RobustNormalWeight::point_robust})
     EXPECT_EQ(parse_robust_normal_weight(name_of(w)), w);
   for (auto nm : {RobustNormalModel::linear, RobustNormalModel::corrected})
     EXPECT_EQ(parse_robust_normal_model(name_of(nm)), nm);

@@ -164,8 +164,9 @@ TEST(RobustWide, IndependentOfTheThreadCount) {
   const auto radius = wide_radius(c);
   std::vector<Vec3> tilted;
   for (size_t i = 0; i < c.truth.size(); ++i)
-    tilted.push_back((c.truth[i] + 0.01 * std::sin(static_cast<double>(i)) *
-                                       c.truth[i].unitOrthogonal()).normalized());
+    tilted.push_back(
+        (c.truth[i] + 0.01 * std::sin(static_cast<double>(i)) * c.truth[i].unitOrthogonal())
+            .normalized());
   const auto a = run(c, tilted, radius, 1);
   const auto b = run(c, tilted, radius, 2);
   ASSERT_EQ(a.size(), b.size());

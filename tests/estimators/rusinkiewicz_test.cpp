@@ -1,10 +1,10 @@
 // Rusinkiewicz 2004 against analytic truth: per-vertex accuracy, the torus convention,
 // convergence under refinement, rotation and scale covariance, derivatives, determinism.
+#include "curv/estimators/rusinkiewicz.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
 #include "curv/core/topology_access.h"
 #include "curv/estimators/estimate.h"
-#include "curv/estimators/rusinkiewicz.h"
 #include "curv/eval/accuracy.h"
 #include "curv/surfaces/ground_truth.h"
 #include "field_checks.h"

@@ -1,5 +1,5 @@
-#include "curv/core/error.h"
 #include "curv/eval/compare.h"
+#include "curv/core/error.h"
 
 #include <gtest/gtest.h>
 

@@ -33,7 +33,8 @@ namespace fs = std::filesystem;
 const fs::path kFuzzDir = fs::path(CURV_SOURCE_DIR) / "fuzz";
 
 std::vector<std::string> all_targets() {
-  std::vector<std::string> t(std::begin(curv::fuzz::kSurfaceTargets), std::end(curv::fuzz::kSurfaceTargets));
+  std::vector<std::string> t(std::begin(curv::fuzz::kSurfaceTargets),
+                             std::end(curv::fuzz::kSurfaceTargets));
   t.insert(t.end(), std::begin(curv::fuzz::kCsvTargets), std::end(curv::fuzz::kCsvTargets));
   t.emplace_back(curv::fuzz::kSegTarget);
   return t;
@@ -62,7 +63,8 @@ std::string read_bytes(const fs::path& p) {
 // Runs one input through the checks of its target; "" when the guarantees hold.
 std::string check(const std::string& target, const std::string& bytes) {
   for (std::string_view t : curv::fuzz::kSurfaceTargets)
-    if (t == target) return curv::fuzz::check_surface_input(curv::fuzz::file_name_for(target), bytes);
+    if (t == target)
+      return curv::fuzz::check_surface_input(curv::fuzz::file_name_for(target), bytes);
   if (target == "curvature_csv" || target == "truth_csv") {
     const fs::path path = curv::test::temp_dir() / curv::fuzz::file_name_for(target);
     {
@@ -84,7 +86,8 @@ TEST_P(FuzzRegression, InputsReadOrThrowOneLineInputError) {
   const std::string target = GetParam();
 #if !CURV_FUZZ_REPLAY_SEG
   if (target == curv::fuzz::kSegTarget)
-    GTEST_SKIP() << "curv/segment/seg_file.h is not on this test's include path (link curv::segment)";
+    GTEST_SKIP()
+        << "curv/segment/seg_file.h is not on this test's include path (link curv::segment)";
 #endif
   const std::vector<fs::path> files = inputs_of(target);
   ASSERT_FALSE(files.empty()) << "no seeds nor regressions for target " << target;
@@ -92,7 +95,9 @@ TEST_P(FuzzRegression, InputsReadOrThrowOneLineInputError) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(all_targets()),
-                         [](const ::testing::TestParamInfo<std::string>& target) { return target.param; });
+                         [](const ::testing::TestParamInfo<std::string>& target) {
+                           return target.param;
+                         });
 
 // A folder of fuzz/regressions/ or fuzz/seeds/ that names no target would never be replayed.
 TEST(FuzzRegressionLayout, EveryFolderNamesATarget) {
@@ -129,15 +134,18 @@ TEST(FuzzRegressionHarness, BrokenGuaranteesAreReported) {
   EXPECT_EQ(curv::fuzz::check_surface("fuzz.off", bad, r), "non-finite position");
   bad = s;
   bad.face_source = {1};
-  EXPECT_EQ(curv::fuzz::check_surface("fuzz.off", bad, r), "face_source does not start at polygon 0");
+  EXPECT_EQ(curv::fuzz::check_surface("fuzz.off", bad, r),
+            "face_source does not start at polygon 0");
   curv::ReadReport wrong = r;
   wrong.degenerate_faces = 1;
   EXPECT_EQ(curv::fuzz::check_surface("fuzz.off", s, wrong), "report.degenerate_faces is wrong");
   EXPECT_EQ(curv::fuzz::check_message("fuzz.off:3: bad", "fuzz.off", true), "");
-  EXPECT_EQ(curv::fuzz::check_message("fuzz.off:3: bad\nmore", "fuzz.off", true), "message is not one line");
+  EXPECT_EQ(curv::fuzz::check_message("fuzz.off:3: bad\nmore", "fuzz.off", true),
+            "message is not one line");
   EXPECT_EQ(curv::fuzz::check_message("other.off:3: bad", "fuzz.off", true),
             "message does not start with 'fuzz.off:': other.off:3: bad");
-  EXPECT_EQ(curv::fuzz::check_message("fuzz.off: '\x01'", "fuzz.off", true), "message holds control byte 1");
+  EXPECT_EQ(curv::fuzz::check_message("fuzz.off: '\x01'", "fuzz.off", true),
+            "message holds control byte 1");
 }
 
 }  // namespace

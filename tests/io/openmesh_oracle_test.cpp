@@ -5,10 +5,10 @@
 #include "curv/io/read.h"
 #include "support/test_support.h"
 
+#include <gtest/gtest.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -94,8 +94,9 @@ TEST(OpenMeshOracle, SmallValidFilesAgree) {
   // cube_quads_binary_be.ply too: OpenMesh 9.0 cannot skip its binary range_grid element and
   // drops all faces. kitten_normals.xyz: OpenMesh has no XYZ reader.
   const fs::path dir = curv::test::test_data_dir() / "valid";
-  for (const char* name : {"tetra.off", "cube_quads.obj", "tetra_extra_props.ply", "scan_range_grid.ply",
-                           "tetra_binary_le.ply", "cube_quads_binary_be_extra_props.ply", "cube_binary.stl"})
+  for (const char* name :
+       {"tetra.off", "cube_quads.obj", "tetra_extra_props.ply", "scan_range_grid.ply",
+        "tetra_binary_le.ply", "cube_quads_binary_be_extra_props.ply", "cube_binary.stl"})
     compare_with_openmesh(dir / name);
 }
 

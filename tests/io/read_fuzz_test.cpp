@@ -40,7 +40,8 @@ std::string mutate(std::string data, std::mt19937_64& rng) {
 
 TEST(ReadFuzz, MutatedValidFilesReadOrThrowInputError) {
   std::vector<std::pair<std::string, std::string>> seeds;
-  for (const auto& entry : std::filesystem::directory_iterator(curv::test::test_data_dir() / "valid")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(curv::test::test_data_dir() / "valid")) {
     std::ifstream in(entry.path(), std::ios::binary);
     std::ostringstream bytes;
     bytes << in.rdbuf();
@@ -62,7 +63,8 @@ TEST(ReadFuzz, MutatedValidFilesReadOrThrowInputError) {
       ASSERT_GT(s.num_vertices(), 0) << name << " iteration " << it;
       ASSERT_EQ(s.face_source.size(), s.faces.size()) << name << " iteration " << it;
       ASSERT_EQ(s.is_mesh(), !s.faces.empty()) << name << " iteration " << it;
-      ASSERT_TRUE(s.normals.empty() || s.normals.size() == s.positions.size()) << name << " iteration " << it;
+      ASSERT_TRUE(s.normals.empty() || s.normals.size() == s.positions.size())
+          << name << " iteration " << it;
       for (const auto& f : s.faces)
         for (int k : f) ASSERT_TRUE(k >= 0 && k < s.num_vertices()) << name << " iteration " << it;
       for (const auto& p : s.positions) ASSERT_TRUE(p.allFinite()) << name << " iteration " << it;

@@ -46,7 +46,8 @@ std::map<std::string, std::string> manifest() {
 
 std::string substitute(std::string message, const std::string& path) {
   const std::string key = "{file}";
-  for (std::size_t pos = message.find(key); pos != std::string::npos; pos = message.find(key, pos + path.size()))
+  for (std::size_t pos = message.find(key); pos != std::string::npos;
+       pos = message.find(key, pos + path.size()))
     message.replace(pos, key.size(), path);
   return message;
 }
@@ -93,7 +94,8 @@ TEST(ReadMalformed, EveryFileThrowsItsExactMessageQuickly) {
     ASSERT_TRUE(fs::is_regular_file(path)) << file << " is listed but missing";
     const auto t0 = std::chrono::steady_clock::now();
     const Outcome o = read_with_deadline(path, {});
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(o.input_error) << file << ": " << o.what;
     EXPECT_EQ(o.what, substitute(expected, path)) << file;
     EXPECT_EQ(o.what.find('\n'), std::string::npos) << file << ": message is not one line";

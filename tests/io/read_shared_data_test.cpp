@@ -37,9 +37,12 @@ std::string trim(const std::string& s) {
 std::optional<long long> leading_number(const std::string& cell) {
   std::string digits;
   for (char c : cell) {
-    if (c >= '0' && c <= '9') digits += c;
-    else if (c == ',' && !digits.empty()) continue;
-    else break;
+    if (c >= '0' && c <= '9')
+      digits += c;
+    else if (c == ',' && !digits.empty())
+      continue;
+    else
+      break;
   }
   if (digits.empty()) return std::nullopt;
   return std::stoll(digits);
@@ -162,8 +165,9 @@ TEST(ReadSharedData, FactsStatedInTheReadme) {
   EXPECT_EQ(r.nonmanifold_edges, 0);
 
   // Closed meshes: no boundary.
-  for (const char* rel : {"meshes/nefertiti_lowres.obj", "meshes/fandisk.off", "meshes/max_planck_decimated.obj",
-                          "meshes/rocker_arm.off", "meshes/fandisk_noisy0.1.off"}) {
+  for (const char* rel :
+       {"meshes/nefertiti_lowres.obj", "meshes/fandisk.off", "meshes/max_planck_decimated.obj",
+        "meshes/rocker_arm.off", "meshes/fandisk_noisy0.1.off"}) {
     read(rel);
     EXPECT_EQ(r.boundary_edges, 0) << rel;
     EXPECT_EQ(r.unreferenced_vertices, 0) << rel;
@@ -197,17 +201,20 @@ TEST(ReadSharedData, FactsStatedInTheReadme) {
 TEST(ReadSharedData, LargestMeshesReadTheSameWithTheReport) {
   CURV_REQUIRE_SHARED_DATA();
   const fs::path root = curv::test::shared_data_dir();
-  for (const char* rel : {"meshes/armadillo_cc2_synthetic.ply", "meshes/stanford_dragon_vrip.ply"}) {
+  for (const char* rel :
+       {"meshes/armadillo_cc2_synthetic.ply", "meshes/stanford_dragon_vrip.ply"}) {
     const std::string path = (root / rel).string();
     auto t0 = std::chrono::steady_clock::now();
     const curv::Surface s = curv::read_surface(path);
-    const double plain = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double plain =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     curv::ReadReport r;
     t0 = std::chrono::steady_clock::now();
     const curv::Surface t = curv::read_surface(path, {}, &r);
-    const double with_report = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("[ timing ] %s: %d vertices, %d triangles: %.3f s read, %.3f s with the report\n", rel,
-                s.num_vertices(), s.num_faces(), plain, with_report);
+    const double with_report =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[ timing ] %s: %d vertices, %d triangles: %.3f s read, %.3f s with the report\n",
+                rel, s.num_vertices(), s.num_faces(), plain, with_report);
     EXPECT_EQ(s.positions, t.positions);
     EXPECT_EQ(s.faces, t.faces);
     EXPECT_GT(s.num_faces(), 800000) << rel;

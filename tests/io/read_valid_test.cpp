@@ -92,10 +92,9 @@ void expect_fan(const Surface& s, const PolyMesh& m) {
 void expect_positions(const Surface& s, const PolyMesh& m) {
   ASSERT_EQ(s.positions.size(), m.positions.size());
   for (std::size_t i = 0; i < m.positions.size(); ++i)
-    EXPECT_EQ(s.positions[i], m.positions[i]) << "vertex " << i << ": " << num(s.positions[i].x())
-                                              << " " << num(s.positions[i].y()) << " vs "
-                                              << num(m.positions[i].x()) << " "
-                                              << num(m.positions[i].y());
+    EXPECT_EQ(s.positions[i], m.positions[i])
+        << "vertex " << i << ": " << num(s.positions[i].x()) << " " << num(s.positions[i].y())
+        << " vs " << num(m.positions[i].x()) << " " << num(m.positions[i].y());
 }
 
 void expect_cube_report(const ReadReport& r) {
@@ -169,11 +168,13 @@ TEST(ReadOff, CommentsBlankLinesExponentsVariantsAndCrlf) {
   EXPECT_EQ(t.positions[1], Vec3(1, 0, 0));
   // NOFF: normals; COFF: colours skipped (3 or 4 components); face colours skipped.
   ReadReport rn;
-  const Surface n = read("n.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0.6 0.8\n3 0 1 2 255 0 0\n", &rn);
+  const Surface n = read(
+      "n.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0.6 0.8\n3 0 1 2 255 0 0\n", &rn);
   EXPECT_TRUE(rn.normals_read);
   ASSERT_EQ(n.normals.size(), 3u);
   EXPECT_EQ(n.normals[2], Vec3(0, 0.6, 0.8));
-  const Surface c = read("c.off", "COFF\n3 1 0\n0 0 0 255 0 0\n1 0 0 0 255 0 255\n0 1 0 1 1 1\n3 0 1 2\n");
+  const Surface c =
+      read("c.off", "COFF\n3 1 0\n0 0 0 255 0 0\n1 0 0 0 255 0 255\n0 1 0 1 1 1\n3 0 1 2\n");
   EXPECT_EQ(c.positions[1], Vec3(1, 0, 0));
   EXPECT_FALSE(c.has_normals());
   // Underflow reads as the subnormal (or zero), not an error.
@@ -228,7 +229,8 @@ TEST(ReadOff, NonManifoldEdgeDegenerateFaceAndDuplicatesAreKeptAndCounted) {
 TEST(ReadObj, CornerFormsNegativeIndicesAndIgnoredStatements) {
   const PolyMesh m = cube_with_unreferenced();
   std::string text = "# cube\nmtllib cube.mtl\no cube\n";
-  for (const Vec3& p : m.positions) text += "v " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
+  for (const Vec3& p : m.positions)
+    text += "v " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
   text += "vt 0 0\nvt 1 0\nvn 0 0 1\ng side\nusemtl red\ns off\n";
   const int nv = static_cast<int>(m.positions.size());
   for (std::size_t k = 0; k < m.polygons.size(); ++k) {
@@ -267,7 +269,10 @@ TEST(ReadObj, PerVertexNormalsAreReadPerCornerNormalsAreNot) {
   EXPECT_EQ(t.normals[0], Vec3(1, 0, 0));
   EXPECT_EQ(t.normals[2], Vec3(0, 0.6, 0.8));
   // Vertex 1 gets two different normals: per-corner normals, not read.
-  read("c.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nvn 1 0 0\nf 1//1 2//1 3//1\nf 2//2 4//2 3//2\n", &r);
+  read("c.obj",
+       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nvn 1 0 0\nf 1//1 2//1 3//1\nf 2//2 4//2 "
+       "3//2\n",
+       &r);
   EXPECT_FALSE(r.normals_read);
 }
 
@@ -306,7 +311,8 @@ TEST(ReadPly, BinaryLittleAndBigEndianRoundTrip) {
           " 1.0\nelement vertex 9\nproperty float x\nproperty float y\nproperty float z\n"
           "property float confidence\nproperty list uchar int extra\n"
           "element range_grid 2\nproperty list uchar int vertex_indices\n"
-          "element face 6\nproperty list uchar int vertex_indices\nproperty ushort flags\nend_header\n";
+          "element face 6\nproperty list uchar int vertex_indices\nproperty ushort "
+          "flags\nend_header\n";
     for (const Vec3& p : m.positions) {
       b.put(static_cast<float>(p.x()));
       b.put(static_cast<float>(p.y()));
@@ -337,9 +343,10 @@ TEST(ReadPly, ScalarTypesNormalsAndListTypesBigEndian) {
   // x float, y double, z short; normals as doubles; face list ushort count, uint indices.
   Bytes b;
   b.big = true;
-  b.s = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty double y\n"
-        "property short z\nproperty double nx\nproperty double ny\nproperty double nz\n"
-        "element face 4\nproperty list ushort uint vertex_indices\nend_header\n";
+  b.s =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty double y\n"
+      "property short z\nproperty double nx\nproperty double ny\nproperty double nz\n"
+      "element face 4\nproperty list ushort uint vertex_indices\nend_header\n";
   const double pts[4][3] = {{0.5, -0.1, 0}, {1.5, 0.2, 3}, {0.25, 1.7, -2}, {-1, 0.3, 7}};
   for (const auto& p : pts) {
     b.put(static_cast<float>(p[0]));
@@ -367,19 +374,23 @@ TEST(ReadPly, ScalarTypesNormalsAndListTypesBigEndian) {
 }
 
 TEST(ReadPly, WithoutFacesIsAPointCloud) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\n";
   const std::string verts = "0 0 0\n1 0 0\n0 1 0\n";
   ReadReport r;
   const Surface a = read("a.ply", head + "end_header\n" + verts, &r);
   EXPECT_FALSE(a.is_mesh());
   EXPECT_EQ(a.num_vertices(), 3);
   EXPECT_EQ(r.polygons, 0);
-  const std::string zero_faces = head + "element face 0\nproperty list uchar int vertex_indices\nend_header\n" + verts;
+  const std::string zero_faces =
+      head + "element face 0\nproperty list uchar int vertex_indices\nend_header\n" + verts;
   const Surface b = read("b.ply", zero_faces);
   EXPECT_FALSE(b.is_mesh());
   ReadOptions mesh_only;
   mesh_only.require_mesh = true;
-  EXPECT_EQ(error_of("b.ply", zero_faces, mesh_only), "b.ply: a point cloud (no faces), but a mesh is required");
+  EXPECT_EQ(error_of("b.ply", zero_faces, mesh_only),
+            "b.ply: a point cloud (no faces), but a mesh is required");
 }
 
 TEST(ReadStl, AsciiAndBinaryWeldInOrderOfFirstAppearance) {
@@ -411,7 +422,8 @@ TEST(ReadStl, AsciiAndBinaryWeldInOrderOfFirstAppearance) {
   std::string ascii = "solid cube made by a test\n";
   for (const auto& t : soup) {
     ascii += "  facet normal 0 0 0\n    outer loop\n";
-    for (const Vec3& p : t) ascii += "      vertex " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
+    for (const Vec3& p : t)
+      ascii += "      vertex " + num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
     ascii += "    endloop\n  endfacet\n";
   }
   ascii += "endsolid cube\n";
@@ -429,7 +441,8 @@ TEST(ReadStl, AsciiAndBinaryWeldInOrderOfFirstAppearance) {
     }
     b.put<std::uint16_t>(0);
   }
-  for (const auto& [bytes, format] : {std::pair{ascii, "stl-ascii"}, std::pair{b.s, "stl-binary"}}) {
+  for (const auto& [bytes, format] :
+       {std::pair{ascii, "stl-ascii"}, std::pair{b.s, "stl-binary"}}) {
     ReadReport r;
     const Surface s = read("cube.stl", bytes, &r);
     EXPECT_EQ(r.format, format);
@@ -445,8 +458,10 @@ TEST(ReadStl, AsciiAndBinaryWeldInOrderOfFirstAppearance) {
 
 TEST(ReadStl, NegativeZeroWeldsWithZero) {
   const std::string text =
-      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
-      "facet normal 0 0 1\nouter loop\nvertex -0 -0 0\nvertex 0 -1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid t\n";
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 "
+      "0\nendloop\nendfacet\n"
+      "facet normal 0 0 1\nouter loop\nvertex -0 -0 0\nvertex 0 -1 0\nvertex 1 0 "
+      "0\nendloop\nendfacet\nendsolid t\n";
   const Surface s = read("z.stl", text);
   EXPECT_EQ(s.num_vertices(), 4);
   EXPECT_EQ(s.faces[1], (Face{0, 3, 1}));
@@ -454,14 +469,16 @@ TEST(ReadStl, NegativeZeroWeldsWithZero) {
 
 TEST(ReadXyz, PointsWithAndWithoutNormals) {
   ReadReport r;
-  const Surface s = read("k.xyz", "# kitten-like\n\n0 0 0 0 0 1\n1 0 0   0 1 0 # comment\n\t0 1 0 1 0 0\n", &r);
+  const Surface s =
+      read("k.xyz", "# kitten-like\n\n0 0 0 0 0 1\n1 0 0   0 1 0 # comment\n\t0 1 0 1 0 0\n", &r);
   EXPECT_FALSE(s.is_mesh());
   EXPECT_EQ(r.format, "xyz");
   EXPECT_TRUE(r.normals_read);
   ASSERT_EQ(s.num_vertices(), 3);
   EXPECT_EQ(s.normals[1], Vec3(0, 1, 0));
   EXPECT_EQ(s.positions[2], Vec3(0, 1, 0));
-  const Surface t = read("m.XYZ", "0.185441598 -0.00620900095 -0.706432581\r\n1 2 3\r\n1 2 3\r\n", &r);
+  const Surface t =
+      read("m.XYZ", "0.185441598 -0.00620900095 -0.706432581\r\n1 2 3\r\n1 2 3\r\n", &r);
   EXPECT_FALSE(t.has_normals());
   EXPECT_EQ(t.positions[0], Vec3(0.185441598, -0.00620900095, -0.706432581));
   EXPECT_EQ(r.duplicate_positions, 1);
@@ -502,26 +519,31 @@ TEST(ReadFiles, MissingFileAndDirectory) {
 TEST(ReadPerformance, MillionVertexAsciiOffLoadsQuickly) {
   // A 1000 x 1000 grid (1M vertices, 2M triangles) as ascii OFF, about 40 MB.
   constexpr int n = 1000;
-  std::string text = "OFF\n" + std::to_string(n * n) + " " + std::to_string(2 * (n - 1) * (n - 1)) + " 0\n";
+  std::string text =
+      "OFF\n" + std::to_string(n * n) + " " + std::to_string(2 * (n - 1) * (n - 1)) + " 0\n";
   text.reserve(48u << 20);
   char buf[96];
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", i * 0.001, j * 0.001, 0.01 * std::sin(i * 0.01 + j * 0.02));
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", i * 0.001, j * 0.001,
+                    0.01 * std::sin(i * 0.01 + j * 0.02));
       text += buf;
     }
   for (int j = 0; j + 1 < n; ++j)
     for (int i = 0; i + 1 < n; ++i) {
       const int v = j * n + i;
-      std::snprintf(buf, sizeof buf, "3 %d %d %d\n3 %d %d %d\n", v, v + 1, v + n + 1, v, v + n + 1, v + n);
+      std::snprintf(buf, sizeof buf, "3 %d %d %d\n3 %d %d %d\n", v, v + 1, v + n + 1, v, v + n + 1,
+                    v + n);
       text += buf;
     }
   const auto t0 = std::chrono::steady_clock::now();
   const Surface s = read("grid.off", text);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(s.num_vertices(), n * n);
   EXPECT_EQ(s.num_faces(), 2 * (n - 1) * (n - 1));
-  std::printf("[ timing ] 1M-vertex ascii OFF (%.1f MB): %.3f s\n", static_cast<double>(text.size()) / 1e6, seconds);
+  std::printf("[ timing ] 1M-vertex ascii OFF (%.1f MB): %.3f s\n",
+              static_cast<double>(text.size()) / 1e6, seconds);
   constexpr double kBudgetSeconds = 5.0;  // shared 2-core machine; measured well below
   EXPECT_LT(seconds, kBudgetSeconds);
 }
@@ -584,7 +606,8 @@ namespace {
 // of vertices with irrational-looking coordinates and two triangles per cell.
 std::string big_grid_off(int n, const std::string& vertex_suffix = "",
                          const std::string& face_suffix = "") {
-  std::string s = "OFF\n" + std::to_string(n * n) + " " + std::to_string(2 * (n - 1) * (n - 1)) + " 0\n";
+  std::string s =
+      "OFF\n" + std::to_string(n * n) + " " + std::to_string(2 * (n - 1) * (n - 1)) + " 0\n";
   char buf[128];
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
@@ -594,7 +617,8 @@ std::string big_grid_off(int n, const std::string& vertex_suffix = "",
   for (int i = 0; i + 1 < n; ++i)
     for (int j = 0; j + 1 < n; ++j) {
       const int a = i * n + j, b = a + 1, c = a + n, d = c + 1;
-      s += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + face_suffix + "\n";
+      s += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) +
+           face_suffix + "\n";
       s += "3 " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
     }
   return s;
@@ -602,7 +626,8 @@ std::string big_grid_off(int n, const std::string& vertex_suffix = "",
 
 void expect_same_surface(const Surface& a, const Surface& b) {
   ASSERT_EQ(a.positions.size(), b.positions.size());
-  EXPECT_EQ(0, std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
+  EXPECT_EQ(0,
+            std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)));
   ASSERT_EQ(a.normals.size(), b.normals.size());
   if (!a.normals.empty()) {
     EXPECT_EQ(0, std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)));
@@ -623,7 +648,8 @@ TEST(ReadValid, LargeOffParsesTheSameOnOneAndSeveralThreads) {
   inputs[1].replace(0, 3, "COFF");
   // Comments, blank lines, CR line ends and a quad (that one falls back to the serial parse).
   std::string odd = big_grid_off(n);
-  odd.insert(odd.find('\n', odd.size() / 3) + 1, "# a comment\n\n   \t\r\n  1e-1 2 3 # mid-vertex\n");
+  odd.insert(odd.find('\n', odd.size() / 3) + 1,
+             "# a comment\n\n   \t\r\n  1e-1 2 3 # mid-vertex\n");
   {
     const auto counts = odd.find('\n') + 1;  // one vertex more, declared
     const auto sp = odd.find(' ', counts);
@@ -673,7 +699,8 @@ TEST(ReadValid, LargeOffParsesTheSameOnOneAndSeveralThreads) {
   ReadReport r;
   read("big.off", inputs[3], &r, two);
   EXPECT_EQ(r.duplicate_positions, 3);  // two copies of vertex 0 (0, 0, sin 0) and a -0 one
-  EXPECT_EQ(read("big.off", inputs[4], nullptr, two).faces.size(), size_t{2} * (n - 1) * (n - 1) + 1);
+  EXPECT_EQ(read("big.off", inputs[4], nullptr, two).faces.size(),
+            size_t{2} * (n - 1) * (n - 1) + 1);
 }
 
 TEST(ReadValid, LargeOffErrorsAreTheSerialParsersOnSeveralThreads) {
@@ -685,15 +712,16 @@ TEST(ReadValid, LargeOffErrorsAreTheSerialParsersOnSeveralThreads) {
   const size_t mid_vertex = base.find('\n', base.size() / 4) + 1;
   const size_t mid_face = base.find('\n', base.size() * 3 / 4) + 1;
   std::vector<std::string> bad;
-  bad.push_back(std::string(base).insert(mid_vertex, "1 2\n"));              // short vertex, and one too many lines
-  bad.push_back(std::string(base).replace(mid_vertex, 1, "x"));              // not a number
-  bad.push_back(std::string(base).insert(mid_vertex, "nan "));               // too many numbers
-  bad.push_back(std::string(base).replace(mid_face, 1, "2"));                // face with 2 vertices
-  bad.push_back(std::string(base).insert(mid_face + 2, "99999999 "));        // index out of range
-  bad.push_back(std::string(base).insert(mid_face + 2, "-"));                // negative index
-  bad.push_back(std::string(base).insert(base.size() - 1, " 1 2 3 4 5"));    // 5 colour components
-  bad.push_back(base + "3 0 1 2\n");                                         // data after the faces
-  bad.push_back(base.substr(0, mid_face));                                   // truncated
+  bad.push_back(
+      std::string(base).insert(mid_vertex, "1 2\n"));  // short vertex, and one too many lines
+  bad.push_back(std::string(base).replace(mid_vertex, 1, "x"));            // not a number
+  bad.push_back(std::string(base).insert(mid_vertex, "nan "));             // too many numbers
+  bad.push_back(std::string(base).replace(mid_face, 1, "2"));              // face with 2 vertices
+  bad.push_back(std::string(base).insert(mid_face + 2, "99999999 "));      // index out of range
+  bad.push_back(std::string(base).insert(mid_face + 2, "-"));              // negative index
+  bad.push_back(std::string(base).insert(base.size() - 1, " 1 2 3 4 5"));  // 5 colour components
+  bad.push_back(base + "3 0 1 2\n");                                       // data after the faces
+  bad.push_back(base.substr(0, mid_face));                                 // truncated
   for (size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE(k);
     const std::string e1 = error_of("big.off", bad[k], one);

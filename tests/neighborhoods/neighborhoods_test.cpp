@@ -1,7 +1,7 @@
 // Neighbourhood gathering: geodesic balls, k-rings, kd-tree queries, mean 6-NN distance, each
 // checked against a brute-force computation in the test.
-#include "curv/core/error.h"
 #include "curv/neighborhoods/neighborhoods.h"
+#include "curv/core/error.h"
 
 #include <gtest/gtest.h>
 
@@ -70,7 +70,8 @@ std::vector<double> brute_dijkstra(const Surface& m, const MeshTopology& t, int 
       if (!done[i] && d[i] < kInf && (v < 0 || d[i] < d[v])) v = i;
     if (v < 0) break;
     done[v] = 1;
-    for (int w : t.vertex_neighbors(v)) d[w] = std::min(d[w], d[v] + (m.positions[w] - m.positions[v]).norm());
+    for (int w : t.vertex_neighbors(v))
+      d[w] = std::min(d[w], d[v] + (m.positions[w] - m.positions[v]).norm());
   }
   return d;
 }
@@ -174,8 +175,8 @@ TEST(GeodesicBall, WarmQueriesRepeatAndDoNotAllocate) {
 TEST(GeodesicBall, StaysInTheCentresComponent) {
   // Two separate triangles: the ball of a vertex of one never reaches the other.
   Surface m;
-  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0.1, 0, 0), Vec3(1, 0.1, 0),
-                 Vec3(0, 1.1, 0)};
+  m.positions = {Vec3(0, 0, 0),   Vec3(1, 0, 0),   Vec3(0, 1, 0),
+                 Vec3(0.1, 0, 0), Vec3(1, 0.1, 0), Vec3(0, 1.1, 0)};
   m.faces = {{0, 1, 2}, {3, 4, 5}};
   set_identity_face_source(m);
   const MeshTopology t(m);

@@ -1,8 +1,8 @@
 // Vertex normals: Max (1999), area, angle, input and PCA (with MST orientation), against exact
 // normals of shapes built here.
+#include "curv/normals/normals.h"
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
-#include "curv/normals/normals.h"
 
 #include <gtest/gtest.h>
 
@@ -34,12 +34,12 @@ double angle_between(const Vec3& a, const Vec3& b) {
 Surface icosphere(int level) {
   Surface s;
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  s.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  s.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : s.positions) p.normalize();
-  s.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+  s.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < level; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto midpoint = [&](int a, int b) {
@@ -97,7 +97,8 @@ Surface tetrahedron() {
 // Cube [-1, 1]^3 centred at the origin, 12 outward triangles (diagonals chosen unevenly).
 Surface cube() {
   Surface s;
-  for (int i = 0; i < 8; ++i) s.positions.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  for (int i = 0; i < 8; ++i)
+    s.positions.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
   s.faces = {{0, 2, 3}, {0, 3, 1},   // z = -1
              {4, 5, 7}, {4, 7, 6},   // z = +1
              {0, 1, 5}, {0, 5, 4},   // y = -1
@@ -202,7 +203,8 @@ TEST(MaxNormals, ExactOnIcosphereAtEveryLevel) {
   for (int level = 0; level <= 4; ++level) {
     const Surface s = icosphere(level);
     const MeshTopology t(s);
-    const ErrorStats st = compare(normals_of(s, NormalMethod::max1999, &t), sphere_truth(s.positions));
+    const ErrorStats st =
+        compare(normals_of(s, NormalMethod::max1999, &t), sphere_truth(s.positions));
     EXPECT_LT(st.max_rad, kExactRad) << "level " << level;
     EXPECT_LT(st.max_rad, 0.5 * kDeg);
     EXPECT_EQ(st.inward, 0);
@@ -233,7 +235,8 @@ TEST(MaxNormals, NotExactOffTheSphere) {
   for (auto& p : s.positions) p = Vec3(2.0 * p.x(), p.y(), 0.5 * p.z());
   const MeshTopology t(s);
   std::vector<Vec3> truth;
-  for (const auto& p : s.positions) truth.push_back(Vec3(p.x() / 4.0, p.y(), p.z() * 4.0).normalized());
+  for (const auto& p : s.positions)
+    truth.push_back(Vec3(p.x() / 4.0, p.y(), p.z() * 4.0).normalized());
   const ErrorStats st = compare(normals_of(s, NormalMethod::max1999, &t), truth);
   EXPECT_GT(st.max_rad, 1e-4);
   EXPECT_LT(st.max_rad, 5 * kDeg);
@@ -298,9 +301,10 @@ TEST(MeshNormals, SerialAndParallelPathsAgreeBitwise) {
 TEST(MeshNormals, FlatGridIsPlusZ) {
   const Surface s = flat_grid(6, 5);
   const MeshTopology t(s);
-  for (NormalMethod m : {NormalMethod::max1999, NormalMethod::area, NormalMethod::angle,
-                         NormalMethod::pca}) {
-    for (const auto& n : normals_of(s, m, &t)) EXPECT_LT((n - Vec3(0, 0, 1)).norm(), 1e-14) << name_of(m);
+  for (NormalMethod m :
+       {NormalMethod::max1999, NormalMethod::area, NormalMethod::angle, NormalMethod::pca}) {
+    for (const auto& n : normals_of(s, m, &t))
+      EXPECT_LT((n - Vec3(0, 0, 1)).norm(), 1e-14) << name_of(m);
     for (const auto& n : normals_of(reversed(s), m, &t))
       EXPECT_LT((n - Vec3(0, 0, -1)).norm(), 1e-14) << name_of(m);
   }
@@ -345,8 +349,8 @@ TEST(MeshNormals, DegenerateFacesAreSkippedAndLonelyVerticesGetZero) {
   set_identity_face_source(s);
   const MeshTopology t(s);
   EXPECT_EQ(t.num_degenerate_faces(), 2);
-  for (NormalMethod m : {NormalMethod::max1999, NormalMethod::area, NormalMethod::angle,
-                         NormalMethod::pca}) {
+  for (NormalMethod m :
+       {NormalMethod::max1999, NormalMethod::area, NormalMethod::angle, NormalMethod::pca}) {
     const auto a = normals_of(clean, m);
     const auto b = normals_of(s, m, &t);
     ASSERT_EQ(b.size(), 10u);
@@ -424,8 +428,10 @@ TEST(PcaNormals, SphereCloudAccurateAndOutward) {
     EXPECT_EQ(normals_of(s, NormalMethod::automatic), normals_of(s, NormalMethod::pca));
   }
   const auto coarse = fibonacci_sphere(3000), fine = fibonacci_sphere(30000);
-  const double e_coarse = compare(normals_of(cloud(coarse), NormalMethod::pca), sphere_truth(coarse)).max_rad;
-  const double e_fine = compare(normals_of(cloud(fine), NormalMethod::pca), sphere_truth(fine)).max_rad;
+  const double e_coarse =
+      compare(normals_of(cloud(coarse), NormalMethod::pca), sphere_truth(coarse)).max_rad;
+  const double e_fine =
+      compare(normals_of(cloud(fine), NormalMethod::pca), sphere_truth(fine)).max_rad;
   constexpr double kFirstOrderRatio = 0.45;  // expected 1/sqrt(10) = 0.32 for 10x the points
   EXPECT_LT(e_fine, kFirstOrderRatio * e_coarse);
 }
@@ -497,7 +503,8 @@ TEST(PcaNormals, InputNormalsChooseTheSign) {
 TEST(PcaNormals, PlanarCloudFollowsTheConventionAndLinesGetZero) {
   std::vector<Vec3> plane;
   for (int j = 0; j < 20; ++j)
-    for (int i = 0; i < 20; ++i) plane.emplace_back(i * 0.1 + 0.01 * ((i * 7 + j * 3) % 5), j * 0.1, 0.0);
+    for (int i = 0; i < 20; ++i)
+      plane.emplace_back(i * 0.1 + 0.01 * ((i * 7 + j * 3) % 5), j * 0.1, 0.0);
   for (const auto& n : normals_of(cloud(plane), NormalMethod::pca)) {
     EXPECT_NEAR(n.z(), 1.0, 1e-12);
   }

@@ -25,14 +25,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kMeshMethods = {"robust", "robust-edge", "rusinkiewicz",
+const std::vector<std::string> kMeshMethods = {"robust",       "robust-edge",       "rusinkiewicz",
                                                "normal-cycle", "normal-cycle-ball", "cubic"};
 const std::vector<std::string> kCloudMethods = {"robust", "cubic"};
 
 struct Case {
   std::string name;
   Surface surface;
-  std::vector<int> unreferenced;  // vertices no face uses: status `unreferenced` from every mesh method
+  std::vector<int>
+      unreferenced;  // vertices no face uses: status `unreferenced` from every mesh method
 };
 
 int add_vertex(Surface& s, double x, double y, double z) {
@@ -96,7 +97,8 @@ Case kitchen_sink() {
     add_face(s, a, b, e);
     add_face(s, a, e, d);
     add_face(s, b, d, e);
-    const int u = add_vertex(s, -20, 0, 0), v = add_vertex(s, -19, 0, 0), w = add_vertex(s, -20, 1, 0);
+    const int u = add_vertex(s, -20, 0, 0), v = add_vertex(s, -19, 0, 0),
+              w = add_vertex(s, -20, 1, 0);
     add_face(s, u, v, w);
   }
   set_identity_face_source(s);
@@ -165,17 +167,21 @@ std::vector<Case> cloud_cases() {
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < 12; ++i) patch.emplace_back(0.1 * i, 0.1 * j, 0.2 * (0.1 * i) * (0.1 * i));
   for (int k = 0; k < 30; ++k) patch.push_back(patch[5 * k]);  // exact duplicates
-  patch.emplace_back(40, 40, 40);                                // far outlier
+  patch.emplace_back(40, 40, 40);                              // far outlier
   std::vector<Vec3> line, plane, same(25, Vec3(2, 2, 2)), three = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   for (int i = 0; i < 40; ++i) line.emplace_back(i, 0.5 * i, 0);
   for (int j = 0; j < 8; ++j)
     for (int i = 0; i < 8; ++i) plane.emplace_back(i, j, 0);
-  return {{"cloud_duplicates_outlier", cloud_of(patch), {}}, {"cloud_collinear", cloud_of(line), {}},
-          {"cloud_coplanar", cloud_of(plane), {}},         {"cloud_all_equal", cloud_of(same), {}},
+  return {{"cloud_duplicates_outlier", cloud_of(patch), {}},
+          {"cloud_collinear", cloud_of(line), {}},
+          {"cloud_coplanar", cloud_of(plane), {}},
+          {"cloud_all_equal", cloud_of(same), {}},
           {"cloud_three_points", cloud_of(three), {}}};
 }
 
-bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 // Every vertex: a known status, finite numbers, zeros where there is no estimate.
 void expect_statuses_and_finite(const CurvatureField& f, const Case& c, const std::string& method) {
@@ -184,9 +190,11 @@ void expect_statuses_and_finite(const CurvatureField& f, const Case& c, const st
     const VertexCurvature& v = f.vertices[i];
     const int st = static_cast<int>(v.status);
     ASSERT_TRUE(st >= 0 && st < kVertexStatusCount) << c.name << " " << method << " vertex " << i;
-    EXPECT_TRUE(std::isfinite(v.k1) && std::isfinite(v.k2) && finite(v.d1) && finite(v.d2) && finite(v.normal))
+    EXPECT_TRUE(std::isfinite(v.k1) && std::isfinite(v.k2) && finite(v.d1) && finite(v.d2) &&
+                finite(v.normal))
         << c.name << " " << method << " vertex " << i << " (" << status_name(v.status) << ")";
-    for (double d : v.dcurv) EXPECT_TRUE(std::isfinite(d)) << c.name << " " << method << " vertex " << i;
+    for (double d : v.dcurv)
+      EXPECT_TRUE(std::isfinite(d)) << c.name << " " << method << " vertex " << i;
     if (!status_has_estimate(v.status)) {
       EXPECT_EQ(v.k1, 0.0) << c.name << " " << method << " vertex " << i;
       EXPECT_EQ(v.k2, 0.0) << c.name << " " << method << " vertex " << i;
@@ -195,7 +203,8 @@ void expect_statuses_and_finite(const CurvatureField& f, const Case& c, const st
     }
   }
   for (int u : c.unreferenced)
-    EXPECT_EQ(f.vertices[u].status, VertexStatus::unreferenced) << c.name << " " << method << " vertex " << u;
+    EXPECT_EQ(f.vertices[u].status, VertexStatus::unreferenced)
+        << c.name << " " << method << " vertex " << u;
 }
 
 TEST(DegenerateLibrary, EveryMeshMethodGivesEachVertexAStatus) {
@@ -241,7 +250,8 @@ TEST(DegenerateLibrary, KitchenSinkStatusesWhereTheyAreKnown) {
     EstimateOptions o;
     o.method = parse_method(m);
     const CurvatureField f = estimate_curvature(c.surface, o);
-    EXPECT_TRUE(status_has_estimate(f.vertices[interior].status)) << m << ": " << status_name(f.vertices[interior].status);
+    EXPECT_TRUE(status_has_estimate(f.vertices[interior].status))
+        << m << ": " << status_name(f.vertices[interior].status);
     EXPECT_EQ(f.vertices[c.unreferenced[0]].status, VertexStatus::unreferenced) << m;
   }
 }
@@ -258,7 +268,8 @@ void run_everything(const fs::path& input, const Case& c, bool mesh) {
       cmd.replace(at, 1, dir.string() + "/");
     const auto r = run_curv(cmd + " -q");
     const std::string what = c.name + ": curv " + args;
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << what << ": exit " << r.exit_code << "\n" << r.err;
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << what << ": exit " << r.exit_code << "\n"
+                                                      << r.err;
     std::set<std::string> expected;
     if (r.exit_code == 2) {
       EXPECT_EQ(count_lines(r.err), 1) << what << "\n" << r.err;
@@ -273,26 +284,32 @@ void run_everything(const fs::path& input, const Case& c, bool mesh) {
     return dir;
   };
   for (const std::string& m : mesh ? kMeshMethods : kCloudMethods) {
-    const fs::path dir = run("estimate " + shell_quoted(input) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", nv}, {"k.csv", nv}});
+    const fs::path dir =
+        run("estimate " + shell_quoted(input) + " -m " + m + " -o @k.ply --csv @k.csv",
+            {{"k.ply", nv}, {"k.csv", nv}});
     if (fs::exists(dir / "k.csv") && !c.unreferenced.empty()) {
       std::ifstream csv(dir / "k.csv");
       std::string line;
       std::vector<std::string> rows;
       while (std::getline(csv, line)) rows.push_back(line);
       for (int u : c.unreferenced)
-        EXPECT_TRUE(rows.size() > static_cast<std::size_t>(u + 1) && rows[u + 1].ends_with(",unreferenced"))
+        EXPECT_TRUE(rows.size() > static_cast<std::size_t>(u + 1) &&
+                    rows[u + 1].ends_with(",unreferenced"))
             << c.name << " " << m << " vertex " << u;
     }
   }
-  run("trace " + shell_quoted(input) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", nv}});
+  run("trace " + shell_quoted(input) + " --vertex 0 --csv @t.csv --weights @t.ply",
+      {{"t.csv", -1}, {"t.ply", nv}});
   run("compare " + shell_quoted(input) + " --csv @c.csv", {{"c.csv", -1}});
   if (!mesh) return;
   const long nf = c.surface.num_faces();
-  run("segment " + shell_quoted(input) + " -m rusinkiewicz -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
+  run("segment " + shell_quoted(input) +
+          " -m rusinkiewicz -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
       {{"s.seg", nf}, {"s.ply", nv}, {"s.json", -1}, {"s.png", -1}});
   run("segment " + shell_quoted(input) + " -m robust -k 3 -o @s.seg", {{"s.seg", nf}});
-  run("render " + shell_quoted(input) + " -m rusinkiewicz --size 96x80 --lines contours,suggestive,ridges,valleys,boundaries "
-      "-o @r.png --svg @r.svg --stats @r.json",
+  run("render " + shell_quoted(input) +
+          " -m rusinkiewicz --size 96x80 --lines contours,suggestive,ridges,valleys,boundaries "
+          "-o @r.png --svg @r.svg --stats @r.json",
       {{"r.png", -1}, {"r.svg", -1}, {"r.json", -1}});
   run("render " + shell_quoted(input) + " --size 96x80 --shade lambert -o @r.png", {{"r.png", -1}});
   run("compare " + shell_quoted(input) + " --methods robust,rusinkiewicz -o @rep --size 200x170",

@@ -56,16 +56,20 @@ std::uint64_t mem_available() {
 // the file, fast, nothing written.
 TEST(MemoryGuard, TinyFilesDeclaringHugeCountsAreRefusedByTheCommand) {
   const fs::path dir = temp_dir();
-  const std::string header_ply = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\n"
-                                 "property float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string header_ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n";
   const std::vector<std::pair<std::string, std::string>> files = {
       {"huge.off", "OFF\n1000000000000 1000000000000 0\n0 0 0\n"},
-      {"huge_ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\n"
-                         "property float y\nproperty float z\nend_header\n0 0 0\n"},
+      {"huge_ascii.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n0 0 0\n"},
       {"huge_binary.ply", header_ply + std::string(12, '\0')},
-      {"huge_faces.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                         "property float y\nproperty float z\nelement face 2000000000\n"
-                         "property list uchar int vertex_indices\nend_header\n" + std::string(36, '\0')},
+      {"huge_faces.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+       "property float y\nproperty float z\nelement face 2000000000\n"
+       "property list uchar int vertex_indices\nend_header\n" +
+           std::string(36, '\0')},
       // Binary STL: 80-byte header, then a count of 4294967295 triangles and one triangle.
       {"huge.stl", std::string(80, 'x') + le32(0xffffffffu) + std::string(50, '\0')},
       {"huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1000000000000\n"},
@@ -74,8 +78,10 @@ TEST(MemoryGuard, TinyFilesDeclaringHugeCountsAreRefusedByTheCommand) {
     write_bytes(dir / name, bytes);
     const fs::path out = temp_dir();
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = run_curv("estimate " + shell_quoted(dir / name) + " -o " + shell_quoted(out / "k.ply") + " -q");
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto r = run_curv("estimate " + shell_quoted(dir / name) + " -o " +
+                            shell_quoted(out / "k.ply") + " -q");
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << name << ": " << r.err;
     EXPECT_NE(r.err.find(name), std::string::npos) << name << ": " << r.err;
@@ -97,7 +103,9 @@ TEST(MemoryGuard, DeclaredCountsAndFileSizeAgainstTheLimit) {
     read_surface(p.string(), tight);
     ADD_FAILURE() << "a file larger than the memory limit was read";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("larger than the memory limit of 4000 bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("larger than the memory limit of 4000 bytes"),
+              std::string::npos)
+        << e.what();
   }
   ReadOptions roomy;
   roomy.memory_limit = 1 << 20;
@@ -117,10 +125,12 @@ TEST(MemoryGuard, FileLargerThanTheAvailableMemoryIsRefusedBeforeReading) {
                      "\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
   std::error_code ec;
   fs::resize_file(p, size, ec);
-  if (ec) GTEST_SKIP() << "cannot make a sparse file of " << size << " bytes here: " << ec.message();
+  if (ec)
+    GTEST_SKIP() << "cannot make a sparse file of " << size << " bytes here: " << ec.message();
   const fs::path out = temp_dir();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = run_curv("estimate " + shell_quoted(p) + " -m rusinkiewicz -o " + shell_quoted(out / "k.ply") + " -q");
+  const auto r = run_curv("estimate " + shell_quoted(p) + " -m rusinkiewicz -o " +
+                          shell_quoted(out / "k.ply") + " -q");
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fs::remove(p, ec);
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -165,8 +175,9 @@ void expect_clean_interrupt(int sig) {
   int hit = 0;
   for (int attempt = 0; attempt < 5 && hit == 0; ++attempt) {
     const fs::path dir = temp_dir();
-    const pid_t pid = spawn_curv({"estimate", mesh.string(), "-m", "normal-cycle", "--ascii", "-o",
-                                  (dir / "k.ply").string(), "--csv", (dir / "k.csv").string(), "-q"});
+    const pid_t pid =
+        spawn_curv({"estimate", mesh.string(), "-m", "normal-cycle", "--ascii", "-o",
+                    (dir / "k.ply").string(), "--csv", (dir / "k.csv").string(), "-q"});
     ASSERT_GT(pid, 0);
     bool sent = false;
     int status = 0;
@@ -180,7 +191,8 @@ void expect_clean_interrupt(int sig) {
     }
     if (!sent) continue;  // finished before any write was seen: try again
     ++hit;
-    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    ASSERT_TRUE(WIFEXITED(status))
+        << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     // Neither a temporary file nor a partial output; a file committed before the signal (the
     // PLY when the CSV was being written) is complete.

@@ -117,9 +117,11 @@ void check_json_value(const nlohmann::json& j, const std::string& where, std::st
   if (j.is_number_float() && !std::isfinite(j.get<double>())) {
     err = "non-finite number at " + where;
   } else if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) check_json_value(it.value(), where + "/" + it.key(), err);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      check_json_value(it.value(), where + "/" + it.key(), err);
   } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) check_json_value(j[i], where + "/" + std::to_string(i), err);
+    for (std::size_t i = 0; i < j.size(); ++i)
+      check_json_value(j[i], where + "/" + std::to_string(i), err);
   }
 }
 
@@ -152,8 +154,8 @@ std::string check_csv(const fs::path& p, long rows) {
     ++n;
     const auto fields = split(line, ',');
     if (fields.size() != cols)
-      return "row " + std::to_string(n) + " has " + std::to_string(fields.size()) + " fields, the header " +
-             std::to_string(cols);
+      return "row " + std::to_string(n) + " has " + std::to_string(fields.size()) +
+             " fields, the header " + std::to_string(cols);
     for (std::size_t c = 0; c < fields.size(); ++c)
       if (non_finite_number(fields[c]))
         return "row " + std::to_string(n) + " column " + std::to_string(c + 1) + ": " + fields[c];
@@ -214,7 +216,8 @@ std::string check_ply(const fs::path& p, long vertices, long faces) {
             if (!(text >> tok)) return e.name + " " + std::to_string(i) + ": truncated";
             char* endp = nullptr;
             v = std::strtod(tok.c_str(), &endp);
-            if (endp != tok.c_str() + tok.size()) return e.name + " " + std::to_string(i) + ": bad number " + tok;
+            if (endp != tok.c_str() + tok.size())
+              return e.name + " " + std::to_string(i) + ": bad number " + tok;
           } else if (!read_binary(data, at, pr.type, big, v)) {
             return e.name + " " + std::to_string(i) + ": truncated";
           }
@@ -224,7 +227,8 @@ std::string check_ply(const fs::path& p, long vertices, long faces) {
       }
     }
   }
-  if (!ascii && at != data.size()) return std::to_string(data.size() - at) + " bytes after the last element";
+  if (!ascii && at != data.size())
+    return std::to_string(data.size() - at) + " bytes after the last element";
   if (ascii) {
     std::string extra;
     if (text >> extra) return "data after the last element";
@@ -283,11 +287,13 @@ std::string check_seg(const fs::path& p, long faces) {
     if (line.empty() || line.find_first_not_of("0123456789") != std::string::npos)
       return "line " + std::to_string(n) + " is not a label: " + line.substr(0, 20);
   }
-  if (faces >= 0 && n != faces) return std::to_string(n) + " labels, expected " + std::to_string(faces);
+  if (faces >= 0 && n != faces)
+    return std::to_string(n) + " labels, expected " + std::to_string(faces);
   return "";
 }
 
-std::set<std::string> unexpected_entries(const fs::path& dir, const std::set<std::string>& expected) {
+std::set<std::string> unexpected_entries(const fs::path& dir,
+                                         const std::set<std::string>& expected) {
   std::set<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();

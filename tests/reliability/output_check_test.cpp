@@ -38,17 +38,24 @@ TEST(OutputCheck, CsvNonFiniteFieldsRowCountsAndRaggedRows) {
 }
 
 TEST(OutputCheck, PlyBinaryAndAsciiNonFiniteAndTruncated) {
-  const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
-                             "property uchar red\nend_header\n";
-  EXPECT_EQ(check_ply(file("a.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08"), 2), "");
-  EXPECT_NE(check_ply(file("b.ply", header + le_double(1.5) + "\x07" +
-                                        le_double(std::numeric_limits<double>::quiet_NaN()) + "\x08")),
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
+      "property uchar red\nend_header\n";
+  EXPECT_EQ(check_ply(file("a.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08"), 2),
             "");
+  EXPECT_NE(
+      check_ply(file("b.ply", header + le_double(1.5) + "\x07" +
+                                  le_double(std::numeric_limits<double>::quiet_NaN()) + "\x08")),
+      "");
   EXPECT_NE(check_ply(file("c.ply", header + le_double(1.5) + "\x07")), "");  // truncated
-  EXPECT_NE(check_ply(file("d.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08" + "x")), "");
-  EXPECT_NE(check_ply(file("e.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08"), 3), "");
-  const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nelement face 1\n"
-                            "property list uchar int vertex_indices\nend_header\n";
+  EXPECT_NE(
+      check_ply(file("d.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08" + "x")),
+      "");
+  EXPECT_NE(check_ply(file("e.ply", header + le_double(1.5) + "\x07" + le_double(-2) + "\x08"), 3),
+            "");
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
   EXPECT_EQ(check_ply(file("f.ply", ascii + "1\n2\n3 0 1 1\n"), 2, 1), "");
   EXPECT_NE(check_ply(file("g.ply", ascii + "1\ninf\n3 0 1 1\n")), "");
   EXPECT_NE(check_ply(file("h.ply", ascii + "1\n2\n3 0 1\n")), "");
@@ -65,12 +72,15 @@ TEST(OutputCheck, PlyBinaryAndAsciiNonFiniteAndTruncated) {
 }
 
 TEST(OutputCheck, JsonMarkupSegAndPng) {
-  EXPECT_EQ(check_json(file("a.json", R"({"a": [1, 2.5, {"b": -3e-7}], "c": "nan is a word here"})")), "");
+  EXPECT_EQ(
+      check_json(file("a.json", R"({"a": [1, 2.5, {"b": -3e-7}], "c": "nan is a word here"})")),
+      "");
   EXPECT_NE(check_json(file("b.json", R"({"a": NaN})")), "");
   EXPECT_NE(check_json(file("c.json", R"({"a": 1e999})")), "");
   EXPECT_NE(check_json(file("d.json", R"({"a": [1, 2)")), "");
   EXPECT_EQ(check_markup(file("a.svg", "<svg><polyline points=\"1,2 3,4\"/></svg>"), "</svg>"), "");
-  EXPECT_NE(check_markup(file("b.svg", "<svg><polyline points=\"1,nan 3,4\"/></svg>"), "</svg>"), "");
+  EXPECT_NE(check_markup(file("b.svg", "<svg><polyline points=\"1,nan 3,4\"/></svg>"), "</svg>"),
+            "");
   EXPECT_NE(check_markup(file("c.svg", "<svg><polyline points=\"1,2"), "</svg>"), "");
   EXPECT_EQ(check_seg(file("a.seg", "0\n1\n1\n"), 3), "");
   EXPECT_NE(check_seg(file("b.seg", "0\n1\n"), 3), "");
@@ -79,11 +89,13 @@ TEST(OutputCheck, JsonMarkupSegAndPng) {
   const std::string sig = "\x89PNG\r\n\x1a\n";
   EXPECT_NE(check_png(file("a.png", sig)), "");
   EXPECT_NE(check_png(file("b.png", "not a png")), "");
-  std::string ihdr = std::string("\0\0\0\x0d", 4) + "IHDR" + std::string("\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0", 13) +
+  std::string ihdr = std::string("\0\0\0\x0d", 4) + "IHDR" +
+                     std::string("\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0", 13) +
                      std::string("\0\0\0\0", 4);  // wrong CRC
   EXPECT_NE(check_png(file("c.png", sig + ihdr)), "");
   EXPECT_EQ(unexpected_entries(file("x.txt", "").parent_path(), {"x.txt"}).size(), 0u);
-  EXPECT_EQ(unexpected_entries(file(".k.ply.tmp.1.0", "").parent_path(), {}).count(".k.ply.tmp.1.0"), 1u);
+  EXPECT_EQ(
+      unexpected_entries(file(".k.ply.tmp.1.0", "").parent_path(), {}).count(".k.ply.tmp.1.0"), 1u);
 }
 
 }  // namespace

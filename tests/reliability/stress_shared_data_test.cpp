@@ -134,17 +134,22 @@ void every_command_on_mesh(const Input& in, const std::vector<std::string>& meth
   const long v = in.vertices, f = in.faces;
   fs::path first_csv;
   for (const auto& m : methods) {
-    const fs::path dir = run_and_check(in, "estimate " + shell_quoted(in.path) + " -m " + m + " -o @k.ply --csv @k.csv",
-                                       {{"k.ply", v}, {"k.csv", v}});
+    const fs::path dir = run_and_check(
+        in, "estimate " + shell_quoted(in.path) + " -m " + m + " -o @k.ply --csv @k.csv",
+        {{"k.ply", v}, {"k.csv", v}});
     if (first_csv.empty()) first_csv = dir / "k.csv";
   }
   if (!in.readable) return;
-  run_and_check(in, "segment " + shell_quoted(in.path) + " --curvature " + shell_quoted(first_csv) +
-                        " -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
+  run_and_check(in,
+                "segment " + shell_quoted(in.path) + " --curvature " + shell_quoted(first_csv) +
+                    " -o @s.seg --ply @s.ply --json @s.json --png @s.png --size 64x64",
                 {{"s.seg", f}, {"s.ply", v}, {"s.json", -1}, {"s.png", -1}});
-  run_and_check(in, "render " + shell_quoted(in.path) + " -m rusinkiewicz --size 128x96 -o @r.png --svg @r.svg --stats @r.json",
+  run_and_check(in,
+                "render " + shell_quoted(in.path) +
+                    " -m rusinkiewicz --size 128x96 -o @r.png --svg @r.svg --stats @r.json",
                 {{"r.png", -1}, {"r.svg", -1}, {"r.json", -1}});
-  run_and_check(in, "trace " + shell_quoted(in.path) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
+  run_and_check(in, "trace " + shell_quoted(in.path) + " --vertex 0 --csv @t.csv --weights @t.ply",
+                {{"t.csv", -1}, {"t.ply", v}});
   std::string list;
   for (const auto& m : compared) list += (list.empty() ? "" : ",") + m;
   run_and_check(in, "compare " + shell_quoted(in.path) + " --methods " + list + " --csv @c.csv",
@@ -164,8 +169,8 @@ TEST(StressSharedData, EveryCommandOnEverySmallAndMediumMesh) {
     }
     const std::vector<std::string> fast = {"rusinkiewicz", "normal-cycle", "cubic"};
     if (!in.readable || in.vertices <= kAllMethodsVertices) {
-      const std::vector<std::string> all = {"robust", "robust-edge", "rusinkiewicz", "normal-cycle",
-                                            "normal-cycle-ball", "cubic"};
+      const std::vector<std::string> all = {"robust",       "robust-edge",       "rusinkiewicz",
+                                            "normal-cycle", "normal-cycle-ball", "cubic"};
       every_command_on_mesh(in, all, all);
       ++small;
     } else {
@@ -189,7 +194,8 @@ TEST(StressSharedData, LargeMeshesAndCloudsWithTheFastMethod) {
   std::vector<fs::path> files = all_meshes();
   for (const fs::path& p : files_in("clouds")) files.push_back(p);
   for (const fs::path& p : files) {
-    if (fs::file_size(p) < kLargeFileBytes) continue;  // cheap pre-filter: the small files are above
+    if (fs::file_size(p) < kLargeFileBytes)
+      continue;  // cheap pre-filter: the small files are above
     const Input in = load(p);
     if (!in.readable || in.vertices <= kFastMethodsVertices) continue;
     if (!kLargeMeshes) {
@@ -198,7 +204,9 @@ TEST(StressSharedData, LargeMeshesAndCloudsWithTheFastMethod) {
     }
     SCOPED_TRACE(p.string());
     // The PLY only: the CSV of a million vertices costs more to write and scan than to estimate.
-    run_and_check(in, "estimate " + shell_quoted(p) + " -m " + (in.mesh ? "rusinkiewicz" : "cubic") + " -o @k.ply",
+    run_and_check(in,
+                  "estimate " + shell_quoted(p) + " -m " + (in.mesh ? "rusinkiewicz" : "cubic") +
+                      " -o @k.ply",
                   {{"k.ply", in.vertices}});
     ++n;
   }
@@ -222,12 +230,15 @@ TEST(StressSharedData, EveryCommandOnEveryPointCloud) {
     // robust on the small clouds only: on the 362K registered bunny scans it needs far more
     // memory than its neighbourhoods should (reported with this test), cubic is the fast one.
     std::vector<std::string> methods = {"cubic"};
-    if (!in.readable || in.vertices <= kAllMethodsVertices * 2) methods.insert(methods.begin(), "robust");
+    if (!in.readable || in.vertices <= kAllMethodsVertices * 2)
+      methods.insert(methods.begin(), "robust");
     const long v = in.vertices;
     for (const auto& m : methods)
-      run_and_check(in, "estimate " + shell_quoted(p) + " -m " + m + " -o @k.ply --csv @k.csv", {{"k.ply", v}, {"k.csv", v}});
+      run_and_check(in, "estimate " + shell_quoted(p) + " -m " + m + " -o @k.ply --csv @k.csv",
+                    {{"k.ply", v}, {"k.csv", v}});
     if (!in.readable) continue;
-    run_and_check(in, "trace " + shell_quoted(p) + " --vertex 0 --csv @t.csv --weights @t.ply", {{"t.csv", -1}, {"t.ply", v}});
+    run_and_check(in, "trace " + shell_quoted(p) + " --vertex 0 --csv @t.csv --weights @t.ply",
+                  {{"t.csv", -1}, {"t.ply", v}});
     std::string list = methods[0] + (methods.size() > 1 ? "," + methods[1] : "");
     run_and_check(in, "compare " + shell_quoted(p) + " --methods " + list + " --csv @c.csv",
                   {{"c.csv", static_cast<long>(methods.size())}});
@@ -255,8 +266,13 @@ TEST(StressSharedData, SegevalOnThePrincetonModels) {
     for (const auto& s : fs::directory_iterator(e.path()))
       if (s.path().extension() == ".seg") refs += " " + shell_quoted(s.path());
     ASSERT_FALSE(refs.empty()) << e.path();
-    const fs::path seg = run_and_check(in, "segment " + shell_quoted(in.path) + " -m rusinkiewicz -o @s.seg", {{"s.seg", in.faces}}) / "s.seg";
-    run_and_check(in, "segeval " + shell_quoted(in.path) + " " + shell_quoted(seg) + refs + " --json @e.json", {{"e.json", -1}});
+    const fs::path seg =
+        run_and_check(in, "segment " + shell_quoted(in.path) + " -m rusinkiewicz -o @s.seg",
+                      {{"s.seg", in.faces}}) /
+        "s.seg";
+    run_and_check(
+        in, "segeval " + shell_quoted(in.path) + " " + shell_quoted(seg) + refs + " --json @e.json",
+        {{"e.json", -1}});
     ++n;
   }
   note_skipped(skipped);
@@ -266,10 +282,13 @@ TEST(StressSharedData, SegevalOnThePrincetonModels) {
 // eval and generate take no input file: one small run of each with every method.
 TEST(StressCommands, EvalWithEveryMethod) {
   const Input none{"eval", true, false, 0, 0, ""};
-  run_and_check(none, "eval -s torus,monkey-saddle -t irregular -n 400 --noise 0,0.2 "
-                      "-m robust,robust-edge,rusinkiewicz,normal-cycle,normal-cycle-ball,cubic --csv @e.csv",
-                {{"e.csv", 2 * 2 * 6}});
-  run_and_check(none, "eval -s sphere -n 400 -m robust,cubic --point-cloud --csv @e.csv", {{"e.csv", 2}});
+  run_and_check(
+      none,
+      "eval -s torus,monkey-saddle -t irregular -n 400 --noise 0,0.2 "
+      "-m robust,robust-edge,rusinkiewicz,normal-cycle,normal-cycle-ball,cubic --csv @e.csv",
+      {{"e.csv", 2 * 2 * 6}});
+  run_and_check(none, "eval -s sphere -n 400 -m robust,cubic --point-cloud --csv @e.csv",
+                {{"e.csv", 2}});
 }
 
 }  // namespace

@@ -23,7 +23,9 @@ using render::LineType;
 constexpr int kW = 400, kH = 300;
 constexpr double kPi = 3.14159265358979323846;
 
-long long pixels(const render::RenderOutput& o, LineType t) { return o.draw.pixels[static_cast<int>(t)]; }
+long long pixels(const render::RenderOutput& o, LineType t) {
+  return o.draw.pixels[static_cast<int>(t)];
+}
 double ink(const render::RenderOutput& o, LineType t) { return o.draw.ink[static_cast<int>(t)]; }
 
 double percentile(std::vector<double> v, double q) {
@@ -74,7 +76,8 @@ TEST(RenderApparent, SphereQ1IsInverseRadiusOverCosTheta) {
           EXPECT_NEAR(image_length(a.t1, v), 1.0, 1e-9);
           const Vec3 vt = v - v.dot(n) * n;
           if (vt.norm() > 0.05) {
-            EXPECT_NEAR(std::abs(a.t1.normalized().dot(vt.normalized())), 1.0, 1e-9) << "vertex " << i;
+            EXPECT_NEAR(std::abs(a.t1.normalized().dot(vt.normalized())), 1.0, 1e-9)
+                << "vertex " << i;
             EXPECT_NEAR(a.t1.norm() * cos_t, 1.0, 1e-9);
           }
           ++checked;
@@ -90,7 +93,8 @@ TEST(RenderApparent, SphereQ1IsInverseRadiusOverCosTheta) {
   for (double theta_deg : {0.0, 30.0, 60.0, 80.0, 89.0}) {
     const double th = theta_deg * kPi / 180.0;
     const Vec3 p(0, 0, 2), eye = p + 1e6 * Vec3(std::sin(th), 0.0, std::cos(th));
-    EXPECT_NEAR(render::apparent_curvature(p, c, eye).q1 * 2.0 * std::cos(th), 1.0, 1e-9) << theta_deg;
+    EXPECT_NEAR(render::apparent_curvature(p, c, eye).q1 * 2.0 * std::cos(th), 1.0, 1e-9)
+        << theta_deg;
   }
 }
 
@@ -115,8 +119,10 @@ TEST(RenderApparent, EstimatedEllipsoidQ1NearTruth) {
     }
     ASSERT_GT(err.size(), 7000u);
     const double med = percentile(err, 0.5), p90 = percentile(err, 0.9);
-    std::printf("estimated ellipsoid: |q1 est / q1 true - 1| median %.2e p90 %.2e max %.2e over %zu vertices\n",
-                med, p90, percentile(err, 1.0), err.size());
+    std::printf(
+        "estimated ellipsoid: |q1 est / q1 true - 1| median %.2e p90 %.2e max %.2e over %zu "
+        "vertices\n",
+        med, p90, percentile(err, 1.0), err.size());
     EXPECT_LT(med, kMedianTol);
     EXPECT_LT(p90, kP90Tol);
   }
@@ -160,7 +166,8 @@ TEST(RenderApparent, CylinderQ1DirectionIsAcrossTheAxisInTheImage) {
     const auto a = render::apparent_curvature(p, sc.field.vertices[i], cam.eye);
     const double h = 1e-4;
     const Vec3 q0 = cam.project(p), qt = cam.project(p + h * a.t1), qa = cam.project(p + h * axis);
-    const Eigen::Vector2d it(qt.x() - q0.x(), qt.y() - q0.y()), ia(qa.x() - q0.x(), qa.y() - q0.y());
+    const Eigen::Vector2d it(qt.x() - q0.x(), qt.y() - q0.y()),
+        ia(qa.x() - q0.x(), qa.y() - q0.y());
     worst = std::max(worst, std::abs(it.normalized().dot(ia.normalized())));
   }
   EXPECT_LT(std::asin(worst) * 180.0 / kPi, 0.1);
@@ -241,11 +248,14 @@ TEST(RenderApparent, SphereApparentRidgesHugTheContour) {
       const auto out = render_scene(r, sc, cam, only({LineType::apparent}));
       const double rc = contour_radius(cam);
       const Vec3 c = cam.project(Vec3::Zero());
-      const RadialStats rs = radial(coverage(out, LineType::apparent), kW, kH, c.x(), c.y(), rc - 4.0, rc + 4.0);
-      std::printf("sphere el %g %s: apparent %lld px, ink %.3f, length %.6f, radii %.2f..%.2f (contour %.2f)\n",
-                  el, est ? "rusinkiewicz" : "truth", pixels(out, LineType::apparent),
-                  ink(out, LineType::apparent), out.lines.length[static_cast<int>(LineType::apparent)],
-                  rs.min_r, rs.max_r, rc);
+      const RadialStats rs =
+          radial(coverage(out, LineType::apparent), kW, kH, c.x(), c.y(), rc - 4.0, rc + 4.0);
+      std::printf(
+          "sphere el %g %s: apparent %lld px, ink %.3f, length %.6f, radii %.2f..%.2f (contour "
+          "%.2f)\n",
+          el, est ? "rusinkiewicz" : "truth", pixels(out, LineType::apparent),
+          ink(out, LineType::apparent), out.lines.length[static_cast<int>(LineType::apparent)],
+          rs.min_r, rs.max_r, rc);
       EXPECT_GT(rs.min_r, rc - 4.0);
       EXPECT_LT(rs.max_r, rc + 4.0);
       EXPECT_DOUBLE_EQ(rs.fraction_in, 1.0);
@@ -289,7 +299,8 @@ TEST(RenderApparent, RoundedBoxInkOnEdgesNotOnFlatFaces) {
   const GeneratedSurface g = generate(AnalyticSurface::rounded_box, 20000);
   const double half[3] = {1.0, 0.75, 0.5}, rad = 0.25;
   double edge = 0.0;  // mean edge length
-  for (const Face& f : g.mesh.faces) edge += (g.mesh.positions[f[0]] - g.mesh.positions[f[1]]).norm();
+  for (const Face& f : g.mesh.faces)
+    edge += (g.mesh.positions[f[0]] - g.mesh.positions[f[1]]).norm();
   edge /= static_cast<double>(g.mesh.faces.size());
   for (int est = 0; est < 2; ++est) {
     SCOPED_TRACE(est ? "rusinkiewicz" : "truth");
@@ -314,8 +325,10 @@ TEST(RenderApparent, RoundedBoxInkOnEdgesNotOnFlatFaces) {
         EXPECT_LT(d, 2.0 * edge) << "apparent ridge on a flat side, region " << region;
       }
     }
-    std::printf("rounded box %s: apparent %lld px, %.1f%% of the length on flat sides (near seams)\n",
-                est ? "rusinkiewicz" : "truth", pixels(out, LineType::apparent), 100.0 * len_flat / len_all);
+    std::printf(
+        "rounded box %s: apparent %lld px, %.1f%% of the length on flat sides (near seams)\n",
+        est ? "rusinkiewicz" : "truth", pixels(out, LineType::apparent),
+        100.0 * len_flat / len_all);
     if (!est) {
       EXPECT_EQ(len_flat, 0.0);  // exact curvature: q1 = 0 on the flat sides
     }
@@ -379,7 +392,8 @@ TEST(RenderApparent, RaisingTheThresholdNeverAddsInk) {
     SCOPED_TRACE(sc == &noisy ? "noisy sphere" : sc == &box ? "rounded box" : "torus");
     const auto cam = default_camera(sc->mesh, kW, kH, 30.0, 25.0);
     render::RenderSettings s = only({LineType::apparent});
-    s.lines.feature_size = render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
+    s.lines.feature_size =
+        render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
     NoInkAdded check(LineType::apparent);
     for (double t : {0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 3.0}) {
       s.lines.ar_threshold = t;
@@ -402,10 +416,12 @@ TEST(RenderApparent, CommandLineDrawsApparentRidges) {
   write_off(mesh.string(), generate(AnalyticSurface::rounded_box, 8000).mesh);
   for (const char* method : {"rusinkiewicz", "normal-cycle"}) {
     SCOPED_TRACE(method);
-    const auto png = dir / (std::string(method) + ".png"), js = dir / (std::string(method) + ".json");
-    const auto r = run_curv("render " + shell_quoted(mesh) + " -o " + shell_quoted(png) + " -m " + method +
-                            " --lines contours,apparent --colors --view 30,25 --size 300x240 --stats " +
-                            shell_quoted(js) + " --svg " + shell_quoted(dir / "a.svg") + " -q");
+    const auto png = dir / (std::string(method) + ".png"),
+               js = dir / (std::string(method) + ".json");
+    const auto r =
+        run_curv("render " + shell_quoted(mesh) + " -o " + shell_quoted(png) + " -m " + method +
+                 " --lines contours,apparent --colors --view 30,25 --size 300x240 --stats " +
+                 shell_quoted(js) + " --svg " + shell_quoted(dir / "a.svg") + " -q");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const render::Image img = render::read_png(png.string());
     const render::Rgb col = render::line_color(LineType::apparent);
@@ -431,13 +447,15 @@ TEST(RenderApparent, CommandLineDrawsApparentRidges) {
     EXPECT_NE(text.find("<g id=\"apparent\""), std::string::npos);
   }
   // A higher threshold from the command line: fewer segments.
-  const auto r2 = run_curv("render " + shell_quoted(mesh) + " -o " + shell_quoted(dir / "hi.png") +
-                           " -m rusinkiewicz --lines apparent --ar-threshold 0.5 --view 30,25 --size 300x240 --stats " +
-                           shell_quoted(dir / "hi.json") + " -q");
+  const auto r2 = run_curv(
+      "render " + shell_quoted(mesh) + " -o " + shell_quoted(dir / "hi.png") +
+      " -m rusinkiewicz --lines apparent --ar-threshold 0.5 --view 30,25 --size 300x240 --stats " +
+      shell_quoted(dir / "hi.json") + " -q");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   std::ifstream a(dir / "rusinkiewicz.json"), b(dir / "hi.json");
   const auto ja = nlohmann::json::parse(a), jb = nlohmann::json::parse(b);
-  EXPECT_LT(jb["lines"]["apparent"]["length"].get<double>(), ja["lines"]["apparent"]["length"].get<double>());
+  EXPECT_LT(jb["lines"]["apparent"]["length"].get<double>(),
+            ja["lines"]["apparent"]["length"].get<double>());
 }
 
 }  // namespace

@@ -45,7 +45,8 @@ TEST(RenderCamera, FramingPutsTheSilhouetteAtTheRequestedRadius) {
   const double d = (c.eye - s.center).norm();
   const double a = std::asin(s.radius / d);
   const Vec3 f = c.forward(), side = f.cross(c.up).normalized();
-  const Vec3 tangent = c.eye + std::sqrt(d * d - s.radius * s.radius) * (std::cos(a) * f + std::sin(a) * side);
+  const Vec3 tangent =
+      c.eye + std::sqrt(d * d - s.radius * s.radius) * (std::cos(a) * f + std::sin(a) * side);
   EXPECT_NEAR(std::abs(c.project(tangent).x() - 250.0), kDefaultFraming * 300, 1e-6);
   EXPECT_THROW(orbit_camera({Vec3::Zero(), 0.0}, 0, 0, 0, 10, 10), InputError);  // zero extent
   EXPECT_THROW(orbit_camera(s, 0, 0, 0, 0, 10), UsageError);

@@ -30,9 +30,10 @@ nlohmann::json read_json(const std::filesystem::path& p) {
 TEST(RenderCli, WritesPngSvgAndStats) {
   if (!std::filesystem::exists(curv_exe())) GTEST_SKIP() << "curv executable not built";
   const auto dir = temp_dir();
-  const auto r = run_curv("render " + shell_quoted(torus_file()) + " -o " + shell_quoted(dir / "t.png") +
-                          " --size 300x200 --view -90,15 --svg " + shell_quoted(dir / "t.svg") +
-                          " --stats " + shell_quoted(dir / "t.json") + " --lines contours,suggestive,ridges,valleys -q");
+  const auto r =
+      run_curv("render " + shell_quoted(torus_file()) + " -o " + shell_quoted(dir / "t.png") +
+               " --size 300x200 --view -90,15 --svg " + shell_quoted(dir / "t.svg") + " --stats " +
+               shell_quoted(dir / "t.json") + " --lines contours,suggestive,ridges,valleys -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
   const render::Image img = render::read_png((dir / "t.png").string());
@@ -45,7 +46,8 @@ TEST(RenderCli, WritesPngSvgAndStats) {
               0.01 / std::pow(j["feature_size"].get<double>(), 2), 1e-9);
   for (const char* t : {"contours", "suggestive", "ridges", "valleys", "apparent", "boundaries"}) {
     ASSERT_TRUE(j["lines"].contains(t)) << t;
-    for (const char* k : {"segments", "length", "ink", "pixels"}) EXPECT_TRUE(j["lines"][t].contains(k));
+    for (const char* k : {"segments", "length", "ink", "pixels"})
+      EXPECT_TRUE(j["lines"][t].contains(k));
   }
   EXPECT_GT(j["lines"]["contours"]["pixels"].get<long long>(), 100);
   EXPECT_GT(j["lines"]["suggestive"]["segments"].get<int>(), 0);
@@ -62,9 +64,10 @@ TEST(RenderCli, WritesPngSvgAndStats) {
 TEST(RenderCli, CompareSheetUsesOneFeatureSize) {
   if (!std::filesystem::exists(curv_exe())) GTEST_SKIP() << "curv executable not built";
   const auto dir = temp_dir();
-  const auto r = run_curv("render " + shell_quoted(torus_file()) + " --compare rusinkiewicz,rusinkiewicz -o " +
-                          shell_quoted(dir / "s.png") + " --size 200x150 --view -90,15 --stats " +
-                          shell_quoted(dir / "s.json") + " -q");
+  const auto r =
+      run_curv("render " + shell_quoted(torus_file()) + " --compare rusinkiewicz,rusinkiewicz -o " +
+               shell_quoted(dir / "s.png") + " --size 200x150 --view -90,15 --stats " +
+               shell_quoted(dir / "s.json") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const render::Image img = render::read_png((dir / "s.png").string());
   EXPECT_EQ(img.width, 2 * 200 + 8);
@@ -78,8 +81,9 @@ TEST(RenderCli, CompareSheetUsesOneFeatureSize) {
   }
   EXPECT_EQ(j["methods"][0]["lines"], j["methods"][1]["lines"]);  // same method, same picture
   // A given feature size is used as is.
-  const auto r2 = run_curv("render " + shell_quoted(torus_file()) + " -o " + shell_quoted(dir / "g.png") +
-                           " --size 100x80 --feature-size 0.25 --stats " + shell_quoted(dir / "g.json") + " -q");
+  const auto r2 = run_curv(
+      "render " + shell_quoted(torus_file()) + " -o " + shell_quoted(dir / "g.png") +
+      " --size 100x80 --feature-size 0.25 --stats " + shell_quoted(dir / "g.json") + " -q");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_EQ(read_json(dir / "g.json")["feature_size"].get<double>(), 0.25);
 }
@@ -97,7 +101,8 @@ TEST(RenderCli, ExitCodes) {
   EXPECT_EQ(run_curv("render " + in + out + " --feature-size -1").exit_code, 1);
   EXPECT_EQ(run_curv("render " + in + out + " --shade glossy").exit_code, 1);
   EXPECT_EQ(run_curv("render " + shell_quoted(dir / "missing.off") + out).exit_code, 2);
-  EXPECT_EQ(run_curv("render " + in + " -o " + shell_quoted(dir / "no" / "dir" / "x.png")).exit_code, 2);
+  EXPECT_EQ(
+      run_curv("render " + in + " -o " + shell_quoted(dir / "no" / "dir" / "x.png")).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));  // nothing written by failed runs
 }
 
@@ -108,34 +113,48 @@ TEST(RenderCli, CurvatureFromAFileDrawsTheSamePicture) {
   const auto dir = temp_dir();
   const std::string mesh = shell_quoted(torus_file());
   const std::string draw = " --size 240x180 --view -90,15 -q";
-  ASSERT_EQ(run_curv("estimate " + mesh + " -m rusinkiewicz --derivatives --csv " + shell_quoted(dir / "d.csv") + " -q")
-                .exit_code, 0);
-  ASSERT_EQ(run_curv("estimate " + mesh + " -m rusinkiewicz --csv " + shell_quoted(dir / "k.csv") + " -q").exit_code, 0);
-  const auto est = run_curv("render " + mesh + " -m rusinkiewicz -o " + shell_quoted(dir / "est.png") + draw);
+  ASSERT_EQ(run_curv("estimate " + mesh + " -m rusinkiewicz --derivatives --csv " +
+                     shell_quoted(dir / "d.csv") + " -q")
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      run_curv("estimate " + mesh + " -m rusinkiewicz --csv " + shell_quoted(dir / "k.csv") + " -q")
+          .exit_code,
+      0);
+  const auto est =
+      run_curv("render " + mesh + " -m rusinkiewicz -o " + shell_quoted(dir / "est.png") + draw);
   ASSERT_EQ(est.exit_code, 0) << est.err;
-  const auto file = run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") + " -o " +
-                             shell_quoted(dir / "file.png") + " --stats " + shell_quoted(dir / "file.json") + draw);
+  const auto file = run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") +
+                             " -o " + shell_quoted(dir / "file.png") + " --stats " +
+                             shell_quoted(dir / "file.json") + draw);
   ASSERT_EQ(file.exit_code, 0) << file.err;
   EXPECT_EQ(read_file(dir / "est.png"), read_file(dir / "file.png"));
   EXPECT_EQ(read_json(dir / "file.json")["method"], "file:" + (dir / "d.csv").string());
   // Suggestive contours need the derivative columns; contours alone do not.
-  const auto no_d = run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "k.csv") + " -o " +
-                             shell_quoted(dir / "x.png") + draw);
+  const auto no_d = run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "k.csv") +
+                             " -o " + shell_quoted(dir / "x.png") + draw);
   EXPECT_EQ(no_d.exit_code, 2);
   EXPECT_NE(no_d.err.find("no derivative columns"), std::string::npos) << no_d.err;
-  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "k.csv") + " --lines contours -o " +
-                     shell_quoted(dir / "c.png") + draw).exit_code, 0);
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "k.csv") +
+                     " --lines contours -o " + shell_quoted(dir / "c.png") + draw)
+                .exit_code,
+            0);
   // A CSV of another mesh, and options that contradict the file.
   const auto other = temp_dir() / "other.off";
   write_off(other.string(), generate(AnalyticSurface::sphere, 500).mesh);
-  const auto rows = run_curv("render " + shell_quoted(other) + " --curvature " + shell_quoted(dir / "d.csv") + " -o " +
-                             shell_quoted(dir / "x.png") + draw);
+  const auto rows =
+      run_curv("render " + shell_quoted(other) + " --curvature " + shell_quoted(dir / "d.csv") +
+               " -o " + shell_quoted(dir / "x.png") + draw);
   EXPECT_EQ(rows.exit_code, 2);
   EXPECT_NE(rows.err.find("rows, the mesh has"), std::string::npos) << rows.err;
-  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") + " -m robust -o " +
-                     shell_quoted(dir / "x.png") + draw).exit_code, 1);
-  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") + " --compare robust,cubic -o " +
-                     shell_quoted(dir / "x.png") + draw).exit_code, 1);
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") +
+                     " -m robust -o " + shell_quoted(dir / "x.png") + draw)
+                .exit_code,
+            1);
+  EXPECT_EQ(run_curv("render " + mesh + " --curvature " + shell_quoted(dir / "d.csv") +
+                     " --compare robust,cubic -o " + shell_quoted(dir / "x.png") + draw)
+                .exit_code,
+            1);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 

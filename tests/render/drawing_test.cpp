@@ -33,12 +33,13 @@ TEST(RenderDrawing, ConvexAlongTheViewMeansNoSuggestiveContours) {
     AnalyticSurface s;
     double az, el;
   };
-  const Case cases[] = {{AnalyticSurface::sphere, render::kDefaultAzimuth, render::kDefaultElevation},
-                        {AnalyticSurface::sphere, 30.0, 10.0},
-                        {AnalyticSurface::ellipsoid, render::kDefaultAzimuth, render::kDefaultElevation},
-                        {AnalyticSurface::ellipsoid, 30.0, 20.0},
-                        {AnalyticSurface::ellipsoid, 120.0, -50.0},
-                        {AnalyticSurface::torus, render::kDefaultAzimuth, render::kDefaultElevation}};
+  const Case cases[] = {
+      {AnalyticSurface::sphere, render::kDefaultAzimuth, render::kDefaultElevation},
+      {AnalyticSurface::sphere, 30.0, 10.0},
+      {AnalyticSurface::ellipsoid, render::kDefaultAzimuth, render::kDefaultElevation},
+      {AnalyticSurface::ellipsoid, 30.0, 20.0},
+      {AnalyticSurface::ellipsoid, 120.0, -50.0},
+      {AnalyticSurface::torus, render::kDefaultAzimuth, render::kDefaultElevation}};
   for (const Case& c : cases) {
     const GeneratedSurface g = generate(c.s, 10000);
     for (int est = 0; est < 2; ++est) {
@@ -265,7 +266,8 @@ TEST(RenderDrawing, BackSphereContourHiddenInsideFrontDisc) {
   int behind = 0;
   for (const auto& s : out.lines.segments) {
     const Vec3 q = cam.project(s.p[0]);
-    if ((s.p[0] - back_center).norm() < 1.01 && (Eigen::Vector2d(q.x(), q.y()) - fc).norm() < fr - 4.0)
+    if ((s.p[0] - back_center).norm() < 1.01 &&
+        (Eigen::Vector2d(q.x(), q.y()) - fc).norm() < fr - 4.0)
       ++behind;
   }
   EXPECT_GT(behind, 10);
@@ -344,20 +346,24 @@ TEST(RenderDrawing, RaisingTheThresholdNeverAddsSuggestiveInk) {
   const Scene noisy = estimated_scene(generate(AnalyticSurface::sphere, 10000, 0.1).mesh);
   const Scene torus = estimated_scene(generate(AnalyticSurface::torus, 20000).mesh);
   for (const Scene* sc : {&noisy, &torus}) {
-    const auto cam = default_camera(sc->mesh, kW, kH, render::kDefaultAzimuth, sc == &torus ? 15.0 : 90.0);
+    const auto cam =
+        default_camera(sc->mesh, kW, kH, render::kDefaultAzimuth, sc == &torus ? 15.0 : 90.0);
     render::RenderSettings s = only({LineType::suggestive});
-    s.lines.feature_size = render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
+    s.lines.feature_size =
+        render::feature_size(sc->field, render::bounding_sphere(sc->mesh.positions));
     NoInkAdded check(LineType::suggestive);
     for (double t : {0.0, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3}) {
       s.lines.sc_threshold = t;
       SCOPED_TRACE("t = " + std::to_string(t));
       check.next(render_scene(r, *sc, cam, s));
     }
-    EXPECT_GT(render_scene(r, *sc, cam, [&] {
-                auto z = s;
-                z.lines.sc_threshold = 0.0;
-                return z;
-              }()).draw.ink[static_cast<int>(LineType::suggestive)],
+    EXPECT_GT(render_scene(r, *sc, cam,
+                           [&] {
+                             auto z = s;
+                             z.lines.sc_threshold = 0.0;
+                             return z;
+                           }())
+                  .draw.ink[static_cast<int>(LineType::suggestive)],
               0.0);
   }
 }

@@ -131,7 +131,8 @@ TEST(RenderFields, RusinkiewiczTorusFieldsNearTruth) {
       VertexCurvature c;
       c.k1 = tv.k1, c.k2 = tv.k2, c.d1 = tv.d1, c.d2 = tv.d2, c.dcurv = tv.dcurv;
       const VertexView t = render::vertex_view(g.mesh.positions[i], tv.normal, c, eye);
-      const VertexView e = render::vertex_view(g.mesh.positions[i], est.normals[i], est.field.vertices[i], eye);
+      const VertexView e =
+          render::vertex_view(g.mesh.positions[i], est.normals[i], est.field.vertices[i], eye);
       if (1.0 - t.ndotv * t.ndotv < 1e-4) continue;
       ekr.push_back(std::abs(e.kr - t.kr));
       ed.push_back(std::abs(e.D - t.D));
@@ -183,7 +184,8 @@ TEST(RenderFields, FeatureSizeFollowsRtscRule) {
   CurvatureField ramp;
   const int n = 2000;
   ramp.vertices.resize(n);
-  for (int i = 0; i < n; ++i) ramp.vertices[i].k1 = ramp.vertices[i].k2 = -static_cast<double>(i) / n;
+  for (int i = 0; i < n; ++i)
+    ramp.vertices[i].k1 = ramp.vertices[i].k2 = -static_cast<double>(i) / n;
   // Recompute the rtsc sample by hand: LCG from 0, index = x mod n, 500 draws, two values each.
   std::vector<double> s;
   std::uint32_t x = 0;

@@ -59,7 +59,9 @@ inline Scene truth_scene(const GeneratedSurface& g) {
   for (const auto& t : g.truth) sc.normals.push_back(t.normal);
   return sc;
 }
-inline Scene truth_scene(AnalyticSurface s, int vertices) { return truth_scene(generate(s, vertices)); }
+inline Scene truth_scene(AnalyticSurface s, int vertices) {
+  return truth_scene(generate(s, vertices));
+}
 
 // What `curv render` does: Max (1999) normals and an estimator with derivatives.
 inline Scene estimated_scene(const Surface& mesh, const std::string& method = "rusinkiewicz") {
@@ -81,9 +83,11 @@ inline render::RenderOutput render_scene(render::Renderer& r, const Scene& sc,
   return render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, settings);
 }
 
-inline render::Camera default_camera(const Surface& mesh, int w, int h, double az = render::kDefaultAzimuth,
+inline render::Camera default_camera(const Surface& mesh, int w, int h,
+                                     double az = render::kDefaultAzimuth,
                                      double el = render::kDefaultElevation) {
-  return render::orbit_camera(render::bounding_sphere(mesh.positions, mesh.faces), az, el, 0.0, w, h);
+  return render::orbit_camera(render::bounding_sphere(mesh.positions, mesh.faces), az, el, 0.0, w,
+                              h);
 }
 
 // Settings with only the given line types.

@@ -26,9 +26,10 @@ TEST(RenderTargets, NoisySphereRobustDrawsAtMostATenthOfTheSpuriousSuggestiveCon
   const Surface clean = generate(AnalyticSurface::sphere, 10000).mesh;
   const Surface noisy = generate(AnalyticSurface::sphere, 10000, 0.1).mesh;
   const Scene clean_sc = estimated_scene(clean);
-  const double fs = render::feature_size(clean_sc.field, render::bounding_sphere(clean.positions, clean.faces));
+  const double fs =
+      render::feature_size(clean_sc.field, render::bounding_sphere(clean.positions, clean.faces));
   EXPECT_NEAR(fs, 0.01, 1e-6);  // 0.01 / k10 with k = 1
-  render::RenderSettings s;  // contours, suggestive contours, boundaries; rtsc's thresholds
+  render::RenderSettings s;     // contours, suggestive contours, boundaries; rtsc's thresholds
   s.lines.feature_size = fs;
   // One camera for all: the clean sphere's default framing.
   const auto cam = default_camera(clean, kW, kH);
@@ -44,15 +45,17 @@ TEST(RenderTargets, NoisySphereRobustDrawsAtMostATenthOfTheSpuriousSuggestiveCon
     const auto out = render_scene(r, sc, cam, s);
     px[k] = out.draw.pixels[static_cast<int>(LineType::suggestive)];
     const double rad = contour_radius(out);
-    std::printf("noisy sphere, %s: %lld suggestive-contour pixels (ink %.0f), contour radius %.2f px "
-                "(clean %.2f, %+.2f%%)\n",
-                methods[k], px[k], out.draw.ink[static_cast<int>(LineType::suggestive)], rad, clean_r,
-                100.0 * (rad / clean_r - 1.0));
+    std::printf(
+        "noisy sphere, %s: %lld suggestive-contour pixels (ink %.0f), contour radius %.2f px "
+        "(clean %.2f, %+.2f%%)\n",
+        methods[k], px[k], out.draw.ink[static_cast<int>(LineType::suggestive)], rad, clean_r,
+        100.0 * (rad / clean_r - 1.0));
     if (k == 0) {
       EXPECT_NEAR(rad / clean_r, 1.0, kRadiusTol);
     }
   }
-  ASSERT_GT(px[1], 500) << "the noise must give Rusinkiewicz's estimate spurious contours to compare";
+  ASSERT_GT(px[1], 500)
+      << "the noise must give Rusinkiewicz's estimate spurious contours to compare";
   EXPECT_LE(static_cast<double>(px[0]), kMaxRatio * static_cast<double>(px[1]));
 }
 
@@ -70,17 +73,18 @@ TEST(RenderTargets, DISABLED_MillionTriangleRenderTiming) {
   const auto path = (temp_dir() / "million.png").string();
   for (int run = 0; run < 3; ++run) {
     const auto t1 = clock::now();
-    const auto out =
-        render::render_lines(r, sc.mesh, sc.normals, sc.field, cam, render::RenderSettings{}, &topo);
+    const auto out = render::render_lines(r, sc.mesh, sc.normals, sc.field, cam,
+                                          render::RenderSettings{}, &topo);
     const auto t2 = clock::now();
     render::write_png(path, out.draw.image);
     const auto t3 = clock::now();
     const double render_s = std::chrono::duration<double>(t2 - t1).count();
     const double png_s = std::chrono::duration<double>(t3 - t2).count();
-    std::printf("%d triangles at 1024x1024, run %d: topology %.3f s (once), fields %.3f s, lines %.3f s, "
-                "draw %.3f s, compose %.3f s, png %.3f s; render + png %.3f s\n",
-                sc.mesh.num_faces(), run, t_topo, out.stats.fields_seconds, out.stats.lines_seconds,
-                out.stats.draw_seconds, out.stats.compose_seconds, png_s, render_s + png_s);
+    std::printf(
+        "%d triangles at 1024x1024, run %d: topology %.3f s (once), fields %.3f s, lines %.3f s, "
+        "draw %.3f s, compose %.3f s, png %.3f s; render + png %.3f s\n",
+        sc.mesh.num_faces(), run, t_topo, out.stats.fields_seconds, out.stats.lines_seconds,
+        out.stats.draw_seconds, out.stats.compose_seconds, png_s, render_s + png_s);
     EXPECT_GT(out.draw.pixels[static_cast<int>(LineType::contour)], 1000);
   }
   EXPECT_GE(sc.mesh.num_faces(), 1000000);

@@ -31,14 +31,16 @@ TEST(Colormap, DivergingIsThePlyMap) {
   const double limit = 2.5;
   for (double v : {-10.0, -2.5, -1.0, -0.1, 0.0, 0.3, 1.7, 2.5, 40.0}) {
     const auto want = diverging_color(v, limit);
-    EXPECT_EQ(bytes(render::diverging(v, limit)), (std::array<int, 3>{want[0], want[1], want[2]})) << v;
+    EXPECT_EQ(bytes(render::diverging(v, limit)), (std::array<int, 3>{want[0], want[1], want[2]}))
+        << v;
   }
   // Ends and middle: red (convex), white, blue (concave); saturated beyond the clamp.
   EXPECT_EQ(bytes(render::diverging(2.5, limit)), (std::array<int, 3>{181, 5, 38}));
   EXPECT_EQ(bytes(render::diverging(0.0, limit)), (std::array<int, 3>{247, 247, 247}));
   EXPECT_EQ(bytes(render::diverging(-2.5, limit)), (std::array<int, 3>{59, 77, 191}));
   EXPECT_EQ(bytes(render::diverging(100.0, limit)), bytes(render::diverging(2.5, limit)));
-  const auto colors = render::diverging_colors({1.0, std::numeric_limits<double>::quiet_NaN()}, limit);
+  const auto colors =
+      render::diverging_colors({1.0, std::numeric_limits<double>::quiet_NaN()}, limit);
   EXPECT_EQ(bytes(colors[1]), bytes(render::kMissingColor));
   EXPECT_THROW(render::diverging(1.0, 0.0), UsageError);
   EXPECT_THROW(render::diverging(1.0, std::numeric_limits<double>::quiet_NaN()), UsageError);
@@ -94,7 +96,8 @@ TEST(Colormap, BarRowsShowTheirValues) {
     EXPECT_EQ(rgb_at(im, r.x + 3, r.y + row), rgb_at(im2, r.x + 3, r.y + row));
   // The swatch is grey under the gradient.
   bool grey = false;
-  for (int y = r.y + r.height + 2; y < h; ++y) grey |= rgb_at(im2, r.x + 3, y) == bytes(render::kMissingColor);
+  for (int y = r.y + r.height + 2; y < h; ++y)
+    grey |= rgb_at(im2, r.x + 3, y) == bytes(render::kMissingColor);
   EXPECT_TRUE(grey);
   render::Image tiny(w, 30);
   EXPECT_THROW(render::draw_color_bar(tiny, 0, 0, 30, bar), UsageError);
@@ -113,7 +116,8 @@ TEST(Colormap, WithColorBarKeepsTheMap) {
   for (int y = 0; y < 100; ++y)
     for (int x = 0; x < 120; ++x) ASSERT_EQ(rgb_at(out, x, y), (std::array<int, 3>{0, 255, 0}));
   EXPECT_GE(r.x, 120);
-  EXPECT_EQ(rgb_at(out, r.x, r.y), bytes(render::diverging(bar.limit * (1.0 - 1.0 / r.height), 1.0)));
+  EXPECT_EQ(rgb_at(out, r.x, r.y),
+            bytes(render::diverging(bar.limit * (1.0 - 1.0 / r.height), 1.0)));
 }
 
 TEST(Sheet, GridLayoutAndLabels) {
@@ -139,7 +143,8 @@ TEST(Sheet, GridLayoutAndLabels) {
     const auto& p = s.panels[i];
     EXPECT_EQ(p.width, panels[i].width);
     for (int y = 0; y < p.height; ++y)
-      for (int x = 0; x < p.width; ++x) ASSERT_EQ(rgb_at(s.image, p.x + x, p.y + y), rgb_at(panels[i], x, y));
+      for (int x = 0; x < p.width; ++x)
+        ASSERT_EQ(rgb_at(s.image, p.x + x, p.y + y), rgb_at(panels[i], x, y));
     // The label: dark pixels in the strip above the panel.
     int ink = 0;
     for (int y = p.y - strip; y < p.y; ++y)

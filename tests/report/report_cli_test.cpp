@@ -55,7 +55,8 @@ std::string render_upper(std::string s) {
 std::vector<std::string> attributes(const std::string& html, const std::string& name) {
   std::vector<std::string> out;
   const std::regex re(" " + name + "=\"([^\"]*)\"");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator();
+       ++it)
     out.push_back((*it)[1].str());
   return out;
 }
@@ -69,11 +70,13 @@ struct Inputs {
     truth = dir / "torus_truth.csv";
     sphere = dir / "sphere.off";
     cloud = dir / "torus.xyz";
-    const auto t = run_curv("generate -s torus -n 1200 -o " + shell_quoted(torus) + " --truth " + shell_quoted(truth) + " -q");
+    const auto t = run_curv("generate -s torus -n 1200 -o " + shell_quoted(torus) + " --truth " +
+                            shell_quoted(truth) + " -q");
     const auto s = run_curv("generate -s sphere -n 1000 -o " + shell_quoted(sphere) + " -q");
     if (t.exit_code != 0 || s.exit_code != 0) return;
     std::ofstream out(cloud);
-    for (const auto& p : read_surface(torus.string()).positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
+    for (const auto& p : read_surface(torus.string()).positions)
+      out << p.x() << " " << p.y() << " " << p.z() << "\n";
   }
 };
 const Inputs& inputs() {
@@ -82,7 +85,8 @@ const Inputs& inputs() {
 }
 
 // The main report: every kind, ground truth, one K and R for the segmentations.
-const std::string kReportOptions = " --methods " + kMethodList + " --size 200x170 --clusters 4 --regions 3 -q";
+const std::string kReportOptions =
+    " --methods " + kMethodList + " --size 200x170 --clusters 4 --regions 3 -q";
 struct Report {
   fs::path dir;
   CommandResult run;
@@ -91,8 +95,9 @@ const Report& torus_report() {
   static const Report r = [] {
     Report rep;
     rep.dir = temp_dir() / "report";
-    rep.run = run_curv("compare " + shell_quoted(inputs().torus) + " --truth " + shell_quoted(inputs().truth) + kReportOptions + " -o " +
-                       shell_quoted(rep.dir));
+    rep.run =
+        run_curv("compare " + shell_quoted(inputs().torus) + " --truth " +
+                 shell_quoted(inputs().truth) + kReportOptions + " -o " + shell_quoted(rep.dir));
     return rep;
   }();
   return r;
@@ -106,10 +111,10 @@ bool has_segments(const json& report) {
   return false;
 }
 
-#define REQUIRE_CURV()                                                                  \
-  do {                                                                                  \
-    if (!fs::exists(curv_exe())) GTEST_SKIP() << "curv executable not built";         \
-    ASSERT_TRUE(fs::exists(inputs().torus)) << "curv generate failed";                \
+#define REQUIRE_CURV()                                                        \
+  do {                                                                        \
+    if (!fs::exists(curv_exe())) GTEST_SKIP() << "curv executable not built"; \
+    ASSERT_TRUE(fs::exists(inputs().torus)) << "curv generate failed";        \
   } while (0)
 
 // The fields the report's estimates are, recomputed in this process with the same defaults.
@@ -142,7 +147,8 @@ TEST(ReportCli, CompleteWithCaptionsAndRelativeLinks) {
   EXPECT_NE(rep.run.out.find("Accuracy against"), std::string::npos);
   const json j = read_json(rep.dir / "report.json");
   const bool seg = has_segments(j);
-  std::set<std::string> want = {"index.html", "report.json", "stats.csv", "curvature.png", "errors.png", "contours.png"};
+  std::set<std::string> want = {"index.html",    "report.json", "stats.csv",
+                                "curvature.png", "errors.png",  "contours.png"};
   if (seg) want.insert("segments.png");
   EXPECT_EQ(listing(rep.dir), want) << "no temporary files left, nothing missing";
   std::set<std::string> listed;
@@ -153,7 +159,8 @@ TEST(ReportCli, CompleteWithCaptionsAndRelativeLinks) {
   EXPECT_EQ(html.find("<script"), std::string::npos) << "no scripts";
   EXPECT_EQ(html.find("http:"), std::string::npos);
   EXPECT_EQ(html.find("https:"), std::string::npos);
-  const auto srcs = attributes(html, "src"), widths = attributes(html, "width"), heights = attributes(html, "height");
+  const auto srcs = attributes(html, "src"), widths = attributes(html, "width"),
+             heights = attributes(html, "height");
   ASSERT_EQ(srcs.size(), seg ? 4u : 3u) << "curvature, errors, contours, segments";
   ASSERT_EQ(widths.size(), srcs.size());
   for (size_t i = 0; i < srcs.size(); ++i) {
@@ -202,12 +209,14 @@ TEST(ReportCli, ByteIdenticalForAnyThreadCount) {
   const Report& rep = torus_report();
   ASSERT_EQ(rep.run.exit_code, 0) << rep.run.err;
   const fs::path again = temp_dir() / "again";
-  const auto r = run_curv("compare " + shell_quoted(inputs().torus) + " --truth " + shell_quoted(inputs().truth) + kReportOptions +
-                          " -j 1 -o " + shell_quoted(again));
+  const auto r =
+      run_curv("compare " + shell_quoted(inputs().torus) + " --truth " +
+               shell_quoted(inputs().truth) + kReportOptions + " -j 1 -o " + shell_quoted(again));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_EQ(listing(again), listing(rep.dir));
   for (const auto& name : listing(rep.dir))
-    EXPECT_TRUE(read_file(rep.dir / name) == read_file(again / name)) << name << " differs between runs";
+    EXPECT_TRUE(read_file(rep.dir / name) == read_file(again / name))
+        << name << " differs between runs";
 }
 
 // The curvature scale is the reference's 95th percentile of |H|, recomputed here; every map
@@ -239,7 +248,8 @@ TEST(ReportCli, CurvatureAndErrorScalesAreShared) {
   EXPECT_GT(*at, 0.0);
 
   for (const char* kind : {"curvature", "errors"}) {
-    const render::Image sheet = render::read_png((rep.dir / j[kind]["file"].get<std::string>()).string());
+    const render::Image sheet =
+        render::read_png((rep.dir / j[kind]["file"].get<std::string>()).string());
     const json& panels = j[kind]["panels"];
     std::set<std::string> titles;
     std::vector<render::Image> bars;
@@ -249,17 +259,19 @@ TEST(ReportCli, CurvatureAndErrorScalesAreShared) {
     }
     // Same gradient in every panel; the whole legend (ticks and tick labels) is identical among
     // the panels of one quantity (only the title differs between quantities).
-    for (size_t i = 1; i < bars.size(); ++i) EXPECT_EQ(bars[i].rgba, bars[0].rgba) << kind << " panel " << i;
+    for (size_t i = 1; i < bars.size(); ++i)
+      EXPECT_EQ(bars[i].rgba, bars[0].rgba) << kind << " panel " << i;
     const int ncol = static_cast<int>(kMethods.size());
     for (int row = 0; row < 3; ++row)
       for (int col = 1; col < ncol; ++col) {
-        const json& a = panels[row * ncol], & b = panels[row * ncol + col];
+        const json &a = panels[row * ncol], &b = panels[row * ncol + col];
         json legend_a = a["panel"], legend_b = b["panel"];
         const int map_w = a["map"]["width"];
         legend_a["x"] = legend_a["x"].get<int>() + map_w;
         legend_b["x"] = legend_b["x"].get<int>() + map_w;
         legend_a["width"] = legend_b["width"] = legend_a["width"].get<int>() - map_w;
-        EXPECT_EQ(crop(sheet, legend_a).rgba, crop(sheet, legend_b).rgba) << kind << " row " << row << " col " << col;
+        EXPECT_EQ(crop(sheet, legend_a).rgba, crop(sheet, legend_b).rgba)
+            << kind << " row " << row << " col " << col;
       }
   }
 }
@@ -274,12 +286,13 @@ TEST(ReportCli, OneClampForEveryMethodOnTheSphere) {
   const std::vector<CurvatureField> fields = estimates(mesh);
   int mid = 0;  // the vertex nearest (1, 0, 0), which the view axis meets
   for (int i = 0; i < mesh.num_vertices(); ++i)
-    if ((mesh.positions[i] - Vec3(1, 0, 0)).norm() < (mesh.positions[mid] - Vec3(1, 0, 0)).norm()) mid = i;
+    if ((mesh.positions[i] - Vec3(1, 0, 0)).norm() < (mesh.positions[mid] - Vec3(1, 0, 0)).norm())
+      mid = i;
   for (double clamp : {2.0, 0.0}) {
     const fs::path dir = temp_dir() / "sphere";
-    const auto r = run_curv("compare " + shell_quoted(inputs().sphere) + " --methods " + kMethodList +
-                            " --what curvature --view 0,0 --size 160x136 -q -o " + shell_quoted(dir) +
-                            (clamp > 0 ? " --clamp 2" : ""));
+    const auto r = run_curv("compare " + shell_quoted(inputs().sphere) + " --methods " +
+                            kMethodList + " --what curvature --view 0,0 --size 160x136 -q -o " +
+                            shell_quoted(dir) + (clamp > 0 ? " --clamp 2" : ""));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = read_json(dir / "report.json");
     const double limit = j["curvature"]["limit"];
@@ -290,7 +303,8 @@ TEST(ReportCli, OneClampForEveryMethodOnTheSphere) {
     }
     const render::Image sheet = render::read_png((dir / "curvature.png").string());
     for (const auto& p : j["curvature"]["panels"]) {
-      const size_t m = std::find(kMethods.begin(), kMethods.end(), p["method"].get<std::string>()) - kMethods.begin();
+      const size_t m = std::find(kMethods.begin(), kMethods.end(), p["method"].get<std::string>()) -
+                       kMethods.begin();
       ASSERT_LT(m, kMethods.size());
       const VertexCurvature& v = fields[m].vertices[mid];
       const std::string quantity = p["quantity"];
@@ -318,7 +332,8 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
   const Surface mesh = read_surface(inputs().torus.string());
   EstimateOptions eo;
   eo.method = Method::robust;
-  const double fsize = render::feature_size(estimate_curvature(mesh, eo), render::bounding_sphere(mesh.positions, mesh.faces));
+  const double fsize = render::feature_size(estimate_curvature(mesh, eo),
+                                            render::bounding_sphere(mesh.positions, mesh.faces));
   EXPECT_NEAR(j["contours"]["feature_size"].get<double>(), fsize, kSameNumber * fsize);
   for (const auto& p : j["contours"]["panels"]) {
     const std::string m = p["method"];
@@ -326,10 +341,12 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
     std::vector<std::string> lines = p["lines"];
     const bool derivs = method_info(parse_method(m)).derivatives;
     EXPECT_EQ(std::find(lines.begin(), lines.end(), "suggestive") != lines.end(), derivs) << m;
-    EXPECT_EQ(p["label"].get<std::string>().find("CONTOURS ONLY") != std::string::npos, !derivs) << m;
+    EXPECT_EQ(p["label"].get<std::string>().find("CONTOURS ONLY") != std::string::npos, !derivs)
+        << m;
     EXPECT_GT(p["types"]["contours"]["pixels"].get<long long>(), 100) << m;
   }
-  if (!has_segments(j)) GTEST_SKIP() << "this build has no segmentation library: no segmentations to check";
+  if (!has_segments(j))
+    GTEST_SKIP() << "this build has no segmentation library: no segmentations to check";
   EXPECT_EQ(j["segments"]["clusters"], 4);
   EXPECT_EQ(j["segments"]["regions"], 3);
   // Each panel is what `curv segment` gives with the same method, K and R (R is an upper bound:
@@ -337,20 +354,23 @@ TEST(ReportCli, OneFeatureSizeAndOneSegmentationSetting) {
   for (const auto& p : j["segments"]["panels"]) {
     const std::string m = p["method"];
     const fs::path out = temp_dir() / "seg.json";
-    const auto r = run_curv("segment " + shell_quoted(inputs().torus) + " -m " + m + " --clusters 4 --regions 3 -q --json " + shell_quoted(out));
+    const auto r = run_curv("segment " + shell_quoted(inputs().torus) + " -m " + m +
+                            " --clusters 4 --regions 3 -q --json " + shell_quoted(out));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json s = read_json(out);
     EXPECT_EQ(p["regions"], s["num_regions"]) << m;
     EXPECT_EQ(p["initial_regions"], s["initial_regions"]) << m;
     EXPECT_LE(p["regions"].get<int>(), 3) << m;
-    EXPECT_EQ(p["label"].get<std::string>(), render_upper(m) + ": " + std::to_string(p["regions"].get<int>()) + " REGIONS");
+    EXPECT_EQ(p["label"].get<std::string>(),
+              render_upper(m) + ": " + std::to_string(p["regions"].get<int>()) + " REGIONS");
   }
 }
 
 TEST(ReportCli, PointCloudGetsTheTablesAndTheReasonForNoPictures) {
   REQUIRE_CURV();
   const fs::path dir = temp_dir() / "cloud";
-  const auto r = run_curv("compare " + shell_quoted(inputs().cloud) + " --methods robust,cubic -q -o " + shell_quoted(dir));
+  const auto r = run_curv("compare " + shell_quoted(inputs().cloud) +
+                          " --methods robust,cubic -q -o " + shell_quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(listing(dir), (std::set<std::string>{"index.html", "report.json", "stats.csv"}));
   const std::string html = read_file(dir / "index.html");
@@ -362,7 +382,8 @@ TEST(ReportCli, PointCloudGetsTheTablesAndTheReasonForNoPictures) {
 TEST(ReportCli, BadReportOptionsAreUsageErrors) {
   REQUIRE_CURV();
   const fs::path dir = temp_dir() / "bad";
-  const std::string base = "compare " + shell_quoted(inputs().torus) + " --methods rusinkiewicz -q ";
+  const std::string base =
+      "compare " + shell_quoted(inputs().torus) + " --methods rusinkiewicz -q ";
   EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --what curvature,pictures").exit_code, 1);
   EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --view 10").exit_code, 1);
   EXPECT_EQ(run_curv(base + "-o " + shell_quoted(dir) + " --size 10x10").exit_code, 1);
@@ -371,7 +392,10 @@ TEST(ReportCli, BadReportOptionsAreUsageErrors) {
   EXPECT_FALSE(fs::exists(dir)) << "nothing is written before the options are checked";
   // A truth file of the wrong size is bad input.
   const fs::path wrong = temp_dir() / "sphere_truth.csv";
-  ASSERT_EQ(run_curv("generate -s sphere -n 500 -o " + shell_quoted(temp_dir() / "s.off") + " --truth " + shell_quoted(wrong)).exit_code, 0);
+  ASSERT_EQ(run_curv("generate -s sphere -n 500 -o " + shell_quoted(temp_dir() / "s.off") +
+                     " --truth " + shell_quoted(wrong))
+                .exit_code,
+            0);
   EXPECT_EQ(run_curv(base + "--truth " + shell_quoted(wrong)).exit_code, 2);
 }
 
@@ -398,12 +422,14 @@ struct Browser {
 Browser run_chromium(const fs::path& exe, const std::string& args, const fs::path& page) {
   const fs::path work = temp_dir();
   const fs::path out = work / "out.txt", err = work / "err.txt";
-  const std::string cmd = "timeout 120 " + shell_quoted(exe) +
-                          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-                          " --disable-background-networking --disable-component-update --disable-sync"
-                          " --enable-logging=stderr --v=0 --user-data-dir=" + shell_quoted(work / "profile") + " " + args +
-                          " " + shell_quoted("file://" + fs::absolute(page).string()) + " >" + shell_quoted(out) + " 2>" + shell_quoted(err) +
-                          " </dev/null";
+  const std::string cmd =
+      "timeout 120 " + shell_quoted(exe) +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync"
+      " --enable-logging=stderr --v=0 --user-data-dir=" +
+      shell_quoted(work / "profile") + " " + args + " " +
+      shell_quoted("file://" + fs::absolute(page).string()) + " >" + shell_quoted(out) + " 2>" +
+      shell_quoted(err) + " </dev/null";
   const int status = std::system(cmd.c_str());
   Browser b;
   b.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
@@ -431,11 +457,14 @@ TEST(ReportPage, OpensInHeadlessChromium) {
   REQUIRE_CURV();
   const fs::path chromium = find_on_path("chromium");
   if (chromium.empty())
-    GTEST_SKIP() << "chromium is not on PATH: the page was not opened in a browser (Debian: apt-get install chromium)";
+    GTEST_SKIP() << "chromium is not on PATH: the page was not opened in a browser (Debian: "
+                    "apt-get install chromium)";
   const Report& rep = torus_report();
   ASSERT_EQ(rep.run.exit_code, 0) << rep.run.err;
   const fs::path shot = temp_dir() / "page.png";
-  const Browser b = run_chromium(chromium, "--window-size=1280,900 --screenshot=" + shell_quoted(shot), rep.dir / "index.html");
+  const Browser b =
+      run_chromium(chromium, "--window-size=1280,900 --screenshot=" + shell_quoted(shot),
+                   rep.dir / "index.html");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_TRUE(console_lines(b.err).empty()) << "console messages:\n" << b.err;
   ASSERT_TRUE(fs::exists(shot)) << b.err;
@@ -472,14 +501,17 @@ window.addEventListener('load', function () {
   html.replace(html.find("</body>"), 0, check);
   const fs::path copy = rep.dir.parent_path() / "report-check" / "index.html";
   fs::create_directories(copy.parent_path());
-  for (const auto& e : fs::directory_iterator(rep.dir)) fs::copy_file(e.path(), copy.parent_path() / e.path().filename());
+  for (const auto& e : fs::directory_iterator(rep.dir))
+    fs::copy_file(e.path(), copy.parent_path() / e.path().filename());
   { std::ofstream(copy, std::ios::binary | std::ios::trunc) << html; }
   const Browser d = run_chromium(chromium, "--virtual-time-budget=10000 --dump-dom", copy);
   ASSERT_EQ(d.exit_code, 0) << d.err;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("IMAGECHECK n=(\\d+) bad=([^ ]*) ;"))) << d.out.substr(0, 2000);
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("IMAGECHECK n=(\\d+) bad=([^ ]*) ;")))
+      << d.out.substr(0, 2000);
   const int pictures = has_segments(read_json(rep.dir / "report.json")) ? 4 : 3;
-  EXPECT_EQ(m[1].str(), std::to_string(pictures + 1)) << "the pictures and the deliberately missing one";
+  EXPECT_EQ(m[1].str(), std::to_string(pictures + 1))
+      << "the pictures and the deliberately missing one";
   EXPECT_EQ(m[2].str(), "no-such-picture.png") << "only the missing picture fails to load";
 }
 

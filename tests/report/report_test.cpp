@@ -2,6 +2,7 @@
 // sections in page order, its shared scales equal to the library's own rules applied here, the
 // statistics as the comparison writes them, the segmentations as segment_mesh makes them, point
 // clouds and chosen picture kinds, and no partial report after a failure part-way.
+#include "curv/report/report.h"
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
 #include "curv/eval/accuracy.h"
@@ -9,7 +10,6 @@
 #include "curv/io/colormap.h"
 #include "curv/render/image.h"
 #include "curv/render/lines.h"
-#include "curv/report/report.h"
 #include "curv/segment/segment.h"
 #include "curv/surfaces/ground_truth.h"
 #include "report/report_files.h"
@@ -109,14 +109,14 @@ TEST(Report, EverySectionInPageOrderFromTheLibrary) {
 
   const json j = read_json(dir / "report.json");
   const std::vector<std::string> files = j["files"];
-  EXPECT_EQ(files, (std::vector<std::string>{"stats.csv", "curvature.png", "errors.png",
-                                             "contours.png", "segments.png", "report.json",
-                                             "index.html"}));
+  EXPECT_EQ(files,
+            (std::vector<std::string>{"stats.csv", "curvature.png", "errors.png", "contours.png",
+                                      "segments.png", "report.json", "index.html"}));
   EXPECT_EQ(listing(dir), std::set<std::string>(files.begin(), files.end()));
   const std::string html = read_file(dir / "index.html");
-  EXPECT_EQ(section_ids(html), (std::vector<std::string>{"summary", "curvature", "errors",
-                                                         "contours", "segments",
-                                                         "distributions", "files"}));
+  EXPECT_EQ(section_ids(html),
+            (std::vector<std::string>{"summary", "curvature", "errors", "contours", "segments",
+                                      "distributions", "files"}));
   // One line per picture and the page, in that order.
   ASSERT_EQ(log.size(), 5u);
   EXPECT_EQ(log[0].rfind("report: curvature maps, one scale +-", 0), 0u) << log[0];
@@ -206,8 +206,9 @@ TEST(Report, PointCloudGetsTheTablesAndTheReason) {
   const json j = read_json(dir / "report.json");
   EXPECT_FALSE(j.contains("camera"));
   for (const char* kind : {"curvature", "contours", "segments"})
-    EXPECT_EQ(j[kind]["skipped"], "Skipped: the input is a point cloud and the pictures need a "
-                                  "triangle mesh.")
+    EXPECT_EQ(j[kind]["skipped"],
+              "Skipped: the input is a point cloud and the pictures need a "
+              "triangle mesh.")
         << kind;
   const std::string html = read_file(dir / "index.html");
   EXPECT_EQ(count_of(html, "the pictures need a triangle mesh"), 3);

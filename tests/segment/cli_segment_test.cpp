@@ -17,9 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define CURV_REQUIRE_EXE()                                                                       \
-  do {                                                                                           \
-    if (!fs::exists(curv_exe())) GTEST_SKIP() << "the curv executable is not built (target curv_app)"; \
+#define CURV_REQUIRE_EXE()                                                  \
+  do {                                                                      \
+    if (!fs::exists(curv_exe()))                                            \
+      GTEST_SKIP() << "the curv executable is not built (target curv_app)"; \
   } while (0)
 
 // A rounded box written to OFF once.
@@ -40,9 +41,11 @@ TEST(CliSegment, WritesSegPlyJsonDeterministically) {
   const fs::path dir = temp_dir();
   const std::string in = shell_quoted(rounded_box_off());
   for (const char* j : {"1", "2"}) {
-    const auto r = run_curv("segment " + in + " -m rusinkiewicz -o " + shell_quoted(dir / (std::string("a") + j + ".seg")) +
-                            " --ply " + shell_quoted(dir / (std::string("a") + j + ".ply")) + " --json " +
-                            shell_quoted(dir / (std::string("a") + j + ".json")) + " -j " + j + " --quiet");
+    const auto r =
+        run_curv("segment " + in + " -m rusinkiewicz -o " +
+                 shell_quoted(dir / (std::string("a") + j + ".seg")) + " --ply " +
+                 shell_quoted(dir / (std::string("a") + j + ".ply")) + " --json " +
+                 shell_quoted(dir / (std::string("a") + j + ".json")) + " -j " + j + " --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.err, "");
   }
@@ -62,7 +65,8 @@ TEST(CliSegment, WritesSegPlyJsonDeterministically) {
     EXPECT_TRUE(r.contains("mean_k1") && r.contains("mean_k2"));
   }
   EXPECT_EQ(faces, lines);
-  for (const char* t : {"read", "curvature", "segmentation", "merging"}) EXPECT_TRUE(j["timings"].contains(t)) << t;
+  for (const char* t : {"read", "curvature", "segmentation", "merging"})
+    EXPECT_TRUE(j["timings"].contains(t)) << t;
   EXPECT_EQ(read_file(dir / "a1.ply").rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
 }
 
@@ -70,13 +74,19 @@ TEST(CliSegment, RegionCountAndUsageErrors) {
   CURV_REQUIRE_EXE();
   const fs::path dir = temp_dir();
   const std::string in = shell_quoted(rounded_box_off());
-  auto r = run_curv("segment " + in + " -m rusinkiewicz -r 6 -o " + shell_quoted(dir / "r6.seg") + " --json " + shell_quoted(dir / "r6.json") + " -q");
+  auto r = run_curv("segment " + in + " -m rusinkiewicz -r 6 -o " + shell_quoted(dir / "r6.seg") +
+                    " --json " + shell_quoted(dir / "r6.json") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(read_file(dir / "r6.json"))["num_regions"].get<int>(), 6);
-  EXPECT_EQ(run_curv("segment " + in + " -r 6 -t 0.1 -o " + shell_quoted(dir / "x.seg")).exit_code, 1);   // exclusive
-  EXPECT_EQ(run_curv("segment " + in + " -m nosuch -o " + shell_quoted(dir / "x.seg")).exit_code, 1);
-  EXPECT_EQ(run_curv("segment " + in).exit_code, 1);                                         // nothing to write
-  EXPECT_EQ(run_curv("segment " + shell_quoted(dir / "missing.off") + " -o " + shell_quoted(dir / "x.seg")).exit_code, 2);
+  EXPECT_EQ(run_curv("segment " + in + " -r 6 -t 0.1 -o " + shell_quoted(dir / "x.seg")).exit_code,
+            1);  // exclusive
+  EXPECT_EQ(run_curv("segment " + in + " -m nosuch -o " + shell_quoted(dir / "x.seg")).exit_code,
+            1);
+  EXPECT_EQ(run_curv("segment " + in).exit_code, 1);  // nothing to write
+  EXPECT_EQ(run_curv("segment " + shell_quoted(dir / "missing.off") + " -o " +
+                     shell_quoted(dir / "x.seg"))
+                .exit_code,
+            2);
   EXPECT_FALSE(fs::exists(dir / "x.seg"));
 }
 
@@ -84,8 +94,11 @@ TEST(CliSegeval, ScoresAgainstReferences) {
   CURV_REQUIRE_EXE();
   const fs::path dir = temp_dir();
   const std::string in = shell_quoted(rounded_box_off());
-  ASSERT_EQ(run_curv("segment " + in + " -m rusinkiewicz -o " + shell_quoted(dir / "s.seg") + " -q").exit_code, 0);
-  auto r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " + shell_quoted(dir / "s.seg") + " --json " + shell_quoted(dir / "e.json"));
+  ASSERT_EQ(run_curv("segment " + in + " -m rusinkiewicz -o " + shell_quoted(dir / "s.seg") + " -q")
+                .exit_code,
+            0);
+  auto r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " +
+                    shell_quoted(dir / "s.seg") + " --json " + shell_quoted(dir / "e.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("1-RI"), std::string::npos);
   const auto j = nlohmann::json::parse(read_file(dir / "e.json"));
@@ -95,11 +108,13 @@ TEST(CliSegeval, ScoresAgainstReferences) {
   std::string seg = read_file(dir / "s.seg");
   seg.erase(seg.rfind('\n', seg.size() - 2) + 1);
   { std::ofstream(dir / "short.seg") << seg; }
-  r = run_curv("segeval " + in + " " + shell_quoted(dir / "short.seg") + " " + shell_quoted(dir / "s.seg"));
+  r = run_curv("segeval " + in + " " + shell_quoted(dir / "short.seg") + " " +
+               shell_quoted(dir / "s.seg"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("short.seg:"), std::string::npos) << r.err;
   { std::ofstream(dir / "neg.seg") << "-1\n"; }
-  r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " + shell_quoted(dir / "neg.seg"));
+  r = run_curv("segeval " + in + " " + shell_quoted(dir / "s.seg") + " " +
+               shell_quoted(dir / "neg.seg"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("neg.seg:1: negative label"), std::string::npos) << r.err;
 }
@@ -108,7 +123,8 @@ TEST(CliSegeval, PrincetonTableValues) {
   CURV_REQUIRE_SHARED_DATA();
   CURV_REQUIRE_EXE();
   const fs::path d = shared_data_dir() / "psb" / "341";
-  const auto r = run_curv("segeval " + shell_quoted(d / "341.off") + " " + shell_quoted(d / "341_0.seg") + " " + shell_quoted(d / "341_1.seg"));
+  const auto r = run_curv("segeval " + shell_quoted(d / "341.off") + " " +
+                          shell_quoted(d / "341_0.seg") + " " + shell_quoted(d / "341_1.seg"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("0.0316314"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0.0198036"), std::string::npos) << r.out;

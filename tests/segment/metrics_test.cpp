@@ -18,7 +18,9 @@ using segment::score_segmentation;
 
 // A unit square cut by its diagonals into four triangles of area 1/4.
 Surface square() {
-  return read_surface_from_memory("sq.off", "OFF\n5 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 0\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n");
+  return read_surface_from_memory(
+      "sq.off",
+      "OFF\n5 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 0\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n");
 }
 
 TEST(SegMetrics, HandComputedSquare) {
@@ -90,7 +92,9 @@ TEST(SegMetrics, PrincetonReferenceValues) {
     const auto s1 = segment::read_seg((dir / (std::string(r.id) + "_1.seg")).string(), n);
     const auto s = score_segmentation(mesh, s0, s1);
     // Six significant digits: half a unit of the last printed digit.
-    auto tol = [](double v) { return v == 0.0 ? 1e-12 : 0.5 * std::pow(10.0, std::floor(std::log10(v)) - 5); };
+    auto tol = [](double v) {
+      return v == 0.0 ? 1e-12 : 0.5 * std::pow(10.0, std::floor(std::log10(v)) - 5);
+    };
     EXPECT_NEAR(s.rand_index_error, r.ri, tol(r.ri)) << r.id;
     EXPECT_NEAR(s.hamming, r.hd, tol(r.hd)) << r.id;
     EXPECT_NEAR(s.missing_rate, r.rm, tol(r.rm)) << r.id;

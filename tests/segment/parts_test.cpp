@@ -22,7 +22,9 @@ namespace {
 double mesh_area(const Surface& m) {
   double a = 0.0;
   for (const Face& f : m.faces)
-    a += 0.5 * (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
+    a +=
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
   return a;
 }
 
@@ -45,7 +47,8 @@ TEST(CadShapes, BoxIsAClosedManifoldWithSixFaces) {
   for (std::size_t f = 0; f < s.mesh.faces.size(); ++f) {
     if (s.regions[s.face_region[f]].name != "face +z") continue;
     const Face& fv = s.mesh.faces[f];
-    const Vec3 n = (s.mesh.positions[fv[1]] - s.mesh.positions[fv[0]]).cross(s.mesh.positions[fv[2]] - s.mesh.positions[fv[0]]);
+    const Vec3 n = (s.mesh.positions[fv[1]] - s.mesh.positions[fv[0]])
+                       .cross(s.mesh.positions[fv[2]] - s.mesh.positions[fv[0]]);
     EXPECT_GT(n.z(), 0.0);
     for (int v : fv) EXPECT_DOUBLE_EQ(s.mesh.positions[v].z(), e.z());
   }
@@ -72,7 +75,8 @@ TEST(CadShapes, RoundedBoxRegionsAreExact) {
       const Vec3& p = s.mesh.positions[v];
       Vec3 q;
       for (int a = 0; a < 3; ++a) q[a] = std::clamp(p[a], -c[a], c[a]);
-      const int outside = (std::abs(p.x()) > c.x() + 1e-12) + (std::abs(p.y()) > c.y() + 1e-12) + (std::abs(p.z()) > c.z() + 1e-12);
+      const int outside = (std::abs(p.x()) > c.x() + 1e-12) + (std::abs(p.y()) > c.y() + 1e-12) +
+                          (std::abs(p.z()) > c.z() + 1e-12);
       EXPECT_NEAR((p - q).norm(), r, 1e-12);
       if (t.kind == RegionKind::plane) {
         EXPECT_LE(outside, 1);
@@ -90,7 +94,8 @@ TEST(CadShapes, RoundedBoxRegionsAreExact) {
   }
   // Area: flats + quarter cylinders + one whole sphere, less the chord error (second order).
   const double exact = 8.0 * (c.x() * c.y() + c.y() * c.z() + c.x() * c.z()) +
-                       4.0 * std::numbers::pi * r * (c.x() + c.y() + c.z()) + 4.0 * std::numbers::pi * r * r;
+                       4.0 * std::numbers::pi * r * (c.x() + c.y() + c.z()) +
+                       4.0 * std::numbers::pi * r * r;
   EXPECT_NEAR(mesh_area(s.mesh), exact, 0.01 * exact);
   EXPECT_LT(mesh_area(s.mesh), exact);
 }

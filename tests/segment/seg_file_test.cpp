@@ -26,15 +26,20 @@ std::string message_of(const std::string& text, int faces) {
 
 TEST(SegFile, ReadsPlainAndToleratesBlanksAndCrlf) {
   EXPECT_EQ(segment::parse_seg("a.seg", "0\n1\n1\n2\n", 4), (std::vector<int>{0, 1, 1, 2}));
-  EXPECT_EQ(segment::parse_seg("a.seg", "0\n1\n1\n2", 4), (std::vector<int>{0, 1, 1, 2}));   // no final newline
+  EXPECT_EQ(segment::parse_seg("a.seg", "0\n1\n1\n2", 4),
+            (std::vector<int>{0, 1, 1, 2}));  // no final newline
   EXPECT_EQ(segment::parse_seg("a.seg", " 3\t\r\n0 \r\n", 2), (std::vector<int>{3, 0}));
-  EXPECT_EQ(segment::parse_seg("a.seg", "7\n+2\n", 2), (std::vector<int>{7, 2}));            // not compact: fine
+  EXPECT_EQ(segment::parse_seg("a.seg", "7\n+2\n", 2),
+            (std::vector<int>{7, 2}));  // not compact: fine
   EXPECT_EQ(segment::parse_seg("a.seg", "", 0), std::vector<int>{});
 }
 
 TEST(SegFile, StrictErrorsNameFileAndLine) {
-  EXPECT_EQ(message_of("0\n1\n", 3), "x.seg:3: found 2 labels, the mesh has 3 faces (one label per line, one line per face)");
-  EXPECT_EQ(message_of("0\n1\n2\n", 2), "x.seg:3: more labels than the mesh's 2 faces (one label per line, one line per face)");
+  EXPECT_EQ(
+      message_of("0\n1\n", 3),
+      "x.seg:3: found 2 labels, the mesh has 3 faces (one label per line, one line per face)");
+  EXPECT_EQ(message_of("0\n1\n2\n", 2),
+            "x.seg:3: more labels than the mesh's 2 faces (one label per line, one line per face)");
   EXPECT_EQ(message_of("0\n1.5\n", 2), "x.seg:2: not an integer: '1.5'");
   EXPECT_EQ(message_of("0\nabc\n", 2), "x.seg:2: not an integer: 'abc'");
   EXPECT_EQ(message_of("0\n1 2\n", 2), "x.seg:2: not an integer: '1 2'");
@@ -42,11 +47,13 @@ TEST(SegFile, StrictErrorsNameFileAndLine) {
   EXPECT_EQ(message_of("0\n\n1\n", 2), "x.seg:2: empty line (expected one integer label per face)");
   EXPECT_EQ(message_of("99999999999\n", 1), "x.seg:1: label out of range: 99999999999");
   EXPECT_EQ(message_of("0\n+\n", 2), "x.seg:2: not an integer: '+'");
-  EXPECT_EQ(message_of("+-4", 1), "x.seg:1: not an integer: '+-4'");  // a sign after the '+' (fuzzer finding)
+  EXPECT_EQ(message_of("+-4", 1),
+            "x.seg:1: not an integer: '+-4'");  // a sign after the '+' (fuzzer finding)
   EXPECT_EQ(message_of("++4", 1), "x.seg:1: not an integer: '++4'");
   // Messages stay one printable line.
   EXPECT_EQ(message_of(std::string("0\n1\x01\n"), 2), "x.seg:2: not an integer: '1\\x01'");
-  EXPECT_EQ(message_of(std::string(60, 'a') + "\n", 1), "x.seg:1: not an integer: '" + std::string(40, 'a') + "...'");
+  EXPECT_EQ(message_of(std::string(60, 'a') + "\n", 1),
+            "x.seg:1: not an integer: '" + std::string(40, 'a') + "...'");
   EXPECT_EQ(message_of("0\n-1\x7f\n", 2), "x.seg:2: not an integer: '-1\\x7f'");
   EXPECT_THROW(segment::read_seg("/nonexistent/dir/file.seg", 1), InputError);
 }
@@ -74,14 +81,18 @@ TEST(SegFile, ColoredPlyReadsBackWithFaceColours) {
     const std::size_t end = s.find("end_header\n");
     ASSERT_NE(end, std::string::npos);
     const std::string header = s.substr(0, end);
-    EXPECT_NE(header.find("element face 2\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"), std::string::npos);
+    EXPECT_NE(header.find("element face 2\nproperty list uchar int vertex_indices\nproperty uchar "
+                          "red\nproperty uchar green\nproperty uchar blue\n"),
+              std::string::npos);
     // The mesh reader accepts it (extra face properties are skipped) with the same geometry.
     const Surface back = read_surface(path);
     EXPECT_EQ(back.faces, mesh.faces);
     EXPECT_EQ(back.positions, mesh.positions);
     const auto c5 = segment::region_color(5);
     if (ascii) {
-      EXPECT_NE(s.find("3 0 2 3 " + std::to_string(c5[0]) + " " + std::to_string(c5[1]) + " " + std::to_string(c5[2]) + "\n"), std::string::npos);
+      EXPECT_NE(s.find("3 0 2 3 " + std::to_string(c5[0]) + " " + std::to_string(c5[1]) + " " +
+                       std::to_string(c5[2]) + "\n"),
+                std::string::npos);
     } else {
       EXPECT_EQ(s.size(), end + 11 + 4 * 3 * 8 + 2 * (1 + 12 + 3));
       EXPECT_EQ(std::memcmp(s.data() + s.size() - 3, c5.data(), 3), 0);

@@ -51,7 +51,8 @@ LabeledSurface box(double radius, double spacing) {
   return make_box(bo);
 }
 
-void expect_exact_regions(const LabeledSurface& shape, const std::string& method, const std::string& what) {
+void expect_exact_regions(const LabeledSurface& shape, const std::string& method,
+                          const std::string& what) {
   const Segmentation s = segment::segment_mesh(shape.mesh, curvature_of(shape.mesh, method));
   EXPECT_EQ(s.num_regions(), static_cast<int>(shape.regions.size())) << what;
   EXPECT_EQ(count_labels(s.face_label), s.num_regions()) << what;
@@ -64,7 +65,9 @@ TEST(SegmentSynthetic, CylinderConeIsTwoRegions) {
   expect_exact_regions(cylinder_cone(6000), "rusinkiewicz", "cylinder-cone");
 }
 
-TEST(SegmentSynthetic, BoxIsSixFaces) { expect_exact_regions(box(0.0, 0.05), "rusinkiewicz", "box"); }
+TEST(SegmentSynthetic, BoxIsSixFaces) {
+  expect_exact_regions(box(0.0, 0.05), "rusinkiewicz", "box");
+}
 
 TEST(SegmentSynthetic, RoundedBoxIsFacesFilletsAndCorners) {
   // 6 flat faces, 12 cylindrical fillets, 8 spherical corners: tangent-continuous, so only the
@@ -103,8 +106,10 @@ TEST(SegmentSynthetic, RelaxationPlacesTangentBorders) {
   SegmentOptions bare;
   bare.relax_iterations = 0;
   bare.rectify = false;
-  const double a_bare = matched_accuracy(segment::segment_mesh(s.mesh, field, bare).face_label, s.face_region);
-  const double a_full = matched_accuracy(segment::segment_mesh(s.mesh, field).face_label, s.face_region);
+  const double a_bare =
+      matched_accuracy(segment::segment_mesh(s.mesh, field, bare).face_label, s.face_region);
+  const double a_full =
+      matched_accuracy(segment::segment_mesh(s.mesh, field).face_label, s.face_region);
   EXPECT_LT(a_bare, 0.98);
   EXPECT_GT(a_full, a_bare + 0.01);
 }
@@ -134,7 +139,9 @@ TEST(SegmentStats, RegionsCarryTheirCurvature) {
   }
   double area = 0.0;
   for (const Face& f : s.mesh.faces)
-    area += 0.5 * (s.mesh.positions[f[1]] - s.mesh.positions[f[0]]).cross(s.mesh.positions[f[2]] - s.mesh.positions[f[0]]).norm();
+    area += 0.5 * (s.mesh.positions[f[1]] - s.mesh.positions[f[0]])
+                      .cross(s.mesh.positions[f[2]] - s.mesh.positions[f[0]])
+                      .norm();
   EXPECT_NEAR(total, area, 1e-9 * area);
   EXPECT_EQ(triangles, s.mesh.num_faces());
   EXPECT_NEAR(seg.length_scale, std::sqrt(area), 1e-9);
@@ -225,7 +232,8 @@ TEST(SegmentDeterminism, SameInputSameLabelsAnyThreadCount) {
   EXPECT_EQ(b.face_label, c.face_label);
   EXPECT_EQ(a.input_face_label, b.input_face_label);
   ASSERT_EQ(a.cluster_centers.size(), b.cluster_centers.size());
-  for (std::size_t i = 0; i < a.cluster_centers.size(); ++i) EXPECT_EQ(a.cluster_centers[i], b.cluster_centers[i]);
+  for (std::size_t i = 0; i < a.cluster_centers.size(); ++i)
+    EXPECT_EQ(a.cluster_centers[i], b.cluster_centers[i]);
 }
 
 TEST(SegmentLabels, CompactInFirstAppearanceOrder) {
@@ -302,15 +310,18 @@ TEST(SegmentPolygons, OneLabelPerInputPolygon) {
           quads.push_back(q);
         }
   off = "OFF\n" + std::to_string(pts.size()) + " " + std::to_string(quads.size()) + " 0\n";
-  for (const Vec3& p : pts) off += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
+  for (const Vec3& p : pts)
+    off += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + "\n";
   for (const auto& q : quads)
-    off += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " + std::to_string(q[3]) + "\n";
+    off += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) +
+           " " + std::to_string(q[3]) + "\n";
   const Surface mesh = read_surface_from_memory("cube.off", off);
   ASSERT_EQ(mesh.input_face_count, 6 * n * n);
   ASSERT_EQ(mesh.num_faces(), 2 * 6 * n * n);
   const Segmentation seg = segment::segment_mesh(mesh, curvature_of(mesh, "rusinkiewicz"));
   ASSERT_EQ(static_cast<int>(seg.input_face_label.size()), mesh.input_face_count);
-  for (int t = 0; t < mesh.num_faces(); ++t) EXPECT_EQ(seg.face_label[t], seg.input_face_label[mesh.face_source[t]]);
+  for (int t = 0; t < mesh.num_faces(); ++t)
+    EXPECT_EQ(seg.face_label[t], seg.input_face_label[mesh.face_source[t]]);
   EXPECT_EQ(seg.num_regions(), 6);
   for (const auto& r : seg.regions) {
     EXPECT_EQ(r.input_faces, n * n);
@@ -328,11 +339,21 @@ TEST(SegmentOptionsCheck, BadRequestsThrow) {
     set(o);
     return o;
   };
-  EXPECT_THROW(segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.clusters = 0; })), UsageError);
-  EXPECT_THROW(segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.regions = -1; })), UsageError);
-  EXPECT_THROW(segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.merge_threshold = -1; })), UsageError);
-  EXPECT_THROW(segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.sharp_angle = 200; })), UsageError);
-  EXPECT_THROW(segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.curvature_scale = 0; })), UsageError);
+  EXPECT_THROW(
+      segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.clusters = 0; })),
+      UsageError);
+  EXPECT_THROW(
+      segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.regions = -1; })),
+      UsageError);
+  EXPECT_THROW(
+      segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.merge_threshold = -1; })),
+      UsageError);
+  EXPECT_THROW(
+      segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.sharp_angle = 200; })),
+      UsageError);
+  EXPECT_THROW(
+      segment::segment_mesh(s.mesh, field, with([](SegmentOptions& o) { o.curvature_scale = 0; })),
+      UsageError);
   CurvatureField shorter = field;
   shorter.vertices.pop_back();
   EXPECT_THROW(segment::segment_mesh(s.mesh, shorter), UsageError);

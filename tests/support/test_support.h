@@ -36,8 +36,8 @@ inline int count_lines(const std::string& s) {
 }  // namespace curv::test
 
 //! Skips the current test with a clear message when ../shared/data is missing.
-#define CURV_REQUIRE_SHARED_DATA()                                                      \
-  do {                                                                                  \
-    if (::curv::test::shared_data_dir().empty())                                        \
+#define CURV_REQUIRE_SHARED_DATA()                                                       \
+  do {                                                                                   \
+    if (::curv::test::shared_data_dir().empty())                                         \
       GTEST_SKIP() << "../shared/data is absent (a user's clone): test needs real data"; \
   } while (0)

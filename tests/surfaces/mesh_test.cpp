@@ -84,7 +84,8 @@ TEST(Tessellation, ManifoldWithTheSurfacesEulerCharacteristic) {
   for (const auto& c : all_combos()) {
     const auto g = make(c.surface, c.tessellation, kVertices);
     const MeshTopology topo(g.mesh);
-    EXPECT_EQ(g.mesh.num_vertices() - topo.num_edges() + g.mesh.num_faces(), expected_euler(c.surface))
+    EXPECT_EQ(g.mesh.num_vertices() - topo.num_edges() + g.mesh.num_faces(),
+              expected_euler(c.surface))
         << label(c);
     EXPECT_EQ(topo.num_nonmanifold_edges(), 0) << label(c);
     EXPECT_EQ(topo.num_nonmanifold_vertices(), 0) << label(c);
@@ -210,7 +211,8 @@ TEST(Tessellation, InteriorFlagKeepsAwayFromBoundariesAndCrease) {
 //! The mixed tessellation has bad-aspect triangles (longest edge / shortest altitude > 10); the
 //! regular one of the same surface does not.
 TEST(Tessellation, MixedHasBadAspectTriangles) {
-  for (auto s : {AnalyticSurface::monkey_saddle, AnalyticSurface::sphere, AnalyticSurface::ellipsoid}) {
+  for (auto s :
+       {AnalyticSurface::monkey_saddle, AnalyticSurface::sphere, AnalyticSurface::ellipsoid}) {
     double worst[2] = {0, 0};
     int t = 0;
     for (auto tess : {Tessellation::mixed, Tessellation::regular}) {
@@ -350,7 +352,8 @@ TEST(Regions, BoxAndRoundedBox) {
       ASSERT_TRUE(rb.face_region[f] >= 0 && rb.face_region[f] < 26);
       // No triangle crosses a seam: each vertex, nudged into the triangle, is on its piece.
       const Face& t = rb.mesh.faces[f];
-      const Vec3 centroid = (rb.mesh.positions[t[0]] + rb.mesh.positions[t[1]] + rb.mesh.positions[t[2]]) / 3;
+      const Vec3 centroid =
+          (rb.mesh.positions[t[0]] + rb.mesh.positions[t[1]] + rb.mesh.positions[t[2]]) / 3;
       ASSERT_EQ(rounded_piece(centroid), rb.face_region[f]) << name_of(tess);
       for (int v : t)
         ASSERT_EQ(rounded_piece(rb.mesh.positions[v] + 1e-6 * (centroid - rb.mesh.positions[v])),
@@ -383,14 +386,21 @@ TEST(Regions, BoxAndRoundedBox) {
 //! xoshiro256** from the state {1, 2, 3, 4}), so the streams are the same on every platform.
 TEST(Random, MatchesReferenceVectors) {
   std::uint64_t state = 1234567;
-  const std::uint64_t sm[5] = {6457827717110365317ULL, 3203168211198807973ULL, 9817491932198370423ULL,
-                               4593380528125082431ULL, 16408922859458223821ULL};
+  const std::uint64_t sm[5] = {6457827717110365317ULL, 3203168211198807973ULL,
+                               9817491932198370423ULL, 4593380528125082431ULL,
+                               16408922859458223821ULL};
   for (auto expected : sm) EXPECT_EQ(detail::splitmix64(state), expected);
   detail::Rng rng(std::array<std::uint64_t, 4>{1, 2, 3, 4});
-  const std::uint64_t xo[10] = {11520ULL, 0ULL, 1509978240ULL, 1215971899390074240ULL,
-                                1216172134540287360ULL, 607988272756665600ULL,
-                                16172922978634559625ULL, 8476171486693032832ULL,
-                                10595114339597558777ULL, 2904607092377533576ULL};
+  const std::uint64_t xo[10] = {11520ULL,
+                                0ULL,
+                                1509978240ULL,
+                                1215971899390074240ULL,
+                                1216172134540287360ULL,
+                                607988272756665600ULL,
+                                16172922978634559625ULL,
+                                8476171486693032832ULL,
+                                10595114339597558777ULL,
+                                2904607092377533576ULL};
   for (auto expected : xo) EXPECT_EQ(rng.next(), expected);
 }
 

@@ -99,9 +99,10 @@ TEST(Slivers, ShareOfNearDuplicatesIsTheFraction) {
       const double share = static_cast<double>(count_close(g.mesh)) / kVertices;
       EXPECT_GE(share, 2 * fraction) << name_of(s) << " at " << fraction;
       EXPECT_LE(share, 2 * fraction + 0.02) << name_of(s) << " at " << fraction;
-      std::printf("[ measure  ] %-9s slivers %.2f: %.2f%% of the vertices closer than 0.05 median "
-                  "edges to another (irregular %.2f%%)\n",
-                  std::string(name_of(s)).c_str(), fraction, 100 * share, 100 * base);
+      std::printf(
+          "[ measure  ] %-9s slivers %.2f: %.2f%% of the vertices closer than 0.05 median "
+          "edges to another (irregular %.2f%%)\n",
+          std::string(name_of(s)).c_str(), fraction, 100 * share, 100 * base);
     }
   }
 }
@@ -141,10 +142,11 @@ TEST(Slivers, NearDuplicateDistancesAreLogUniformInOneToFivePercent) {
     EXPECT_LT(shortest, 0.02 * h) << name_of(s);
     EXPECT_GT(short_edges, 0.35 * k) << name_of(s);
     EXPECT_LT(irregular_short, 0.05 * k) << name_of(s);
-    std::printf("[ measure  ] %-9s slivers 0.2: min edge %.4f median, %d edges below 0.02 median "
-                "(irregular %d), median ratio %.4f\n",
-                std::string(name_of(s)).c_str(), shortest / h, short_edges, irregular_short,
-                ratio[ratio.size() / 2]);
+    std::printf(
+        "[ measure  ] %-9s slivers 0.2: min edge %.4f median, %d edges below 0.02 median "
+        "(irregular %d), median ratio %.4f\n",
+        std::string(name_of(s)).c_str(), shortest / h, short_edges, irregular_short,
+        ratio[ratio.size() / 2]);
   }
 }
 
@@ -180,9 +182,10 @@ TEST(Slivers, Valence3VerticesAndSliverTriangles) {
       slivers += shortest < kCloseEdges * h && aspect_ratio(g.mesh, f) > 10.0;
     }
     EXPECT_GE(slivers, 1.8 * k) << name_of(s);  // 2 per insertion, a few below aspect 10
-    std::printf("[ measure  ] %-9s slivers 0.05: %d interior valence-3 vertices (%d inserted of %d; "
-                "irregular %d), %d sliver triangles\n",
-                std::string(name_of(s)).c_str(), all3, inserted3, k, irregular3, slivers);
+    std::printf(
+        "[ measure  ] %-9s slivers 0.05: %d interior valence-3 vertices (%d inserted of %d; "
+        "irregular %d), %d sliver triangles\n",
+        std::string(name_of(s)).c_str(), all3, inserted3, k, irregular3, slivers);
   }
 }
 
@@ -217,8 +220,8 @@ TEST(Slivers, InsertedVerticesHaveExactTruth) {
         k1 = c / (u * u + c * c);
         k2 = -k1;
       }
-      worst = std::max(
-          {worst, off, (t.normal - n).norm(), std::abs(t.k1 - k1), std::abs(t.k2 - k2)});
+      worst =
+          std::max({worst, off, (t.normal - n).norm(), std::abs(t.k1 - k1), std::abs(t.k2 - k2)});
       // Its source's truth differs by about curvature x distance, not by zero.
       for (int w = 0; w < kVertices; ++w)
         if (w != v && (g.mesh.positions[w] - p).norm() == nearest[v])

@@ -84,7 +84,8 @@ inline double aspect_ratio(const Surface& m, const Face& f) {
 inline std::vector<std::pair<int, int>> unique_edges(const Surface& m) {
   std::vector<std::pair<int, int>> e;
   for (const auto& f : m.faces)
-    for (int i = 0; i < 3; ++i) e.emplace_back(std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3]));
+    for (int i = 0; i < 3; ++i)
+      e.emplace_back(std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3]));
   std::sort(e.begin(), e.end());
   e.erase(std::unique(e.begin(), e.end()), e.end());
   return e;

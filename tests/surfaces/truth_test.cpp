@@ -74,7 +74,8 @@ TEST(Truth, TorusClosedFormIncludingDerivative) {
       worst_n = std::max(worst_n, (tv.normal - n).norm());
       // k1 = 1/r along the tube circle, k2 along the big circle.
       const double sign = tv.d1.dot(e_tube) > 0 ? 1.0 : -1.0;
-      worst_dir = std::max({worst_dir, (tv.d1 - sign * e_tube).norm(), (tv.d2 - n.cross(tv.d1)).norm()});
+      worst_dir =
+          std::max({worst_dir, (tv.d1 - sign * e_tube).norm(), (tv.d2 - n.cross(tv.d1)).norm()});
       // k1 constant: C111 = C112 = 0; k2 = cos t / (R + r cos t) depends on t only:
       // C122 = dk2/ds along d1 = sign x (1/r) dk2/dt = -sign R sin t / (r w^2); C222 = 0.
       ASSERT_TRUE(tv.has_dcurv);
@@ -209,7 +210,8 @@ TEST(Truth, HelicoidClosedForm) {
 
 //! Ellipsoid: K = 1 / (a b c h^2)^2... in the classical form K = 1 / (a^2 b^2 c^2 h^4) and
 //! H = (a^2 + b^2 + c^2 - |p|^2) / (2 a^2 b^2 c^2 h^3), h^2 = x^2/a^4 + y^2/b^4 + z^2/c^4
-//! (convex positive); the principal directions diagonalise II(w1, w2) = w1^T diag(1/a^2, ...) w2 / h.
+//! (convex positive); the principal directions diagonalise II(w1, w2) = w1^T diag(1/a^2, ...) w2 /
+//! h.
 TEST(Truth, EllipsoidClosedForm) {
   const Vec3 ax(1.5, 1.0, 0.75);
   const Vec3 inv2 = ax.cwiseProduct(ax).cwiseInverse();
@@ -223,8 +225,8 @@ TEST(Truth, EllipsoidClosedForm) {
       ASSERT_NEAR(p.cwiseQuotient(ax).squaredNorm(), 1.0, kExact);
       const double h = p.cwiseProduct(inv2).norm();
       ASSERT_NEAR(t.k1 * t.k2, 1.0 / (abc2 * std::pow(h, 4)), kExact);
-      ASSERT_NEAR(0.5 * (t.k1 + t.k2), (ax.squaredNorm() - p.squaredNorm()) / (2 * abc2 * h * h * h),
-                  kExact);
+      ASSERT_NEAR(0.5 * (t.k1 + t.k2),
+                  (ax.squaredNorm() - p.squaredNorm()) / (2 * abc2 * h * h * h), kExact);
       ASSERT_LT((t.normal - p.cwiseProduct(inv2) / h).norm(), kExact);
       auto II = [&](const Vec3& a, const Vec3& b) { return a.dot(inv2.cwiseProduct(b)) / h; };
       ASSERT_NEAR(II(t.d1, t.d1), t.k1, kExact);
@@ -331,7 +333,11 @@ Height monkey(double x, double y) {
 }
 Height bump(double x, double y) {
   const double s2 = 0.0625, f = std::exp(-(x * x + y * y) / (2 * s2));
-  return {f, -x / s2 * f, -y / s2 * f, (x * x / s2 - 1) / s2 * f, x * y / (s2 * s2) * f,
+  return {f,
+          -x / s2 * f,
+          -y / s2 * f,
+          (x * x / s2 - 1) / s2 * f,
+          x * y / (s2 * s2) * f,
           (y * y / s2 - 1) / s2 * f};
 }
 
@@ -354,15 +360,19 @@ void check_graph(AnalyticSurface s, Height (*height)(double, double), double rad
       ASSERT_NEAR(p.z(), h.f, kExact);
       const double W = std::sqrt(1 + h.fx * h.fx + h.fy * h.fy);
       const double K = (h.fxx * h.fyy - h.fxy * h.fxy) / std::pow(W, 4);
-      const double H = -((1 + h.fy * h.fy) * h.fxx - 2 * h.fx * h.fy * h.fxy + (1 + h.fx * h.fx) * h.fyy) /
-                       (2 * W * W * W);
+      const double H =
+          -((1 + h.fy * h.fy) * h.fxx - 2 * h.fx * h.fy * h.fxy + (1 + h.fx * h.fx) * h.fyy) /
+          (2 * W * W * W);
       auto II = [&](const Vec3& a, const Vec3& b) {
-        return -(a.x() * (h.fxx * b.x() + h.fxy * b.y()) + a.y() * (h.fxy * b.x() + h.fyy * b.y())) / W;
+        return -(a.x() * (h.fxx * b.x() + h.fxy * b.y()) +
+                 a.y() * (h.fxy * b.x() + h.fyy * b.y())) /
+               W;
       };
       scale = std::max(scale, std::abs(t.k1) + std::abs(t.k2));
-      worst = std::max({worst, std::abs(t.k1 * t.k2 - K), std::abs(0.5 * (t.k1 + t.k2) - H),
-                        (t.normal - Vec3(-h.fx, -h.fy, 1) / W).norm(), std::abs(II(t.d1, t.d1) - t.k1),
-                        std::abs(II(t.d2, t.d2) - t.k2), std::abs(II(t.d1, t.d2))});
+      worst =
+          std::max({worst, std::abs(t.k1 * t.k2 - K), std::abs(0.5 * (t.k1 + t.k2) - H),
+                    (t.normal - Vec3(-h.fx, -h.fy, 1) / W).norm(), std::abs(II(t.d1, t.d1) - t.k1),
+                    std::abs(II(t.d2, t.d2) - t.k2), std::abs(II(t.d1, t.d2))});
     }
     EXPECT_LT(worst, kExact * scale * scale) << name_of(s) << "/" << name_of(tess);
   }
@@ -417,8 +427,9 @@ TEST(Truth, DerivativeTensorPredictsCurvatureChangeAlongEdges) {
     // vertices even on the bump (feature size s = 0.25), and 4x smaller at 4x the vertices.
     EXPECT_LT(ratio[0], kEdgeResidualAt4k) << name_of(s);
     EXPECT_LT(ratio[1], kEdgeResidualShrink * ratio[0]) << name_of(s) << ": O(h^2) convergence";
-    std::printf("[ measure  ] %-14s rms residual / rms change of k along edges: %.2e (4k) %.2e (16k)\n",
-                std::string(name_of(s)).c_str(), ratio[0], ratio[1]);
+    std::printf(
+        "[ measure  ] %-14s rms residual / rms change of k along edges: %.2e (4k) %.2e (16k)\n",
+        std::string(name_of(s)).c_str(), ratio[0], ratio[1]);
   }
 }
 

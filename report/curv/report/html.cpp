@@ -4,7 +4,8 @@ namespace curv::report {
 
 namespace {
 
-constexpr const char* kStyle = R"(body { font-family: sans-serif; margin: 1.5em auto; max-width: 110em; padding: 0 1em; color: #222; }
+constexpr const char* kStyle =
+    R"(body { font-family: sans-serif; margin: 1.5em auto; max-width: 110em; padding: 0 1em; color: #222; }
 h1 { font-size: 1.5em; }
 h2 { font-size: 1.2em; margin-top: 2em; border-bottom: 1px solid #ccc; }
 h3 { font-size: 1em; margin-bottom: 0.3em; }
@@ -57,16 +58,19 @@ std::string render_html(const HtmlPage& page) {
   std::string s;
   s += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   s += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  s += "<title>" + html_escape(page.title) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n";
+  s += "<title>" + html_escape(page.title) + "</title>\n<style>\n" + kStyle +
+       "</style>\n</head>\n<body>\n";
   s += "<h1>" + html_escape(page.title) + "</h1>\n";
   if (!page.facts.empty()) {
     s += "<dl class=\"facts\">\n";
-    for (const auto& [k, v] : page.facts) s += "<dt>" + html_escape(k) + "</dt><dd>" + html_escape(v) + "</dd>\n";
+    for (const auto& [k, v] : page.facts)
+      s += "<dt>" + html_escape(k) + "</dt><dd>" + html_escape(v) + "</dd>\n";
     s += "</dl>\n";
   }
   if (!page.sections.empty()) {
     s += "<nav>";
-    for (const auto& sec : page.sections) s += "<a href=\"#" + html_escape(sec.id) + "\">" + html_escape(sec.title) + "</a>";
+    for (const auto& sec : page.sections)
+      s += "<a href=\"#" + html_escape(sec.id) + "\">" + html_escape(sec.title) + "</a>";
     s += "</nav>\n";
   }
   for (const auto& sec : page.sections) {
@@ -74,19 +78,21 @@ std::string render_html(const HtmlPage& page) {
     for (const auto& p : sec.paragraphs) s += "<p>" + html_escape(p) + "</p>\n";
     for (const auto& f : sec.figures) {
       s += "<figure>\n<a href=\"" + html_escape(f.image) + "\"><img src=\"" + html_escape(f.image) +
-           "\" alt=\"" + html_escape(f.alt) + "\" width=\"" + std::to_string(f.width) + "\" height=\"" +
-           std::to_string(f.height) + "\"></a>\n";
+           "\" alt=\"" + html_escape(f.alt) + "\" width=\"" + std::to_string(f.width) +
+           "\" height=\"" + std::to_string(f.height) + "\"></a>\n";
       if (!sec.caption.empty()) s += "<figcaption>" + html_escape(sec.caption) + "</figcaption>\n";
       s += "</figure>\n";
     }
-    if (sec.figures.empty() && !sec.caption.empty()) s += "<p>" + html_escape(sec.caption) + "</p>\n";
+    if (sec.figures.empty() && !sec.caption.empty())
+      s += "<p>" + html_escape(sec.caption) + "</p>\n";
     for (const auto& t : sec.tables) table_html(s, t);
     s += "</section>\n";
   }
   if (!page.files.empty()) {
     s += "<section id=\"files\">\n<h2>Files</h2>\n<ul>\n";
     for (const auto& [path, what] : page.files)
-      s += "<li><a href=\"" + html_escape(path) + "\">" + html_escape(path) + "</a>: " + html_escape(what) + "</li>\n";
+      s += "<li><a href=\"" + html_escape(path) + "\">" + html_escape(path) +
+           "</a>: " + html_escape(what) + "</li>\n";
     s += "</ul>\n</section>\n";
   }
   if (!page.footer.empty()) s += "<footer>" + html_escape(page.footer) + "</footer>\n";

@@ -9,13 +9,13 @@
 namespace curv::report {
 
 struct HtmlTable {
-  std::string title;                         // shown above the table (may be empty)
-  std::vector<std::string> header;           // first column is the row label
+  std::string title;                // shown above the table (may be empty)
+  std::vector<std::string> header;  // first column is the row label
   std::vector<std::vector<std::string>> rows;
 };
 
 struct HtmlFigure {
-  std::string image;   // file name relative to the report directory
+  std::string image;  // file name relative to the report directory
   std::string alt;
   int width = 0, height = 0;  // the PNG's size in pixels
 };

@@ -34,8 +34,8 @@ using nlohmann::json;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kSupersample = 2;          // every panel is drawn at 2x and filtered down
-constexpr double kMapLineWidth = 1.5;    // silhouettes over the colour maps
+constexpr int kSupersample = 2;        // every panel is drawn at 2x and filtered down
+constexpr double kMapLineWidth = 1.5;  // silhouettes over the colour maps
 constexpr double kDrawingLineWidth = 2.0;
 constexpr double kBorderLineWidth = 1.5;  // region borders of the segmentations
 constexpr const char* kNotMesh =
@@ -129,8 +129,8 @@ constexpr double kFill = 0.92;
 render::Camera fitted_camera(const Surface& s, const render::BoundingSphere& sphere,
                              const ReportOptions& o) {
   if (o.distance > 0.0)
-    return render::orbit_camera(sphere, o.azimuth, o.elevation, o.distance * sphere.radius,
-                                o.width, o.height);
+    return render::orbit_camera(sphere, o.azimuth, o.elevation, o.distance * sphere.radius, o.width,
+                                o.height);
   render::Camera cam = render::orbit_camera(sphere, o.azimuth, o.elevation, 0.0, o.width, o.height);
   double dist = (cam.eye - sphere.center).norm();
   std::vector<char> used(s.positions.size(), 0);
@@ -196,9 +196,15 @@ struct SheetOut {
 //! The report while it is written: its inputs, report.json, the page and the files so far.
 struct Report {
   Report(const ReportInput& input, const ReportOptions& options)
-      : in(input), o(options), surface(*input.surface), fields(*input.fields),
-        c(*input.comparison), methods(input.methods), ref(input.methods[input.reference]),
-        mesh(surface.is_mesh() && surface.num_faces() > 0), has_truth(input.truth != nullptr),
+      : in(input),
+        o(options),
+        surface(*input.surface),
+        fields(*input.fields),
+        c(*input.comparison),
+        methods(input.methods),
+        ref(input.methods[input.reference]),
+        mesh(surface.is_mesh() && surface.num_faces() > 0),
+        has_truth(input.truth != nullptr),
         dir(options.dir) {}
 
   const ReportInput& in;
@@ -276,10 +282,10 @@ void add_facts(Report& r) {
   HtmlPage& page = r.page;
   page.title = "curv compare: " + fs::path(r.in.input).filename().string();
   page.facts.emplace_back("Input", r.in.input);
-  page.facts.emplace_back("Surface", std::to_string(s.num_vertices()) + " vertices" +
-                                         (s.is_mesh() ? ", " + std::to_string(s.num_faces()) +
-                                                            " triangles"
-                                                      : " (point cloud)"));
+  page.facts.emplace_back(
+      "Surface",
+      std::to_string(s.num_vertices()) + " vertices" +
+          (s.is_mesh() ? ", " + std::to_string(s.num_faces()) + " triangles" : " (point cloud)"));
   page.facts.emplace_back("Methods", join(r.methods));
   page.facts.emplace_back("Reference", r.ref + " (the 'differs' column and the colour scale)");
   page.facts.emplace_back("Input normals", r.o.normals);
@@ -294,8 +300,9 @@ void add_summary(Report& r) {
   sec.title = "Summary";
   sec.paragraphs.push_back(
       "Each method ran on the same input with the same input normals. 'differs' is the share of "
-      "vertices whose k1, k2 or H differs from the reference's (" + r.ref + ") by more than " +
-      fmt(c.threshold_value) + " (" + fmt(r.in.threshold) + " x the 95th percentile of the "
+      "vertices whose k1, k2 or H differs from the reference's (" +
+      r.ref + ") by more than " + fmt(c.threshold_value) + " (" + fmt(r.in.threshold) +
+      " x the 95th percentile of the "
       "reference's |k|). Timings are not part of the report (so that it is reproducible byte for "
       "byte); `curv compare` prints them.");
   HtmlTable t;
@@ -306,14 +313,17 @@ void add_summary(Report& r) {
       t.header.emplace_back(h);
   for (size_t i = 0; i < c.methods.size(); ++i) {
     const auto& m = c.methods[i];
-    std::vector<std::string> row{m.method, std::to_string(m.estimated),
+    std::vector<std::string> row{m.method,
+                                 std::to_string(m.estimated),
                                  std::to_string(r.surface.num_vertices() - m.estimated),
-                                 fmt(m.k1.mean), fmt(m.k2.mean), percent(m.differs_fraction)};
+                                 fmt(m.k1.mean),
+                                 fmt(m.k2.mean),
+                                 percent(m.differs_fraction)};
     if (r.has_truth) {
       const AccuracyStats& a = r.in.accuracy[i];
-      for (std::string cell : {fmt(a.rms_k1), fmt(a.rms_k2), fmt(a.rms_mean),
-                               percent(a.gross_fraction), std::to_string(a.failed),
-                               fmt(a.normal_error_mean_deg, "%.3f")})
+      for (std::string cell :
+           {fmt(a.rms_k1), fmt(a.rms_k2), fmt(a.rms_mean), percent(a.gross_fraction),
+            std::to_string(a.failed), fmt(a.normal_error_mean_deg, "%.3f")})
         row.push_back(std::move(cell));
     }
     t.rows.push_back(row);
@@ -388,7 +398,9 @@ render::Sheet map_sheet(Scene& sc, const std::vector<std::string>& methods, doub
       images.push_back(render::with_color_bar(r.image, bar, &br));
       bars.push_back(br);
       labels.push_back(upper(methods[m]) + ": " + upper(name_of(q)) + title_suffix);
-      info.push_back({{"method", methods[m]}, {"quantity", name_of(q)}, {"limit", limit},
+      info.push_back({{"method", methods[m]},
+                      {"quantity", name_of(q)},
+                      {"limit", limit},
                       {"missing_vertices", missing}});
     }
   render::SheetOptions so;
@@ -427,12 +439,14 @@ void add_curvature_maps(Report& r) {
     cj = {{"file", so.file}, {"limit", limit}, {"limit_source", source}, {"panels", panels}};
     sec.figures.push_back(
         {so.file, "Curvature maps: H, k1, k2 of each method", so.width, so.height});
-    sec.caption = "Rows: mean curvature H = (k1 + k2) / 2, then the principal curvatures k1 >= k2; "
-                  "one column per method. Colours: blue (negative, concave) - white (0) - red "
-                  "(positive, convex), on ONE symmetric scale shared by all " +
-                  std::to_string(panels.size()) + " panels: +-" + fmt(limit) + ", " + source +
-                  ". Values beyond it are saturated; grey vertices have no estimate. Dark lines: "
-                  "occluding contours and boundaries (the same in every panel)." + r.same_view();
+    sec.caption =
+        "Rows: mean curvature H = (k1 + k2) / 2, then the principal curvatures k1 >= k2; "
+        "one column per method. Colours: blue (negative, concave) - white (0) - red "
+        "(positive, convex), on ONE symmetric scale shared by all " +
+        std::to_string(panels.size()) + " panels: +-" + fmt(limit) + ", " + source +
+        ". Values beyond it are saturated; grey vertices have no estimate. Dark lines: "
+        "occluding contours and boundaries (the same in every panel)." +
+        r.same_view();
   }
   r.j["curvature"] = cj;
   r.page.sections.push_back(sec);
@@ -442,17 +456,29 @@ void add_curvature_maps(Report& r) {
 HtmlTable accuracy_table(const Report& r, json& acc) {
   HtmlTable t;
   t.title = "RMS errors over interior vertices";
-  t.header = {"method", "RMS k1", "RMS k2", "RMS H", "max |k1 error|", "max |k2 error|", "gross %",
-              "failed", "normal error (deg)", "normal error p99 (deg)"};
+  t.header = {"method",
+              "RMS k1",
+              "RMS k2",
+              "RMS H",
+              "max |k1 error|",
+              "max |k2 error|",
+              "gross %",
+              "failed",
+              "normal error (deg)",
+              "normal error p99 (deg)"};
   for (size_t i = 0; i < r.methods.size(); ++i) {
     const AccuracyStats& a = r.in.accuracy[i];
     t.rows.push_back({r.methods[i], fmt(a.rms_k1), fmt(a.rms_k2), fmt(a.rms_mean),
                       fmt(a.max_abs_k1), fmt(a.max_abs_k2), percent(a.gross_fraction),
                       std::to_string(a.failed), fmt(a.normal_error_mean_deg, "%.3f"),
                       fmt(a.normal_error_p99_deg, "%.3f")});
-    acc.push_back({{"method", r.methods[i]}, {"rms_k1", a.rms_k1}, {"rms_k2", a.rms_k2},
-                   {"rms_mean", a.rms_mean}, {"gross_fraction", a.gross_fraction},
-                   {"failed", a.failed}, {"interior_vertices", a.vertices}});
+    acc.push_back({{"method", r.methods[i]},
+                   {"rms_k1", a.rms_k1},
+                   {"rms_k2", a.rms_k2},
+                   {"rms_mean", a.rms_mean},
+                   {"gross_fraction", a.gross_fraction},
+                   {"failed", a.failed},
+                   {"interior_vertices", a.vertices}});
   }
   return t;
 }
@@ -487,12 +513,15 @@ void add_error_maps(Report& r) {
         [&](size_t m, Quantity q) { return errors(r.fields[m], truth, q); }, panels);
     const SheetOut so = r.write_sheet("errors.png", sheet);
     ej = {{"file", so.file}, {"limit", limit}, {"limit_source", source}, {"panels", panels}};
-    sec.figures.push_back({so.file, "Signed errors of H, k1, k2 of each method", so.width,
-                           so.height});
-    sec.caption = "Signed error (estimate - truth) of H, k1 and k2 of each method, on ONE "
-                  "symmetric scale shared by every panel: +-" + fmt(limit) + ", the " + source +
-                  ". Red: overestimated, blue: underestimated. Grey: vertices that are not "
-                  "interior (boundaries, creases, seams) or have no estimate." + r.same_view();
+    sec.figures.push_back(
+        {so.file, "Signed errors of H, k1, k2 of each method", so.width, so.height});
+    sec.caption =
+        "Signed error (estimate - truth) of H, k1 and k2 of each method, on ONE "
+        "symmetric scale shared by every panel: +-" +
+        fmt(limit) + ", the " + source +
+        ". Red: overestimated, blue: underestimated. Grey: vertices that are not "
+        "interior (boundaries, creases, seams) or have no estimate." +
+        r.same_view();
   }
   json acc = json::array();
   sec.tables.push_back(accuracy_table(r, acc));
@@ -553,8 +582,10 @@ void add_line_drawings(Report& r) {
         types[std::string(render::name_of(static_cast<render::LineType>(t)))] = {
             {"segments", out.stats.types[t].segments}, {"pixels", out.stats.types[t].pixels}};
       }
-      panels.push_back({{"method", r.methods[m]}, {"feature_size", out.stats.feature_size},
-                        {"lines", line_names(st.lines)}, {"types", types},
+      panels.push_back({{"method", r.methods[m]},
+                        {"feature_size", out.stats.feature_size},
+                        {"lines", line_names(st.lines)},
+                        {"types", types},
                         {"label", labels.back()}});
       images.push_back(std::move(out.draw.image));
     }
@@ -564,17 +595,25 @@ void add_line_drawings(Report& r) {
     add_panel_rects(sheet, panels);
     const SheetOut so = r.write_sheet("contours.png", sheet);
     const double sc_threshold = render::LineOptions{}.sc_threshold;  // every panel's
-    lj = {{"file", so.file}, {"feature_size", fsize},
+    lj = {{"file", so.file},
+          {"feature_size", fsize},
           {"feature_size_source",
            "rtsc's rule (0.01 / 10th percentile of |k|) on the reference method " + r.ref},
-          {"sc_threshold", sc_threshold}, {"panels", panels}};
+          {"sc_threshold", sc_threshold},
+          {"panels", panels}};
     sec.figures.push_back({so.file, "Line drawings of each method", so.width, so.height});
-    sec.caption = "Occluding contours (n.v = 0 where the radial curvature is >= 0), suggestive "
-                  "contours (DeCarlo et al. 2003, as rtsc draws them: threshold t = " +
-                  fmt(sc_threshold) + ", faded) and boundaries, with ONE feature size for every "
-                  "method: fs = " + fmt(fsize) + " (rtsc's rule, 0.01 / the 10th percentile of "
-                  "|k|, on the reference method " + r.ref + "). Same camera and rendering normals "
-                  "in every panel.";
+    sec.caption =
+        "Occluding contours (n.v = 0 where the radial curvature is >= 0), suggestive "
+        "contours (DeCarlo et al. 2003, as rtsc draws them: threshold t = " +
+        fmt(sc_threshold) +
+        ", faded) and boundaries, with ONE feature size for every "
+        "method: fs = " +
+        fmt(fsize) +
+        " (rtsc's rule, 0.01 / the 10th percentile of "
+        "|k|, on the reference method " +
+        r.ref +
+        "). Same camera and rendering normals "
+        "in every panel.";
     if (!without.empty())
       sec.caption += " " + join(without) + ": contours and boundaries only: " +
                      (without.size() == 1 ? "this method does" : "these methods do") +
@@ -589,8 +628,8 @@ render::LineSet region_borders(const Scene& sc, const segment::Segmentation& seg
   render::LineSet borders;
   const auto boundary = static_cast<int>(render::LineType::boundary);
   for (const Edge& e : sc.topology.edges()) {
-    const bool border = e.face_count == 1 || (e.f0 >= 0 && e.f1 >= 0 &&
-                                              seg.face_label[e.f0] != seg.face_label[e.f1]);
+    const bool border = e.face_count == 1 ||
+                        (e.f0 >= 0 && e.f1 >= 0 && seg.face_label[e.f0] != seg.face_label[e.f1]);
     if (!border) continue;
     render::Segment s;
     s.p = {sc.surface.positions[e.v0], sc.surface.positions[e.v1]};
@@ -632,8 +671,8 @@ void add_segmentations(Report& r) {
     so.clusters = r.o.clusters;
     so.regions = r.o.regions;
     so.threads = r.o.threads;
-    const std::string merging = so.regions > 0 ? std::to_string(so.regions)
-                                               : "by threshold " + fmt(so.merge_threshold);
+    const std::string merging =
+        so.regions > 0 ? std::to_string(so.regions) : "by threshold " + fmt(so.merge_threshold);
     r.log("report: segmentations, K = " + std::to_string(so.clusters) + ", R = " + merging);
     std::vector<render::Image> images;
     std::vector<std::string> labels, counts;
@@ -658,21 +697,24 @@ void add_segmentations(Report& r) {
     const render::Sheet sheet = render::contact_sheet(images, labels, sho);
     add_panel_rects(sheet, panels);
     const SheetOut out = r.write_sheet("segments.png", sheet);
-    sj = {{"file", out.file}, {"clusters", so.clusters}, {"regions", so.regions},
-          {"merge_threshold", so.merge_threshold}, {"seed", so.seed}, {"panels", panels}};
-    sec.figures.push_back({out.file, "Segmentations from each method's curvature", out.width,
-                           out.height});
-    sec.caption = "Curvature-clustering segmentation (Lavoue, Dupont & Baskurt 2005 style; `curv "
-                  "segment`) of the same mesh from each method's curvature, with the SAME options "
-                  "for all: K = " + std::to_string(so.clusters) + " clusters, " +
-                  (so.regions > 0 ? "R = " + std::to_string(so.regions) + " regions"
-                                  : "merging while the cost is below " + fmt(so.merge_threshold) +
-                                        " (no fixed R; give --regions R)") +
-                  ", sharp angle " + fmt(so.sharp_angle) + " degrees, seed " +
-                  std::to_string(so.seed) + ". Regions obtained: " + join(counts) +
-                  ". One colour per region (colours by label number, so equal colours in two "
-                  "panels need not be the same region); black lines are region borders and mesh "
-                  "boundaries; flat shading.";
+    sj = {{"file", out.file},      {"clusters", so.clusters},
+          {"regions", so.regions}, {"merge_threshold", so.merge_threshold},
+          {"seed", so.seed},       {"panels", panels}};
+    sec.figures.push_back(
+        {out.file, "Segmentations from each method's curvature", out.width, out.height});
+    sec.caption =
+        "Curvature-clustering segmentation (Lavoue, Dupont & Baskurt 2005 style; `curv "
+        "segment`) of the same mesh from each method's curvature, with the SAME options "
+        "for all: K = " +
+        std::to_string(so.clusters) + " clusters, " +
+        (so.regions > 0 ? "R = " + std::to_string(so.regions) + " regions"
+                        : "merging while the cost is below " + fmt(so.merge_threshold) +
+                              " (no fixed R; give --regions R)") +
+        ", sharp angle " + fmt(so.sharp_angle) + " degrees, seed " + std::to_string(so.seed) +
+        ". Regions obtained: " + join(counts) +
+        ". One colour per region (colours by label number, so equal colours in two "
+        "panels need not be the same region); black lines are region borders and mesh "
+        "boundaries; flat shading.";
   }
   r.j["segments"] = sj;
   r.page.sections.push_back(sec);
@@ -701,9 +743,10 @@ void add_distributions(Report& r) {
   HtmlSection sec;
   sec.id = "distributions";
   sec.title = "Distributions";
-  sec.paragraphs.push_back("Percentiles over the vertices each method estimated, and the rank "
-                           "agreement of the methods' mean curvature over the vertices both "
-                           "estimated. stats.csv has all of it.");
+  sec.paragraphs.push_back(
+      "Percentiles over the vertices each method estimated, and the rank "
+      "agreement of the methods' mean curvature over the vertices both "
+      "estimated. stats.csv has all of it.");
   sec.tables.push_back(percentile_table("k1 percentiles", c, &MethodSummary::k1));
   sec.tables.push_back(percentile_table("k2 percentiles", c, &MethodSummary::k2));
   sec.tables.push_back(percentile_table("Mean curvature H percentiles", c, &MethodSummary::mean));

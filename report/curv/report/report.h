@@ -47,10 +47,10 @@ struct ReportOptions {
   int width = 400, height = 340;   //!< rendered size of each panel (the colour bar is added beside)
   double azimuth = 0.0, elevation = 0.0, distance = 0.0;  //!< orbit view (degrees; distance in
                                                           //!< bounding-sphere radii, 0: framing)
-  double clamp = 0.0;  //!< curvature colour clamp; 0: automatic (see above)
-  int clusters = 6;    //!< K of the segmentations
-  int regions = 0;     //!< R; 0: merge by the segmentation's default threshold
-  int threads = 0;     //!< 0: all
+  double clamp = 0.0;            //!< curvature colour clamp; 0: automatic (see above)
+  int clusters = 6;              //!< K of the segmentations
+  int regions = 0;               //!< R; 0: merge by the segmentation's default threshold
+  int threads = 0;               //!< 0: all
   std::string normals = "auto";  //!< the --normals value: rendering normals use it unless
                                  //!< robust[:N] (then automatic, as `curv render --compare`)
   //! Receives one line per picture and the page's path ("report: ..."); empty: silent.

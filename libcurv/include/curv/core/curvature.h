@@ -3,7 +3,8 @@
 //! The per-vertex curvature result every estimator returns, and its conventions.
 //!
 //! Conventions (docs/algorithms.md, section "Conventions"; the same for every method):
-//! - Normals point outward (consistent with the faces' counter-clockwise winding on meshes; oriented
+//! - Normals point outward (consistent with the faces' counter-clockwise winding on meshes;
+//! oriented
 //!   normals on point clouds). The shape operator S satisfies dn = S dp.
 //! - Principal curvatures are signed and ordered k1 >= k2 (not by magnitude). A sphere of radius R
 //!   with outward normals has k1 = k2 = +1/R: convex is positive.

@@ -47,9 +47,8 @@ std::vector<Vec3> rows_as_points(const Eigen::MatrixBase<D>& m, const char* what
     throw InputError(std::string(what) + ": expected 3 columns, got " + std::to_string(m.cols()));
   std::vector<Vec3> out(static_cast<std::size_t>(m.rows()));
   for (Eigen::Index i = 0; i < m.rows(); ++i)
-    out[static_cast<std::size_t>(i)] = Vec3(static_cast<double>(m(i, 0)),
-                                            static_cast<double>(m(i, 1)),
-                                            static_cast<double>(m(i, 2)));
+    out[static_cast<std::size_t>(i)] = Vec3(
+        static_cast<double>(m(i, 0)), static_cast<double>(m(i, 1)), static_cast<double>(m(i, 2)));
   return out;
 }
 
@@ -59,16 +58,16 @@ template <class D>
 std::vector<Face> rows_as_faces(const Eigen::MatrixBase<D>& f) {
   using T = typename D::Scalar;
   static_assert(std::is_integral_v<T>, "face indices must be of an integer type");
-  if (f.cols() != 3)
-    throw InputError("F: expected 3 columns, got " + std::to_string(f.cols()));
+  if (f.cols() != 3) throw InputError("F: expected 3 columns, got " + std::to_string(f.cols()));
   std::vector<Face> out(static_cast<std::size_t>(f.rows()));
   for (Eigen::Index i = 0; i < f.rows(); ++i)
     for (int k = 0; k < 3; ++k) {
       const T x = f(i, k);
       bool fits = true;
       if constexpr (std::is_signed_v<T>) fits = x >= 0;
-      if (fits) fits = static_cast<unsigned long long>(x) <=
-                       static_cast<unsigned long long>(std::numeric_limits<int>::max());
+      if (fits)
+        fits = static_cast<unsigned long long>(x) <=
+               static_cast<unsigned long long>(std::numeric_limits<int>::max());
       if (!fits)
         throw InputError("face " + std::to_string(i) + ": vertex index " + std::to_string(x) +
                          " out of range");

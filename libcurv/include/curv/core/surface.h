@@ -25,11 +25,11 @@ enum class SurfaceKind : std::uint8_t { mesh, point_cloud };
 struct Surface {
   SurfaceKind kind = SurfaceKind::mesh;
   std::vector<Vec3> positions;
-  std::vector<Face> faces;         //!< empty for point clouds
-  std::vector<Vec3> normals;       //!< normals given by the input, or empty
-  std::vector<int> face_source;    //!< triangle -> index of input polygon (size == faces.size())
-  int input_face_count = 0;        //!< number of polygons in the input (== faces.size() if all triangles)
-  std::string source;              //!< file it was read from, for messages ("" if generated)
+  std::vector<Face> faces;       //!< empty for point clouds
+  std::vector<Vec3> normals;     //!< normals given by the input, or empty
+  std::vector<int> face_source;  //!< triangle -> index of input polygon (size == faces.size())
+  int input_face_count = 0;  //!< number of polygons in the input (== faces.size() if all triangles)
+  std::string source;        //!< file it was read from, for messages ("" if generated)
 
   bool is_mesh() const { return kind == SurfaceKind::mesh; }
   bool has_normals() const { return !normals.empty(); }

@@ -104,11 +104,13 @@ class CURV_API MeshTopology {
   };
 
   const EdgeData& edge_data() const {
-    if (!lazy_->edges_ready.load(std::memory_order_acquire)) [[unlikely]] build_edge_data();
+    if (!lazy_->edges_ready.load(std::memory_order_acquire)) [[unlikely]]
+      build_edge_data();
     return lazy_->edges;
   }
   const Flags& flags() const {
-    if (!lazy_->flags_ready.load(std::memory_order_acquire)) [[unlikely]] build_edge_data();
+    if (!lazy_->flags_ready.load(std::memory_order_acquire)) [[unlikely]]
+      build_edge_data();
     return lazy_->flags;
   }
   //! Builds the edge structures (and the flags, if not built yet), once.

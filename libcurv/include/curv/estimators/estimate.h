@@ -42,9 +42,9 @@ struct EstimateOptions {
   //! the passes robust and robust-edge run themselves before their final fit, so all estimators
   //! can be compared on the same normals. False: only robust and robust-edge run them.
   bool robust_input_normals = false;
-  NormalCycleOptions normal_cycle;            //!< `normal-cycle`
+  NormalCycleOptions normal_cycle;           //!< `normal-cycle`
   NormalCycleBallOptions normal_cycle_ball;  //!< `normal-cycle-ball`
-  CubicOptions cubic;  //!< `cubic`
+  CubicOptions cubic;                        //!< `cubic`
   //! `robust` and `robust-edge`, which differ by their sampling only: the method gives it
   //! (all_pairs, edges); `sampling` as set here is that of the other methods' robust input
   //! normals. `refine_normals` counts the section 3 passes of both (see robust_input_normals).
@@ -53,11 +53,11 @@ struct EstimateOptions {
 
 struct MethodInfo {
   Method method = Method::robust;
-  std::string_view name;        //!< name_of(method)
-  bool meshes = false;          //!< handles triangle meshes
-  bool point_clouds = false;    //!< handles point clouds
-  bool derivatives = false;     //!< can estimate the derivative tensor
-  std::string_view summary;     //!< one line for --help
+  std::string_view name;      //!< name_of(method)
+  bool meshes = false;        //!< handles triangle meshes
+  bool point_clouds = false;  //!< handles point clouds
+  bool derivatives = false;   //!< can estimate the derivative tensor
+  std::string_view summary;   //!< one line for --help
 };
 
 //! All methods, in the order of the enum.

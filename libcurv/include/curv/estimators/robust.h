@@ -11,9 +11,9 @@
 //! docs/algorithms.md, section "The robust estimator", for the project's decisions):
 //! 1. Operating region: the points within geodesic distance rho = region_scale x (mean Euclidean
 //!    distance from c to its 6 nearest other points); meshes: Dijkstra along edges (centre
-//!    included), clouds: Euclidean radius. The one-ring (clouds: the 6 nearest neighbours) is always
-//!    part of the region, also where an edge is longer than rho (a departure that only matters on
-//!    badly shaped meshes; it keeps the initial guess defined). Where fewer than
+//!    included), clouds: Euclidean radius. The one-ring (clouds: the 6 nearest neighbours) is
+//!    always part of the region, also where an edge is longer than rho (a departure that only
+//!    matters on badly shaped meshes; it keeps the initial guess defined). Where fewer than
 //!    `min_region_points` points survive the pruning (step 2), rho grows by steps of 1.25x up to
 //!    `max_region_growth` x: the 6-NN spacing adapts to the local density, but a cluster of
 //!    near-duplicate vertices (a scan's or a CAD export's) makes it so small that the region holds
@@ -21,7 +21,8 @@
 //! 2. Pruning: a point p != c is dropped (with every sample containing it) if n_p . n_c < 0 or, on
 //!    meshes, one of its incident face normals has a negative dot product with n_c.
 //! 3. Samples: every pair of region points (`all_pairs`) or the mesh edges with both ends in the
-//!    region (`edges`). Prior weight 2 / (d1^2 + d2^2) with d the distances of the two points from c.
+//!    region (`edges`). Prior weight 2 / (d1^2 + d2^2) with d the distances of the two points from
+//!    c.
 //! 4. Initial guess: meshes: the one-ring edge samples (c, q) weighted by the mean of c's mixed
 //!    Voronoi areas (Meyer et al. 2002) in the two triangles of the edge; clouds: the samples
 //!    (c, p), p among the 6 nearest neighbours, equally weighted. If that system is singular the
@@ -71,11 +72,12 @@
 //! (regular torus of 10K vertices, irregular torus and helicoid with 2% noise, Max (1999) input
 //! normals; the larger of the RMS errors of k1 and k2 over interior vertices):
 //! - With the paper's settings the input normals dominate the error on irregular meshes: Max
-//!   normals on short edges are off by 20-60 degrees (even flipped on folded slivers), a centre with
-//!   such a normal cannot be fitted in its own frame, and the paper's sample weight of (p, c) in the
-//!   normal re-estimation favours neighbours sharing the centre's error (its residual involves
-//!   n_c). Irregular torus 8K: 0.37 (paper) -> 0.028 (defaults); 32K: 0.59 -> 0.029; irregular
-//!   helicoid 8K: 0.64 -> 0.066; 32K: 4.95 -> 0.12 (Rusinkiewicz: 0.45, 1.21, 1.62, 4.13).
+//!   normals on short edges are off by 20-60 degrees (even flipped on folded slivers), a centre
+//!   with such a normal cannot be fitted in its own frame, and the paper's sample weight of (p, c)
+//!   in the normal re-estimation favours neighbours sharing the centre's error (its residual
+//!   involves n_c). Irregular torus 8K: 0.37 (paper) -> 0.028 (defaults); 32K: 0.59 -> 0.029;
+//!   irregular helicoid 8K: 0.64 -> 0.066; 32K: 4.95 -> 0.12 (Rusinkiewicz:
+//!   0.45, 1.21, 1.62, 4.13).
 //! - The pure 1 / d^2 prior gives a sample (c, q) with q at 1% of an edge from c a weight 10^4
 //!   times a typical one: with the bounded Geman-McLure cost a single such sample (with noisy
 //!   normals) captures the fit. The constant term (the variance model's intercept) caps it.
@@ -232,10 +234,10 @@ struct RobustOptions {
 
   //! The data-chosen radius of the normal re-estimation passes (`--region-scale auto`): after the
   //! first pass each vertex's radius is gamma sigma / max|k| (the radius where the normal field's
-  //! change |k| R stands gamma = 10 times above the normals' noise scale sigma of the previous fit),
-  //! at most alpha = 0.5 radii of curvature and 12 spacings, at least region_scale spacings; the
-  //! part of a region beyond region_scale spacings is sampled by its mesh edges only (the cost of
-  //! all pairs grows as R^4). The final fit keeps region_scale. See docs/results.md for what it
+  //! change |k| R stands gamma = 10 times above the normals' noise scale sigma of the previous
+  //! fit), at most alpha = 0.5 radii of curvature and 12 spacings, at least region_scale spacings;
+  //! the part of a region beyond region_scale spacings is sampled by its mesh edges only (the cost
+  //! of all pairs grows as R^4). The final fit keeps region_scale. See docs/results.md for what it
   //! gains (irregular meshes at high resolution) and costs (2-3x the time).
   void adapt_refinement_region() {
     wide_region_scale = 0.0;
@@ -307,10 +309,10 @@ struct IrlsTrace {
   std::vector<double> cost;
   //! (k1, k2) per iterate, parallel to `cost`.
   std::vector<std::pair<double, double>> k;
-  int iterations = 0;         //!< IRLS solves performed (accepted or not)
-  double sigma = 0.0;         //!< final scale estimate
-  double initial_sigma = 0.0; //!< scale of the initial guess (the floor of sigma)
-  double radius = 0.0;        //!< operating radius rho
+  int iterations = 0;          //!< IRLS solves performed (accepted or not)
+  double sigma = 0.0;          //!< final scale estimate
+  double initial_sigma = 0.0;  //!< scale of the initial guess (the floor of sigma)
+  double radius = 0.0;         //!< operating radius rho
   //! Region points kept after pruning, centre first, with their distance from the centre.
   std::vector<int> points;
   std::vector<double> distance;

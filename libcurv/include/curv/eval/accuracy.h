@@ -11,8 +11,8 @@
 namespace curv {
 
 struct AccuracyStats {
-  int vertices = 0;         //!< interior vertices measured
-  int failed = 0;           //!< interior vertices without an estimate (counted as gross errors)
+  int vertices = 0;  //!< interior vertices measured
+  int failed = 0;    //!< interior vertices without an estimate (counted as gross errors)
   double rms_k1 = 0, rms_k2 = 0;  //!< over interior vertices with an estimate
   double rms_mean = 0;            //!< RMS error of the mean curvature
   double max_abs_k1 = 0, max_abs_k2 = 0;

@@ -42,15 +42,15 @@ struct ReadOptions {
 
 //! What the reader saw besides the surface itself.
 struct ReadReport {
-  std::string format;                //!< "off", "obj", "ply-ascii", "ply-binary-le", "stl-binary", "xyz", ...
-  int polygons = 0;                  //!< input faces (polygons)
-  int triangulated_polygons = 0;     //!< input faces with more than three corners
+  std::string format;  //!< "off", "obj", "ply-ascii", "ply-binary-le", "stl-binary", "xyz", ...
+  int polygons = 0;    //!< input faces (polygons)
+  int triangulated_polygons = 0;  //!< input faces with more than three corners
   int unreferenced_vertices = 0;
-  int degenerate_faces = 0;          //!< faces repeating a vertex index (kept; estimators skip them)
+  int degenerate_faces = 0;  //!< faces repeating a vertex index (kept; estimators skip them)
   int nonmanifold_edges = 0;
   int nonmanifold_vertices = 0;
   int boundary_edges = 0;
-  int duplicate_positions = 0;       //!< vertices whose exact position repeats an earlier vertex
+  int duplicate_positions = 0;  //!< vertices whose exact position repeats an earlier vertex
   bool normals_read = false;
   //! The mesh's topology, with ReadOptions::keep_topology (otherwise null).
   std::shared_ptr<const MeshTopology> topology;

@@ -37,7 +37,8 @@ std::vector<std::array<double, 3>> corner_areas(const Surface& mesh) {
   return corners;
 }
 
-std::vector<double> vertex_areas(const Surface& mesh, const std::vector<std::array<double, 3>>& corners) {
+std::vector<double> vertex_areas(const Surface& mesh,
+                                 const std::vector<std::array<double, 3>>& corners) {
   std::vector<double> areas(mesh.positions.size(), 0.0);
   for (size_t fi = 0; fi < mesh.faces.size(); ++fi)
     for (int i = 0; i < 3; ++i) areas[mesh.faces[fi][i]] += corners[fi][i];

@@ -39,7 +39,8 @@ std::vector<double> unique_edge_lengths(const Surface& mesh) {
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   std::vector<double> lengths;
   lengths.reserve(edges.size());
-  for (const auto& [a, b] : edges) lengths.push_back((mesh.positions[a] - mesh.positions[b]).norm());
+  for (const auto& [a, b] : edges)
+    lengths.push_back((mesh.positions[a] - mesh.positions[b]).norm());
   return lengths;
 }
 }  // namespace

@@ -117,6 +117,8 @@ Tensor3 project_tensor(const Tensor3& c, const PreparedFrame& from, const Prepar
   return transform3(c, u1, v1, u2, v2);
 }
 
-Tensor3 rotate_tensor(const Tensor3& c, double cu, double cv) { return transform3(c, cu, cv, -cv, cu); }
+Tensor3 rotate_tensor(const Tensor3& c, double cu, double cv) {
+  return transform3(c, cu, cv, -cv, cu);
+}
 
 }  // namespace curv

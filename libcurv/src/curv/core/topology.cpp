@@ -91,8 +91,10 @@ void build_edges(std::span<const std::array<int, 3>> faces, const std::vector<in
       e.v0 = a;
       e.v1 = it->b;
       for (; it != half.end() && it->b == e.v1; ++it) {
-        if (e.face_count == 0) e.f0 = it->face;
-        else if (e.face_count == 1) e.f1 = it->face;
+        if (e.face_count == 0)
+          e.f0 = it->face;
+        else if (e.face_count == 1)
+          e.f1 = it->face;
         ++e.face_count;
         if (face_edges) (*face_edges)[it->face][it->corner] = static_cast<int>(edges.size());
       }
@@ -261,8 +263,7 @@ void MeshTopology::build_edge_data() const {
 
 namespace detail {
 
-void TopologyAccess::make_flags(const MeshTopology& t,
-                                std::span<const std::array<int, 3>> faces) {
+void TopologyAccess::make_flags(const MeshTopology& t, std::span<const std::array<int, 3>> faces) {
   const std::lock_guard<std::mutex> lock(t.lazy_->mutex);
   if (t.lazy_->flags_ready.load(std::memory_order_relaxed)) return;
   // The edges and the vertex -> edge lists, without the face edges and the vertex neighbours,

@@ -41,7 +41,8 @@ Method parse_method(std::string_view name) {
   for (const auto& m : available_methods())
     if (m.name == name) return m.method;
   std::string known;
-  for (const auto& m : available_methods()) known += (known.empty() ? "" : ", ") + std::string(m.name);
+  for (const auto& m : available_methods())
+    known += (known.empty() ? "" : ", ") + std::string(m.name);
   throw UsageError("unknown method '" + std::string(name) + "' (known: " + known + ")");
 }
 
@@ -64,8 +65,8 @@ CurvatureField estimate_curvature(const Surface& surface, const EstimateOptions&
     topology = given != nullptr ? given : &built.emplace(surface);
   }
   const bool is_robust = options.method == Method::robust || options.method == Method::robust_edge;
-  const bool robust_input = !is_robust && options.robust_input_normals &&
-                            options.robust.refine_normals > 0;
+  const bool robust_input =
+      !is_robust && options.robust_input_normals && options.robust.refine_normals > 0;
   // Every method but rusinkiewicz, and the section 3 normals, use the edge structures (the
   // vertex normals need only the vertex -> face lists): built first, before this call's arrays.
   if (topology != nullptr && (options.method != Method::rusinkiewicz || robust_input))

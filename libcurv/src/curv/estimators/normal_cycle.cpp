@@ -26,7 +26,6 @@ struct BallWorkspace {
   std::vector<unsigned char> in_ball;  // all zero between queries
 };
 
-
 // Length of the part of segment [p, q] inside the closed ball (c, r).
 double clipped_length(const Vec3& p, const Vec3& q, const Vec3& c, double r) {
   const Vec3 d = q - p, w = p - c;
@@ -341,13 +340,16 @@ CurvatureField estimate_all(const Surface& mesh, const MeshTopology& topology,
   const int pool_nv = ball ? nv : 0;
   detail::WorkspacePool<BallWorkspace> pool(
       [pool_nv] { return std::make_unique<BallWorkspace>(pool_nv); });
-  parallel_for(nv, run.threads, 1024, [&](int begin, int end) {
-    std::unique_ptr<BallWorkspace> ws;
-    if (ball) ws = pool.acquire();
-    for (int v = begin; v < end; ++v)
-      estimate_vertex(g, normals, region, ws.get(), v, field.vertices[v]);
-    if (ws) pool.release(std::move(ws));
-  }, run.progress);
+  parallel_for(
+      nv, run.threads, 1024,
+      [&](int begin, int end) {
+        std::unique_ptr<BallWorkspace> ws;
+        if (ball) ws = pool.acquire();
+        for (int v = begin; v < end; ++v)
+          estimate_vertex(g, normals, region, ws.get(), v, field.vertices[v]);
+        if (ws) pool.release(std::move(ws));
+      },
+      run.progress);
   return field;
 }
 

@@ -29,8 +29,8 @@ CurvatureMatrices to_matrices(const CurvatureField& field) {
     m.PV2(i) = has ? v.k2 : kNaN;
     for (int k = 0; k < m.D.cols(); ++k) m.D(i, k) = has ? v.dcurv[static_cast<size_t>(k)] : kNaN;
     for (int k = 0; k < m.SE.cols(); ++k)
-      m.SE(i, k) = has ? static_cast<double>(field.standard_error[static_cast<size_t>(i)]
-                                                                   [static_cast<size_t>(k)])
+      m.SE(i, k) = has ? static_cast<double>(
+                             field.standard_error[static_cast<size_t>(i)][static_cast<size_t>(k)])
                        : kNaN;
   }
   return m;

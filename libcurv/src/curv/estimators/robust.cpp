@@ -1,11 +1,11 @@
 #include "curv/estimators/robust.h"
-#include "curv/estimators/robust_kernels.h"
 #include "curv/core/huge_page_hint.h"
 #include "curv/core/progress.h"
 #include "curv/core/workspace_pool.h"
+#include "curv/estimators/robust_kernels.h"
 #include "curv/estimators/robust_region.h"
-#include "curv/estimators/robust_wide.h"
 #include "curv/estimators/robust_solve.h"
+#include "curv/estimators/robust_wide.h"
 
 #include "curv/core/areas.h"
 #include "curv/core/error.h"
@@ -77,17 +77,17 @@ std::string_view name_of(RobustNormalModel m) {
 
 namespace {
 
-constexpr int kNearest = 6;              // the paper's 6 nearest neighbours
+constexpr int kNearest = 6;  // the paper's 6 nearest neighbours
 // Points an operating region keeps at most: the nearest (see gather). The defaults' regions hold
 // ~30 points, so ordinary inputs never reach it; a point far from the rest of a cloud (a scan's
 // outlier) has a large 6-NN spacing and its radius can take in most of the cloud, whose all pairs
 // would need memory quadratic in it (the 362K-point registered bunny scans: > 22 GB).
 constexpr std::size_t kMaxRegionPoints = 512;
-constexpr double kRegionGrowth = 1.25;   // radius factor of one step of the region's growth
-constexpr double kMad = 1.4826;          // median absolute residual -> Gaussian sigma
-constexpr double kRidge = 1e-12;         // x trace, added to the normal equations' diagonal
-constexpr double kSingular = 1e-10;      // reciprocal condition below which a fit is singular
-constexpr double kSigmaRelFloor = 1e-12; // sigma never below this x the largest |dn| ...
+constexpr double kRegionGrowth = 1.25;     // radius factor of one step of the region's growth
+constexpr double kMad = 1.4826;            // median absolute residual -> Gaussian sigma
+constexpr double kRidge = 1e-12;           // x trace, added to the normal equations' diagonal
+constexpr double kSingular = 1e-10;        // reciprocal condition below which a fit is singular
+constexpr double kSigmaRelFloor = 1e-12;   // sigma never below this x the largest |dn| ...
 constexpr double kSigmaAbsFloor = 1e-150;  // ... nor this (keeps sigma^2 a normal double)
 // The second-order normal correction is shrunk as max(0, 1 - (z sd / |gap|)^2): it is applied in
 // full only where the gap exceeds z of its estimated standard deviations. The estimate assumes
@@ -102,7 +102,7 @@ struct Context {
   const Surface& surface;
   const MeshTopology* topology = nullptr;  // null for clouds
   RobustOptions options;
-  int threads = 0;  // RunOptions::threads
+  int threads = 0;                             // RunOptions::threads
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
   std::optional<PointIndex> index;             // clouds: radius queries
@@ -172,16 +172,16 @@ struct Workspace {
   std::vector<double> dpu, dpv, dnu, dnv, dnw, prior, prior2, lscale, init_w, len2, d2;
   std::vector<unsigned char> ring;
   std::vector<std::uint64_t> cutmask;  // all bits set for samples subject to the leverage cutoff
-  std::vector<int> row;  // edge sampling: the partners b > a of one point a
+  std::vector<int> row;                // edge sampling: the partners b > a of one point a
   std::vector<double> r, r_new, w, tmp, wsum, wcount;
   std::vector<double> basis;  // normal re-estimation: 6 quadratic basis values per point
   bool irls_ran = false;
   // Selection hints carried from vertex to vertex (speed only; results never depend on them).
   double hint_median = 0.0, hint_width = 0.25, irls_width = 0.125;
-  std::vector<Tensor2> local_tensor;         // derivative pass: point tensors in c's frame
+  std::vector<Tensor2> local_tensor;  // derivative pass: point tensors in c's frame
   std::vector<unsigned char> local_valid;
   double dn_max = 0.0;
-  bool finite = false;  // every dp and dn component of the samples is finite
+  bool finite = false;              // every dp and dn component of the samples is finite
   double rho = 0.0, spacing = 0.0;  // operating radius, mean 6-NN distance
   // Of the pass under way (set by whoever acquires the workspace).
   double region_scale = 0.0;
@@ -195,8 +195,17 @@ struct Workspace {
     local_of.assign(static_cast<size_t>(n), -1);
   }
   void clear() {
-    pid.clear(); pdist.clear(); pu.clear(); pv.clear(); nu.clear(); nv.clear(); nw.clear();
-    ring_weight.clear(); pring.clear(); pc_sample.clear(); pruned.clear();
+    pid.clear();
+    pdist.clear();
+    pu.clear();
+    pv.clear();
+    nu.clear();
+    nv.clear();
+    nw.clear();
+    ring_weight.clear();
+    pring.clear();
+    pc_sample.clear();
+    pruned.clear();
     ns = 0;
     centre_samples = 0;
     irls_ran = false;
@@ -204,7 +213,8 @@ struct Workspace {
     finite = false;
   }
   void reserve_samples(int n) {
-    grow(sa, n); grow(sb, n);
+    grow(sa, n);
+    grow(sb, n);
     for (auto* v : {&dpu, &dpv, &dnu, &dnv, &dnw, &prior, &prior2, &lscale, &init_w, &len2, &d2})
       grow(*v, n);
     grow(ring, n);
@@ -316,7 +326,6 @@ void prune_and_place(const Context& ctx, Workspace& ws, int c, const std::vector
     ws.ring_weight.push_back(0.0);
     ws.pc_sample.push_back(-1);
   }
-
 }
 
 // Steps 1-2 of robust.h: the operating radius from the 6 nearest other points (refinement: as
@@ -331,8 +340,8 @@ bool grow_region(const Context& ctx, Workspace& ws, int c, const std::vector<Vec
     rho0 = std::max(ctx.options.region_scale * mean,
                     std::min(rho0, static_cast<double>((*ws.radius_in)[c])));
   // Refinement with refine_edges: all pairs within region_scale spacings, the edges beyond.
-  ws.sampling = ws.widen_by_edges && rho0 > ctx.options.region_scale * mean
-                    ? RobustSampling::edges : ctx.options.sampling;
+  ws.sampling = ws.widen_by_edges && rho0 > ctx.options.region_scale * mean ? RobustSampling::edges
+                                                                            : ctx.options.sampling;
   ws.spacing = mean;
   if (!(rho0 > 0.0) || !std::isfinite(rho0)) return false;
   const double rho_max = rho0 * ctx.options.max_region_growth;
@@ -386,10 +395,10 @@ void mark_one_ring(const Context& ctx, Workspace& ws, int c) {
 // both points at distance 0; rare).
 struct SampleWriter {
   Workspace& ws;
-  const bool scale;      // residual_scaling == length
-  const double offset;   // the prior's constant term, 2 (prior_offset x spacing)^2
+  const bool scale;     // residual_scaling == length
+  const double offset;  // the prior's constant term, 2 (prior_offset x spacing)^2
   const double *pu, *pv, *pn_u, *pn_v, *pn_w, *pd;  // the placed points
-  int k = 0;             // samples written
+  int k = 0;                                        // samples written
   // Samples whose |dp|^2 is not a finite double (NaN ones are dropped). The dn components are
   // differences of unit normals' coordinates, finite and bounded by 2, so with huge = 0 every dp
   // and dn component is finite (SampleView::finite).
@@ -499,8 +508,12 @@ void add_samples(const Context& ctx, Workspace& ws) {
   SampleWriter w{ws,
                  ctx.options.residual_scaling == ResidualScaling::length,
                  2.0 * std::pow(ctx.options.prior_offset * ws.spacing, 2),
-                 ws.pu.data(), ws.pv.data(),
-                 ws.nu.data(), ws.nv.data(), ws.nw.data(), ws.pdist.data()};
+                 ws.pu.data(),
+                 ws.pv.data(),
+                 ws.nu.data(),
+                 ws.nv.data(),
+                 ws.nw.data(),
+                 ws.pdist.data()};
   const int m = ws.points();
   if (ws.sampling == RobustSampling::all_pairs || !ctx.mesh()) {
     ws.reserve_samples(m * (m - 1) / 2);
@@ -583,7 +596,7 @@ struct Fit {
   double sigma = 0.0, sigma0 = 0.0;
   int iterations = 0;
   std::array<double, 2> se{0.0, 0.0};  // standard errors of (k1, k2)
-  int points = 0;  // points in at least one sample of non-zero final weight
+  int points = 0;                      // points in at least one sample of non-zero final weight
 };
 
 std::pair<double, double> principal(const Tensor2& S) {
@@ -686,8 +699,7 @@ Fit irls(const RobustOptions& o, Workspace& ws, IrlsTrace* trace) {
 void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
   const int n = ws.samples(), m = ws.points();
   const bool scaled = o.residual_scaling == ResidualScaling::length;
-  const detail::NormalEquations q =
-      detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
+  const detail::NormalEquations q = detail::accumulate(ws.view(scaled), ws.w.data(), scaled);
   auto& used = ws.local_valid;  // scratch (the derivative pass reassigns it after this)
   used.assign(static_cast<size_t>(m), 0);
   double rss = 0.0;
@@ -709,8 +721,7 @@ void standard_errors(const RobustOptions& o, Workspace& ws, Fit& fit) {
   Eigen::Matrix3d A;
   A << q.a00, q.a01, 0.0, q.a01, q.a11, q.a01, 0.0, q.a01, q.a22;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
-    return;
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular)) return;
   const double s2 = rss / (2.0 * active - 3.0) * active / (points - 1.0);
   const Eigen::Matrix3d cov = s2 * ldlt.solve(Eigen::Matrix3d::Identity());
   const Tensor2& S = fit.S;
@@ -729,8 +740,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   // Equation (4): the normal difference (u, v, w components) as a linear function of dp, three
   // rows sharing one 2x2 least-squares matrix.
   double sums[9];
-  detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(),
-                            sums);
+  detail::model_sums(ws.view(o.residual_scaling == ResidualScaling::length), ws.w.data(), sums);
   const double a00 = sums[0], a01 = sums[1], a11 = sums[2];
   const Eigen::Vector2d bu(sums[3], sums[4]), bv(sums[5], sums[6]), bw(sums[7], sums[8]);
   const double tr = a00 + a11;
@@ -738,8 +748,7 @@ Vec3 reestimate_normal(const RobustOptions& o, Workspace& ws, const std::vector<
   Eigen::Matrix2d A;
   A << a00 + kRidge * tr, a01, a01, a11 + kRidge * tr;
   const Eigen::LDLT<Eigen::Matrix2d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
-    return nc;
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular)) return nc;
   const Eigen::Vector2d mu = ldlt.solve(bu), mv = ldlt.solve(bv), mw = ldlt.solve(bw);
 
   // w_pc: per the option, the final weight of (c, p) or a mean over the samples containing p.
@@ -989,8 +998,9 @@ void check_inputs(const Surface& s, const MeshTopology* topology, const std::vec
     throw UsageError("robust: refine_curvature_radius and refine_noise_radius must be >= 0");
   if (!(o.wide_region_scale >= 0.0) || !std::isfinite(o.wide_region_scale) ||
       !(o.wide_curvature_radius >= 0.0) || !(o.wide_noise_radius >= 0.0))
-    throw UsageError("robust: wide_region_scale (finite), wide_curvature_radius and "
-                     "wide_noise_radius must be >= 0");
+    throw UsageError(
+        "robust: wide_region_scale (finite), wide_curvature_radius and "
+        "wide_noise_radius must be >= 0");
   if (o.min_region_points < 0) throw UsageError("robust: min_region_points must be >= 0");
   if (o.min_fit_points < 3) throw UsageError("robust: min_fit_points must be >= 3");
   if (!(o.max_standard_error > 0.0)) throw UsageError("robust: max_standard_error must be > 0");
@@ -1051,43 +1061,48 @@ void run_pass(const Context& ctx, WorkspacePool& pool, const std::vector<Vec3>& 
   if (out.next && out.next->size() != static_cast<size_t>(n))
     detail::resize_huge(*out.next, static_cast<size_t>(n));
   const bool diagnostics = out.field && ctx.options.diagnostics;
-  parallel_for(n, ctx.threads, kChunk, [&](int begin, int end) {
-    auto ws = pool.acquire();
-    const RobustOptions& o = ctx.options;
-    const bool refine = out.next != nullptr;
-    ws->region_scale =
-        refine && o.refine_region_scale > 0.0 ? o.refine_region_scale : o.region_scale;
-    ws->widen_by_edges = refine && o.refine_edges;
-    ws->radius_in = refine ? out.radius_in : nullptr;
-    if (refine && out.radius_out && !out.radius_in)
-      ws->region_scale = o.region_scale;  // the first pass: no estimate to choose the radius yet
-    for (int c = begin; c < end; ++c) {
-      Vec3* nn = out.next ? &(*out.next)[c] : nullptr;
-      const bool curvature = out.field && out.curvature;
-      const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, curvature);
-      if (curvature) out.field->vertices[c] = f.vc;
-      if (out.statuses) (*out.statuses)[c] = f.vc.status;
-      if (out.standard_errors)
-        (*out.standard_errors)[c] = {static_cast<float>(f.se[0]), static_cast<float>(f.se[1])};
-      if (diagnostics) {
-        auto& d = out.field->diagnostics;
-        d.iterations[c] = f.iterations;
-        d.sigma[c] = f.sigma;
-        d.mean_weight[c] = f.mean_weight;
-        d.samples[c] = f.samples;
-      }
-      if (out.tensors) (*out.tensors)[c] = f.S;
-      if (out.sigmas) (*out.sigmas)[c] = f.sigma;
-      if (out.radius_out)
-        (*out.radius_out)[c] = chosen_radius(o, o.refine_region_scale, o.refine_curvature_radius,
-                                             o.refine_noise_radius, f, ctx.spacing[c]);
-      if (out.wide_radius)
-        (*out.wide_radius)[c] = chosen_radius(o, o.wide_region_scale, o.wide_curvature_radius,
-                                              o.wide_noise_radius, f, ctx.spacing[c]);
-    }
-    ws->radius_in = nullptr;
-    pool.release(std::move(ws));
-  }, progress);
+  parallel_for(
+      n, ctx.threads, kChunk,
+      [&](int begin, int end) {
+        auto ws = pool.acquire();
+        const RobustOptions& o = ctx.options;
+        const bool refine = out.next != nullptr;
+        ws->region_scale =
+            refine && o.refine_region_scale > 0.0 ? o.refine_region_scale : o.region_scale;
+        ws->widen_by_edges = refine && o.refine_edges;
+        ws->radius_in = refine ? out.radius_in : nullptr;
+        if (refine && out.radius_out && !out.radius_in)
+          ws->region_scale =
+              o.region_scale;  // the first pass: no estimate to choose the radius yet
+        for (int c = begin; c < end; ++c) {
+          Vec3* nn = out.next ? &(*out.next)[c] : nullptr;
+          const bool curvature = out.field && out.curvature;
+          const VertexFit f = fit_vertex(ctx, *ws, c, normals, nn, nullptr, curvature);
+          if (curvature) out.field->vertices[c] = f.vc;
+          if (out.statuses) (*out.statuses)[c] = f.vc.status;
+          if (out.standard_errors)
+            (*out.standard_errors)[c] = {static_cast<float>(f.se[0]), static_cast<float>(f.se[1])};
+          if (diagnostics) {
+            auto& d = out.field->diagnostics;
+            d.iterations[c] = f.iterations;
+            d.sigma[c] = f.sigma;
+            d.mean_weight[c] = f.mean_weight;
+            d.samples[c] = f.samples;
+          }
+          if (out.tensors) (*out.tensors)[c] = f.S;
+          if (out.sigmas) (*out.sigmas)[c] = f.sigma;
+          if (out.radius_out)
+            (*out.radius_out)[c] =
+                chosen_radius(o, o.refine_region_scale, o.refine_curvature_radius,
+                              o.refine_noise_radius, f, ctx.spacing[c]);
+          if (out.wide_radius)
+            (*out.wide_radius)[c] = chosen_radius(o, o.wide_region_scale, o.wide_curvature_radius,
+                                                  o.wide_noise_radius, f, ctx.spacing[c]);
+        }
+        ws->radius_in = nullptr;
+        pool.release(std::move(ws));
+      },
+      progress);
 }
 
 // The normal re-estimation passes on `current` (replaced by the result): each pass fits every
@@ -1162,90 +1177,93 @@ void derivative_pass(const Context& ctx, WorkspacePool& pool, const std::vector<
                      std::vector<double>& sigmas, std::vector<Tensor3>& dcurv,
                      const ProgressFn& progress) {
   const int n = ctx.surface.num_vertices();
-  parallel_for(n, ctx.threads, kChunk, [&](int begin, int end) {
-    auto ws = pool.acquire();
-    ws->region_scale = ctx.options.region_scale;
-    ws->widen_by_edges = false;
-    auto& local = ws->local_tensor;
-    auto& valid = ws->local_valid;
-    for (int c = begin; c < end; ++c) {
-      if (!status_has_estimate(statuses[c])) continue;
-      const Tensor2& Sc = tensors[c];
-      Vec3 u, v;
-      tangent_frame(normals[c], u, v);
-      const double sigma = sigmas[c];
-      sigmas[c] = pack_standard_errors({0.0, 0.0});  // only this vertex's entry is written
-      if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
-      // The final weights, recomputed exactly as the first pass left them, and from them the
-      // standard errors, the same as the final pass computed.
-      {
-        const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
-        grow(ws->r, sv.n);
-        grow(ws->w, sv.n);
-        detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
-        detail::weights(sv, ws->r.data(), sigma, ctx.options.leverage_cutoff, ws->w.data());
-        Fit fit;
-        fit.S = Sc;
-        standard_errors(ctx.options, *ws, fit);
-        sigmas[c] = pack_standard_errors(fit.se);
-      }
-      const int m = ws->points();
-      local.resize(static_cast<size_t>(m));
-      valid.assign(static_cast<size_t>(m), 0);
-      for (int p = 0; p < m; ++p) {
-        const int q = ws->pid[p];
-        if (!status_has_estimate(statuses[q])) continue;
-        if (q == c) {
-          local[p] = Sc;
-        } else {
-          Vec3 qu, qv;
-          tangent_frame(normals[q], qu, qv);
-          local[p] = project_tensor(tensors[q], qu, qv, u, v);
+  parallel_for(
+      n, ctx.threads, kChunk,
+      [&](int begin, int end) {
+        auto ws = pool.acquire();
+        ws->region_scale = ctx.options.region_scale;
+        ws->widen_by_edges = false;
+        auto& local = ws->local_tensor;
+        auto& valid = ws->local_valid;
+        for (int c = begin; c < end; ++c) {
+          if (!status_has_estimate(statuses[c])) continue;
+          const Tensor2& Sc = tensors[c];
+          Vec3 u, v;
+          tangent_frame(normals[c], u, v);
+          const double sigma = sigmas[c];
+          sigmas[c] = pack_standard_errors({0.0, 0.0});  // only this vertex's entry is written
+          if (gather(ctx, *ws, c, normals, normals[c], u, v) != Gather::ok) continue;
+          // The final weights, recomputed exactly as the first pass left them, and from them the
+          // standard errors, the same as the final pass computed.
+          {
+            const auto sv = ws->view(ctx.options.residual_scaling == ResidualScaling::length);
+            grow(ws->r, sv.n);
+            grow(ws->w, sv.n);
+            detail::residuals(sv, Sc.e, Sc.f, Sc.g, ws->r.data());
+            detail::weights(sv, ws->r.data(), sigma, ctx.options.leverage_cutoff, ws->w.data());
+            Fit fit;
+            fit.S = Sc;
+            standard_errors(ctx.options, *ws, fit);
+            sigmas[c] = pack_standard_errors(fit.se);
+          }
+          const int m = ws->points();
+          local.resize(static_cast<size_t>(m));
+          valid.assign(static_cast<size_t>(m), 0);
+          for (int p = 0; p < m; ++p) {
+            const int q = ws->pid[p];
+            if (!status_has_estimate(statuses[q])) continue;
+            if (q == c) {
+              local[p] = Sc;
+            } else {
+              Vec3 qu, qv;
+              tangent_frame(normals[q], qu, qv);
+              local[p] = project_tensor(tensors[q], qu, qv, u, v);
+            }
+            valid[p] = 1;
+          }
+          Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+          Eigen::Vector4d b = Eigen::Vector4d::Zero();
+          for (int i = 0; i < ws->samples(); ++i) {
+            const double wi = ws->w[i] * ws->lscale[i];
+            const int pa = ws->sa[i], pb = ws->sb[i];
+            if (wi == 0.0 || !valid[pa] || !valid[pb]) continue;
+            const double x = ws->dpu[i], y = ws->dpv[i];
+            const double de = local[pb].e - local[pa].e, df = local[pb].f - local[pa].f,
+                         dg = local[pb].g - local[pa].g;
+            // Rows [x y 0 0], [0 x y 0], [0 0 x y] against (de, df, dg).
+            const double xx = wi * x * x, xy = wi * x * y, yy = wi * y * y;
+            A(0, 0) += xx;
+            A(0, 1) += xy;
+            A(1, 1) += xx + yy;
+            A(1, 2) += xy;
+            A(2, 2) += xx + yy;
+            A(2, 3) += xy;
+            A(3, 3) += yy;
+            b(0) += wi * x * de;
+            b(1) += wi * (y * de + x * df);
+            b(2) += wi * (y * df + x * dg);
+            b(3) += wi * y * dg;
+          }
+          const double tr = A.trace();
+          if (!(tr > 0.0) || !std::isfinite(tr)) continue;
+          A(1, 0) = A(0, 1);
+          A(2, 1) = A(1, 2);
+          A(3, 2) = A(2, 3);
+          A.diagonal().array() += kRidge * tr;
+          const Eigen::LDLT<Eigen::Matrix4d> ldlt(A);
+          if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
+            continue;
+          const Eigen::Vector4d x = ldlt.solve(b);
+          if (!x.allFinite()) continue;
+          const Tensor3 C{x(0), x(1), x(2), x(3)};
+          VertexCurvature vc;  // c's principal directions, as the final pass made them
+          set_principal_from_tensor(Sc.e, Sc.f, Sc.g, u, v, normals[c], vc);
+          // Only this vertex's dcurv is written; other threads read statuses and tensors.
+          dcurv[c] = rotate_tensor(C, vc.d1.dot(u), vc.d1.dot(v));
         }
-        valid[p] = 1;
-      }
-      Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
-      Eigen::Vector4d b = Eigen::Vector4d::Zero();
-      for (int i = 0; i < ws->samples(); ++i) {
-        const double wi = ws->w[i] * ws->lscale[i];
-        const int pa = ws->sa[i], pb = ws->sb[i];
-        if (wi == 0.0 || !valid[pa] || !valid[pb]) continue;
-        const double x = ws->dpu[i], y = ws->dpv[i];
-        const double de = local[pb].e - local[pa].e, df = local[pb].f - local[pa].f,
-                     dg = local[pb].g - local[pa].g;
-        // Rows [x y 0 0], [0 x y 0], [0 0 x y] against (de, df, dg).
-        const double xx = wi * x * x, xy = wi * x * y, yy = wi * y * y;
-        A(0, 0) += xx;
-        A(0, 1) += xy;
-        A(1, 1) += xx + yy;
-        A(1, 2) += xy;
-        A(2, 2) += xx + yy;
-        A(2, 3) += xy;
-        A(3, 3) += yy;
-        b(0) += wi * x * de;
-        b(1) += wi * (y * de + x * df);
-        b(2) += wi * (y * df + x * dg);
-        b(3) += wi * y * dg;
-      }
-      const double tr = A.trace();
-      if (!(tr > 0.0) || !std::isfinite(tr)) continue;
-      A(1, 0) = A(0, 1);
-      A(2, 1) = A(1, 2);
-      A(3, 2) = A(2, 3);
-      A.diagonal().array() += kRidge * tr;
-      const Eigen::LDLT<Eigen::Matrix4d> ldlt(A);
-      if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, A.trace(), kSingular))
-        continue;
-      const Eigen::Vector4d x = ldlt.solve(b);
-      if (!x.allFinite()) continue;
-      const Tensor3 C{x(0), x(1), x(2), x(3)};
-      VertexCurvature vc;  // c's principal directions, as the final pass made them
-      set_principal_from_tensor(Sc.e, Sc.f, Sc.g, u, v, normals[c], vc);
-      // Only this vertex's dcurv is written; other threads read statuses and tensors.
-      dcurv[c] = rotate_tensor(C, vc.d1.dot(u), vc.d1.dot(v));
-    }
-    pool.release(std::move(ws));
-  }, progress);
+        pool.release(std::move(ws));
+      },
+      progress);
 }
 
 }  // namespace
@@ -1325,9 +1343,8 @@ CurvatureField robust_curvature(const Surface& surface, const MeshTopology* topo
   if (run.derivatives) {  // after the curvature, which takes the context's freed memory
     detail::resize_huge(field.standard_error, static_cast<size_t>(n));
     for (int c = 0; c < n; ++c)
-      field.standard_error[c] = status_has_estimate(statuses[c])
-                                    ? unpack_standard_errors(sigmas[c])
-                                    : std::array<float, 2>{0.0f, 0.0f};
+      field.standard_error[c] = status_has_estimate(statuses[c]) ? unpack_standard_errors(sigmas[c])
+                                                                 : std::array<float, 2>{0.0f, 0.0f};
   }
   return field;
 }

@@ -83,7 +83,9 @@ struct Vec2 {
   struct Acc {
     __m128d p[4];
   };
-  static Acc zero() { return {{_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()}}; }
+  static Acc zero() {
+    return {{_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()}};
+  }
   static Sums sums(const Acc& a) {
     alignas(16) double x[8];
     for (int g = 0; g < 4; ++g) _mm_store_pd(x + 2 * g, a.p[g]);
@@ -291,16 +293,16 @@ struct Vec8 {
       a[2 * k] = _mm512_unpacklo_pd(t[2 * k], t[2 * k + 1]);
       a[2 * k + 1] = _mm512_unpackhi_pd(t[2 * k], t[2 * k + 1]);
     }
-    for (int h = 0; h < 2; ++h) {  // h = 0: even samples, 1: odd ones
-      b[4 * h] = _mm512_shuffle_f64x2(a[h], a[2 + h], 0x88);      // lanes 0, 2 of each
+    for (int h = 0; h < 2; ++h) {                             // h = 0: even samples, 1: odd ones
+      b[4 * h] = _mm512_shuffle_f64x2(a[h], a[2 + h], 0x88);  // lanes 0, 2 of each
       b[4 * h + 1] = _mm512_shuffle_f64x2(a[h], a[2 + h], 0xDD);  // lanes 1, 3
       b[4 * h + 2] = _mm512_shuffle_f64x2(a[4 + h], a[6 + h], 0x88);
       b[4 * h + 3] = _mm512_shuffle_f64x2(a[4 + h], a[6 + h], 0xDD);
     }
     __m512d sample[8];
     for (int h = 0; h < 2; ++h) {
-      sample[h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0x88);      // samples 0, 1
-      sample[4 + h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0xDD);  // 4, 5
+      sample[h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0x88);          // samples 0, 1
+      sample[4 + h] = _mm512_shuffle_f64x2(b[4 * h], b[4 * h + 2], 0xDD);      // 4, 5
       sample[2 + h] = _mm512_shuffle_f64x2(b[4 * h + 1], b[4 * h + 3], 0x88);  // 2, 3
       sample[6 + h] = _mm512_shuffle_f64x2(b[4 * h + 1], b[4 * h + 3], 0xDD);  // 6, 7
     }
@@ -390,7 +392,9 @@ void grow(std::vector<double>& v, int n) {
 
 }  // namespace
 
-void set_kernel_isa(KernelIsa isa) { g_isa.store(static_cast<int>(isa), std::memory_order_relaxed); }
+void set_kernel_isa(KernelIsa isa) {
+  g_isa.store(static_cast<int>(isa), std::memory_order_relaxed);
+}
 
 const char* kernel_isa_name() {
   const int l = level();
@@ -399,11 +403,10 @@ const char* kernel_isa_name() {
 
 #if CURV_ROBUST_AVX2
 // The level is read once a call.
-#define CURV_DISPATCH(call)                                                   \
-  ([&] {                                                                      \
-    const int isa_level = level();                                           \
-    return isa_level == 2 ? avx512::call : isa_level == 1 ? avx2::call        \
-                                                          : base::call;       \
+#define CURV_DISPATCH(call)                                                          \
+  ([&] {                                                                             \
+    const int isa_level = level();                                                   \
+    return isa_level == 2 ? avx512::call : isa_level == 1 ? avx2::call : base::call; \
   }())
 #else
 #define CURV_DISPATCH(call) (base::call)
@@ -457,7 +460,8 @@ void thresholds(double hint, double width, double* t) {
   const double lo = hint * (1.0 - width), hi = hint * (1.0 + width);
   t[0] = lo;
   t[kBins] = hi;
-  for (int j = 1; j < kBins; ++j) t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
+  for (int j = 1; j < kBins; ++j)
+    t[j] = std::min(hi, std::max(t[j - 1], lo + (hi - lo) * j / kBins));
 }
 
 // The m <= kRankSort values of x (no NaN) in increasing order into `out`: each value is placed by

@@ -6,9 +6,9 @@
 // the results are bit-identical to them. What changes is the layout of the work: the element-wise
 // part (divisions, square roots, products) runs eight or four samples at a time (AVX-512 or AVX2,
 // chosen at run time; else two with SSE2: IEEE operations round the same in a vector lane as in a
-// scalar register, and no fused multiply-add is formed), the sums are spread over vector lanes but each still
-// takes its terms sample after sample, and the weights, the cost and the normal equations of one
-// scale are made in one pass instead of four. See docs/performance.md.
+// scalar register, and no fused multiply-add is formed), the sums are spread over vector lanes but
+// each still takes its terms sample after sample, and the weights, the cost and the normal
+// equations of one scale are made in one pass instead of four. See docs/performance.md.
 #include <cstdint>
 #include <vector>
 
@@ -21,7 +21,7 @@ struct SampleView {
   const double* dpv = nullptr;
   const double* dnu = nullptr;  //!< dn in the tangent frame
   const double* dnv = nullptr;
-  const double* dnw = nullptr;  //!< dn along the centre's normal
+  const double* dnw = nullptr;     //!< dn along the centre's normal
   const double* prior = nullptr;   //!< prior weight
   const double* prior2 = nullptr;  //!< prior * 2 (exact)
   const double* lscale = nullptr;  //!< residual scaling 1 / |dp|^2; null when it is 1

@@ -24,10 +24,10 @@ inline void add_terms(const SampleView& s, int i, typename T::V lw, typename T::
   const V wuu = wu * u, wuv = wu * v, wvv = wv * v;
   if (masked) {
     const typename T::M k = T::nonzero(lw);
-    const V t[8] = {T::keep(k, wuu),     T::keep(k, wuv),
+    const V t[8] = {T::keep(k, wuu),       T::keep(k, wuv),
                     T::keep(k, wuu + wvv), T::keep(k, wvv),
-                    T::keep(k, wu * du), T::keep(k, wv * du + wu * dv),
-                    T::keep(k, wv * dv), ct};
+                    T::keep(k, wu * du),   T::keep(k, wv * du + wu * dv),
+                    T::keep(k, wv * dv),   ct};
     T::add(acc, t);
   } else {
     const V t[8] = {wuu, wuv, wuu + wvv, wvv, wu * du, wv * du + wu * dv, wv * dv, ct};
@@ -131,7 +131,8 @@ inline double residuals_impl(const SampleView& sv, double e, double f, double g,
   {
     const typename Wide::V E = Wide::set1(e), F = Wide::set1(f), G = Wide::set1(g),
                            S2 = Wide::set1(s2);
-    for (; i + Wide::W <= s.n; i += Wide::W) residual_block<Wide, with_cost>(s, i, E, F, G, S2, r, c);
+    for (; i + Wide::W <= s.n; i += Wide::W)
+      residual_block<Wide, with_cost>(s, i, E, F, G, S2, r, c);
   }
   for (; i < s.n; ++i) residual_block<Scalar, with_cost>(s, i, e, f, g, s2, r, c);
   return c;
@@ -210,7 +211,8 @@ inline void model_sums_impl(const SampleView& sv, const double* w, double* out) 
 
 inline void divide_impl(const double* a, const double* b, int n, double* out) {
   int i = 0;
-  for (; i + Wide::W <= n; i += Wide::W) Wide::store(out + i, Wide::load(a + i) / Wide::load(b + i));
+  for (; i + Wide::W <= n; i += Wide::W)
+    Wide::store(out + i, Wide::load(a + i) / Wide::load(b + i));
   for (; i < n; ++i) out[i] = a[i] / b[i];
 }
 

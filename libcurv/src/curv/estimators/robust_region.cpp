@@ -17,10 +17,9 @@ EdgeLengths::EdgeLengths(const Surface& mesh, const MeshTopology& topology, int 
     : topology_(&topology) {
   const int n = topology.num_vertices();
   base_ = n > 0 ? topology.vertex_neighbors(0).data() : nullptr;
-  const size_t slots =
-      n > 0 ? static_cast<size_t>(topology.vertex_neighbors(n - 1).data() +
-                                  topology.vertex_neighbors(n - 1).size() - base_)
-            : 0;
+  const size_t slots = n > 0 ? static_cast<size_t>(topology.vertex_neighbors(n - 1).data() +
+                                                   topology.vertex_neighbors(n - 1).size() - base_)
+                             : 0;
   detail::resize_huge(len_, slots);
   const auto& pos = mesh.positions;
   parallel_for(n, threads, 4096, [&](int begin, int end) {
@@ -40,9 +39,9 @@ RegionBall::RegionBall(int num_vertices) {
 
 void RegionBall::gather(const MeshTopology& topology, const EdgeLengths& lengths, int center,
                         double radius, std::vector<Neighbor>& out) {
-  bounded_dijkstra(topology, center, radius,
-                   [&lengths](int v, std::size_t k) { return lengths.of(v)[k]; }, dist_, touched_,
-                   queue_, out);
+  bounded_dijkstra(
+      topology, center, radius, [&lengths](int v, std::size_t k) { return lengths.of(v)[k]; },
+      dist_, touched_, queue_, out);
 }
 
 }  // namespace curv::detail

@@ -18,7 +18,9 @@ class EdgeLengths {
  public:
   //! Computed in parallel on `threads` threads (0: all cores).
   EdgeLengths(const Surface& mesh, const MeshTopology& topology, int threads);
-  const double* of(int v) const { return len_.data() + (topology_->vertex_neighbors(v).data() - base_); }
+  const double* of(int v) const {
+    return len_.data() + (topology_->vertex_neighbors(v).data() - base_);
+  }
 
  private:
   const MeshTopology* topology_;

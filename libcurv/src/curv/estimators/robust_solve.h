@@ -25,8 +25,7 @@ bool rcond_above(const Ldlt& ldlt, double trace, double limit) {
     det *= d(i);
     tn *= trace;
   }
-  if (positive && std::isfinite(det) && std::isfinite(tn) && tn > 0.0 &&
-      det > 1e4 * limit * n * tn)
+  if (positive && std::isfinite(det) && std::isfinite(tn) && tn > 0.0 && det > 1e4 * limit * n * tn)
     return true;
   return ldlt.rcond() > limit;
 }

@@ -27,9 +27,9 @@ constexpr double kTarget = 160.0;
 // Points per unit area of a triangulation whose mean 6-NN distance is h: 2 / (sqrt(3) h^2).
 constexpr double kDensity = 1.1547;
 constexpr int kMaxLevel = 12;
-constexpr int kLeafSize = 32;     // of the kd-trees: balls of 80-160 points span several leaves
-constexpr int kMinPoints = 16;    // fewer in a ball: the next finer level, else no estimate
-constexpr double kRidge = 1e-9;   // x trace, added to the normal equations' diagonal
+constexpr int kLeafSize = 32;    // of the kd-trees: balls of 80-160 points span several leaves
+constexpr int kMinPoints = 16;   // fewer in a ball: the next finer level, else no estimate
+constexpr double kRidge = 1e-9;  // x trace, added to the normal equations' diagonal
 // A ball of a few of the passes' radii holds too few independent normals (the passes' own
 // estimates are correlated over their radius) for the quadratic regression to beat the pass's
 // normal: the step is blended in from kBlendStart to kBlendFull passes' radii.
@@ -94,7 +94,8 @@ class Levels {
     ids_.resize(static_cast<size_t>(count[kMaxLevel + 1]));
     std::vector<int> next(count.begin(), count.end() - 1);
     for (size_t i = 0; i < pos.size(); ++i)  // by index within a level
-      if (level[i] >= 0) ids_[static_cast<size_t>(next[kMaxLevel - level[i]]++)] = static_cast<int>(i);
+      if (level[i] >= 0)
+        ids_[static_cast<size_t>(next[kMaxLevel - level[i]]++)] = static_cast<int>(i);
     std::vector<int> build;  // the levels to build, largest first (level 0 holds every point)
     for (int l = 0; l <= kMaxLevel; ++l) {
       prefix_[l] = {pos.data(), ids_.data(), static_cast<size_t>(count[kMaxLevel - l + 1])};
@@ -244,8 +245,7 @@ double bend_bound(const WideNormalsInput& in, const Levels& levels,
   return bound;
 }
 
-Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c,
-                 Scratch& s) {
+Vec3 wide_normal(const WideNormalsInput& in, const Levels& levels, int c, Scratch& s) {
   const auto& pos = *in.positions;
   const auto& nrm = *in.normals;
   const Vec3& nc = nrm[c];

@@ -3,7 +3,8 @@
 // each point over region_scale spacings; its normals are then re-estimated once more over a ball
 // of radius R_c chosen per point from that fit (RobustOptions::wide_region_scale and after): a
 // weighted least-squares quadratic regression of the pass's normals on the tangent position,
-//   n_p ~ a + B (x, y) + C (x^2, xy, y^2)  (components in c's frame, (x, y) = tangent part of p - c),
+//   n_p ~ a + B (x, y) + C (x^2, xy, y^2)  (components in c's frame, (x, y) = tangent part of p -
+//   c),
 // whose intercept a, normalised, is the new n_c, with the kernel weight (1 - (d / R)^2)^2 of the
 // Euclidean distance d = |p - c|. Points whose normal opposes n_c are left out, and the ball stops
 // where the surface bends: it reaches no point p farther than d(c, p) + R_p, so a crease, a fillet

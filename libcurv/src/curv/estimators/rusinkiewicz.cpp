@@ -89,12 +89,16 @@ struct Input {
 class FaceTensors {
  public:
   FaceTensors(int nf, bool shared_with_derivatives) : shared_(shared_with_derivatives) {
-    if (shared_) detail::resize_huge(buffer_, static_cast<size_t>(nf));
-    else detail::resize_huge(tensor_, static_cast<size_t>(nf));
+    if (shared_)
+      detail::resize_huge(buffer_, static_cast<size_t>(nf));
+    else
+      detail::resize_huge(tensor_, static_cast<size_t>(nf));
   }
   void set(int fi, const Eigen::Vector3d& x) {
-    if (shared_) buffer_[fi] = {x(0), x(1), x(2), 0.0};
-    else tensor_[fi] = {x(0), x(1), x(2)};
+    if (shared_)
+      buffer_[fi] = {x(0), x(1), x(2), 0.0};
+    else
+      tensor_[fi] = {x(0), x(1), x(2)};
   }
   Tensor2 operator[](int fi) const {
     return shared_ ? Tensor2{buffer_[fi][0], buffer_[fi][1], buffer_[fi][2]} : tensor_[fi];
@@ -133,8 +137,7 @@ bool fit_face_tensor(const Input& in, const Face& f, Eigen::Vector3d& x) {
   ata(1, 0) = ata(0, 1);
   ata(2, 1) = ata(1, 2);
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
-  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12))
-    return false;
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12)) return false;
   x = ldlt.solve(atb);
   return x.allFinite();
 }
@@ -142,16 +145,19 @@ bool fit_face_tensor(const Input& in, const Face& f, Eigen::Vector3d& x) {
 //! Step 1, per face: the shape operator of every face with positive area (face_ok marks them).
 void compute_face_curvatures(const Input& in, FaceTensors& face_tensor,
                              std::vector<unsigned char>& face_ok, const ProgressFn& progress) {
-  parallel_for(in.mesh.num_faces(), in.threads, 4096, [&](int begin, int end) {
-    for (int fi = begin; fi < end; ++fi) {
-      const std::array<double, 3>& c = in.corners[fi];
-      if (c[0] + c[1] + c[2] <= 0.0) continue;
-      Eigen::Vector3d x;
-      if (!fit_face_tensor(in, in.mesh.faces[fi], x)) continue;
-      face_tensor.set(fi, x);
-      face_ok[fi] = 1;
-    }
-  }, progress);
+  parallel_for(
+      in.mesh.num_faces(), in.threads, 4096,
+      [&](int begin, int end) {
+        for (int fi = begin; fi < end; ++fi) {
+          const std::array<double, 3>& c = in.corners[fi];
+          if (c[0] + c[1] + c[2] <= 0.0) continue;
+          Eigen::Vector3d x;
+          if (!fit_face_tensor(in, in.mesh.faces[fi], x)) continue;
+          face_tensor.set(fi, x);
+          face_ok[fi] = 1;
+        }
+      },
+      progress);
 }
 
 //! Step 2 for one vertex: the tensors of its usable faces re-expressed in the vertex frame and
@@ -201,15 +207,18 @@ void compute_vertex_curvatures(const Input& in, const FaceTensors& face_tensor,
                                const std::vector<double>& areas, CurvatureField& field,
                                std::vector<Tensor2>& vertex_tensor, const ProgressFn& progress) {
   const bool keep = field.has_derivatives;
-  parallel_for(in.mesh.num_vertices(), in.threads, kVertexChunk, [&](int begin, int end) {
-    FaceFrameCache face_frames(in.mesh);
-    for (int v = begin; v < end; ++v) {
-      VertexCurvature& out = field.vertices[v];
-      Tensor2 tv;
-      vertex_curvature(in, face_tensor, face_ok, areas, v, face_frames, out, tv);
-      if (keep && out.status == VertexStatus::ok) vertex_tensor[v] = tv;
-    }
-  }, progress);
+  parallel_for(
+      in.mesh.num_vertices(), in.threads, kVertexChunk,
+      [&](int begin, int end) {
+        FaceFrameCache face_frames(in.mesh);
+        for (int v = begin; v < end; ++v) {
+          VertexCurvature& out = field.vertices[v];
+          Tensor2 tv;
+          vertex_curvature(in, face_tensor, face_ok, areas, v, face_frames, out, tv);
+          if (keep && out.status == VertexStatus::ok) vertex_tensor[v] = tv;
+        }
+      },
+      progress);
 }
 
 //! Step 3 for one face whose three vertices have an estimate: the derivative tensor (a, b, c, d)
@@ -239,8 +248,7 @@ bool fit_face_derivative(const Input& in, const std::vector<Tensor2>& vertex_ten
     atb += de * r0 + df * r1 + dg * r2;
   }
   const Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
-  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12))
-    return false;
+  if (ldlt.info() != Eigen::Success || !detail::rcond_above(ldlt, ata.trace(), 1e-12)) return false;
   const Eigen::Vector4d x = ldlt.solve(atb);
   if (!x.allFinite()) return false;
   dcurv = {x(0), x(1), x(2), x(3)};
@@ -254,17 +262,20 @@ void compute_face_derivatives(const Input& in, const CurvatureField& field,
                               const std::vector<Tensor2>& vertex_tensor,
                               std::vector<Tensor3>& face_dcurv,
                               std::vector<unsigned char>& dface_ok, const ProgressFn& progress) {
-  parallel_for(in.mesh.num_faces(), in.threads, 4096, [&](int begin, int end) {
-    for (int fi = begin; fi < end; ++fi) {
-      if (!face_ok[fi]) continue;
-      const Face& f = in.mesh.faces[fi];
-      bool usable = true;
-      for (int i = 0; i < 3; ++i)
-        usable = usable && status_has_estimate(field.vertices[f[i]].status);
-      if (!usable) continue;
-      if (fit_face_derivative(in, vertex_tensor, f, face_dcurv[fi])) dface_ok[fi] = 1;
-    }
-  }, progress);
+  parallel_for(
+      in.mesh.num_faces(), in.threads, 4096,
+      [&](int begin, int end) {
+        for (int fi = begin; fi < end; ++fi) {
+          if (!face_ok[fi]) continue;
+          const Face& f = in.mesh.faces[fi];
+          bool usable = true;
+          for (int i = 0; i < 3; ++i)
+            usable = usable && status_has_estimate(field.vertices[f[i]].status);
+          if (!usable) continue;
+          if (fit_face_derivative(in, vertex_tensor, f, face_dcurv[fi])) dface_ok[fi] = 1;
+        }
+      },
+      progress);
 }
 
 //! Step 4, per vertex with an estimate: the derivative tensors of its faces re-expressed in the
@@ -273,28 +284,31 @@ void compute_face_derivatives(const Input& in, const CurvatureField& field,
 void compute_vertex_derivatives(const Input& in, const std::vector<Tensor3>& face_dcurv,
                                 const std::vector<unsigned char>& dface_ok, CurvatureField& field,
                                 const ProgressFn& progress) {
-  parallel_for(in.mesh.num_vertices(), in.threads, kVertexChunk, [&](int begin, int end) {
-    FaceFrameCache face_frames(in.mesh);
-    for (int v = begin; v < end; ++v) {
-      VertexCurvature& out = field.vertices[v];
-      if (!status_has_estimate(out.status)) continue;
-      Vec3 fu, fv;
-      tangent_frame(in.normals[v], fu, fv);
-      const PreparedFrame vertex_frame = prepare_frame(fu, fv);
-      Tensor3 sum{0, 0, 0, 0};
-      double weight = 0.0;
-      for (int fi : in.topology.vertex_faces(v)) {
-        if (!dface_ok[fi]) continue;
-        const double w = in.corners[fi][corner_of(in.mesh.faces[fi], v)];
-        const Tensor3 c = project_tensor(face_dcurv[fi], face_frames.frame(fi), vertex_frame);
-        for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
-        weight += w;
-      }
-      if (!(weight > 0.0)) continue;
-      for (auto& s : sum) s /= weight;
-      out.dcurv = rotate_tensor(sum, out.d1.dot(fu), out.d1.dot(fv));
-    }
-  }, progress);
+  parallel_for(
+      in.mesh.num_vertices(), in.threads, kVertexChunk,
+      [&](int begin, int end) {
+        FaceFrameCache face_frames(in.mesh);
+        for (int v = begin; v < end; ++v) {
+          VertexCurvature& out = field.vertices[v];
+          if (!status_has_estimate(out.status)) continue;
+          Vec3 fu, fv;
+          tangent_frame(in.normals[v], fu, fv);
+          const PreparedFrame vertex_frame = prepare_frame(fu, fv);
+          Tensor3 sum{0, 0, 0, 0};
+          double weight = 0.0;
+          for (int fi : in.topology.vertex_faces(v)) {
+            if (!dface_ok[fi]) continue;
+            const double w = in.corners[fi][corner_of(in.mesh.faces[fi], v)];
+            const Tensor3 c = project_tensor(face_dcurv[fi], face_frames.frame(fi), vertex_frame);
+            for (int k = 0; k < 4; ++k) sum[k] += w * c[k];
+            weight += w;
+          }
+          if (!(weight > 0.0)) continue;
+          for (auto& s : sum) s /= weight;
+          out.dcurv = rotate_tensor(sum, out.d1.dot(fu), out.d1.dot(fv));
+        }
+      },
+      progress);
 }
 
 }  // namespace
@@ -304,8 +318,7 @@ void compute_vertex_derivatives(const Input& in, const std::vector<Tensor3>& fac
 // positions: the same values) instead of being kept (48 bytes a face); so are the vertex frames
 // of the derivative steps (48 bytes a vertex).
 CurvatureField rusinkiewicz_curvature(const Surface& mesh, const MeshTopology& topology,
-                                      const std::vector<Vec3>& normals,
-                                      const RunOptions& run) {
+                                      const std::vector<Vec3>& normals, const RunOptions& run) {
   if (!mesh.is_mesh()) throw UsageError("rusinkiewicz needs a triangle mesh, not a point cloud");
   if (normals.size() != mesh.positions.size())
     throw UsageError("rusinkiewicz: one normal per vertex is required");

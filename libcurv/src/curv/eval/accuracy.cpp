@@ -15,7 +15,8 @@ double angle_deg(const Vec3& a, const Vec3& b) {
 }
 }  // namespace
 
-AccuracyStats measure_accuracy(const CurvatureField& estimate, const std::vector<TruthVertex>& truth) {
+AccuracyStats measure_accuracy(const CurvatureField& estimate,
+                               const std::vector<TruthVertex>& truth) {
   if (estimate.size() != static_cast<int>(truth.size()))
     throw UsageError("measure_accuracy: estimate and truth sizes differ");
   AccuracyStats s;

@@ -32,7 +32,8 @@ Distribution distribution(std::vector<double> x) {
 std::vector<double> ranks(const std::vector<double>& x) {
   std::vector<int> order(x.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
   std::vector<double> r(x.size());
   for (size_t i = 0; i < order.size();) {
     size_t j = i;
@@ -126,12 +127,15 @@ Comparison compare_fields(const std::vector<std::string>& names,
   return c;
 }
 
-std::string comparison_csv(const Comparison& c, bool seconds, const std::vector<AccuracyStats>* accuracy) {
+std::string comparison_csv(const Comparison& c, bool seconds,
+                           const std::vector<AccuracyStats>* accuracy) {
   if (accuracy && accuracy->size() != c.methods.size())
     throw UsageError("comparison_csv: one accuracy entry per method is needed");
-  std::string s = seconds ? "method,seconds,estimated,differs_fraction" : "method,estimated,differs_fraction";
+  std::string s =
+      seconds ? "method,seconds,estimated,differs_fraction" : "method,estimated,differs_fraction";
   for (const char* q : {"k1", "k2", "mean"}) {
-    for (double p : kComparePercentiles) s += std::string(",") + q + "_p" + std::to_string(static_cast<int>(p));
+    for (double p : kComparePercentiles)
+      s += std::string(",") + q + "_p" + std::to_string(static_cast<int>(p));
     s += std::string(",") + q + "_mean";
   }
   for (const auto& m : c.methods) s += ",spearman_" + m.method;

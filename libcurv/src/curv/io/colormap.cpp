@@ -21,7 +21,8 @@ double robust_curvature_limit(const CurvatureField& field) {
 std::array<unsigned char, 3> diverging_color(double h, double limit) {
   // Blue (concave) - white - red (convex), linear in each half.
   double t = std::clamp(h / limit, -1.0, 1.0);
-  const double blue[3] = {0.23, 0.30, 0.75}, red[3] = {0.71, 0.02, 0.15}, white[3] = {0.97, 0.97, 0.97};
+  const double blue[3] = {0.23, 0.30, 0.75}, red[3] = {0.71, 0.02, 0.15},
+               white[3] = {0.97, 0.97, 0.97};
   const double* end = t < 0 ? blue : red;
   t = std::abs(t);
   std::array<unsigned char, 3> rgb{};

@@ -42,8 +42,8 @@ void Context::require_memory(long line, long double bytes, std::string_view what
   if (bytes <= static_cast<long double>(memory_limit)) return;
   std::string reason(what);
   reason += " would need about ";
-  reason += std::to_string(static_cast<unsigned long long>(
-      std::min(bytes, static_cast<long double>(UINT64_MAX))));
+  reason += std::to_string(
+      static_cast<unsigned long long>(std::min(bytes, static_cast<long double>(UINT64_MAX))));
   reason += " bytes, more than the memory limit of ";
   reason += std::to_string(memory_limit);
   reason += " bytes";

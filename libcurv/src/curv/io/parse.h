@@ -18,16 +18,16 @@ namespace curv::detail {
 
 //! What a format parser hands back to read.cpp.
 struct Parsed {
-  Surface surface;             //!< positions, faces, face_source, input_face_count, normals
-  std::string format;          //!< ReadReport::format
-  int polygons = 0;            //!< input faces
+  Surface surface;     //!< positions, faces, face_source, input_face_count, normals
+  std::string format;  //!< ReadReport::format
+  int polygons = 0;    //!< input faces
   int triangulated_polygons = 0;
 };
 
 //! Everything a parser needs: the bytes, the name for messages, the memory budget.
 struct Context {
-  std::string_view name;   //!< path as given, used verbatim in messages
-  std::string_view data;   //!< the whole file
+  std::string_view name;         //!< path as given, used verbatim in messages
+  std::string_view data;         //!< the whole file
   std::size_t memory_limit = 0;  //!< bytes (already resolved: never 0 here)
   int threads = 1;               //!< for the parsers that can use several (0: all cores)
 
@@ -60,7 +60,9 @@ bool parse_double(std::string_view token, double& out);
 //! Parses the whole token as a decimal integer (a leading '+' is accepted).
 bool parse_int(std::string_view token, long long& out);
 
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 //! Splits `rest` at blanks: the next token into `token`, advancing `rest`. False when no token.
 inline bool next_token(std::string_view& rest, std::string_view& token) {
@@ -134,8 +136,8 @@ class LineReader {
     }
     return false;
   }
-  long line() const { return line_; }             //!< number of the last line returned
-  std::size_t position() const { return pos_; }   //!< offset of the next line
+  long line() const { return line_; }            //!< number of the last line returned
+  std::size_t position() const { return pos_; }  //!< offset of the next line
   std::size_t remaining() const { return data_.size() - pos_; }
 
  private:

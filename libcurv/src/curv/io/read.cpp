@@ -70,8 +70,10 @@ int count_duplicate_positions(const std::vector<Vec3>& p, int threads) {
   if (resolve_threads(threads) >= 2 && sorted.size() >= (std::size_t{1} << 16)) {
     const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
     parallel_for(2, 2, 1, [&](int begin, int) {
-      if (begin == 0) std::sort(sorted.begin(), mid, less);
-      else std::sort(mid, sorted.end(), less);
+      if (begin == 0)
+        std::sort(sorted.begin(), mid, less);
+      else
+        std::sort(mid, sorted.end(), less);
     });
     std::inplace_merge(sorted.begin(), mid, sorted.end(), less);
   } else {
@@ -99,12 +101,18 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
 
   const std::string ext = lower_extension(name);
   void (*parse)(const Context&, Parsed&) = nullptr;
-  if (ext == ".off") parse = detail::parse_off;
-  else if (ext == ".obj") parse = detail::parse_obj;
-  else if (ext == ".ply") parse = detail::parse_ply;
-  else if (ext == ".stl") parse = detail::parse_stl;
-  else if (ext == ".xyz") parse = detail::parse_xyz;
-  else if (ext.empty()) ctx.fail("no file extension (expected .off, .obj, .ply, .stl or .xyz)");
+  if (ext == ".off")
+    parse = detail::parse_off;
+  else if (ext == ".obj")
+    parse = detail::parse_obj;
+  else if (ext == ".ply")
+    parse = detail::parse_ply;
+  else if (ext == ".stl")
+    parse = detail::parse_stl;
+  else if (ext == ".xyz")
+    parse = detail::parse_xyz;
+  else if (ext.empty())
+    ctx.fail("no file extension (expected .off, .obj, .ply, .stl or .xyz)");
   else
     ctx.fail("unknown file extension " + detail::quote(ext) +
              " (expected .off, .obj, .ply, .stl or .xyz)");
@@ -116,8 +124,7 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
   if (s.is_mesh() && s.faces.empty()) ctx.fail("no faces");
   if (options.require_mesh && !s.is_mesh())
     ctx.fail("a point cloud (no faces), but a mesh is required");
-  if (options.require_point_cloud && s.is_mesh())
-    ctx.fail("a mesh, but a point cloud is required");
+  if (options.require_point_cloud && s.is_mesh()) ctx.fail("a mesh, but a point cloud is required");
   s.source = name;
   return std::move(s);
 }
@@ -188,13 +195,15 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw InputError(path + ": cannot stat (" + std::strerror(errno) + ")");
+  if (::fstat(fd, &st) != 0)
+    throw InputError(path + ": cannot stat (" + std::strerror(errno) + ")");
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory");
   const bool regular = S_ISREG(st.st_mode);
   // The whole file is held in memory: refuse one larger than the limit before allocating.
   if (regular && static_cast<std::uintmax_t>(st.st_size) > limit)
     throw InputError(path + ": file of " + std::to_string(st.st_size) +
-                     " bytes is larger than the memory limit of " + std::to_string(limit) + " bytes");
+                     " bytes is larger than the memory limit of " + std::to_string(limit) +
+                     " bytes");
   FileBytes out;
   try {
     // One byte more than a regular file's size, so its end is seen without a second buffer.

@@ -57,7 +57,8 @@ double parse_double(std::string_view tok, const std::string& path, int line) {
   double x = 0;
   const auto res = std::from_chars(tok.data(), tok.data() + tok.size(), x);
   if (res.ec != std::errc() || res.ptr != tok.data() + tok.size() || !std::isfinite(x))
-    throw InputError(path + ":" + std::to_string(line) + ": not a finite number: " + detail::quote(tok));
+    throw InputError(path + ":" + std::to_string(line) +
+                     ": not a finite number: " + detail::quote(tok));
   return x;
 }
 
@@ -163,7 +164,9 @@ CurvatureField read_curvature_csv(const std::string& path) {
         v.status = static_cast<VertexStatus>(s);
         known = true;
       }
-    if (!known) throw InputError(path + ":" + std::to_string(line) + ": unknown status " + detail::quote(status));
+    if (!known)
+      throw InputError(path + ":" + std::to_string(line) + ": unknown status " +
+                       detail::quote(status));
   }
   return field;
 }

@@ -15,7 +15,7 @@ namespace {
 
 struct Counts {
   std::size_t v = 0, vn = 0, f = 0;
-  long binary_line = 0;    // first line holding a control byte (not text), or 0
+  long binary_line = 0;  // first line holding a control byte (not text), or 0
   unsigned binary_byte = 0;
 };
 
@@ -27,7 +27,8 @@ Counts prescan(std::string_view data) {
   long line = 1;
   for (char ch : data) {
     const unsigned char u = static_cast<unsigned char>(ch);
-    if (u == '\n') ++line;
+    if (u == '\n')
+      ++line;
     else if ((u < 0x20 && u != '\t' && u != '\r' && u != '\v' && u != '\f') || u == 0x7f) {
       c.binary_line = line;
       c.binary_byte = u;
@@ -40,9 +41,12 @@ Counts prescan(std::string_view data) {
     while (i < data.size() && (data[i] == ' ' || data[i] == '\t')) ++i;
     if (i + 1 < data.size()) {
       const char a = data[i], b = data[i + 1];
-      if (a == 'v' && is_blank(b)) ++c.v;
-      else if (a == 'v' && b == 'n' && i + 2 < data.size() && is_blank(data[i + 2])) ++c.vn;
-      else if (a == 'f' && is_blank(b)) ++c.f;
+      if (a == 'v' && is_blank(b))
+        ++c.v;
+      else if (a == 'v' && b == 'n' && i + 2 < data.size() && is_blank(data[i + 2]))
+        ++c.vn;
+      else if (a == 'f' && is_blank(b))
+        ++c.f;
     }
     const std::size_t nl = data.find('\n', i);
     if (nl == std::string_view::npos) break;
@@ -72,7 +76,8 @@ int resolve(const Context& ctx, long line, std::string_view token, std::size_t d
 // either the corners pair vertex i with normal i (and there are as many normals as vertices),
 // or every corner names a normal, all corners of a vertex name the same value and every vertex
 // is referenced. Otherwise the normals are per corner (split at creases): not read.
-void adopt_vertex_normals(Surface& s, std::vector<Vec3>& vn, const std::vector<std::array<int, 3>>& face_vn) {
+void adopt_vertex_normals(Surface& s, std::vector<Vec3>& vn,
+                          const std::vector<std::array<int, 3>>& face_vn) {
   bool identity = vn.size() == s.positions.size();
   bool complete = true;
   for (std::size_t t = 0; t < s.faces.size(); ++t)
@@ -89,8 +94,10 @@ void adopt_vertex_normals(Surface& s, std::vector<Vec3>& vn, const std::vector<s
       for (int k = 0; k < 3 && ok; ++k) {
         int& slot = of[s.faces[t][k]];
         const int n = face_vn[t][k];
-        if (slot < 0) slot = n;
-        else if (slot != n && vn[slot] != vn[n]) ok = false;
+        if (slot < 0)
+          slot = n;
+        else if (slot != n && vn[slot] != vn[n])
+          ok = false;
       }
     for (std::size_t v = 0; v < of.size() && ok; ++v)
       if (of[v] < 0) ok = false;
@@ -142,14 +149,16 @@ void parse_obj(const Context& ctx, Parsed& out) {
       const std::size_t n = split_tokens(rest, vals, 7);
       if (n < 3 || n == 5 || n > 7)
         ctx.fail_line(ln, "expected 3 coordinates (optionally w or a colour) for a vertex, found " +
-                              (n > 7 ? std::string("more than 7 numbers") : counted(static_cast<long long>(n), "number", "numbers")));
+                              (n > 7 ? std::string("more than 7 numbers")
+                                     : counted(static_cast<long long>(n), "number", "numbers")));
       double v[7];
       for (std::size_t k = 0; k < n; ++k)
         if (!parse_double(vals[k], v[k]))
           ctx.fail_line(ln, "expected a number, found " + quote(vals[k]));
       for (std::size_t k = 0; k < 3; ++k)
         if (!std::isfinite(v[k])) ctx.fail_line(ln, "non-finite coordinate " + quote(vals[k]));
-      if (s.positions.size() == static_cast<std::size_t>(INT_MAX)) ctx.fail_line(ln, "too many vertices");
+      if (s.positions.size() == static_cast<std::size_t>(INT_MAX))
+        ctx.fail_line(ln, "too many vertices");
       s.positions.emplace_back(v[0], v[1], v[2]);
     } else if (tok == "vn") {
       const std::size_t n = split_tokens(rest, vals, 3);
@@ -199,9 +208,12 @@ void parse_obj(const Context& ctx, Parsed& out) {
         }
       }
       if (corners.size() < 3)
-        ctx.fail_line(ln, "face with " + counted(static_cast<long long>(corners.size()), "vertex", "vertices") +
-                              " (at least 3 needed)");
-      if (out.polygons == INT_MAX || s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
+        ctx.fail_line(ln,
+                      "face with " +
+                          counted(static_cast<long long>(corners.size()), "vertex", "vertices") +
+                          " (at least 3 needed)");
+      if (out.polygons == INT_MAX ||
+          s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
         ctx.fail_line(ln, "too many faces");
       if (has_vn && !any_vn) {
         any_vn = true;

@@ -25,8 +25,8 @@ struct VertexLine {
   std::size_t n = 0, token = 0;  //!< tokens found (more than 11: 12); the faulty token
 };
 
-VertexLine parse_vertex_line(std::string_view line, bool colours, bool normals, std::string_view* vt,
-                             double* v) {
+VertexLine parse_vertex_line(std::string_view line, bool colours, bool normals,
+                             std::string_view* vt, double* v) {
   const std::size_t want = 3 + (normals ? 3 : 0);
   VertexLine r;
   r.n = split_tokens(line, vt, 11);
@@ -47,7 +47,17 @@ VertexLine parse_vertex_line(std::string_view line, bool colours, bool normals, 
 // One face line, as both loops read it: its vertex indices into `corners`. `fault` says what is
 // wrong, in the order the line is read: the corner count (`tok`), too few corners (`n`), a
 // missing (`k` listed) or bad index (`tok`, `index`), a bad or fifth colour component (`tok`).
-enum class FaceFault { none, count, too_few, missing, index, negative, out_of_range, colour, colours };
+enum class FaceFault {
+  none,
+  count,
+  too_few,
+  missing,
+  index,
+  negative,
+  out_of_range,
+  colour,
+  colours
+};
 struct FaceLine {
   FaceFault fault = FaceFault::none;
   long long n = 0, k = 0, index = 0;
@@ -211,8 +221,7 @@ void parse_off(const Context& ctx, Parsed& out) {
   long long nv = 0, nf = 0, ne = 0;
   if (!parse_int(ct[0], nv) || nv < 0)
     ctx.fail_line(counts_line, "bad vertex count " + quote(ct[0]));
-  if (!parse_int(ct[1], nf) || nf < 0)
-    ctx.fail_line(counts_line, "bad face count " + quote(ct[1]));
+  if (!parse_int(ct[1], nf) || nf < 0) ctx.fail_line(counts_line, "bad face count " + quote(ct[1]));
   if (nct == 3 && (!parse_int(ct[2], ne) || ne < 0))
     ctx.fail_line(counts_line, "bad edge count " + quote(ct[2]));
 
@@ -224,10 +233,11 @@ void parse_off(const Context& ctx, Parsed& out) {
   // number, and a file that is too short then fails where it ends, with its line.
   const long long room = static_cast<long long>(lines.remaining()) + 1;
   const long long cap_v = std::min(nv, room / 6), cap_f = std::min(nf, room / 8);
-  ctx.require_memory(counts_line,
-                     static_cast<long double>(cap_v) * (kBytesPerVertex + (normals ? kBytesPerNormal : 0)) +
-                         static_cast<long double>(cap_f) * kBytesPerTriangle,
-                     "declared " + counted(nv, "vertex", "vertices") + " and " + counted(nf, "face", "faces"));
+  ctx.require_memory(
+      counts_line,
+      static_cast<long double>(cap_v) * (kBytesPerVertex + (normals ? kBytesPerNormal : 0)) +
+          static_cast<long double>(cap_f) * kBytesPerTriangle,
+      "declared " + counted(nv, "vertex", "vertices") + " and " + counted(nf, "face", "faces"));
 
   Surface& s = out.surface;
   s.positions.reserve(static_cast<std::size_t>(cap_v));
@@ -236,7 +246,8 @@ void parse_off(const Context& ctx, Parsed& out) {
   s.face_source.reserve(static_cast<std::size_t>(cap_f));
 
   if (parse_off_body_parallel(ctx, ctx.data.substr(lines.position()), nv, nf, colours, normals,
-                              static_cast<std::size_t>(cap_v), static_cast<std::size_t>(cap_f), s)) {
+                              static_cast<std::size_t>(cap_v), static_cast<std::size_t>(cap_f),
+                              s)) {
     out.polygons = static_cast<int>(nf);
     s.input_face_count = out.polygons;
     return;
@@ -244,8 +255,8 @@ void parse_off(const Context& ctx, Parsed& out) {
 
   // Vertices.
   const std::size_t want = 3 + (normals ? 3 : 0);
-  const std::string expected = colours ? std::to_string(want + 3) + " or " + std::to_string(want + 4)
-                                       : std::to_string(want);
+  const std::string expected =
+      colours ? std::to_string(want + 3) + " or " + std::to_string(want + 4) : std::to_string(want);
   std::string_view vt[12];
   for (long long i = 0; i < nv; ++i) {
     if (!lines.next_content(line))
@@ -274,8 +285,8 @@ void parse_off(const Context& ctx, Parsed& out) {
   std::vector<int> corners;
   for (long long f = 0; f < nf; ++f) {
     if (!lines.next_content(line))
-      ctx.fail_line(lines.line(), "file ends after " + std::to_string(f) + " of " +
-                                      counted(nf, "face", "faces"));
+      ctx.fail_line(lines.line(),
+                    "file ends after " + std::to_string(f) + " of " + counted(nf, "face", "faces"));
     const FaceLine r = parse_face_line(line, nv, corners);
     switch (r.fault) {
       case FaceFault::none: break;
@@ -283,7 +294,8 @@ void parse_off(const Context& ctx, Parsed& out) {
         ctx.fail_line(lines.line(), "expected the number of vertices of face " + std::to_string(f) +
                                         ", found " + quote(r.tok));
       case FaceFault::too_few:
-        ctx.fail_line(lines.line(), "face with " + counted(r.n, "vertex", "vertices") + " (at least 3 needed)");
+        ctx.fail_line(lines.line(),
+                      "face with " + counted(r.n, "vertex", "vertices") + " (at least 3 needed)");
       case FaceFault::missing:
         ctx.fail_line(lines.line(), "face declares " + counted(r.n, "vertex", "vertices") +
                                         " but lists " + std::to_string(r.k));
@@ -306,7 +318,8 @@ void parse_off(const Context& ctx, Parsed& out) {
     if (r.n > 3) ++out.triangulated_polygons;
   }
   if (lines.next_content(line))
-    ctx.fail_line(lines.line(), "unexpected data after the last of " + counted(nf, "face", "faces"));
+    ctx.fail_line(lines.line(),
+                  "unexpected data after the last of " + counted(nf, "face", "faces"));
   s.input_face_count = out.polygons;
 }
 

@@ -17,23 +17,36 @@ namespace {
 enum class Type : std::uint8_t { i8, u8, i16, u16, i32, u32, f32, f64 };
 
 bool type_from_name(std::string_view n, Type& t) {
-  if (n == "char" || n == "int8") t = Type::i8;
-  else if (n == "uchar" || n == "uint8") t = Type::u8;
-  else if (n == "short" || n == "int16") t = Type::i16;
-  else if (n == "ushort" || n == "uint16") t = Type::u16;
-  else if (n == "int" || n == "int32") t = Type::i32;
-  else if (n == "uint" || n == "uint32") t = Type::u32;
-  else if (n == "float" || n == "float32") t = Type::f32;
-  else if (n == "double" || n == "float64") t = Type::f64;
-  else return false;
+  if (n == "char" || n == "int8")
+    t = Type::i8;
+  else if (n == "uchar" || n == "uint8")
+    t = Type::u8;
+  else if (n == "short" || n == "int16")
+    t = Type::i16;
+  else if (n == "ushort" || n == "uint16")
+    t = Type::u16;
+  else if (n == "int" || n == "int32")
+    t = Type::i32;
+  else if (n == "uint" || n == "uint32")
+    t = Type::u32;
+  else if (n == "float" || n == "float32")
+    t = Type::f32;
+  else if (n == "double" || n == "float64")
+    t = Type::f64;
+  else
+    return false;
   return true;
 }
 
 std::size_t type_size(Type t) {
   switch (t) {
-    case Type::i8: case Type::u8: return 1;
-    case Type::i16: case Type::u16: return 2;
-    case Type::i32: case Type::u32: case Type::f32: return 4;
+    case Type::i8:
+    case Type::u8: return 1;
+    case Type::i16:
+    case Type::u16: return 2;
+    case Type::i32:
+    case Type::u32:
+    case Type::f32: return 4;
     case Type::f64: return 8;
   }
   return 0;
@@ -43,16 +56,16 @@ bool is_integer(Type t) { return t != Type::f32 && t != Type::f64; }
 
 struct Property {
   std::string name;
-  Type type = Type::f32;          // scalar type, or the item type of a list
+  Type type = Type::f32;  // scalar type, or the item type of a list
   bool list = false;
-  Type count_type = Type::u8;     // lists only
+  Type count_type = Type::u8;  // lists only
 };
 
 struct Element {
   std::string name;
   std::uint64_t count = 0;
-  std::uint64_t cap = 0;          // count as far as the file can hold it (see parse_header)
-  long line = 0;                  // header line declaring it
+  std::uint64_t cap = 0;  // count as far as the file can hold it (see parse_header)
+  long line = 0;          // header line declaring it
   std::vector<Property> props;
 };
 
@@ -64,9 +77,12 @@ U load_bits(const unsigned char* p, bool swap) {
   U u;
   std::memcpy(&u, p, sizeof(U));
   if (swap) {
-    if constexpr (sizeof(U) == 2) u = static_cast<U>(__builtin_bswap16(u));
-    else if constexpr (sizeof(U) == 4) u = __builtin_bswap32(u);
-    else if constexpr (sizeof(U) == 8) u = __builtin_bswap64(u);
+    if constexpr (sizeof(U) == 2)
+      u = static_cast<U>(__builtin_bswap16(u));
+    else if constexpr (sizeof(U) == 4)
+      u = __builtin_bswap32(u);
+    else if constexpr (sizeof(U) == 8)
+      u = __builtin_bswap64(u);
   }
   return u;
 }
@@ -75,11 +91,14 @@ double load_double(const unsigned char* p, Type t, bool swap) {
   switch (t) {
     case Type::i8: return static_cast<double>(static_cast<std::int8_t>(p[0]));
     case Type::u8: return static_cast<double>(p[0]);
-    case Type::i16: return static_cast<double>(static_cast<std::int16_t>(load_bits<std::uint16_t>(p, swap)));
+    case Type::i16:
+      return static_cast<double>(static_cast<std::int16_t>(load_bits<std::uint16_t>(p, swap)));
     case Type::u16: return static_cast<double>(load_bits<std::uint16_t>(p, swap));
-    case Type::i32: return static_cast<double>(static_cast<std::int32_t>(load_bits<std::uint32_t>(p, swap)));
+    case Type::i32:
+      return static_cast<double>(static_cast<std::int32_t>(load_bits<std::uint32_t>(p, swap)));
     case Type::u32: return static_cast<double>(load_bits<std::uint32_t>(p, swap));
-    case Type::f32: return static_cast<double>(std::bit_cast<float>(load_bits<std::uint32_t>(p, swap)));
+    case Type::f32:
+      return static_cast<double>(std::bit_cast<float>(load_bits<std::uint32_t>(p, swap)));
     case Type::f64: return std::bit_cast<double>(load_bits<std::uint64_t>(p, swap));
   }
   return 0;
@@ -105,8 +124,8 @@ struct Header {
   Encoding encoding = Encoding::ascii;
   std::vector<Element> elements;
   std::size_t data_start = 0;
-  long data_line = 0;  // lines before the data (ascii line numbers continue from here)
-  int vertex = -1, face = -1;             // element indices
+  long data_line = 0;          // lines before the data (ascii line numbers continue from here)
+  int vertex = -1, face = -1;  // element indices
   std::vector<int> vertex_roles, face_roles;
   bool normals = false;
 };
@@ -117,28 +136,36 @@ struct Header {
 // Fails naming `what` when a header line has a token after its last field.
 void no_more(const Context& ctx, long ln, std::string_view rest, std::string_view what) {
   std::string_view extra;
-  if (next_token(rest, extra)) ctx.fail_line(ln, "unexpected " + quote(extra) + " after the " + std::string(what));
+  if (next_token(rest, extra))
+    ctx.fail_line(ln, "unexpected " + quote(extra) + " after the " + std::string(what));
 }
 
 // "format <encoding> 1.0"
 Encoding parse_format(const Context& ctx, long ln, std::string_view rest) {
   Encoding encoding = Encoding::ascii;
   std::string_view fmt, ver;
-  if (!next_token(rest, fmt) || !next_token(rest, ver)) ctx.fail_line(ln, "expected 'format <encoding> 1.0'");
-  if (fmt == "ascii") encoding = Encoding::ascii;
-  else if (fmt == "binary_little_endian") encoding = Encoding::little;
-  else if (fmt == "binary_big_endian") encoding = Encoding::big;
-  else ctx.fail_line(ln, "unsupported PLY format " + quote(fmt));
+  if (!next_token(rest, fmt) || !next_token(rest, ver))
+    ctx.fail_line(ln, "expected 'format <encoding> 1.0'");
+  if (fmt == "ascii")
+    encoding = Encoding::ascii;
+  else if (fmt == "binary_little_endian")
+    encoding = Encoding::little;
+  else if (fmt == "binary_big_endian")
+    encoding = Encoding::big;
+  else
+    ctx.fail_line(ln, "unsupported PLY format " + quote(fmt));
   if (ver != "1.0") ctx.fail_line(ln, "unsupported PLY version " + quote(ver));
   no_more(ctx, ln, rest, "format");
   return encoding;
 }
 
 // "element <name> <count>", after `elements`.
-Element parse_element(const Context& ctx, long ln, std::string_view rest, const std::vector<Element>& elements) {
+Element parse_element(const Context& ctx, long ln, std::string_view rest,
+                      const std::vector<Element>& elements) {
   Element e;
   std::string_view name, count;
-  if (!next_token(rest, name) || !next_token(rest, count)) ctx.fail_line(ln, "expected 'element <name> <count>'");
+  if (!next_token(rest, name) || !next_token(rest, count))
+    ctx.fail_line(ln, "expected 'element <name> <count>'");
   long long c = 0;
   if (!parse_int(count, c) || c < 0) ctx.fail_line(ln, "bad element count " + quote(count));
   no_more(ctx, ln, rest, "element count");
@@ -162,7 +189,8 @@ Property parse_property(const Context& ctx, long ln, std::string_view rest, cons
     if (!next_token(rest, ct) || !next_token(rest, it) || !next_token(rest, name))
       ctx.fail_line(ln, "expected 'property list <count type> <item type> <name>'");
     p.list = true;
-    if (!type_from_name(ct, p.count_type)) ctx.fail_line(ln, "unsupported property type " + quote(ct));
+    if (!type_from_name(ct, p.count_type))
+      ctx.fail_line(ln, "unsupported property type " + quote(ct));
     if (!is_integer(p.count_type))
       ctx.fail_line(ln, "list count type " + quote(ct) + " is not an integer type");
     if (!type_from_name(it, p.type)) ctx.fail_line(ln, "unsupported property type " + quote(it));
@@ -223,13 +251,15 @@ void locate_vertex_properties(const Context& ctx, Header& h) {
     for (int r = 0; r < 6; ++r)
       if (ve.props[k].name == kVertexNames[r]) {
         if (ve.props[k].list)
-          ctx.fail_line(ve.line, std::string("vertex property '") + kVertexNames[r] + "' is a list");
+          ctx.fail_line(ve.line,
+                        std::string("vertex property '") + kVertexNames[r] + "' is a list");
         h.vertex_roles[k] = r;
         found[r] = static_cast<int>(k);
       }
   for (int r = 0; r < 3; ++r)
     if (found[r] < 0)
-      ctx.fail_line(ve.line, std::string("vertex element has no '") + kVertexNames[r] + "' property");
+      ctx.fail_line(ve.line,
+                    std::string("vertex element has no '") + kVertexNames[r] + "' property");
   const int normal_parts = (found[3] >= 0) + (found[4] >= 0) + (found[5] >= 0);
   if (normal_parts != 0 && normal_parts != 3)
     ctx.fail_line(ve.line, "vertex normals need all of 'nx', 'ny' and 'nz'");
@@ -244,7 +274,8 @@ void locate_face_properties(const Context& ctx, Header& h) {
   for (std::size_t k = 0; k < fe.props.size(); ++k) {
     const Property& p = fe.props[k];
     if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
-    if (idx >= 0) ctx.fail_line(fe.line, "face element has both 'vertex_indices' and 'vertex_index'");
+    if (idx >= 0)
+      ctx.fail_line(fe.line, "face element has both 'vertex_indices' and 'vertex_index'");
     if (!p.list) ctx.fail_line(fe.line, "face property '" + p.name + "' is not a list");
     if (!is_integer(p.type))
       ctx.fail_line(fe.line, "face property '" + p.name + "' does not have an integer type");
@@ -277,7 +308,8 @@ void check_counts(const Context& ctx, Header& h) {
       ctx.fail_line(e.line, "element " + quote(e.name) + " has entries but no properties");
     std::size_t per = 0;
     for (const Property& p : e.props)
-      per += h.encoding == Encoding::ascii ? 2 : (p.list ? type_size(p.count_type) : type_size(p.type));
+      per += h.encoding == Encoding::ascii ? 2
+                                           : (p.list ? type_size(p.count_type) : type_size(p.type));
     if (h.encoding == Encoding::ascii) {
       e.cap = std::min<std::uint64_t>(e.count, (available + 1) / std::max<std::size_t>(per, 1));
       continue;
@@ -285,8 +317,8 @@ void check_counts(const Context& ctx, Header& h) {
     e.cap = e.count;
     need += static_cast<long double>(e.count) * static_cast<long double>(per);
     // (Counts up to 2^64 - 1 times a few bytes can pass 2^64: such a need is shown as 10^19.)
-    const std::string need_text = need < 1e19L ? std::to_string(static_cast<unsigned long long>(need))
-                                               : "10^19";
+    const std::string need_text =
+        need < 1e19L ? std::to_string(static_cast<unsigned long long>(need)) : "10^19";
     if (need > static_cast<long double>(available))
       ctx.fail_line(e.line, "element " + quote(e.name) + " declares " + std::to_string(e.count) +
                                 " entries: the elements need at least " + need_text +
@@ -336,8 +368,8 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
     for (std::uint64_t i = 0; i < e.count; ++i) {
       double v[6] = {0, 0, 0, 0, 0, 0};
       auto truncated = [&]() {
-        ctx.fail_element(e.name, i, "unexpected end of file (" + std::to_string(e.count) +
-                                        " declared)");
+        ctx.fail_element(e.name, i,
+                         "unexpected end of file (" + std::to_string(e.count) + " declared)");
       };
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         const Property& p = e.props[k];
@@ -356,8 +388,8 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
         if (n < 0) ctx.fail_element(e.name, i, "negative list length " + std::to_string(n));
         if (static_cast<long double>(n) * static_cast<long double>(isz) >
             static_cast<long double>(c.left()))
-          ctx.fail_element(e.name, i, "list of " + std::to_string(n) +
-                                          " items runs past the end of the file");
+          ctx.fail_element(e.name, i,
+                           "list of " + std::to_string(n) + " items runs past the end of the file");
         if (role != pindices) {
           c.p += static_cast<std::size_t>(n) * isz;
           continue;
@@ -369,8 +401,9 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
           const long long idx = load_int(c.p, p.type, c.swap);
           if (idx < 0) ctx.fail_element(e.name, i, "negative vertex index " + std::to_string(idx));
           if (idx >= nv)
-            ctx.fail_element(e.name, i, "vertex index " + std::to_string(idx) + " out of range (" +
-                                            counted(nv, "vertex", "vertices") + ")");
+            ctx.fail_element(e.name, i,
+                             "vertex index " + std::to_string(idx) + " out of range (" +
+                                 counted(nv, "vertex", "vertices") + ")");
           corners.push_back(static_cast<int>(idx));
         }
         if (s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
@@ -391,8 +424,7 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
       }
     }
   }
-  if (c.left() > 0)
-    ctx.fail(std::to_string(c.left()) + " unexpected bytes after the last element");
+  if (c.left() > 0) ctx.fail(std::to_string(c.left()) + " unexpected bytes after the last element");
 }
 
 void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
@@ -440,7 +472,8 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
         if (n < 0) ctx.fail_line(ln, "negative list length " + std::to_string(n));
         if (role == pindices) {
           if (n < 3)
-            ctx.fail_line(ln, "face with " + counted(n, "vertex", "vertices") + " (at least 3 needed)");
+            ctx.fail_line(ln,
+                          "face with " + counted(n, "vertex", "vertices") + " (at least 3 needed)");
           corners.clear();
         }
         for (long long q = 0; q < n; ++q) {
@@ -453,7 +486,8 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
             continue;
           }
           long long idx = 0;
-          if (!parse_int(tok, idx)) ctx.fail_line(ln, "expected a vertex index, found " + quote(tok));
+          if (!parse_int(tok, idx))
+            ctx.fail_line(ln, "expected a vertex index, found " + quote(tok));
           if (idx < 0) ctx.fail_line(ln, "negative vertex index " + std::to_string(idx));
           if (idx >= nv)
             ctx.fail_line(ln, "vertex index " + std::to_string(idx) + " out of range (" +
@@ -470,8 +504,8 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
       }
       if (next_token(rest, tok))
         ctx.fail_line(ln, "unexpected " + quote(tok) + " after the " +
-                              std::to_string(e.props.size()) + " properties of " + printable(e.name) + " " +
-                              std::to_string(i));
+                              std::to_string(e.props.size()) + " properties of " +
+                              printable(e.name) + " " + std::to_string(i));
       if (is_vertex) {
         for (int r = 0; r < 3; ++r)
           if (!std::isfinite(v[r])) ctx.fail_line(ln, "non-finite coordinate " + quote(vtok[r]));
@@ -492,7 +526,7 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
 
 void parse_ply(const Context& ctx, Parsed& out) {
   const Header h = parse_header(ctx);
-  out.format = h.encoding == Encoding::ascii  ? "ply-ascii"
+  out.format = h.encoding == Encoding::ascii    ? "ply-ascii"
                : h.encoding == Encoding::little ? "ply-binary-le"
                                                 : "ply-binary-be";
   const Element& ve = h.elements[h.vertex];
@@ -500,19 +534,23 @@ void parse_ply(const Context& ctx, Parsed& out) {
   const bool has_faces = h.face >= 0 && h.elements[h.face].count > 0;
   const long long cap_v = static_cast<long long>(ve.cap);
   const long long cap_f = h.face >= 0 ? static_cast<long long>(h.elements[h.face].cap) : 0;
-  ctx.require_memory(ve.line,
-                     static_cast<long double>(cap_v) * (kBytesPerVertex + (h.normals ? kBytesPerNormal : 0)) +
-                         static_cast<long double>(cap_f) * kBytesPerTriangle,
-                     "declared " + counted(static_cast<long long>(ve.count), "vertex", "vertices") +
-                         " and " + counted(h.face >= 0 ? static_cast<long long>(h.elements[h.face].count) : 0, "face", "faces"));
+  ctx.require_memory(
+      ve.line,
+      static_cast<long double>(cap_v) * (kBytesPerVertex + (h.normals ? kBytesPerNormal : 0)) +
+          static_cast<long double>(cap_f) * kBytesPerTriangle,
+      "declared " + counted(static_cast<long long>(ve.count), "vertex", "vertices") + " and " +
+          counted(h.face >= 0 ? static_cast<long long>(h.elements[h.face].count) : 0, "face",
+                  "faces"));
   Surface& s = out.surface;
   s.kind = has_faces ? SurfaceKind::mesh : SurfaceKind::point_cloud;
   s.positions.reserve(static_cast<std::size_t>(cap_v));
   if (h.normals) s.normals.reserve(static_cast<std::size_t>(cap_v));
   s.faces.reserve(static_cast<std::size_t>(cap_f));
   s.face_source.reserve(static_cast<std::size_t>(cap_f));
-  if (h.encoding == Encoding::ascii) read_ascii(ctx, h, out);
-  else read_binary(ctx, h, out);
+  if (h.encoding == Encoding::ascii)
+    read_ascii(ctx, h, out);
+  else
+    read_binary(ctx, h, out);
   s.input_face_count = out.polygons;
 }
 

@@ -138,7 +138,8 @@ void parse_ascii(const Context& ctx, Parsed& out) {
   // At least ~ 60 bytes per facet ("facet normal 0 0 0 outer loop vertex 0 0 0 ..."): bounds the
   // output before anything is read.
   const long double max_tris = static_cast<long double>(ctx.data.size()) / 60.0L;
-  ctx.require_memory(0, max_tris * (kBytesPerTriangle + 3 * kBytesPerVertex), "the file's triangles");
+  ctx.require_memory(0, max_tris * (kBytesPerTriangle + 3 * kBytesPerVertex),
+                     "the file's triangles");
   Surface& s = out.surface;
   Welder welder(static_cast<std::size_t>(max_tris / 4));
   Tokens in(ctx.data.substr(bom_length(ctx.data)));
@@ -160,7 +161,9 @@ void parse_ascii(const Context& ctx, Parsed& out) {
   int solids = 0;
   while (in.next(tok)) {
     if (!iequals(tok, "solid"))
-      ctx.fail_line(in.line(), (solids == 0 ? "expected 'solid', found " : "expected 'solid' or the end of the file, found ") + quote(tok));
+      ctx.fail_line(in.line(), (solids == 0 ? "expected 'solid', found "
+                                            : "expected 'solid' or the end of the file, found ") +
+                                   quote(tok));
     ++solids;
     in.skip_line();  // the solid's name
     for (;;) {
@@ -183,7 +186,8 @@ void parse_ascii(const Context& ctx, Parsed& out) {
       }
       expect("endloop");
       expect("endfacet");
-      if (s.faces.size() == static_cast<std::size_t>(INT_MAX / 3)) ctx.fail_line(in.line(), "too many triangles");
+      if (s.faces.size() == static_cast<std::size_t>(INT_MAX / 3))
+        ctx.fail_line(in.line(), "too many triangles");
       s.face_source.push_back(static_cast<int>(s.faces.size()));
       s.faces.push_back(f);
     }

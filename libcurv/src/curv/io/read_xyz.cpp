@@ -49,12 +49,14 @@ void parse_xyz(const Context& ctx, Parsed& out) {
     }
     double v[6];
     for (std::size_t k = 0; k < n; ++k) {
-      if (!parse_double(tok[k], v[k])) ctx.fail_line(ln, "expected a number, found " + quote(tok[k]));
+      if (!parse_double(tok[k], v[k]))
+        ctx.fail_line(ln, "expected a number, found " + quote(tok[k]));
       if (!std::isfinite(v[k]))
         ctx.fail_line(ln, std::string(k < 3 ? "non-finite coordinate " : "non-finite normal ") +
                               quote(tok[k]));
     }
-    if (s.positions.size() == static_cast<std::size_t>(INT_MAX)) ctx.fail_line(ln, "too many points");
+    if (s.positions.size() == static_cast<std::size_t>(INT_MAX))
+      ctx.fail_line(ln, "too many points");
     s.positions.emplace_back(v[0], v[1], v[2]);
     if (columns == 6) s.normals.emplace_back(v[3], v[4], v[5]);
   }

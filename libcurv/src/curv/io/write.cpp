@@ -46,7 +46,8 @@ void append_binary(std::string& out, T value) {
   out.append(bytes, sizeof(T));  // the suite runs on little-endian machines only (checked below)
 }
 
-static_assert(std::endian::native == std::endian::little, "binary PLY writer assumes little-endian");
+static_assert(std::endian::native == std::endian::little,
+              "binary PLY writer assumes little-endian");
 
 // Values written for a vertex without an estimate: finite zeros, never NaN.
 double finite_or_zero(double x) { return std::isfinite(x) ? x : 0.0; }
@@ -136,8 +137,8 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   if (field.size() != surface.num_vertices())
     throw UsageError("write_curvature_ply: curvature field and surface sizes differ");
   const bool deriv = options.derivatives && field.has_derivatives;
-  static const char* kNames[] = {"x",   "y",   "z",   "nx",  "ny",  "nz",  "k1",  "k2",
-                                 "d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
+  static const char* kNames[] = {"x",  "y",   "z",   "nx",  "ny",  "nz",  "k1",
+                                 "k2", "d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
   ChunkedFile out(path);
   std::string& s = out.buf();
   s += "ply\nformat ";
@@ -164,7 +165,8 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
     const Vec3& p = surface.positions[i];
     row.assign({p.x(), p.y(), p.z(), v.normal.x(), v.normal.y(), v.normal.z()});
     if (has) {
-      row.insert(row.end(), {v.k1, v.k2, v.d1.x(), v.d1.y(), v.d1.z(), v.d2.x(), v.d2.y(), v.d2.z()});
+      row.insert(row.end(),
+                 {v.k1, v.k2, v.d1.x(), v.d1.y(), v.d1.z(), v.d2.x(), v.d2.y(), v.d2.z()});
     } else {
       row.insert(row.end(), 8, 0.0);
     }
@@ -174,8 +176,8 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
       row.insert(row.end(), {has ? double{e[0]} : 0.0, has ? double{e[1]} : 0.0});
     }
     row.push_back(has ? v.mean() : 0.0);
-    std::array<unsigned char, 3> rgb = has ? diverging_color(v.mean(), limit)
-                                           : std::array<unsigned char, 3>{128, 128, 128};
+    std::array<unsigned char, 3> rgb =
+        has ? diverging_color(v.mean(), limit) : std::array<unsigned char, 3>{128, 128, 128};
     for (auto& x : row) x = finite_or_zero(x);
     if (options.ascii) {
       for (double x : row) {
@@ -210,8 +212,8 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
     const VertexCurvature& v = field.vertices[i];
     out.spill();
     const bool has = status_has_estimate(v.status);
-    const double vals[11] = {v.k1,       v.k2,       v.d1.x(),   v.d1.y(),   v.d1.z(),  v.d2.x(),
-                             v.d2.y(),   v.d2.z(),   v.normal.x(), v.normal.y(), v.normal.z()};
+    const double vals[11] = {v.k1,     v.k2,     v.d1.x(),     v.d1.y(),     v.d1.z(),    v.d2.x(),
+                             v.d2.y(), v.d2.z(), v.normal.x(), v.normal.y(), v.normal.z()};
     for (int k = 0; k < 11; ++k) {
       append_number(s, (has || k >= 8) ? finite_or_zero(vals[k]) : 0.0);
       s += ',';
@@ -235,7 +237,8 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
 void write_diagnostics_csv(const std::string& path, const CurvatureField& field) {
   const auto& d = field.diagnostics;
   const size_t n = field.vertices.size();
-  if (d.iterations.size() != n || d.sigma.size() != n || d.mean_weight.size() != n || d.samples.size() != n)
+  if (d.iterations.size() != n || d.sigma.size() != n || d.mean_weight.size() != n ||
+      d.samples.size() != n)
     throw UsageError("this method records no per-vertex diagnostics");
   std::string s = "iterations,sigma,mean_weight,samples,status\n";
   for (size_t i = 0; i < n; ++i) {
@@ -269,9 +272,9 @@ void write_normals_ply(const std::string& path, const Surface& surface,
   s += "end_header\n";
   for (int i = 0; i < surface.num_vertices(); ++i) {
     out.spill();
-    const double row[6] = {surface.positions[i].x(), surface.positions[i].y(), surface.positions[i].z(),
-                           finite_or_zero(normals[i].x()), finite_or_zero(normals[i].y()),
-                           finite_or_zero(normals[i].z())};
+    const double row[6] = {surface.positions[i].x(),       surface.positions[i].y(),
+                           surface.positions[i].z(),       finite_or_zero(normals[i].x()),
+                           finite_or_zero(normals[i].y()), finite_or_zero(normals[i].z())};
     for (int k = 0; k < 6; ++k) {
       if (ascii) {
         append_number(s, row[k]);
@@ -308,7 +311,8 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
       const double t = std::clamp((v - lo) / span, 0.0, 1.0);
       const double a[3] = {0.15, 0.10, 0.45}, b[3] = {0.10, 0.60, 0.55}, c[3] = {0.98, 0.90, 0.15};
       for (int k = 0; k < 3; ++k) {
-        const double x = t < 0.5 ? a[k] + (b[k] - a[k]) * 2 * t : b[k] + (c[k] - b[k]) * (2 * t - 1);
+        const double x =
+            t < 0.5 ? a[k] + (b[k] - a[k]) * 2 * t : b[k] + (c[k] - b[k]) * (2 * t - 1);
         rgb[k] = static_cast<unsigned char>(std::lround(255.0 * x));
       }
     }
@@ -322,8 +326,8 @@ void write_scalar_ply(const std::string& path, const Surface& surface,
 void write_truth_csv(const std::string& path, const std::vector<TruthVertex>& truth) {
   std::string s = "k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid\n";
   for (const auto& t : truth) {
-    const double vals[11] = {t.k1,       t.k2,       t.normal.x(), t.normal.y(), t.normal.z(), t.d1.x(),
-                             t.d1.y(),   t.d1.z(),   t.d2.x(),     t.d2.y(),     t.d2.z()};
+    const double vals[11] = {t.k1,     t.k2,     t.normal.x(), t.normal.y(), t.normal.z(), t.d1.x(),
+                             t.d1.y(), t.d1.z(), t.d2.x(),     t.d2.y(),     t.d2.z()};
     for (double x : vals) {
       append_number(s, finite_or_zero(x));
       s += ',';

@@ -51,7 +51,7 @@ void bounded_dijkstra(const MeshTopology& topology, int center, double radius, L
   // Settles a popped entry unless it is stale, and relaxes its edges: `queue` takes each entry
   // that improves a distance.
   auto settle = [&](const Entry e, auto&& queue) {  // e by value: queue may reallocate
-    if (e.d > dist[e.v]) return;                   // stale
+    if (e.d > dist[e.v]) return;                    // stale
     if (out.size() > 1) {
       const Neighbor& last = out.back();
       if (e.d < last.distance || (e.d == last.distance && e.v < last.index)) sorted = false;

@@ -99,15 +99,18 @@ namespace {
 struct PointCloudAdaptor {
   const std::vector<Vec3>* points;
   size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(size_t idx, size_t dim) const { return (*points)[idx][static_cast<int>(dim)]; }
+  double kdtree_get_pt(size_t idx, size_t dim) const {
+    return (*points)[idx][static_cast<int>(dim)];
+  }
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
     return false;
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloudAdaptor>,
-                                                   PointCloudAdaptor, 3, std::uint32_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloudAdaptor>,
+                                        PointCloudAdaptor, 3, std::uint32_t>;
 
 // k nearest by (squared distance, index), lexicographically, optionally excluding one index. The
 // reported worst distance is nudged up by one ulp so that nanoflann's strict `dist < worst` test

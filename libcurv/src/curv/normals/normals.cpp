@@ -48,8 +48,7 @@ bool face_cross(const Surface& m, const Face& f, Vec3& c) {
 Vec3 corner_contribution(NormalMethod method, const Surface& m, const Face& f, int j,
                          const Vec3& c) {
   switch (method) {
-    case NormalMethod::area:
-      return c;  // area-weighted unit normal, up to the common factor 2
+    case NormalMethod::area: return c;  // area-weighted unit normal, up to the common factor 2
     case NormalMethod::angle: {
       const Vec3& p = m.positions[f[j]];
       const Vec3 e1 = m.positions[f[(j + 1) % 3]] - p;
@@ -113,9 +112,9 @@ std::vector<Vec3> face_based_normals(const Surface& m, const MeshTopology* topol
 
 std::vector<Vec3> input_normals(const Surface& s) {
   if (!s.has_normals())
-    throw UsageError("normal method 'input': " +
-                     (s.source.empty() ? std::string("the surface") : s.source) +
-                     " has no normals");
+    throw UsageError(
+        "normal method 'input': " + (s.source.empty() ? std::string("the surface") : s.source) +
+        " has no normals");
   if (s.normals.size() != s.positions.size())
     throw UsageError("normal method 'input': " + std::to_string(s.normals.size()) +
                      " normals for " + std::to_string(s.positions.size()) + " vertices");
@@ -427,8 +426,10 @@ std::vector<Vec3> pca_normals(const Surface& s, const MeshTopology* topology, in
     // every mesh method.
     const std::vector<Vec3> winding = face_based_normals(s, topology, NormalMethod::max1999);
     for (size_t i = 0; i < n; ++i) {
-      if (winding[i].isZero(0.0)) normals[i] = Vec3::Zero();
-      else if (normals[i].dot(winding[i]) < 0.0) normals[i] = -normals[i];
+      if (winding[i].isZero(0.0))
+        normals[i] = Vec3::Zero();
+      else if (normals[i].dot(winding[i]) < 0.0)
+        normals[i] = -normals[i];
     }
   }
   return normals;

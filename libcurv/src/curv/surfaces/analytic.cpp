@@ -208,7 +208,11 @@ class MonkeySaddle final : public Graph {
 
  protected:
   Height height(double x, double y) const override {
-    return {x * x * x - 3.0 * x * y * y, 3.0 * x * x - 3.0 * y * y, -6.0 * x * y, 6.0 * x, -6.0 * y,
+    return {x * x * x - 3.0 * x * y * y,
+            3.0 * x * x - 3.0 * y * y,
+            -6.0 * x * y,
+            6.0 * x,
+            -6.0 * y,
             -6.0 * x};
   }
 };
@@ -251,7 +255,7 @@ class Ellipsoid final : public AnalyticModel {
   Vec3 position(const Param& q) const override { return q; }
   SurfacePoint evaluate(const Param& q) const override {
     const Vec3 h = (2.0 * axes_.cwiseProduct(axes_).cwiseInverse());  // Hessian diagonal
-    const Vec3 g = h.cwiseProduct(q);                                  // gradient
+    const Vec3 g = h.cwiseProduct(q);                                 // gradient
     const double gn = g.norm();
     const Vec3 n = g / gn;
     Vec3 u, v;
@@ -304,7 +308,9 @@ class Box final : public AnalyticModel {
     tangent_frame(n, sp.d1, sp.d2);
     return sp;
   }
-  Param step(const Param& q, const Vec3& tangent, double t) const override { return q + t * tangent; }
+  Param step(const Param& q, const Vec3& tangent, double t) const override {
+    return q + t * tangent;
+  }
   double crease_distance(const Param& q) const override {
     int on = 0;
     double d = kInfinity;
@@ -350,7 +356,9 @@ class RoundedBox final : public AnalyticModel {
     }
     return sp;
   }
-  Param step(const Param& q, const Vec3& tangent, double t) const override { return q + t * tangent; }
+  Param step(const Param& q, const Vec3& tangent, double t) const override {
+    return q + t * tangent;
+  }
   //! Distance along the surface to the nearest seam: across a cylinder or sphere piece
   //! radius x asin(|n_i|) to where n_i vanishes; along a flat side or a cylinder's axis the gap
   //! to the inner box.

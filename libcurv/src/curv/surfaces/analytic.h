@@ -18,7 +18,7 @@ using Param = Eigen::Vector3d;
 inline constexpr double kTorusR = 4.0, kTorusr = 1.0;
 inline constexpr double kEllipsoidA = 1.5, kEllipsoidB = 1.0, kEllipsoidC = 0.75;
 inline constexpr double kCylinderHalfHeight = 2.0;  //!< cylinder: z in [-2, 2], radius 1
-inline constexpr double kHelicoidPitch = 0.5;        //!< helicoid c: (u cos v, u sin v, c v)
+inline constexpr double kHelicoidPitch = 0.5;       //!< helicoid c: (u cos v, u sin v, c v)
 inline constexpr double kBumpSigma = 0.25;
 //! cylinder-cone: profile arc length s; s in [-2, 0] is the cylinder of radius 1 (z = s), s >= 0
 //! the cone rho(s) = 1 - s sin(alpha), z(s) = s cos(alpha), alpha = 45 degrees (apex at z = 1),

@@ -19,7 +19,8 @@ std::vector<double> axis_nodes(double e, double r, double spacing) {
   const double inner = e - r;
   const int nm = std::max(1, static_cast<int>(std::lround(2.0 * inner / spacing)));
   int nr = 0;
-  if (r > 0.0) nr = std::max(2, static_cast<int>(std::lround(0.5 * std::numbers::pi * r / spacing / 2.0)));
+  if (r > 0.0)
+    nr = std::max(2, static_cast<int>(std::lround(0.5 * std::numbers::pi * r / spacing / 2.0)));
   // Left strip, from -e up to (excluding) -inner.
   for (int k = nr; k >= 1; --k) {
     const double t = k == nr ? r : r * std::tan(0.25 * std::numbers::pi * k / nr);
@@ -45,17 +46,21 @@ LabeledSurface make_box(const BoxOptions& options) {
   if (!e.allFinite() || e.minCoeff() <= 0.0)
     throw UsageError("make_box: half extents must be finite and positive");
   if (!std::isfinite(r) || r < 0.0 || r >= e.minCoeff())
-    throw UsageError("make_box: fillet radius must be finite, >= 0 and below the smallest half extent");
-  if (!std::isfinite(h) || h <= 0.0) throw UsageError("make_box: spacing must be finite and positive");
+    throw UsageError(
+        "make_box: fillet radius must be finite, >= 0 and below the smallest half extent");
+  if (!std::isfinite(h) || h <= 0.0)
+    throw UsageError("make_box: spacing must be finite and positive");
 
   std::array<std::vector<double>, 3> nodes;
   for (int a = 0; a < 3; ++a) nodes[a] = axis_nodes(e[a], r, h);
-  const std::array<long, 3> n{static_cast<long>(nodes[0].size()), static_cast<long>(nodes[1].size()),
+  const std::array<long, 3> n{static_cast<long>(nodes[0].size()),
+                              static_cast<long>(nodes[1].size()),
                               static_cast<long>(nodes[2].size())};
   const double cells = 2.0 * (static_cast<double>(n[0] - 1) * static_cast<double>(n[1] - 1) +
                               static_cast<double>(n[1] - 1) * static_cast<double>(n[2] - 1) +
                               static_cast<double>(n[0] - 1) * static_cast<double>(n[2] - 1));
-  if (2.0 * cells > 2e7) throw UsageError("make_box: spacing too small (more than 20 million triangles)");
+  if (2.0 * cells > 2e7)
+    throw UsageError("make_box: spacing too small (more than 20 million triangles)");
 
   LabeledSurface out;
   Surface& mesh = out.mesh;
@@ -76,8 +81,8 @@ LabeledSurface make_box(const BoxOptions& options) {
       }
     for (int bits = 0; bits < 8; ++bits)
       out.regions.push_back({RegionKind::sphere, 1.0 / r, 1.0 / r, true,
-                             std::string("corner ") + sign_name(bits & 1) + "x" + sign_name(bits & 2) +
-                                 "y" + sign_name(bits & 4) + "z"});
+                             std::string("corner ") + sign_name(bits & 1) + "x" +
+                                 sign_name(bits & 2) + "y" + sign_name(bits & 4) + "z"});
   }
   auto fillet_id = [](int w, int other1, bool positive1, bool positive2) {
     // other1 is (w + 1) % 3 or (w + 2) % 3; combo bit 1 is the sign on (w + 1) % 3.

@@ -100,7 +100,6 @@ void compact(detail::ParamMesh& pm) {
     for (int& v : f) v = remap[v];
 }
 
-
 //! The tessellation must be an oriented 2-manifold of the surface's topology without degenerate
 //! triangles. Too few vertices for the domain can break that: reported as a usage error.
 void check_mesh(const Surface& mesh, AnalyticSurface s, Tessellation t, int requested, double h) {
@@ -174,8 +173,10 @@ GeneratedSurface generate_surface(const GenerateOptions& options) {
   if (name_of(options.surface) == "unknown" || name_of(options.tessellation) == "unknown")
     throw UsageError("generate_surface: unknown surface or tessellation value");
   if (options.sliver_fraction && options.tessellation != Tessellation::slivers)
-    throw UsageError("generate_surface: a sliver fraction applies to the slivers tessellation "
-                     "only, not to " + std::string(name_of(options.tessellation)));
+    throw UsageError(
+        "generate_surface: a sliver fraction applies to the slivers tessellation "
+        "only, not to " +
+        std::string(name_of(options.tessellation)));
   const double slivers = options.sliver_fraction.value_or(kDefaultSliverFraction);
   if (!(slivers >= 0.0 && slivers <= 0.5))
     throw UsageError("generate_surface: the sliver fraction must be in [0, 0.5] (asked for " +

@@ -161,7 +161,9 @@ class Inserter {
       if (twin < 0 || !fat(f) || !fat(twin)) continue;
       Split s;
       s.offset = model_.chart_offset(mesh_.params[a], mesh_.params[b]);
-      s.faces = {{f, Face{a, kNew, c}}, {twin, Face{b, kNew, d}}, {f, Face{kNew, b, c}},
+      s.faces = {{f, Face{a, kNew, c}},
+                 {twin, Face{b, kNew, d}},
+                 {f, Face{kNew, b, c}},
                  {twin, Face{kNew, a, d}}};
       out.push_back(std::move(s));
     }

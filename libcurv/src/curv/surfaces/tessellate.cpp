@@ -163,7 +163,8 @@ Param sphere_param(AnalyticSurface s, double turn, double psi) {
   Vec3 p(std::sin(psi) * std::cos(th), std::sin(psi) * std::sin(th), -std::cos(psi));
   if (psi <= 0.0) p = Vec3(0, 0, -1);
   if (psi >= kPi) p = Vec3(0, 0, 1);
-  if (s == AnalyticSurface::ellipsoid) p = p.cwiseProduct(Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC));
+  if (s == AnalyticSurface::ellipsoid)
+    p = p.cwiseProduct(Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC));
   return p;
 }
 
@@ -336,8 +337,8 @@ ParamMesh cylinder_cone_regular(int n) {
   };
   const double area = 2.0 * kPi * -kConeSMin + kPi * (1.0 + kConeTopRadius) * kConeSMax;
   const int nc0 = std::max(1, round_int(-kConeSMin / std::sqrt(area * 0.866 / n)));
-  const RingFit fit =
-      fit_rings(nc0, n, 0.01, [&](int nc, double kappa) { return layout(nc, kappa, nullptr, nullptr); });
+  const RingFit fit = fit_rings(
+      nc0, n, 0.01, [&](int nc, double kappa) { return layout(nc, kappa, nullptr, nullptr); });
   std::vector<double> heights;
   std::vector<std::vector<double>> turns;
   layout(fit.rings, fit.kappa, &heights, &turns);
@@ -369,15 +370,15 @@ ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
     case AnalyticSurface::torus: {
       // (p, t) grid, both periodic; t = 0 (outer equator) and t = pi (inner) are grid lines.
       const auto [np, nt] = grid_shape(n, kTorusr / kTorusR, 3, 4, true);
-      return grid_mesh(np, nt, true, true, [&](int i, int j) {
-        return Param(kTwoPi * i / np, kTwoPi * j / nt, 0.0);
-      });
+      return grid_mesh(np, nt, true, true,
+                       [&](int i, int j) { return Param(kTwoPi * i / np, kTwoPi * j / nt, 0.0); });
     }
     case AnalyticSurface::cylinder: {
       const double ratio = 2.0 * kCylinderHalfHeight / kTwoPi;
       const auto [na, nb] = grid_shape(n, ratio, 3, 2, false);
       return grid_mesh(na, nb, true, false, [&](int i, int j) {
-        return Param(kTwoPi * i / na, -kCylinderHalfHeight + 2.0 * kCylinderHalfHeight * j / (nb - 1), 0.0);
+        return Param(kTwoPi * i / na,
+                     -kCylinderHalfHeight + 2.0 * kCylinderHalfHeight * j / (nb - 1), 0.0);
       });
     }
     case AnalyticSurface::helicoid: {
@@ -443,9 +444,8 @@ ParamMesh sphere_irregular(AnalyticSurface s, int n, Rng& rng) {
   ParamMesh pm;
   // Uniform by area: uniform directions, mapped by the axes with rejection against the area
   // ratio |(bc x, ac y, ab z)| / max; the convex hull is the (sphere's) Delaunay triangulation.
-  const Vec3 axes = s == AnalyticSurface::ellipsoid
-                        ? Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC)
-                        : Vec3(1.0, 1.0, 1.0);
+  const Vec3 axes = s == AnalyticSurface::ellipsoid ? Vec3(kEllipsoidA, kEllipsoidB, kEllipsoidC)
+                                                    : Vec3(1.0, 1.0, 1.0);
   const Vec3 w(axes.y() * axes.z(), axes.x() * axes.z(), axes.x() * axes.y());
   const double wmax = w.maxCoeff();
   while (static_cast<int>(pm.params.size()) < n) {
@@ -469,11 +469,12 @@ ParamMesh torus_irregular(int n, Rng& rng) {
     pm.params.emplace_back(p, t, 0.0);
   }
   PlaneDomain dom{kTwoPi, 0.0, period, -0.5 * period};
-  delaunay_part(pm.params, iota_ids(0, n),
-                [&](const Param& q) {
-                  return Vec2(q[0], wrap(torus_conformal(q[1]), -0.5 * period, period));
-                },
-                dom, pm.faces);
+  delaunay_part(
+      pm.params, iota_ids(0, n),
+      [&](const Param& q) {
+        return Vec2(q[0], wrap(torus_conformal(q[1]), -0.5 * period, period));
+      },
+      dom, pm.faces);
   return pm;
 }
 
@@ -488,9 +489,10 @@ ParamMesh cylinder_irregular(const AnalyticModel& model, int n, Rng& rng) {
     for (double t : even_turns(ring, 0.5 * k)) pm.params.emplace_back(kTwoPi * t, k ? h : -h, 0.0);
   append(pm.params, sample_by_area(model, rng, n - 2 * ring, 0.0, kTwoPi, -h, h, 1.0, everywhere,
                                    kBorderClearance * spacing));
-  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{kTwoPi, 0.0, 0.0, 0.0},
-                pm.faces);
+  delaunay_part(
+      pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+      [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{kTwoPi, 0.0, 0.0, 0.0},
+      pm.faces);
   return pm;
 }
 
@@ -520,9 +522,11 @@ ParamMesh cylinder_cone_irregular(const AnalyticModel& model, int n, Rng& rng) {
   for (int i = fixed; i < static_cast<int>(pm.params.size()); ++i)
     (pm.params[i][1] < 0.0 ? lower : upper).push_back(i);
   const PlaneDomain dom{kTwoPi, 0.0, 0.0, 0.0};
-  delaunay_part(pm.params, lower, [](const Param& q) { return Vec2(q[0], q[1]); }, dom, pm.faces);
-  delaunay_part(pm.params, upper, [](const Param& q) { return Vec2(q[0], cone_conformal(q[1])); },
-                dom, pm.faces);
+  delaunay_part(
+      pm.params, lower, [](const Param& q) { return Vec2(q[0], q[1]); }, dom, pm.faces);
+  delaunay_part(
+      pm.params, upper, [](const Param& q) { return Vec2(q[0], cone_conformal(q[1])); }, dom,
+      pm.faces);
   return pm;
 }
 
@@ -547,9 +551,9 @@ ParamMesh helicoid_irregular(const AnalyticModel& model, int n, Rng& rng) {
   append(pm.params,
          sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0, -kPi, kPi,
                         std::sqrt(1.0 + c * c), everywhere, kBorderClearance * spacing));
-  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                [&](const Param& q) { return Vec2(std::asinh(q[0] / c), q[1]); }, PlaneDomain{},
-                pm.faces);
+  delaunay_part(
+      pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+      [&](const Param& q) { return Vec2(std::asinh(q[0] / c), q[1]); }, PlaneDomain{}, pm.faces);
   return pm;
 }
 
@@ -559,7 +563,8 @@ ParamMesh graph_irregular(const AnalyticModel& model, AnalyticSurface s, int n, 
   auto everywhere = [](double, double) { return true; };
   const bool disc = s == AnalyticSurface::monkey_saddle;
   const std::function<bool(double, double)> inside =
-      disc ? std::function<bool(double, double)>([](double x, double y) { return x * x + y * y < 1.0; })
+      disc ? std::function<bool(double, double)>(
+                 [](double x, double y) { return x * x + y * y < 1.0; })
            : std::function<bool(double, double)>(everywhere);
   const double area = param_area(model, -1.0, 1.0, -1.0, 1.0, inside);
   const double spacing = std::sqrt(area / n);
@@ -588,8 +593,9 @@ ParamMesh graph_irregular(const AnalyticModel& model, AnalyticSurface s, int n, 
   }
   append(pm.params, sample_by_area(model, rng, n - static_cast<int>(pm.params.size()), -1.0, 1.0,
                                    -1.0, 1.0, density_max, inside, kBorderClearance * spacing));
-  delaunay_part(pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
-                [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{}, pm.faces);
+  delaunay_part(
+      pm.params, iota_ids(0, static_cast<int>(pm.params.size())),
+      [](const Param& q) { return Vec2(q[0], q[1]); }, PlaneDomain{}, pm.faces);
   return pm;
 }
 
@@ -599,23 +605,16 @@ ParamMesh irregular(const AnalyticModel& model, AnalyticSurface s, int n, Rng& r
     case AnalyticSurface::rounded_box:
       return box_irregular(model, n, s == AnalyticSurface::rounded_box, rng);
     case AnalyticSurface::sphere:
-    case AnalyticSurface::ellipsoid:
-      return sphere_irregular(s, n, rng);
-    case AnalyticSurface::torus:
-      return torus_irregular(n, rng);
-    case AnalyticSurface::cylinder:
-      return cylinder_irregular(model, n, rng);
-    case AnalyticSurface::cylinder_cone:
-      return cylinder_cone_irregular(model, n, rng);
-    case AnalyticSurface::helicoid:
-      return helicoid_irregular(model, n, rng);
+    case AnalyticSurface::ellipsoid: return sphere_irregular(s, n, rng);
+    case AnalyticSurface::torus: return torus_irregular(n, rng);
+    case AnalyticSurface::cylinder: return cylinder_irregular(model, n, rng);
+    case AnalyticSurface::cylinder_cone: return cylinder_cone_irregular(model, n, rng);
+    case AnalyticSurface::helicoid: return helicoid_irregular(model, n, rng);
     case AnalyticSurface::monkey_saddle:
-    case AnalyticSurface::gaussian_bump:
-      return graph_irregular(model, s, n, rng);
+    case AnalyticSurface::gaussian_bump: return graph_irregular(model, s, n, rng);
   }
   return {};
 }
-
 
 // ---- box and rounded box ------------------------------------------------------------------
 
@@ -626,12 +625,12 @@ struct Side {
   double s;
   int u, v;
 };
-constexpr Side kSides[6] = {{0, 1, 1, 2}, {0, -1, 2, 1}, {1, 1, 2, 0},
-                            {1, -1, 0, 2}, {2, 1, 0, 1}, {2, -1, 1, 0}};
+constexpr Side kSides[6] = {{0, 1, 1, 2},  {0, -1, 2, 1}, {1, 1, 2, 0},
+                            {1, -1, 0, 2}, {2, 1, 0, 1},  {2, -1, 1, 0}};
 
 double box_area() {
-  return 8.0 * (kBoxHalf.x() * kBoxHalf.y() + kBoxHalf.y() * kBoxHalf.z() +
-                kBoxHalf.x() * kBoxHalf.z());
+  return 8.0 *
+         (kBoxHalf.x() * kBoxHalf.y() + kBoxHalf.y() * kBoxHalf.z() + kBoxHalf.x() * kBoxHalf.z());
 }
 
 //! Area of the rounded box: flat sides, 12 quarter cylinders, 8 sphere octants.
@@ -649,7 +648,8 @@ double rounded_box_area() {
 std::vector<double> axis_nodes(double e, bool rounded, int flat, int strip) {
   std::vector<double> nodes;
   if (!rounded) {
-    for (int k = 0; k <= flat; ++k) nodes.push_back(k == 0 ? -e : k == flat ? e : -e + 2.0 * e * k / flat);
+    for (int k = 0; k <= flat; ++k)
+      nodes.push_back(k == 0 ? -e : k == flat ? e : -e + 2.0 * e * k / flat);
     return nodes;
   }
   const double inner = e - kRoundRadius;
@@ -706,7 +706,8 @@ ParamMesh box_regular(int n, bool rounded) {
     };
     for (int iv = 0; iv + 1 < nv; ++iv)
       for (int iu = 0; iu + 1 < nu; ++iu) {
-        const int v00 = at(iu, iv), v10 = at(iu + 1, iv), v11 = at(iu + 1, iv + 1), v01 = at(iu, iv + 1);
+        const int v00 = at(iu, iv), v10 = at(iu + 1, iv), v11 = at(iu + 1, iv + 1),
+                  v01 = at(iu, iv + 1);
         pm.faces.push_back({v00, v10, v11});
         pm.faces.push_back({v00, v11, v01});
         pm.face_region.push_back(side);
@@ -730,8 +731,8 @@ ParamMesh box_irregular(const AnalyticModel& model, int n, bool rounded, Rng& rn
   ParamMesh pm;
   std::map<std::array<double, 3>, int> index;
   auto add = [&](const Param& q) {
-    const auto [it, inserted] = index.emplace(std::array<double, 3>{q[0], q[1], q[2]},
-                                              static_cast<int>(pm.params.size()));
+    const auto [it, inserted] =
+        index.emplace(std::array<double, 3>{q[0], q[1], q[2]}, static_cast<int>(pm.params.size()));
     if (inserted) pm.params.push_back(q);
   };
   // Lines of constant (u or v) break on each side, between consecutive breaks of the other axis.
@@ -803,8 +804,9 @@ ParamMesh box_irregular(const AnalyticModel& model, int n, bool rounded, Rng& rn
           if (id >= fixed ? side_of[id] != side : q[sd.a] != plane) continue;
           if (q[sd.u] >= u0 && q[sd.u] <= u1 && q[sd.v] >= v0 && q[sd.v] <= v1) ids.push_back(id);
         }
-        delaunay_part(pm.params, ids, [&](const Param& q) { return Vec2(q[sd.u], q[sd.v]); },
-                      PlaneDomain{}, pm.faces);
+        delaunay_part(
+            pm.params, ids, [&](const Param& q) { return Vec2(q[sd.u], q[sd.v]); }, PlaneDomain{},
+            pm.faces);
         pm.face_region.resize(pm.faces.size(), side);
       }
   }
@@ -828,8 +830,10 @@ ParamMesh tessellate(const AnalyticModel& model, AnalyticSurface surface, Tessel
       if (surface == AnalyticSurface::monkey_saddle) return disc_mixed(vertices);
       if (surface == AnalyticSurface::sphere || surface == AnalyticSurface::ellipsoid)
         return sphere_mixed(surface, vertices);
-      throw UsageError("generate_surface: the mixed tessellation exists for monkey-saddle, sphere "
-                       "and ellipsoid only, not for " + std::string(name_of(surface)));
+      throw UsageError(
+          "generate_surface: the mixed tessellation exists for monkey-saddle, sphere "
+          "and ellipsoid only, not for " +
+          std::string(name_of(surface)));
   }
   throw UsageError("generate_surface: unknown tessellation");
 }

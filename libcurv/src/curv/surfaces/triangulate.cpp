@@ -136,7 +136,8 @@ std::vector<Face> convex_hull_3d(const std::vector<Vec3>& points) {
 std::vector<Face> grid_faces(int na, int nb, bool periodic_a, bool periodic_b) {
   std::vector<Face> faces;
   const int ca = periodic_a ? na : na - 1, cb = periodic_b ? nb : nb - 1;
-  faces.reserve(2 * static_cast<std::size_t>(std::max(ca, 0)) * static_cast<std::size_t>(std::max(cb, 0)));
+  faces.reserve(2 * static_cast<std::size_t>(std::max(ca, 0)) *
+                static_cast<std::size_t>(std::max(cb, 0)));
   auto node = [&](int i, int j) { return (i % na) + na * (j % nb); };
   for (int j = 0; j < cb; ++j)
     for (int i = 0; i < ca; ++i) {

@@ -21,8 +21,8 @@ struct PlaneDomain {
 //! Delaunay triangulation (qhull "d Qt Qbb Qz") of the points, counter-clockwise. Periodic axes
 //! are handled by replicating the points near the opposite side, triangulating, keeping each
 //! periodic class of triangles once (the copy whose smallest shift along each axis is zero) and
-//! mapping the copies back. Zero-area triangles (collinear points on a straight border) are dropped.
-//! \throw std::runtime_error if qhull fails.
+//! mapping the copies back. Zero-area triangles (collinear points on a straight border) are
+//! dropped. \throw std::runtime_error if qhull fails.
 std::vector<Face> delaunay_2d(const std::vector<Vec2>& points, const PlaneDomain& domain);
 
 //! Convex hull (qhull "Qt") of 3D points that surround the origin, faces oriented outward.

@@ -4,10 +4,10 @@
 //! projection used both by the GPU (as float matrices) and by CPU-side code (visibility for SVG,
 //! tests) in double precision.
 //!
-//! Conventions: world units are the mesh's; image pixel (0, 0) is the top-left corner of the top-left
-//! pixel, x to the right, y down; a pixel's centre is at (i + 0.5, j + 0.5). The orbit is defined
-//! about the world z axis (the analytic test surfaces are z-up: the torus's axis, the bump's
-//! height); the screen's up vector is the derivative of the eye position with respect to the
+//! Conventions: world units are the mesh's; image pixel (0, 0) is the top-left corner of the
+//! top-left pixel, x to the right, y down; a pixel's centre is at (i + 0.5, j + 0.5). The orbit is
+//! defined about the world z axis (the analytic test surfaces are z-up: the torus's axis, the
+//! bump's height); the screen's up vector is the derivative of the eye position with respect to the
 //! elevation, so it is defined at every elevation, including straight above.
 #include "curv/core/surface.h"
 #include "curv/export.h"

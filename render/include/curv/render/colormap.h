@@ -31,11 +31,11 @@ CURV_API std::vector<Rgb> diverging_colors(const std::vector<double>& values, do
 //! `show_missing`, a grey swatch labelled "N/A" below (its room is kept without it, so bars of one
 //! size have the same gradient rectangle whether or not they show the swatch).
 struct ColorBar {
-  double limit = 1.0;      //!< > 0
-  std::string title;       //!< drawn in capitals above the bar ("H", "K1", ...)
+  double limit = 1.0;  //!< > 0
+  std::string title;   //!< drawn in capitals above the bar ("H", "K1", ...)
   bool show_missing = false;
-  int text_scale = 1;      //!< integer scale of the 5x7 font
-  int bar_width = 14;      //!< pixels
+  int text_scale = 1;  //!< integer scale of the 5x7 font
+  int bar_width = 14;  //!< pixels
 };
 
 //! Text of a tick value: printf "%.3g" (e.g. "0.5", "-1.25", "3.2e-05" drawn as capitals).

@@ -38,10 +38,10 @@ CURV_API std::string_view name_of(Shading s);
 inline constexpr double kPixelCoverageThreshold = 0.5 / 255.0;
 
 struct DrawOptions {
-  int supersample = 1;        //!< N >= 1: draw at N x the size, box-filter down
-  double line_width = 2.5;    //!< pixels of the output image (rtsc draws its lines 2.5 wide)
+  int supersample = 1;      //!< N >= 1: draw at N x the size, box-filter down
+  double line_width = 2.5;  //!< pixels of the output image (rtsc draws its lines 2.5 wide)
   Shading shading = Shading::none;
-  bool colored = false;       //!< each line type in its own colour (line_color), else `ink`
+  bool colored = false;  //!< each line type in its own colour (line_color), else `ink`
   Rgb ink{0.0, 0.0, 0.0};
   Rgb background{1.0, 1.0, 1.0};
   Rgb surface{1.0, 1.0, 1.0};  //!< base colour of the shaded surface
@@ -66,8 +66,8 @@ struct DrawResult {
   Image image;  //!< the composited picture, width x height
   //! Per line type: coverage x alpha in [0, 1] at each output pixel (top-down rows).
   std::array<std::vector<float>, kLineTypeCount> coverage;
-  std::array<double, kLineTypeCount> ink{};         //!< sum of coverage
-  std::array<long long, kLineTypeCount> pixels{};   //!< pixels above kPixelCoverageThreshold
+  std::array<double, kLineTypeCount> ink{};        //!< sum of coverage
+  std::array<long long, kLineTypeCount> pixels{};  //!< pixels above kPixelCoverageThreshold
   //! Window depth in [0, 1] of the mesh pass (after polygon offset; 1 where no surface), at the
   //! drawing resolution (width x supersample by height x supersample), top-down rows.
   std::vector<float> depth;
@@ -91,9 +91,9 @@ class CURV_API Renderer {
   //! `normals` are used for shading only. Positions are sent to the GPU as floats relative to the
   //! camera's target, so large coordinates keep their precision.
   //! \throw UsageError for a size the driver cannot draw (width or height x supersample above
-  //! max_framebuffer_size, or more than 45 million drawn pixels), a supersample below 1, a non-positive line width, or a normals array
-  //! of the wrong size, face or vertex colours of the wrong size, or both given; std::runtime_error
-  //! on an OpenGL failure.
+  //! max_framebuffer_size, or more than 45 million drawn pixels), a supersample below 1, a
+  //! non-positive line width, or a normals array of the wrong size, face or vertex colours of the
+  //! wrong size, or both given; std::runtime_error on an OpenGL failure.
   DrawResult draw(const Surface& mesh, const std::vector<Vec3>& normals, const LineSet& lines,
                   const Camera& camera, const DrawOptions& options);
 

@@ -24,7 +24,9 @@ struct CURV_API Image {
   Image() = default;
   //! A width x height image filled with `fill` (opaque).
   Image(int w, int h, Rgb fill = {1.0, 1.0, 1.0});
-  std::uint8_t* pixel(int x, int y) { return rgba.data() + 4 * (static_cast<size_t>(y) * width + x); }
+  std::uint8_t* pixel(int x, int y) {
+    return rgba.data() + 4 * (static_cast<size_t>(y) * width + x);
+  }
   const std::uint8_t* pixel(int x, int y) const {
     return rgba.data() + 4 * (static_cast<size_t>(y) * width + x);
   }

@@ -16,8 +16,9 @@
 //!   direction w (camera fixed), with (a, b, c, d) the derivative tensor in the (d1, d2) frame.
 //!
 //! Apparent ridges (Judd et al. 2007) use the view-dependent curvature: with the local
-//! orthographic projection P along the view ray v (tangent plane -> image plane, P x = x - (x.v) v),
-//! Q = S P^-1 maps an image-plane vector to the change of the normal; q1 = max |Q s| over unit
+//! orthographic projection P along the view ray v (tangent plane -> image plane,
+//! P x = x - (x.v) v), Q = S P^-1 maps an image-plane vector to the change of the normal;
+//! q1 = max |Q s| over unit
 //! image vectors s (the largest singular value of Q) and t1 = P^-1 s1, the tangent vector whose
 //! image is the unit vector s1 of that maximum. For a sphere of radius R, q1 = 1 / (R |n.v|).
 //! Apparent ridges are where the image-space derivative Dt1 q1 = grad q1 . t1 vanishes with q1 a
@@ -69,7 +70,7 @@ inline constexpr double kApparentMinCos = 1e-3;
 
 //! View-dependent curvature of one vertex (Judd et al. 2007).
 struct ApparentVertex {
-  double q1 = 0.0;        //!< the largest singular value of Q = S P^-1 (>= 0, 1 / length)
+  double q1 = 0.0;         //!< the largest singular value of Q = S P^-1 (>= 0, 1 / length)
   Vec3 t1 = Vec3::Zero();  //!< P^-1 s1: tangent (in span(d1, d2)), its image is a unit vector
                            //!< (so |t1| >= 1); sign arbitrary
   double cos_theta = 0.0;  //!< |v . (d1 x d2)|, clamped below at kApparentMinCos
@@ -99,8 +100,8 @@ CURV_API ViewFields view_fields(const std::vector<Vec3>& positions,
 
 //! Per-vertex apparent-ridge fields for the whole mesh (index = vertex).
 struct ApparentFields {
-  std::vector<double> q1;     //!< apparent_curvature().q1
-  std::vector<Vec3> t1;       //!< apparent_curvature().t1
+  std::vector<double> q1;  //!< apparent_curvature().q1
+  std::vector<Vec3> t1;    //!< apparent_curvature().t1
   //! Dt1 q1 = g . t1, g the least-squares gradient of q1 over the one-ring in the vertex's
   //! (d1, d2) plane (q_j - q_i ~ g . (p_j - p_i) over usable neighbours j): the derivative of q1
   //! per unit image length along t1. Flips sign with t1.
@@ -122,18 +123,19 @@ CURV_API ApparentFields apparent_fields(const Surface& mesh, const MeshTopology&
 //! x <- 1664525 x + 1013904223 (32 bits, x0 = 0), index x mod n (rtsc's compute_feature_size,
 //! whose source says "1% of the reciprocal of the 10-th percentile curvature"). Vertices without
 //! a usable estimate are skipped (their draws are not replaced). When k10 is 0 (a plane) or no
-//! vertex is usable, the cap is returned. \throw UsageError when the sphere's radius is not positive.
+//! vertex is usable, the cap is returned. \throw UsageError when the sphere's radius is not
+//! positive.
 CURV_API double feature_size(const CurvatureField& field, const BoundingSphere& sphere);
 
 struct LineOptions {
   //! Which line types to extract, indexed by LineType. Default: contours, suggestive contours
   //! and boundaries.
   std::array<bool, kLineTypeCount> enabled{true, true, false, false, false, true};
-  double feature_size = 0.0;  //!< fs, world units; must be > 0 for suggestive, ridges, valleys
+  double feature_size = 0.0;   //!< fs, world units; must be > 0 for suggestive, ridges, valleys
   double sc_threshold = 0.01;  //!< t: keep suggestive contours where D / (n.v) > t / fs^2
   double sc_fade = 0.03;       //!< F x fs^2: alpha = (q - T) / (q - T + F), q = D / (n.v)
-  double rv_threshold = 0.1;   //!< ridges/valleys (rtsc): keep |k| > rv / fs, alpha = k' / (k' + rv / fs)
-                               //!< with k' = |k| - rv / fs
+  double rv_threshold = 0.1;   //!< ridges/valleys (rtsc): keep |k| > rv / fs, alpha = k' / (k' + rv
+                               //!< / fs) with k' = |k| - rv / fs
   double ar_threshold = 0.1;   //!< apparent ridges: keep q1 > ar / fs
   double ar_fade = 0.1;        //!< A: alpha = q' / (q' + A / fs), q' = q1 - ar / fs
   bool fade = true;            //!< false: alpha 1 wherever the test passes

@@ -23,16 +23,16 @@ struct RenderSettings {
 };
 
 struct LineTypeStats {
-  int segments = 0;        //!< extracted segments (before hidden-line removal)
-  double length = 0.0;     //!< their total length, world units
-  double ink = 0.0;        //!< sum over output pixels of the drawn coverage x alpha
-  long long pixels = 0;    //!< output pixels the type touches (coverage > kPixelCoverageThreshold)
+  int segments = 0;      //!< extracted segments (before hidden-line removal)
+  double length = 0.0;   //!< their total length, world units
+  double ink = 0.0;      //!< sum over output pixels of the drawn coverage x alpha
+  long long pixels = 0;  //!< output pixels the type touches (coverage > kPixelCoverageThreshold)
 };
 
 struct RenderStats {
-  double feature_size = 0.0;   //!< fs used (world units)
+  double feature_size = 0.0;  //!< fs used (world units)
   bool feature_size_auto = true;
-  double sc_threshold = 0.0;   //!< t (dimensionless)
+  double sc_threshold = 0.0;       //!< t (dimensionless)
   double sc_test_threshold = 0.0;  //!< T = t / fs^2
   double sc_fade = 0.0;            //!< F = 0.03 / fs^2 (0 without fading)
   double rv_threshold = 0.0;       //!< ridges/valleys: 0.1 / fs

@@ -78,9 +78,7 @@ Eigen::Matrix4d Camera::view_matrix() const {
   return m;
 }
 
-double Camera::focal_pixels() const {
-  return 0.5 * height / std::tan(0.5 * fov_y_degrees * kDeg);
-}
+double Camera::focal_pixels() const { return 0.5 * height / std::tan(0.5 * fov_y_degrees * kDeg); }
 
 Eigen::Matrix4d Camera::projection_matrix() const {
   const double t = std::tan(0.5 * fov_y_degrees * kDeg);
@@ -119,7 +117,8 @@ double framing_distance(const BoundingSphere& sphere, int width, int height, dou
 Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double elevation_degrees,
                     double distance, int width, int height, double fov_y_degrees) {
   check_size(width, height);
-  if (!std::isfinite(azimuth_degrees) || !std::isfinite(elevation_degrees) || !std::isfinite(distance))
+  if (!std::isfinite(azimuth_degrees) || !std::isfinite(elevation_degrees) ||
+      !std::isfinite(distance))
     throw UsageError("view angles and distance must be finite");
   if (distance <= 0.0) distance = framing_distance(sphere, width, height, fov_y_degrees);
   if (!(sphere.radius > 0.0)) throw InputError("cannot frame a surface of zero extent");

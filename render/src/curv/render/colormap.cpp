@@ -20,7 +20,8 @@ void check_limit(double limit) {
 void fill_rect(Image& im, int x0, int y0, int w, int h, Rgb c) {
   const std::uint8_t px[4] = {to_byte(c.r), to_byte(c.g), to_byte(c.b), 255};
   for (int y = std::max(0, y0); y < std::min(im.height, y0 + h); ++y)
-    for (int x = std::max(0, x0); x < std::min(im.width, x0 + w); ++x) std::copy(px, px + 4, im.pixel(x, y));
+    for (int x = std::max(0, x0); x < std::min(im.width, x0 + w); ++x)
+      std::copy(px, px + 4, im.pixel(x, y));
 }
 
 void frame_rect(Image& im, int x0, int y0, int w, int h, Rgb c) {
@@ -34,7 +35,9 @@ constexpr int kMargin = 6;   // left and right of the legend
 constexpr int kTick = 4;     // tick length
 constexpr int kTickGap = 3;  // tick to label
 
-std::array<double, 5> tick_values(double limit) { return {limit, 0.5 * limit, 0.0, -0.5 * limit, -limit}; }
+std::array<double, 5> tick_values(double limit) {
+  return {limit, 0.5 * limit, 0.0, -0.5 * limit, -limit};
+}
 
 }  // namespace
 
@@ -61,7 +64,8 @@ std::string tick_label(double v) {
 
 int color_bar_width(const ColorBar& bar) {
   int label = text_width("N/A", bar.text_scale);
-  for (double t : tick_values(bar.limit)) label = std::max(label, text_width(tick_label(t), bar.text_scale));
+  for (double t : tick_values(bar.limit))
+    label = std::max(label, text_width(tick_label(t), bar.text_scale));
   const int body = bar.bar_width + 2 + kTick + kTickGap + label;
   return 2 * kMargin + std::max(body, text_width(bar.title, bar.text_scale));
 }
@@ -71,14 +75,16 @@ BarRect draw_color_bar(Image& image, int x, int y, int height, const ColorBar& b
   const int s = std::max(1, bar.text_scale);
   const int th = text_height(s);
   const int width = color_bar_width(bar);
-  const int swatch = th + 8;  // reserved even when unused: every bar of a size has the same gradient
+  const int swatch =
+      th + 8;  // reserved even when unused: every bar of a size has the same gradient
   BarRect r;
   r.x = x + kMargin + 1;
   r.y = y + th + 6 + (th + 1) / 2;
   r.width = bar.bar_width;
   r.height = y + height - (th + 1) / 2 - 2 - swatch - r.y;
   if (r.height < 20 || bar.bar_width < 2)
-    throw UsageError("colour bar: " + std::to_string(height) + " pixels are too few for the legend");
+    throw UsageError("colour bar: " + std::to_string(height) +
+                     " pixels are too few for the legend");
   fill_rect(image, x, y, width, height, {1.0, 1.0, 1.0});
   const Rgb black{0.0, 0.0, 0.0};
   draw_text(image, x + (width - text_width(bar.title, s)) / 2, y + 2, bar.title, s, black);
@@ -107,7 +113,8 @@ BarRect draw_color_bar(Image& image, int x, int y, int height, const ColorBar& b
 Image with_color_bar(const Image& map, const ColorBar& bar, BarRect* rect) {
   const int w = color_bar_width(bar);
   Image out(map.width + w, map.height);
-  for (int y = 0; y < map.height; ++y) std::copy(map.pixel(0, y), map.pixel(0, y) + 4 * map.width, out.pixel(0, y));
+  for (int y = 0; y < map.height; ++y)
+    std::copy(map.pixel(0, y), map.pixel(0, y) + 4 * map.width, out.pixel(0, y));
   const int h = std::max(1, static_cast<int>(std::lround(0.8 * map.height)));
   const BarRect r = draw_color_bar(out, map.width, (map.height - h) / 2, h, bar);
   if (rect) *rect = r;

@@ -45,7 +45,8 @@ GLContext::GLContext() : impl_(std::make_unique<Impl>()) {
   GLint rb = 0, dims[2] = {0, 0};
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &rb);
   glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
-  max_size_ = std::min({static_cast<int>(rb), static_cast<int>(dims[0]), static_cast<int>(dims[1])});
+  max_size_ =
+      std::min({static_cast<int>(rb), static_cast<int>(dims[0]), static_cast<int>(dims[1])});
 }
 
 GLContext::~GLContext() {

@@ -191,7 +191,8 @@ GLuint compile(GLenum kind, const char* src) {
     GLsizei n = 0;
     glGetShaderInfoLog(s, sizeof log, &n, log);
     glDeleteShader(s);
-    throw std::runtime_error("shader compilation failed: " + std::string(log, static_cast<size_t>(n)));
+    throw std::runtime_error("shader compilation failed: " +
+                             std::string(log, static_cast<size_t>(n)));
   }
   return s;
 }
@@ -443,8 +444,8 @@ void compose(const Readback& rb, const DrawSize& sz, const DrawOptions& opt, Dra
   for (auto& c : res.coverage) c.assign(static_cast<size_t>(W) * H, 0.0f);
   res.image = Image(W, H);
   const double inv = 1.0 / (static_cast<double>(N) * N);
-  constexpr LineType kOrder[kLineTypeCount] = {LineType::boundary, LineType::ridge,
-                                               LineType::valley,   LineType::apparent,
+  constexpr LineType kOrder[kLineTypeCount] = {LineType::boundary,   LineType::ridge,
+                                               LineType::valley,     LineType::apparent,
                                                LineType::suggestive, LineType::contour};
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {

@@ -5,5 +5,8 @@
 #ifndef GL_GLEXT_PROTOTYPES
 #define GL_GLEXT_PROTOTYPES 1
 #endif
+// osmesa.h brings GL/gl.h, which glext.h needs first.
+// clang-format off
 #include <GL/osmesa.h>
 #include <GL/glext.h>
+// clang-format on

@@ -59,7 +59,8 @@ ViewFields view_fields(const std::vector<Vec3>& positions, const std::vector<Vec
                        const CurvatureField& field, const Vec3& eye, int threads) {
   const int n = static_cast<int>(positions.size());
   if (static_cast<int>(normals.size()) != n || field.size() != n)
-    throw UsageError("view_fields: positions, normals and curvature must have one entry per vertex");
+    throw UsageError(
+        "view_fields: positions, normals and curvature must have one entry per vertex");
   ViewFields f;
   f.ndotv.assign(n, 0.0);
   f.kr.assign(n, 0.0);
@@ -127,7 +128,8 @@ ApparentFields apparent_fields(const Surface& mesh, const MeshTopology& topology
                                const ViewFields& fields, const CurvatureField& field,
                                const Vec3& eye, int threads) {
   const int n = mesh.num_vertices();
-  if (field.size() != n || topology.num_vertices() != n || static_cast<int>(fields.valid.size()) != n)
+  if (field.size() != n || topology.num_vertices() != n ||
+      static_cast<int>(fields.valid.size()) != n)
     throw UsageError("apparent_fields: mesh, topology, view fields and curvature must match");
   ApparentFields af;
   af.q1.assign(n, 0.0);
@@ -193,7 +195,8 @@ double feature_size(const CurvatureField& field, const BoundingSphere& sphere) {
   }
   if (samples.empty()) return cap;
   const size_t which = static_cast<size_t>(0.1 * static_cast<double>(samples.size()));
-  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(which), samples.end());
+  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(which),
+                   samples.end());
   const double k10 = samples[which];
   if (!(k10 > 0.0)) return cap;
   return std::min(0.01 / k10, cap);
@@ -328,7 +331,8 @@ void face_apparent(const Ctx& ctx, int f, const Face& c, const ApparentFields& a
       D[i] = -D[i];
     }
   }
-  if (!((D[0] > 0.0 || D[1] > 0.0 || D[2] > 0.0) && (D[0] < 0.0 || D[1] < 0.0 || D[2] < 0.0))) return;
+  if (!((D[0] > 0.0 || D[1] > 0.0 || D[2] > 0.0) && (D[0] < 0.0 || D[1] < 0.0 || D[2] < 0.0)))
+    return;
   if (ctx.opt.ridge_test) {
     // A maximum of q1 along t1: Dt1 q1 decreases along t1. The gradient of the linear
     // interpolant of D on the face: sum D_i (n x e_i) / (2 area), e_i the edge opposite corner i
@@ -344,8 +348,8 @@ void face_apparent(const Ctx& ctx, int f, const Face& c, const ApparentFields& a
 
 // Per-vertex data of the largest-magnitude curvature for ridges (k1 > 0) and valleys (k2 < 0).
 struct RidgeVertex {
-  double k = 0.0;   // the curvature (signed)
-  double e = 0.0;   // its derivative along its direction (C111 or C222)
+  double k = 0.0;  // the curvature (signed)
+  double e = 0.0;  // its derivative along its direction (C111 or C222)
   Vec3 dir = Vec3::Zero();
 };
 
@@ -451,11 +455,14 @@ LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const V
   const bool want_ar = opt.enabled[static_cast<int>(LineType::apparent)];
   if ((want_sc || want_r || want_v || want_ar) &&
       !(opt.feature_size > 0.0 && std::isfinite(opt.feature_size)))
-    throw UsageError("suggestive contours, ridges, valleys and apparent ridges need a positive feature size");
+    throw UsageError(
+        "suggestive contours, ridges, valleys and apparent ridges need a positive feature size");
   if (want_ar) {
     if (!apparent) throw UsageError("apparent ridges need the apparent-ridge fields");
-    if (static_cast<int>(apparent->q1.size()) != nv || static_cast<int>(apparent->t1.size()) != nv ||
-        static_cast<int>(apparent->Dt1q1.size()) != nv || static_cast<int>(apparent->valid.size()) != nv)
+    if (static_cast<int>(apparent->q1.size()) != nv ||
+        static_cast<int>(apparent->t1.size()) != nv ||
+        static_cast<int>(apparent->Dt1q1.size()) != nv ||
+        static_cast<int>(apparent->valid.size()) != nv)
       throw UsageError("extract_lines: the apparent-ridge fields must match the mesh");
   }
   if ((want_sc || want_r || want_v) && !field.has_derivatives)
@@ -508,8 +515,8 @@ LineSet extract_lines(const Surface& mesh, const MeshTopology& topology, const V
       }
       if (!fields.valid[c[0]] || !fields.valid[c[1]] || !fields.valid[c[2]]) {
         // Contours need only n.v: usable when the normals are (kr trimming needs curvature).
-        const bool normals_ok = fields.ndotv[c[0]] != 0.0 || fields.ndotv[c[1]] != 0.0 ||
-                                fields.ndotv[c[2]] != 0.0;
+        const bool normals_ok =
+            fields.ndotv[c[0]] != 0.0 || fields.ndotv[c[1]] != 0.0 || fields.ndotv[c[2]] != 0.0;
         if (opt.enabled[0] && !opt.trim_contours && normals_ok)
           face_isoline(ctx, f, c, fields.ndotv, nullptr, nullptr, 0.0, false, LineType::contour,
                        out[0]);

@@ -7,10 +7,9 @@
 
 namespace curv::render {
 
-RenderOutput render_lines(Renderer& renderer, const Surface& mesh,
-                          const std::vector<Vec3>& normals, const CurvatureField& field,
-                          const Camera& camera, const RenderSettings& settings,
-                          const MeshTopology* given) {
+RenderOutput render_lines(Renderer& renderer, const Surface& mesh, const std::vector<Vec3>& normals,
+                          const CurvatureField& field, const Camera& camera,
+                          const RenderSettings& settings, const MeshTopology* given) {
   using clock = std::chrono::steady_clock;
   if (!mesh.is_mesh()) throw UsageError("line drawings need a triangle mesh, not a point cloud");
   if (normals.size() != mesh.positions.size())

@@ -9,8 +9,10 @@ namespace curv::render {
 Sheet contact_sheet(const std::vector<Image>& panels, const std::vector<std::string>& labels,
                     const SheetOptions& o) {
   if (panels.empty()) throw UsageError("contact_sheet: no panels");
-  if (labels.size() != panels.size()) throw UsageError("contact_sheet: one label per panel is required");
-  if (o.columns < 1 || o.gap < 0 || o.label_scale < 1) throw UsageError("contact_sheet: bad options");
+  if (labels.size() != panels.size())
+    throw UsageError("contact_sheet: one label per panel is required");
+  if (o.columns < 1 || o.gap < 0 || o.label_scale < 1)
+    throw UsageError("contact_sheet: bad options");
   const int n = static_cast<int>(panels.size());
   const int cols = std::min(o.columns, n);
   const int rows = (n + cols - 1) / cols;
@@ -36,10 +38,11 @@ Sheet contact_sheet(const std::vector<Image>& panels, const std::vector<std::str
     const Image& im = panels[i];
     PanelRect rect{col_x[i % cols], row_y[i / cols] + strip, im.width, im.height};
     for (int y = 0; y < im.height; ++y)
-      std::copy(im.pixel(0, y), im.pixel(0, y) + 4 * im.width, sheet.image.pixel(rect.x, rect.y + y));
+      std::copy(im.pixel(0, y), im.pixel(0, y) + 4 * im.width,
+                sheet.image.pixel(rect.x, rect.y + y));
     const int tw = text_width(labels[i], o.label_scale);
-    draw_text(sheet.image, rect.x + (im.width - tw) / 2, row_y[i / cols] + 2 * o.label_scale, labels[i],
-              o.label_scale, {0, 0, 0});
+    draw_text(sheet.image, rect.x + (im.width - tw) / 2, row_y[i / cols] + 2 * o.label_scale,
+              labels[i], o.label_scale, {0, 0, 0});
     sheet.panels.push_back(rect);
   }
   return sheet;

@@ -18,7 +18,8 @@ struct Chain {
 };
 
 // Chains segments [begin, end) (all of one type) through endpoint keys of degree 2.
-void chain_type(const std::vector<Segment>& segs, size_t begin, size_t end, std::vector<Chain>& out) {
+void chain_type(const std::vector<Segment>& segs, size_t begin, size_t end,
+                std::vector<Chain>& out) {
   std::unordered_map<std::int64_t, std::vector<std::pair<size_t, int>>> at;
   for (size_t i = begin; i < end; ++i)
     for (int e = 0; e < 2; ++e)
@@ -49,8 +50,10 @@ void chain_type(const std::vector<Segment>& segs, size_t begin, size_t end, std:
   };
   for (size_t i = begin; i < end; ++i) {
     if (used[i - begin]) continue;
-    if (open(i, 0)) walk(i, 0);
-    else if (open(i, 1)) walk(i, 1);
+    if (open(i, 0))
+      walk(i, 0);
+    else if (open(i, 1))
+      walk(i, 1);
   }
   for (size_t i = begin; i < end; ++i)  // what is left are closed loops
     if (!used[i - begin]) walk(i, 0);
@@ -77,7 +80,8 @@ std::vector<Polyline> visible_polylines(const LineSet& lines, const Camera& came
     const Eigen::Vector4d c = pv * p.homogeneous();
     if (!(c.w() > 0.0)) return Vec3(-1e300, -1e300, 2.0);
     const double iw = 1.0 / c.w();
-    return Vec3(0.5 * (c.x() * iw + 1.0) * W, 0.5 * (1.0 - c.y() * iw) * H, 0.5 * (c.z() * iw + 1.0));
+    return Vec3(0.5 * (c.x() * iw + 1.0) * W, 0.5 * (1.0 - c.y() * iw) * H,
+                0.5 * (c.z() * iw + 1.0));
   };
   const auto visible = [&](const Vec3& q) {
     if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < W && q.y() < H && q.z() >= 0.0 && q.z() <= 1.0))
@@ -110,7 +114,8 @@ std::vector<Polyline> visible_polylines(const LineSet& lines, const Camera& came
     for (size_t i = 0; i + 1 < c.p.size(); ++i) {
       const Vec3 q0 = project(c.p[i]), q1 = project(c.p[i + 1]);
       const double len = (q1.head<2>() - q0.head<2>()).norm();
-      const int m = std::isfinite(len) ? std::clamp(static_cast<int>(std::ceil(2.0 * len)), 1, 100000) : 1;
+      const int m =
+          std::isfinite(len) ? std::clamp(static_cast<int>(std::ceil(2.0 * len)), 1, 100000) : 1;
       for (int k = (i == 0 ? 0 : 1); k <= m; ++k) {
         const double t = static_cast<double>(k) / m;
         const Vec3 p = (1.0 - t) * c.p[i] + t * c.p[i + 1];
@@ -180,7 +185,8 @@ void write_svg(const std::string& path, const std::vector<Polyline>& polylines, 
       }
       s += " points=\"";
       for (size_t i = 0; i < p.points.size(); ++i) {
-        std::snprintf(buf, sizeof buf, "%s%.2f,%.2f", i ? " " : "", p.points[i].x(), p.points[i].y());
+        std::snprintf(buf, sizeof buf, "%s%.2f,%.2f", i ? " " : "", p.points[i].x(),
+                      p.points[i].y());
         s += buf;
       }
       s += "\"/>\n";

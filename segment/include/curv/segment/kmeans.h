@@ -14,10 +14,10 @@
 namespace curv::segment {
 
 struct KMeansOptions {
-  int clusters = 6;           //!< K, the number of clusters asked for
-  int max_iterations = 100;   //!< Lloyd iterations at most
-  std::uint64_t seed = 1;     //!< seeds the k-means++ draws
-  int threads = 0;            //!< for the assignment steps (0: all cores); results never depend on it
+  int clusters = 6;          //!< K, the number of clusters asked for
+  int max_iterations = 100;  //!< Lloyd iterations at most
+  std::uint64_t seed = 1;    //!< seeds the k-means++ draws
+  int threads = 0;  //!< for the assignment steps (0: all cores); results never depend on it
 };
 
 struct KMeansResult {

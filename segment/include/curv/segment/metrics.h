@@ -13,9 +13,11 @@
 //! - Hamming distance, area-weighted (Huang & Dom 1995): Rm (missing rate) = sum over reference
 //!   segments of the area outside the S1 segment that overlaps it most, over the total area; Rf
 //!   (false alarm rate) the same with the roles swapped; HD = (Rm + Rf) / 2;
-//! - consistency errors (Martin et al. 2001), area-weighted: with E(A, B, f) = |R(A, f) \ R(B, f)| /
-//!   |R(A, f)| (R(A, f) the segment of A holding face f, |.| area), GCE = min(sum_f w_f E(S1, S2, f),
-//!   sum_f w_f E(S2, S1, f)) and LCE = sum_f w_f min(E(S1, S2, f), E(S2, S1, f)), w_f = area / total;
+//! - consistency errors (Martin et al. 2001), area-weighted: with E(A, B, f) = |R(A, f) \ R(B, f)|
+//! /
+//!   |R(A, f)| (R(A, f) the segment of A holding face f, |.| area), GCE = min(sum_f w_f E(S1, S2,
+//!   f), sum_f w_f E(S2, S1, f)) and LCE = sum_f w_f min(E(S1, S2, f), E(S2, S1, f)), w_f = area /
+//!   total;
 //! - cut discrepancy: for the cut edges of S1 (mesh edges between faces of different segments),
 //!   the length-weighted mean over their endpoints of the distance along mesh edges (Dijkstra)
 //!   to the nearest vertex on a cut of S2, and symmetrically; CD = (DCD(S1 -> S2) + DCD(S2 -> S1))
@@ -31,12 +33,12 @@
 namespace curv::segment {
 
 struct SegmentationScores {
-  double rand_index_error = 0.0;  //!< 1 - RI (face counts)
-  double hamming = 0.0;           //!< HD = (Rm + Rf) / 2 (area)
-  double missing_rate = 0.0;      //!< Rm
-  double false_alarm_rate = 0.0;  //!< Rf
-  double gce = 0.0, lce = 0.0;    //!< consistency errors (area)
-  double cut_discrepancy = 0.0;   //!< CD, NaN when undefined
+  double rand_index_error = 0.0;             //!< 1 - RI (face counts)
+  double hamming = 0.0;                      //!< HD = (Rm + Rf) / 2 (area)
+  double missing_rate = 0.0;                 //!< Rm
+  double false_alarm_rate = 0.0;             //!< Rf
+  double gce = 0.0, lce = 0.0;               //!< consistency errors (area)
+  double cut_discrepancy = 0.0;              //!< CD, NaN when undefined
   int segments = 0, reference_segments = 0;  //!< distinct labels in S1 and in S2
 };
 

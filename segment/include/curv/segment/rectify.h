@@ -23,8 +23,8 @@
 namespace curv::segment {
 
 struct RectifyOptions {
-  double trace_length = 5.0;    //!< half-length of the traced line, in mean edge lengths
-  int iterations = 3;           //!< Jacobi sweeps
+  double trace_length = 5.0;  //!< half-length of the traced line, in mean edge lengths
+  int iterations = 3;         //!< Jacobi sweeps
   //! A border is rectified only when the curved side's mean descriptor anisotropy (k1 - k2 in
   //! descriptor units, 0..2) reaches this: below it principal directions are noise.
   double min_anisotropy = 0.3;

@@ -46,7 +46,8 @@
 namespace curv::segment {
 
 struct SegmentOptions {
-  int clusters = 6;  //!< K of the K-means (the paper's K); fewer are used if the data has fewer distinct values
+  int clusters = 6;  //!< K of the K-means (the paper's K); fewer are used if the data has fewer
+                     //!< distinct values
   //! R: merge down to this many regions. 0: merge while the cost is below `merge_threshold`.
   int regions = 0;
   //! Merging stops when the cheapest pair costs at least this (used when regions == 0).
@@ -85,7 +86,7 @@ struct SegmentOptions {
   //! Sweeps of border relaxation (each moves a border by one triangle at most); 0 disables. Eight
   //! cover the wide blur of the robust estimator (three rings each side) on the test shapes.
   int relax_iterations = 8;
-  bool rectify = true;       //!< boundary rectification along principal directions (step 6)
+  bool rectify = true;  //!< boundary rectification along principal directions (step 6)
   RectifyOptions rectification;
   int kmeans_iterations = 100;
   std::uint64_t seed = 1;  //!< seeds the k-means++ draws
@@ -106,7 +107,8 @@ struct RegionInfo {
 };
 
 struct SegmentTimings {
-  double sharp_edges = 0, clustering = 0, regions = 0, merging = 0, relaxation = 0, rectification = 0,
+  double sharp_edges = 0, clustering = 0, regions = 0, merging = 0, relaxation = 0,
+         rectification = 0,
          total = 0;  //!< seconds
 };
 
@@ -115,15 +117,15 @@ struct Segmentation {
   std::vector<int> input_face_label;  //!< per input polygon (the .seg file), 0..n-1
   std::vector<RegionInfo> regions;    //!< n regions, indexed by label; each one edge-connected
   std::vector<Eigen::Vector2d> cluster_centers;  //!< K-means centres, descriptor units
-  std::vector<int> vertex_cluster;    //!< per vertex, -1 where not clustered (sharp, no estimate)
+  std::vector<int> vertex_cluster;  //!< per vertex, -1 where not clustered (sharp, no estimate)
   std::vector<unsigned char> sharp_edge;  //!< per MeshTopology edge
-  double length_scale = 0.0;          //!< L = sqrt(total area)
-  int sharp_exclusion_rings = 0;      //!< rings around sharp edges left out (chosen, or as asked)
-  int initial_regions = 0;            //!< connected regions before merging
-  int merges = 0;                     //!< merges done
-  int sharp_merges = 0;               //!< of which across mostly-sharp borders (only to reach R)
-  int relaxed_faces = 0;              //!< triangle moves made by relaxation
-  int rectified_faces = 0;            //!< triangle moves made by rectification
+  double length_scale = 0.0;              //!< L = sqrt(total area)
+  int sharp_exclusion_rings = 0;  //!< rings around sharp edges left out (chosen, or as asked)
+  int initial_regions = 0;        //!< connected regions before merging
+  int merges = 0;                 //!< merges done
+  int sharp_merges = 0;           //!< of which across mostly-sharp borders (only to reach R)
+  int relaxed_faces = 0;          //!< triangle moves made by relaxation
+  int rectified_faces = 0;        //!< triangle moves made by rectification
   SegmentTimings timings;
 
   int num_regions() const { return static_cast<int>(regions.size()); }

@@ -32,18 +32,21 @@ int nearest(const std::vector<Vec2>& centers, const Vec2& p, double* dist2 = nul
 //! Index i of the first cumulative weight exceeding target (cum is non-decreasing).
 int pick(const std::vector<double>& cum, double target) {
   const auto it = std::upper_bound(cum.begin(), cum.end(), target);
-  return static_cast<int>(std::min<std::ptrdiff_t>(it - cum.begin(), static_cast<std::ptrdiff_t>(cum.size()) - 1));
+  return static_cast<int>(
+      std::min<std::ptrdiff_t>(it - cum.begin(), static_cast<std::ptrdiff_t>(cum.size()) - 1));
 }
 
 }  // namespace
 
 KMeansResult kmeans(const std::vector<Vec2>& points, const std::vector<double>& weights,
                     const KMeansOptions& options) {
-  if (points.size() != weights.size()) throw UsageError("kmeans: points and weights differ in size");
+  if (points.size() != weights.size())
+    throw UsageError("kmeans: points and weights differ in size");
   if (options.clusters < 1) throw UsageError("kmeans: at least one cluster is needed");
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) throw UsageError("kmeans: a point is not finite");
-    if (!std::isfinite(weights[i]) || weights[i] < 0.0) throw UsageError("kmeans: a weight is negative or not finite");
+    if (!std::isfinite(weights[i]) || weights[i] < 0.0)
+      throw UsageError("kmeans: a weight is negative or not finite");
   }
   KMeansResult result;
   const int n = static_cast<int>(points.size());

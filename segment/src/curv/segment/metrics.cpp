@@ -20,13 +20,15 @@ std::vector<int> compact_ids(const std::vector<int>& labels, int* count) {
   values.erase(std::unique(values.begin(), values.end()), values.end());
   std::vector<int> ids(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i)
-    ids[i] = static_cast<int>(std::lower_bound(values.begin(), values.end(), labels[i]) - values.begin());
+    ids[i] = static_cast<int>(std::lower_bound(values.begin(), values.end(), labels[i]) -
+                              values.begin());
   *count = static_cast<int>(values.size());
   return ids;
 }
 
 //! Multi-source Dijkstra along mesh edges from the marked vertices.
-std::vector<double> distance_to(const Surface& mesh, const MeshTopology& topo, const std::vector<unsigned char>& source) {
+std::vector<double> distance_to(const Surface& mesh, const MeshTopology& topo,
+                                const std::vector<unsigned char>& source) {
   const int nv = mesh.num_vertices();
   std::vector<double> d(nv, std::numeric_limits<double>::infinity());
   using Item = std::pair<double, int>;
@@ -54,14 +56,16 @@ std::vector<double> distance_to(const Surface& mesh, const MeshTopology& topo, c
 }  // namespace
 
 SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int>& labels,
-                                      const std::vector<int>& reference, const ScoreOptions& options) {
+                                      const std::vector<int>& reference,
+                                      const ScoreOptions& options) {
   if (!mesh.is_mesh()) throw UsageError("score_segmentation: needs a mesh");
   const int nf = mesh.num_faces();
   const bool has_source = mesh.face_source.size() == mesh.faces.size() && mesh.input_face_count > 0;
   const int n = has_source ? mesh.input_face_count : nf;
   if (static_cast<int>(labels.size()) != n || static_cast<int>(reference.size()) != n)
     throw UsageError("score_segmentation: " + std::to_string(labels.size()) + " and " +
-                     std::to_string(reference.size()) + " labels for a mesh of " + std::to_string(n) + " faces");
+                     std::to_string(reference.size()) + " labels for a mesh of " +
+                     std::to_string(n) + " faces");
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (labels[i] < 0 || reference[i] < 0) throw UsageError("score_segmentation: negative label");
   auto source = [&](int t) { return has_source ? mesh.face_source[t] : t; };
@@ -179,7 +183,9 @@ SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int
     for (int t = 0; t < nf; ++t) {
       const Face& f = mesh.faces[t];
       fc[t] = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
-      fa[t] = 0.5 * (mesh.positions[f[1]] - mesh.positions[f[0]]).cross(mesh.positions[f[2]] - mesh.positions[f[0]]).norm();
+      fa[t] = 0.5 * (mesh.positions[f[1]] - mesh.positions[f[0]])
+                        .cross(mesh.positions[f[2]] - mesh.positions[f[0]])
+                        .norm();
       centroid += fa[t] * fc[t];
     }
     centroid /= total;

@@ -185,8 +185,10 @@ int rectified_label(const SweepInput& in, int f, std::vector<int>& ring) {
   if (!trace_direction(in, f, a, b, c, ring, dir)) return a;
   double wa = 0.0, wb = 0.0;
   auto visit = [&](int face, double len) {
-    if (in.labels[face] == a) wa += len;
-    else if (in.labels[face] == b) wb += len;
+    if (in.labels[face] == a)
+      wa += len;
+    else if (in.labels[face] == b)
+      wb += len;
   };
   trace(g, f, g.centroid[f], dir, in.trace_len, visit);
   trace(g, f, g.centroid[f], -dir, in.trace_len, visit);
@@ -251,8 +253,8 @@ int rectify_boundaries(const MeshGeometry& geometry, const CurvatureField& curva
                        const std::vector<Eigen::Vector2d>& label_descriptor,
                        std::vector<int>& labels, const segment::RectifyOptions& options,
                        int threads) {
-  segment::check_arguments(geometry.mesh, geometry.topo, curvature, geometry.sharp,
-                           reliable_vertex, label_descriptor, labels);
+  segment::check_arguments(geometry.mesh, geometry.topo, curvature, geometry.sharp, reliable_vertex,
+                           label_descriptor, labels);
   return segment::rectify(geometry, curvature, reliable_vertex, label_descriptor, labels, options,
                           threads);
 }

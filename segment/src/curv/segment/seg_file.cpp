@@ -5,8 +5,8 @@
 #include "curv/io/write.h"
 #include "curv/segment/palette.h"
 
-#include <bit>
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cstring>
 #include <fstream>
@@ -16,7 +16,9 @@
 namespace curv::segment {
 
 namespace {
-std::string where(const std::string& name, long line) { return name + ":" + std::to_string(line) + ": "; }
+std::string where(const std::string& name, long line) {
+  return name + ":" + std::to_string(line) + ": ";
+}
 bool blank(char ch) { return ch == ' ' || ch == '\t' || ch == '\r'; }
 //! A token as messages show it: at most 40 bytes, bytes outside printable ASCII as \xNN.
 std::string shown(const std::string& token) {
@@ -58,7 +60,8 @@ std::vector<int> parse_seg(const std::string& name, const std::string& text, int
       throw InputError(where(name, line) + "empty line (expected one integer label per face)");
     }
     if (static_cast<long>(labels.size()) >= expected_faces)
-      throw InputError(where(name, line) + "more labels than the mesh's " + std::to_string(expected_faces) +
+      throw InputError(where(name, line) + "more labels than the mesh's " +
+                       std::to_string(expected_faces) +
                        " faces (one label per line, one line per face)");
     const std::string token = text.substr(a, b - a);
     if (token[0] == '-') {
@@ -66,7 +69,8 @@ std::vector<int> parse_seg(const std::string& name, const std::string& text, int
       long long v = 0;
       const auto r = std::from_chars(token.data(), token.data() + token.size(), v);
       if (r.ec == std::errc() && r.ptr == token.data() + token.size())
-        throw InputError(where(name, line) + "negative label " + shown(token) + " (labels are 0, 1, 2, ...)");
+        throw InputError(where(name, line) + "negative label " + shown(token) +
+                         " (labels are 0, 1, 2, ...)");
       throw InputError(where(name, line) + "not an integer: '" + shown(token) + "'");
     }
     int v = 0;
@@ -77,14 +81,16 @@ std::vector<int> parse_seg(const std::string& name, const std::string& text, int
     const auto r = std::from_chars(first, token.data() + token.size(), v);
     if (r.ec == std::errc::result_out_of_range)
       throw InputError(where(name, line) + "label out of range: " + shown(token));
-    if (r.ec != std::errc() || r.ptr != token.data() + token.size() || first == token.data() + token.size())
+    if (r.ec != std::errc() || r.ptr != token.data() + token.size() ||
+        first == token.data() + token.size())
       throw InputError(where(name, line) + "not an integer: '" + shown(token) + "'");
     labels.push_back(v);
     pos = end + 1;
   }
   if (static_cast<long>(labels.size()) != expected_faces)
     throw InputError(where(name, line + (n > 0 && text.back() == '\n' ? 1 : 0)) + "found " +
-                     std::to_string(labels.size()) + " labels, the mesh has " + std::to_string(expected_faces) +
+                     std::to_string(labels.size()) + " labels, the mesh has " +
+                     std::to_string(expected_faces) +
                      " faces (one label per line, one line per face)");
   return labels;
 }
@@ -115,8 +121,8 @@ void write_seg(const std::string& path, const std::vector<int>& labels) {
   write_file_atomically(path, format_seg(labels));
 }
 
-void write_segmentation_ply(const std::string& path, const Surface& mesh, const std::vector<int>& face_label,
-                            const ColoredPlyOptions& options) {
+void write_segmentation_ply(const std::string& path, const Surface& mesh,
+                            const std::vector<int>& face_label, const ColoredPlyOptions& options) {
   if (face_label.size() != mesh.faces.size())
     throw UsageError("write_segmentation_ply: one label per triangle is needed");
   const std::vector<Rgb> colors = face_colors(face_label);
@@ -143,12 +149,14 @@ void write_segmentation_ply(const std::string& path, const Surface& mesh, const 
     }
     for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
       const Face& fv = mesh.faces[f];
-      buf = "3 " + std::to_string(fv[0]) + " " + std::to_string(fv[1]) + " " + std::to_string(fv[2]) + " " +
-            std::to_string(colors[f][0]) + " " + std::to_string(colors[f][1]) + " " + std::to_string(colors[f][2]) + "\n";
+      buf = "3 " + std::to_string(fv[0]) + " " + std::to_string(fv[1]) + " " +
+            std::to_string(fv[2]) + " " + std::to_string(colors[f][0]) + " " +
+            std::to_string(colors[f][1]) + " " + std::to_string(colors[f][2]) + "\n";
       file.write(buf);
     }
   } else {
-    static_assert(std::numeric_limits<double>::is_iec559 && std::endian::native == std::endian::little);
+    static_assert(std::numeric_limits<double>::is_iec559 &&
+                  std::endian::native == std::endian::little);
     buf.reserve(1 << 20);
     auto put = [&](const void* data, std::size_t size) {
       buf.append(static_cast<const char*>(data), size);

@@ -248,8 +248,10 @@ void merge_regions(const MeshGeometry& g, const FaceDescriptors& fd, std::vector
     ++out.merges;
     if (sharp_merge) ++out.sharp_merges;
     for (const auto& [x, bd] : r[a].nbr) {
-      if (a < x) push(a, x, bd);
-      else push(x, a, r[x].nbr[a]);
+      if (a < x)
+        push(a, x, bd);
+      else
+        push(x, a, r[x].nbr[a]);
     }
   }
   for (int f = 0; f < g.mesh.num_faces(); ++f) region[f] = find(region[f]);
@@ -468,8 +470,10 @@ int exclude_near_sharp_edges(const MeshGeometry& g, const CurvatureField& curvat
                              const SegmentOptions& opt, std::vector<unsigned char>& reliable) {
   const std::vector<int> dist = sharp_ring_distance(g);
   Contamination c;
-  if (opt.sharp_exclusion_rings >= 0) c.depth = opt.sharp_exclusion_rings;
-  else c = measured_contamination(dist, reliable, curvature, L, opt.curvature_scale);
+  if (opt.sharp_exclusion_rings >= 0)
+    c.depth = opt.sharp_exclusion_rings;
+  else
+    c = measured_contamination(dist, reliable, curvature, L, opt.curvature_scale);
   for (int v = 0; v < static_cast<int>(dist.size()); ++v) {
     if (dist[v] < 0) continue;
     if (dist[v] <= c.depth) {
@@ -759,8 +763,10 @@ void polygon_vote(const MeshGeometry& g, const Polygons& polys, std::vector<int>
     for (int f : tris[p]) {
       auto it = std::find_if(tally.begin(), tally.end(),
                              [&](const auto& x) { return x.first == region[f]; });
-      if (it == tally.end()) tally.emplace_back(region[f], g.face_area[f]);
-      else it->second += g.face_area[f];
+      if (it == tally.end())
+        tally.emplace_back(region[f], g.face_area[f]);
+      else
+        it->second += g.face_area[f];
     }
     std::sort(tally.begin(), tally.end());
     int best = tally[0].first;

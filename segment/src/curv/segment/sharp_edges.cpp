@@ -27,7 +27,9 @@ std::vector<unsigned char> detect_sharp_edges(const Surface& mesh, const MeshTop
   std::vector<double> area(mesh.faces.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const Face& fv = mesh.faces[f];
-    area[f] = 0.5 * (mesh.positions[fv[1]] - mesh.positions[fv[0]]).cross(mesh.positions[fv[2]] - mesh.positions[fv[0]]).norm();
+    area[f] = 0.5 * (mesh.positions[fv[1]] - mesh.positions[fv[0]])
+                        .cross(mesh.positions[fv[2]] - mesh.positions[fv[0]])
+                        .norm();
   }
   auto wing = [&](int f, int e_skip) {
     Vec3 n = area[f] * normals[f];

@@ -88,15 +88,15 @@
 //!   0.124, defaults 0.007 / 0.010 / 0.025 (Rusinkiewicz 0.13 / 0.27 / 0.56); clean: paper 0.0010,
 //!   defaults 0.0014 (Rusinkiewicz 0.0006). The price: three estimation passes instead of one.
 //! Cost (docs/performance.md): with the defaults about 51 us of CPU per vertex on the project's
-//! machine (three passes of ~10 IRLS iterations over ~400 samples, and the wide step, about 2 us
-//! per point and pass where its balls are wide), ~25 us with edge sampling;
-//! linear in the number of points; results independent of the thread count and of the vector
-//! width of the kernels.
-//! Known limitation: a vertex whose one-ring reaches a crease (cylinder-cone, Fig. 7) has a
-//! contaminated initial guess and more than half of its pair samples involve crease or far-side
-//! points (Max normals on the crease blend both sides): the M-estimator's breakdown point is
-//! exceeded and the estimate is wrong there (k1 ~ 3 instead of 1 on the cylinder side); one row
-//! further away the cross-crease samples are rejected as the paper shows.
+//! machine (three passes of ~10 IRLS iterations over ~400 samples, and the wide step, about 4-5 us
+//! per point in a pass whose balls are wide: 9% of the 1M-torus profile), ~25 us with edge
+//! sampling; linear in the number of points; results independent of the thread count and of the
+//! vector width of the kernels. Known limitation: a vertex whose one-ring reaches a crease
+//! (cylinder-cone, Fig. 7) has a contaminated initial guess and more than half of its pair samples
+//! involve crease or far-side points (Max normals on the crease blend both sides): the
+//! M-estimator's breakdown point is exceeded and the estimate is wrong there (k1 ~ 3 instead of 1
+//! on the cylinder side); one row further away the cross-crease samples are rejected as the paper
+//! shows.
 #include "curv/core/curvature.h"
 #include "curv/core/topology.h"
 #include "curv/estimators/run.h"

@@ -30,7 +30,7 @@ using report::ReportOptions;
 struct CompareArgs {
   std::string input, methods, csv, reference;
   double threshold = 0.25;
-  std::shared_ptr<MethodFlags> flags;
+  std::shared_ptr<MethodCli> flags;
   // The report (-o) and the ground truth.
   std::string output, what, view, size = "400x340", truth;
   double clamp = 0.0;
@@ -100,8 +100,8 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     ro.clamp = a.clamp;
     ro.clusters = a.clusters;
     ro.regions = a.regions;
-    ro.threads = a.flags->threads;
-    ro.normals = a.flags->normals;
+    ro.threads = threads_of(a.flags->given());
+    ro.normals = a.flags->given().text("normals");
     ro.log = [&g](const std::string& line) { info(g, line); };
   } else if (!a.what.empty() || !a.view.empty() || a.clamp > 0.0) {
     throw UsageError("--what, --view and --clamp are options of the report: give -o REPORT_DIR");
@@ -142,7 +142,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   for (const auto& m : methods) {
     EstimateOptions eo;
     RunOptions run;
-    apply_method_flags(*a.flags, eo, run);
+    apply_method_flags(a.flags->given(), eo, run);
     eo.method = parse_method(m);
     run.derivatives = want_derivatives && method_info(eo.method).derivatives;
     Progress progress(g, "compare " + m);

@@ -17,7 +17,7 @@ struct EstimateArgs {
   std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)),
                                   diagnostics, refined_normals;
   bool derivatives = false, ascii = false;
-  std::shared_ptr<MethodFlags> flags;
+  std::shared_ptr<MethodCli> flags;
 };
 
 std::string method_list() {
@@ -34,7 +34,7 @@ void ensure_refined_normals(const MethodFlags& flags, EstimateOptions& opt) {
   const bool robust = opt.method == Method::robust || opt.method == Method::robust_edge;
   if ((robust || opt.robust_input_normals) && opt.robust.refine_normals > 0) return;
   MethodFlags without_normals = flags;
-  without_normals.normals = "auto";
+  without_normals.give("normals", std::string("auto"));
   EstimateOptions configured;
   RunOptions unused;
   apply_method_flags(without_normals, configured, unused);
@@ -52,7 +52,8 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
-  read_options.threads = a.flags->threads;
+  const MethodFlags flags = a.flags->given();
+  read_options.threads = threads_of(flags);
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
   {
@@ -75,11 +76,11 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   }
   EstimateOptions opt;
   RunOptions run;
-  apply_method_flags(*a.flags, opt, run);
+  apply_method_flags(flags, opt, run);
   opt.method = parse_method(a.method);
   run.derivatives = a.derivatives;
   opt.robust.diagnostics = !a.diagnostics.empty();
-  if (!a.refined_normals.empty()) ensure_refined_normals(*a.flags, opt);
+  if (!a.refined_normals.empty()) ensure_refined_normals(flags, opt);
   Progress progress(g, "estimate " + a.method);
   run.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();

@@ -22,7 +22,7 @@ struct EvalArgs {
   std::uint64_t seed = 1;
   double slivers = kDefaultSliverFraction;
   bool point_cloud = false;
-  std::shared_ptr<MethodFlags> flags;
+  std::shared_ptr<MethodCli> flags;
   CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
 };
 
@@ -45,7 +45,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
       std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())
     throw UsageError(
         "--slivers applies to the slivers tessellation only (add it to --tessellation)");
-  const auto normal_specs = split_list(a.flags->normals);
+  const auto normal_specs = split_list(a.flags->given().text("normals"));
 
   std::string csv =
       "surface,tessellation,target_vertices,vertices,noise,seed,method,rms_k1,rms_k2,rms_mean,"
@@ -76,8 +76,8 @@ int run_eval(const EvalArgs& a, const Globals& g) {
             for (const auto& m : methods) {
               EstimateOptions eo;
               RunOptions run;
-              MethodFlags flags = *a.flags;
-              flags.normals = spec;
+              MethodFlags flags = a.flags->given();
+              flags.give("normals", spec);
               apply_method_flags(flags, eo, run);
               eo.method = parse_method(m);
               Progress progress(g, sname + " " + std::to_string(n) + " " + m);

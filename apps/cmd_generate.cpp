@@ -1,5 +1,6 @@
 // curv generate: an analytic surface, tessellated, with its exact differential geometry.
 #include "app.h"
+#include "option_table.h"
 
 #include "curv/io/atomic_file.h"
 #include "curv/io/write.h"
@@ -9,21 +10,13 @@ namespace curv::app {
 
 namespace {
 struct GenerateArgs {
-  std::string surface = "torus", tessellation = "regular", output, truth, regions;
-  int vertices = 10000;
-  double noise = 0.0, slivers = kDefaultSliverFraction;
-  std::uint64_t seed = 1;
-  CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
+  std::string output, truth, regions;
+  std::shared_ptr<CliOptions<GenerateOptions>> options;
 };
 
 int run_generate(const GenerateArgs& a, const Globals& g) {
   GenerateOptions opt;
-  opt.surface = parse_analytic_surface(a.surface);
-  opt.tessellation = parse_tessellation(a.tessellation);
-  opt.vertices = a.vertices;
-  opt.noise = a.noise;
-  opt.seed = a.seed;
-  if (a.slivers_option->count() > 0) opt.sliver_fraction = a.slivers;
+  a.options->given().apply(opt);
   const auto t0 = std::chrono::steady_clock::now();
   const GeneratedSurface gen = generate_surface(opt);
   write_off(a.output, gen.mesh);
@@ -33,8 +26,9 @@ int run_generate(const GenerateArgs& a, const Globals& g) {
     for (int r : gen.face_region) seg += std::to_string(r) + "\n";
     write_file_atomically(a.regions, seg);
   }
-  info(g, a.surface + " (" + a.tessellation + "): " + std::to_string(gen.mesh.num_vertices()) +
-              " vertices, " + std::to_string(gen.mesh.num_faces()) + " triangles in " +
+  info(g, std::string(name_of(opt.surface)) + " (" + std::string(name_of(opt.tessellation)) +
+              "): " + std::to_string(gen.mesh.num_vertices()) + " vertices, " +
+              std::to_string(gen.mesh.num_faces()) + " triangles in " +
               std::to_string(seconds_since(t0)) + " s");
   return kOk;
 }
@@ -50,19 +44,7 @@ Runner register_generate(CLI::App& sub, Globals& g) {
       "and valence-3 vertices, every vertex on the surface).\n"
       "Noise: each vertex moved by P x median edge length in a uniform random direction.\n"
       "Truth CSV: k1,k2,nx,ny,nz,d1x,d1y,d1z,d2x,d2y,d2z,interior,a,b,c,d,dcurv_valid");
-  sub.add_option("-s,--surface", a->surface, "Analytic surface")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellation, "regular, irregular, mixed or slivers")
-      ->capture_default_str();
-  sub.add_option("-n,--vertices", a->vertices, "Target vertex count")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 50000000));
-  sub.add_option("--noise", a->noise, "Noise as a fraction of the median edge length")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
-  sub.add_option("--seed", a->seed, "Random seed (tessellation and noise)")->capture_default_str();
-  a->slivers_option = sub.add_option("--slivers", a->slivers,
-                                     "slivers: share of near-duplicate vertices, in [0, 0.5]")
-                          ->capture_default_str();
+  a->options = std::make_shared<CliOptions<GenerateOptions>>(sub, frontend::generate_options());
   sub.add_option("-o,--output", a->output, "Output mesh (OFF)")->required();
   sub.add_option("--truth", a->truth, "Output ground truth CSV, one row per vertex");
   sub.add_option("--regions", a->regions,

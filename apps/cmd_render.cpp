@@ -3,6 +3,7 @@
 // comparison sheet of several estimators drawn with the same camera, normals, thresholds and
 // feature size.
 #include "app.h"
+#include "option_table.h"
 
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
@@ -29,12 +30,8 @@ namespace {
 constexpr const char* kDefaultRenderMethod = "robust";
 
 struct RenderArgs {
-  std::string input, output, method = kDefaultRenderMethod, compare, size = "820x668", view, lookat,
-                             lines = "contours,suggestive,boundaries", feature = "auto",
-                             shade = "none", svg, stats, normals = "auto", curvature_csv;
-  double sc_threshold = 0.01, ar_threshold = 0.1, line_width = 2.5, fov = render::kDefaultFovY;
-  bool no_fade = false, colored = false;
-  int supersample = 1, threads = 0;
+  std::string input, output, method = kDefaultRenderMethod, compare, svg, stats, curvature_csv;
+  std::shared_ptr<CliOptions<frontend::RenderRequest>> options;  // the drawing's
   const CLI::Option* method_option = nullptr;  // to tell a given -m from its default
 };
 
@@ -77,6 +74,7 @@ std::string summary(const std::string& label, const render::RenderStats& st) {
 //! What the flags give before any input is read: every check that needs no mesh, in the order
 //! the command has always made them (the first failing one is reported).
 struct RenderPlan {
+  frontend::RenderRequest request;
   int width = 0, height = 0;
   render::RenderSettings settings;
   double fixed_fs = 0.0;   // --feature-size, or 0 for auto
@@ -84,41 +82,6 @@ struct RenderPlan {
   bool derivs = false;     // a line type needs curvature derivatives
   std::vector<std::string> methods;
 };
-
-void check_ranges(const RenderArgs& a) {
-  if (!a.view.empty() && !a.lookat.empty()) throw UsageError("give --view or --lookat, not both");
-  if (a.supersample < 1 || a.supersample > 4) throw UsageError("--supersample must be in 1..4");
-  if (!(a.line_width > 0.0) || a.line_width > 100.0)
-    throw UsageError("--line-width must be in (0, 100]");
-  if (!(a.sc_threshold >= 0.0)) throw UsageError("--sc-threshold must be non-negative");
-  if (!(a.ar_threshold >= 0.0) || !std::isfinite(a.ar_threshold))
-    throw UsageError("--ar-threshold must be non-negative");
-  if (!(a.fov > 1.0 && a.fov < 170.0)) throw UsageError("--fov must be in (1, 170) degrees");
-}
-
-render::RenderSettings render_settings(const RenderArgs& a) {
-  render::RenderSettings settings;
-  settings.lines.enabled.fill(false);
-  for (const std::string& name : split_list(a.lines))
-    settings.lines.enabled[static_cast<int>(render::parse_line_type(name))] = true;
-  settings.lines.sc_threshold = a.sc_threshold;
-  settings.lines.ar_threshold = a.ar_threshold;
-  settings.lines.fade = !a.no_fade;
-  settings.lines.threads = a.threads;
-  settings.draw.shading = render::parse_shading(a.shade);
-  settings.draw.line_width = a.line_width;
-  settings.draw.supersample = a.supersample;
-  settings.draw.colored = a.colored;
-  return settings;
-}
-
-double fixed_feature_size(const RenderArgs& a) {
-  if (a.feature == "auto") return 0.0;
-  const auto v = parse_numbers(a.feature, "--feature-size");
-  if (v.size() != 1 || !(v[0] > 0.0))
-    throw UsageError("--feature-size: 'auto' or a positive number");
-  return v[0];
-}
 
 //! The fields drawn: the curvature file's, the one method's, or the --compare list's.
 std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
@@ -149,18 +112,14 @@ void check_methods(const std::vector<std::string>& methods, bool derivs) {
 
 RenderPlan plan_render(const RenderArgs& a) {
   RenderPlan p;
-  const Size size = parse_size(a.size, "--size", 1, 16384, "820x668");
-  p.width = size.width;
-  p.height = size.height;
-  check_ranges(a);
-  p.settings = render_settings(a);
-  p.fixed_fs = fixed_feature_size(a);
+  a.options->given().apply(p.request);
+  p.width = p.request.width;
+  p.height = p.request.height;
+  p.settings = frontend::render_settings(p.request);
+  p.fixed_fs = p.request.feature_size;
   p.from_file = !a.curvature_csv.empty();
   p.methods = render_methods(a, p.from_file);
-  const auto& enabled = p.settings.lines.enabled;
-  p.derivs = enabled[static_cast<int>(render::LineType::suggestive)] ||
-             enabled[static_cast<int>(render::LineType::ridge)] ||
-             enabled[static_cast<int>(render::LineType::valley)];
+  p.derivs = frontend::needs_derivatives(p.settings);
   if (!p.from_file) check_methods(p.methods, p.derivs);
   return p;
 }
@@ -176,29 +135,6 @@ Surface read_mesh(const std::string& input, const Globals& g) {
               std::to_string(surface.num_faces()) + " triangles (read in " +
               std::to_string(t_read) + " s)");
   return surface;
-}
-
-//! --lookat, --view or the default orbit.
-render::Camera make_camera(const RenderArgs& a, const render::BoundingSphere& sphere, int width,
-                           int height) {
-  if (!a.lookat.empty()) {
-    const auto v = parse_numbers(a.lookat, "--lookat");
-    if (v.size() != 6) throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
-    return render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, width,
-                                 height, a.fov);
-  }
-  double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
-  if (!a.view.empty()) {
-    const auto v = parse_numbers(a.view, "--view");
-    if (v.size() < 2 || v.size() > 3) throw UsageError("--view: expected AZ,EL[,DIST]");
-    az = v[0];
-    el = v[1];
-    if (v.size() == 3) {
-      if (!(v[2] > 1.0)) throw UsageError("--view: DIST (in bounding-sphere radii) must exceed 1");
-      dist = v[2] * sphere.radius;
-    }
-  }
-  return render::orbit_camera(sphere, az, el, dist, width, height, a.fov);
 }
 
 //! The mesh and what every method's drawing shares.
@@ -231,7 +167,7 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
   eo.normals = sc.normal_options;
   RunOptions run;
   run.derivatives = p.derivs;
-  run.threads = a.threads;
+  run.threads = p.request.threads;
   Progress progress(g, "estimate " + m);
   run.progress = progress.fn();
   return estimate_curvature(sc.surface, eo, run, &sc.topology);
@@ -314,11 +250,11 @@ void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc,
                  {"fov_y_degrees", camera.fov_y_degrees}};
   s["bounding_sphere"] = {{"center", {sphere.center.x(), sphere.center.y(), sphere.center.z()}},
                           {"radius", sphere.radius}};
-  s["normals"] = a.normals;
-  s["line_width"] = a.line_width;
-  s["supersample"] = a.supersample;
-  s["shade"] = a.shade;
-  s["fade"] = !a.no_fade;
+  s["normals"] = p.request.normals;
+  s["line_width"] = p.request.line_width;
+  s["supersample"] = p.request.supersample;
+  s["shade"] = p.request.shade;
+  s["fade"] = p.request.fade;
   s["pixel_coverage_threshold"] = render::kPixelCoverageThreshold;
   s["renderer"] = renderer.context().renderer();
   if (p.methods.size() == 1) {
@@ -344,10 +280,10 @@ int run_render(const RenderArgs& a, const Globals& g) {
   const Surface surface = read_mesh(a.input, g);
   const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
   NormalOptions no;
-  no.method = parse_normal_method(a.normals);
+  no.method = parse_normal_method(plan.request.normals);
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
   const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
-  const render::Camera camera = make_camera(a, sphere, plan.width, plan.height);
+  const render::Camera camera = frontend::make_camera(plan.request, sphere);
   const Scene scene{surface, topology, no, normals, sphere, camera};
 
   render::Renderer renderer;
@@ -381,34 +317,10 @@ Runner register_render(CLI::App& sub, Globals& g) {
   sub.add_option(
       "--curvature", a->curvature_csv,
       "Use this curvature CSV (from `curv estimate --derivatives --csv`) instead of estimating");
-  sub.add_option("--size", a->size, "Image size WxH")->capture_default_str();
-  sub.add_option("--view", a->view, "Orbit view AZ,EL[,DIST] (degrees, bounding-sphere radii)");
-  sub.add_option("--lookat", a->lookat, "Look-at view EX,EY,EZ,CX,CY,CZ (world units)");
-  sub.add_option("--fov", a->fov, "Vertical field of view (degrees)")->capture_default_str();
-  sub.add_option("--lines", a->lines, "contours,suggestive,ridges,valleys,apparent,boundaries")
-      ->capture_default_str();
-  sub.add_option("--sc-threshold", a->sc_threshold,
-                 "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)")
-      ->capture_default_str();
-  sub.add_option("--ar-threshold", a->ar_threshold, "Apparent-ridge threshold AR (keep q1 > AR/fs)")
-      ->capture_default_str();
-  sub.add_flag("--no-fade", a->no_fade,
-               "Draw suggestive contours, ridges and apparent ridges without fading");
-  sub.add_option("--feature-size", a->feature,
-                 "auto (rtsc's 1%/k10 rule) or a length in world units")
-      ->capture_default_str();
-  sub.add_option("--shade", a->shade, "Surface shading: none, lambert, toon")
-      ->capture_default_str();
-  sub.add_option("--line-width", a->line_width, "Line width in pixels")->capture_default_str();
-  sub.add_option("--supersample", a->supersample, "Draw at N x the size and filter down")
-      ->capture_default_str();
-  sub.add_flag("--colors", a->colored, "Each line type in its own colour");
-  sub.add_option("--normals", a->normals, "Normals: auto, input, max, area, angle")
-      ->capture_default_str();
+  a->options =
+      std::make_shared<CliOptions<frontend::RenderRequest>>(sub, frontend::render_options());
   sub.add_option("--svg", a->svg, "Also write the visible lines as SVG polylines");
   sub.add_option("--stats", a->stats, "Write statistics as JSON");
-  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
   return [a, &g] { return run_render(*a, g); };
 }
 

@@ -2,6 +2,7 @@
 // written as a Princeton Segmentation Benchmark .seg file, optionally a coloured PLY and a JSON
 // summary.
 #include "app.h"
+#include "option_table.h"
 
 #include "curv/core/error.h"
 #include "curv/estimators/estimate.h"
@@ -29,10 +30,8 @@ namespace {
 struct SegmentArgs {
   std::string input, output, ply, json, curvature_csv, method, png, view = "-90,90",
                                                                     size = "800x800";
-  segment::SegmentOptions opt;
-  double merge_threshold = segment::SegmentOptions{}.merge_threshold;
-  bool no_rectify = false, ascii = false;
-  int threads = 0;
+  std::shared_ptr<CliOptions<segment::SegmentOptions>> options;
+  bool ascii = false;
 };
 
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
@@ -86,6 +85,8 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   ro.require_mesh = true;
   ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
+  segment::SegmentOptions opt;
+  a.options->given().apply(opt);
   const Surface surface = read_surface(a.input, ro, &report);
   if (!surface.is_mesh())
     throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
@@ -117,7 +118,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
     EstimateOptions eo;
     eo.method = parse_method(method);
     RunOptions run;
-    run.threads = a.threads;
+    run.threads = opt.threads;
     Progress progress(g, "curvature " + method);
     run.progress = progress.fn();
     field = estimate_curvature(surface, eo, run, &topology);
@@ -125,10 +126,6 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const double t_curv = seconds_since(t1);
   info(g, "curvature (" + method + "): " + std::to_string(t_curv) + " s");
 
-  segment::SegmentOptions opt = a.opt;
-  opt.merge_threshold = a.merge_threshold;
-  opt.rectify = !a.no_rectify;
-  opt.threads = a.threads;
   segment::Segmentation seg;
   {
     Progress progress(g, "segment");
@@ -224,26 +221,8 @@ Runner register_segment(CLI::App& sub, Globals& g) {
                  "Curvature estimator (default: robust when available, else rusinkiewicz)");
   sub.add_option("--curvature", a->curvature_csv,
                  "Use this curvature CSV (from `curv estimate --csv`) instead of estimating");
-  sub.add_option("-k,--clusters", a->opt.clusters, "K-means clusters K")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  auto* regions = sub.add_option("-r,--regions", a->opt.regions,
-                                 "Merge down to R regions (default: by threshold)")
-                      ->check(CLI::PositiveNumber);
-  auto* thr = sub.add_option("-t,--merge-threshold", a->merge_threshold,
-                             "Merge while the cheapest pair costs less")
-                  ->capture_default_str()
-                  ->check(CLI::NonNegativeNumber);
-  regions->excludes(thr);
-  sub.add_option("--sharp-angle", a->opt.sharp_angle,
-                 "Dihedral angle (degrees) above which an edge is sharp")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 180.0));
-  sub.add_option("--curvature-scale", a->opt.curvature_scale, "s of the descriptor tanh(k L / s)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  sub.add_flag("--no-rectify", a->no_rectify, "Skip boundary rectification");
-  sub.add_option("--seed", a->opt.seed, "Seed of the k-means++ draws")->capture_default_str();
+  a->options =
+      std::make_shared<CliOptions<segment::SegmentOptions>>(sub, frontend::segment_options());
   sub.add_option("--ply", a->ply, "Also write a PLY with one colour per region (face colours)");
   sub.add_option("--png", a->png,
                  "Also write a picture of the regions (flat-shaded, one colour each)");
@@ -254,8 +233,6 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
   sub.add_option("--json", a->json,
                  "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
-  sub.add_option("-j,--threads", a->threads, "Threads (0: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
   return [a, &g] { return run_segment(*a, g); };
 }
 

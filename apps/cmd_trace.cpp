@@ -26,9 +26,8 @@ struct TraceArgs {
   int vertices = 10000, vertex = -1;
   double noise = 0.2, slivers = kDefaultSliverFraction;
   std::uint64_t seed = 1;
-  std::shared_ptr<MethodFlags> flags;
+  std::shared_ptr<MethodCli> flags;
   CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
-  CLI::Option* normals_option = nullptr;  // --normals, to tell its default from a given value
 };
 
 int run_trace(const TraceArgs& a, const Globals& g) {
@@ -62,10 +61,10 @@ int run_trace(const TraceArgs& a, const Globals& g) {
 
   EstimateOptions eo;
   RunOptions run;
-  MethodFlags flags = *a.flags;
+  MethodFlags flags = a.flags->given();
   // The default normals are Max's (meshes); a point cloud has no faces for them: its own normals
   // when the file has them, else PCA, as everywhere else.
-  if (!surface.is_mesh() && a.normals_option->count() == 0) flags.normals = "auto";
+  if (surface.is_mesh() && !flags.find("normals")) flags.give("normals", std::string("max"));
   apply_method_flags(flags, eo, run);
   RobustOptions ro = eo.robust;
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
@@ -141,8 +140,7 @@ Runner register_trace(CLI::App& sub, Globals& g) {
   sub.add_option("--weights", a->weights,
                  "Write the final weights around the vertex as a coloured PLY");
   a->flags = add_method_flags(sub);
-  a->normals_option = sub.get_option("--normals");
-  a->normals_option->default_val("max");  // sets the value and the default --help shows
+  a->flags->option("normals")->default_str("max");  // the default --help shows (meshes)
   return [a, &g] { return run_trace(*a, g); };
 }
 

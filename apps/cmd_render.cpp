@@ -97,19 +97,6 @@ std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
   return methods;
 }
 
-//! The estimators named handle meshes and, where the lines need them, derivatives (a curvature
-//! file's columns are checked once read).
-void check_methods(const std::vector<std::string>& methods, bool derivs) {
-  for (const auto& m : methods) {
-    const MethodInfo& mi = method_info(parse_method(m));  // throws UsageError for unknown names
-    if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
-    if (derivs && !mi.derivatives)
-      throw UsageError(
-          "method '" + m + "' does not estimate curvature derivatives, which " +
-          "suggestive contours, ridges and valleys need (try --lines contours,boundaries)");
-  }
-}
-
 RenderPlan plan_render(const RenderArgs& a) {
   RenderPlan p;
   a.options->given().apply(p.request);
@@ -120,7 +107,8 @@ RenderPlan plan_render(const RenderArgs& a) {
   p.from_file = !a.curvature_csv.empty();
   p.methods = render_methods(a, p.from_file);
   p.derivs = frontend::needs_derivatives(p.settings);
-  if (!p.from_file) check_methods(p.methods, p.derivs);
+  if (!p.from_file)
+    for (const auto& m : p.methods) frontend::check_render_method(m, p.derivs);
   return p;
 }
 
@@ -141,10 +129,7 @@ Surface read_mesh(const std::string& input, const Globals& g) {
 struct Scene {
   const Surface& surface;
   const MeshTopology& topology;
-  const NormalOptions& normal_options;
-  const std::vector<Vec3>& normals;
-  const render::BoundingSphere& sphere;
-  const render::Camera& camera;
+  const frontend::RenderScene& scene;
 };
 
 //! Method `m`'s curvature: estimated, or read from --curvature and checked against the mesh.
@@ -162,15 +147,9 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
                        "ridges and valleys need (write it with curv estimate --derivatives --csv)");
     return field;
   }
-  EstimateOptions eo;
-  eo.method = parse_method(m);
-  eo.normals = sc.normal_options;
-  RunOptions run;
-  run.derivatives = p.derivs;
-  run.threads = p.request.threads;
   Progress progress(g, "estimate " + m);
-  run.progress = progress.fn();
-  return estimate_curvature(sc.surface, eo, run, &sc.topology);
+  return frontend::drawing_curvature(sc.surface, sc.topology, sc.scene, p.request, m, p.derivs,
+                                     progress.fn());
 }
 
 //! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.
@@ -196,13 +175,13 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
     const double t_est = seconds_since(te);
     // One fixed feature size for every method of a comparison: from the first method, or given.
     if (!(d.fs_used > 0.0) && n > 1) {
-      d.fs_used = render::feature_size(field, sc.sphere);
+      d.fs_used = render::feature_size(field, sc.scene.sphere);
       d.fs_source = "auto (" + p.methods[0] + ")";
     }
     settings.lines.feature_size = d.fs_used;
     const auto tr = clock::now();
-    render::RenderOutput out = render::render_lines(renderer, sc.surface, sc.normals, field,
-                                                    sc.camera, settings, &sc.topology);
+    render::RenderOutput out = render::render_lines(renderer, sc.surface, sc.scene.normals, field,
+                                                    sc.scene.camera, settings, &sc.topology);
     const double t_render = seconds_since(tr);
     if (n == 1) d.fs_source = out.stats.feature_size_auto ? "auto" : d.fs_source;
     info(g, summary(m, out.stats) + "  (estimate " + std::to_string(t_est) + " s, render " +
@@ -217,7 +196,7 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
       render::write_png(a.output, out.draw.image);
       j["seconds"]["png"] = seconds_since(tw);
       if (!a.svg.empty()) {
-        const auto polys = render::visible_polylines(out.lines, sc.camera, out.draw);
+        const auto polys = render::visible_polylines(out.lines, sc.scene.camera, out.draw);
         render::write_svg(a.svg, polys, p.width, p.height, settings.draw);
         j["svg_polylines"] = polys.size();
       }
@@ -237,8 +216,8 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
 void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc,
                  render::Renderer& renderer, const Drawn& d) {
   const Surface& surface = sc.surface;
-  const render::Camera& camera = sc.camera;
-  const render::BoundingSphere& sphere = sc.sphere;
+  const render::Camera& camera = sc.scene.camera;
+  const render::BoundingSphere& sphere = sc.scene.sphere;
   nlohmann::json s;
   s["input"] = a.input;
   s["vertices"] = surface.num_vertices();
@@ -279,12 +258,8 @@ int run_render(const RenderArgs& a, const Globals& g) {
   } joiner{png_preload};
   const Surface surface = read_mesh(a.input, g);
   const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
-  NormalOptions no;
-  no.method = parse_normal_method(plan.request.normals);
-  const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
-  const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
-  const render::Camera camera = frontend::make_camera(plan.request, sphere);
-  const Scene scene{surface, topology, no, normals, sphere, camera};
+  const frontend::RenderScene drawing = frontend::make_scene(surface, topology, plan.request);
+  const Scene scene{surface, topology, drawing};
 
   render::Renderer renderer;
   const Drawn drawn = draw_methods(a, g, plan, scene, renderer);

@@ -413,6 +413,40 @@ render::Camera make_camera(const RenderRequest& r, const render::BoundingSphere&
   return render::orbit_camera(sphere, az, el, dist, r.width, r.height, r.fov);
 }
 
+RenderScene make_scene(const Surface& surface, const MeshTopology& topology,
+                       const RenderRequest& r) {
+  RenderScene s;
+  s.normal_options.method = parse_normal_method(r.normals);
+  s.normals = vertex_normals(surface, &topology, s.normal_options);
+  s.sphere = render::bounding_sphere(surface.positions, surface.faces);
+  s.camera = make_camera(r, s.sphere);
+  return s;
+}
+
+void check_render_method(std::string_view method, bool derivatives) {
+  const MethodInfo& mi = method_info(parse_method(method));  // throws UsageError for unknown names
+  const std::string m(method);
+  if (!mi.meshes) throw UsageError("method '" + m + "' does not handle triangle meshes");
+  if (derivatives && !mi.derivatives)
+    throw UsageError("method '" + m + "' does not estimate curvature derivatives, which " +
+                     "suggestive contours, ridges and valleys need (try --lines " +
+                     "contours,boundaries)");
+}
+
+CurvatureField drawing_curvature(const Surface& surface, const MeshTopology& topology,
+                                 const RenderScene& scene, const RenderRequest& r,
+                                 std::string_view method, bool derivatives,
+                                 const ProgressFn& progress) {
+  EstimateOptions eo;
+  eo.method = parse_method(method);
+  eo.normals = scene.normal_options;
+  RunOptions run;
+  run.derivatives = derivatives;
+  run.threads = r.threads;
+  run.progress = progress;
+  return estimate_curvature(surface, eo, run, &topology);
+}
+
 const Table<GenerateOptions>& generate_options() {
   using T = GenerateOptions;
   static const Table<T> table = {

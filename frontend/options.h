@@ -10,6 +10,7 @@
 //! with '-' -> '_' (region_scale). The default of a row is what `get` reads from a
 //! default-constructed target, so it is the library's own default, not a copy of it.
 #include "curv/core/error.h"
+#include "curv/core/topology.h"
 #include "curv/estimators/estimate.h"
 #include "curv/render/camera.h"
 #include "curv/render/render.h"
@@ -166,6 +167,29 @@ bool needs_derivatives(const render::RenderSettings& settings);
 //! The request's camera: --lookat, --view or the default orbit of `sphere`.
 //! \throw UsageError for a --view distance inside the sphere.
 render::Camera make_camera(const RenderRequest& r, const render::BoundingSphere& sphere);
+
+//! What every drawing of one mesh shares: the normals the lines are drawn with, the bounding
+//! sphere and the camera.
+struct RenderScene {
+  NormalOptions normal_options;
+  std::vector<Vec3> normals;
+  render::BoundingSphere sphere;
+  render::Camera camera;
+};
+
+//! The scene of `surface` (a mesh with faces) for the request.
+RenderScene make_scene(const Surface& surface, const MeshTopology& topology,
+                       const RenderRequest& r);
+
+//! Throws UsageError unless `method` draws on meshes and, where `derivatives`, estimates them.
+void check_render_method(std::string_view method, bool derivatives);
+
+//! The curvature a drawing of the scene uses: `method` on the scene's normals, with the
+//! derivatives where the lines need them and the request's threads.
+CurvatureField drawing_curvature(const Surface& surface, const MeshTopology& topology,
+                                 const RenderScene& scene, const RenderRequest& r,
+                                 std::string_view method, bool derivatives,
+                                 const ProgressFn& progress);
 
 // --- generate ------------------------------------------------------------------------------------
 

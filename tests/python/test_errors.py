@@ -1,0 +1,254 @@
+"""Bad input raises the curv exception the spec names, at every entry point, and never crashes
+the interpreter: wrong shapes and dtypes, non-finite positions, face indices out of range,
+empty arrays, unknown keywords, bad option values, missing and malformed files, unwritable
+outputs."""
+
+import numpy as np
+import pytest
+
+import curv
+
+
+def test_exception_hierarchy():
+    assert issubclass(curv.CurvError, Exception)
+    assert issubclass(curv.InputError, curv.CurvError) and issubclass(curv.InputError, ValueError)
+    assert issubclass(curv.UsageError, curv.CurvError) and issubclass(curv.UsageError, ValueError)
+    assert issubclass(curv.OutputError, curv.CurvError) and issubclass(curv.OutputError, OSError)
+    assert issubclass(curv.InternalError, curv.CurvError)
+    assert issubclass(curv.InternalError, RuntimeError)
+    assert len({curv.InputError, curv.UsageError, curv.OutputError, curv.InternalError}) == 4
+
+
+@pytest.fixture(scope="module")
+def small(icosphere):
+    """A closed 162-vertex sphere: every call on it is quick, so bad input is the only story."""
+    return icosphere(2)
+
+
+def with_value(V, row, col, value):
+    V = V.copy()
+    V[row, col] = value
+    return V
+
+
+def face_index(F, value):
+    F = F.astype(np.int64)
+    F[3, 1] = value
+    return F
+
+
+# name -> function (V, F) -> the (V, F) to pass. Each must raise InputError.
+BAD_MESHES = {
+    "V with 2 columns": lambda V, F: (V[:, :2], F),
+    "V with 4 columns": lambda V, F: (np.column_stack([V, V[:, 0]]), F),
+    "V one-dimensional": lambda V, F: (V.ravel(), F),
+    "V three-dimensional": lambda V, F: (V[None], F),
+    "V of strings": lambda V, F: (V.astype(str), F),
+    "F with 4 columns": lambda V, F: (V, np.column_stack([F, F[:, 0]])),
+    "F with 2 columns": lambda V, F: (V, F[:, :2]),
+    "F of floats": lambda V, F: (V, F.astype(np.float64)),
+    "NaN in V": lambda V, F: (with_value(V, 5, 1, np.nan), F),
+    "inf in V": lambda V, F: (with_value(V, 7, 2, -np.inf), F),
+    "face index == num_vertices": lambda V, F: (V, face_index(F, len(V))),
+    "negative face index": lambda V, F: (V, face_index(F, -1)),
+    # 2^32 + 1 becomes the valid index 1 if the int64 -> int32 conversion is unchecked.
+    "face index beyond int32": lambda V, F: (V, face_index(F, 2 ** 32 + 1)),
+    "empty V and F": lambda V, F: (np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int32)),
+    "no faces": lambda V, F: (V, np.zeros((0, 3), dtype=np.int32)),
+}
+
+ENTRY_POINTS = {
+    "Surface.from_arrays": lambda V, F: curv.Surface.from_arrays(V, F),
+    "estimate": lambda V, F: curv.estimate(V, F),
+    "principal_curvature": lambda V, F: curv.principal_curvature(V, F),
+    "segment": lambda V, F: curv.segment(V, F),
+    "render": lambda V, F: curv.render(V, F, size="40x30"),
+}
+
+
+@pytest.mark.parametrize("entry", sorted(ENTRY_POINTS))
+@pytest.mark.parametrize("case", sorted(BAD_MESHES))
+def test_bad_arrays_raise_input_error(small, case, entry):
+    V, F = BAD_MESHES[case](*small)
+    with pytest.raises(curv.InputError) as raised:
+        ENTRY_POINTS[entry](V, F)
+    assert isinstance(raised.value, ValueError)
+    assert str(raised.value), "the error must say what is wrong"
+
+
+@pytest.mark.parametrize("case", ["N with 2 columns", "N row missing", "NaN in N", "NaN in P",
+                                  "empty cloud"])
+def test_bad_point_clouds_raise_input_error(small, case):
+    P = small[0]
+    N = P.copy()
+    if case == "N with 2 columns":
+        N = N[:, :2]
+    elif case == "N row missing":
+        N = N[:-1]
+    elif case == "NaN in N":
+        N[4, 0] = np.nan
+    elif case == "NaN in P":
+        P = with_value(P, 4, 0, np.nan)
+    else:
+        P, N = np.zeros((0, 3)), None
+    with pytest.raises(curv.InputError):
+        curv.estimate(curv.Surface.from_arrays(P, N=N))
+
+
+def test_accepted_dtypes_and_layouts_give_the_same_result(small):
+    """Any float/int V and integer F dtype, C or Fortran order, strided views: one result.
+    (A binding that ignores strides reads the wrong numbers without raising anything.)"""
+    V, F = small
+    reference = curv.estimate(V, F, method="rusinkiewicz").k1
+    wide = np.zeros((len(V), 6))
+    wide[:, ::2] = V
+    variants = {
+        "Fortran V": (np.asfortranarray(V), F),
+        "strided V": (wide[:, ::2], F),
+        "big-endian V": (V.astype(">f8"), F),
+        "int64 F": (V, F.astype(np.int64)),
+        "uint32 F": (V, F.astype(np.uint32)),
+        "int16 F": (V, F.astype(np.int16)),
+        "Fortran F": (V, np.asfortranarray(F)),
+        "negative-stride F": (V, F[::-1].copy()[::-1]),
+    }
+    for name, (v, f) in variants.items():
+        assert np.array_equal(curv.estimate(v, f, method="rusinkiewicz").k1, reference), name
+    # float32 and int32 positions are the float64 positions they convert to exactly.
+    V32 = V.astype(np.float32)
+    assert np.array_equal(curv.estimate(V32, F, method="rusinkiewicz").k1,
+                          curv.estimate(V32.astype(np.float64), F, method="rusinkiewicz").k1)
+    Vi = np.round(V * 1000).astype(np.int32)
+    assert np.array_equal(curv.estimate(Vi, F, method="rusinkiewicz").k1,
+                          curv.estimate(Vi.astype(np.float64), F, method="rusinkiewicz").k1)
+
+
+KEYWORD_CALLS = {
+    "estimate": lambda V, F, **kw: curv.estimate(V, F, **kw),
+    "principal_curvature": lambda V, F, **kw: curv.principal_curvature(V, F, **kw),
+    "segment": lambda V, F, **kw: curv.segment(V, F, **kw),
+    "render": lambda V, F, **kw: curv.render(V, F, size="40x30", **kw),
+    "generate": lambda V, F, **kw: curv.generate(**{"vertices": 100, **kw}),
+}
+
+
+@pytest.mark.parametrize("function", sorted(KEYWORD_CALLS))
+@pytest.mark.parametrize("keyword", ["no_such_option", "region_scal"])
+def test_unknown_keyword_is_type_error(small, function, keyword):
+    with pytest.raises(TypeError):
+        KEYWORD_CALLS[function](*small, **{keyword: 3})
+
+
+# Values the CLI refuses with exit code 1 (usage error); the keywords must refuse them too.
+BAD_OPTIONS = [
+    ("estimate", {"threads": -1}),
+    ("estimate", {"method": "nope"}),
+    ("estimate", {"normals": "bogus"}),
+    ("estimate", {"region_scale": -1}),
+    ("estimate", {"region_scale": 0}),
+    ("estimate", {"region_scale": "abc"}),
+    ("estimate", {"max_iterations": 0}),
+    ("estimate", {"method": "cubic", "rings": 0}),
+    ("estimate", {"method": "normal-cycle", "derivatives": True}),
+    ("principal_curvature", {"method": "nope"}),
+    ("segment", {"clusters": 0}),
+    ("segment", {"regions": 0}),
+    ("segment", {"sharp_angle": 200}),
+    ("segment", {"curvature_scale": 0}),
+    ("segment", {"regions": 3, "merge_threshold": 0.1}),
+    ("segment", {"method": "nope"}),
+    ("segment", {"threads": -1}),
+    ("render", {"size": "abc"}),
+    ("render", {"view": "1"}),
+    ("render", {"method": "nope"}),
+    ("render", {"lines": "contours,nope"}),
+    ("render", {"shade": "nope"}),
+    ("render", {"feature_size": "abc"}),
+    ("render", {"supersample": 0}),
+    ("render", {"line_width": -1}),
+    ("render", {"fov": 0}),
+    ("generate", {"surface": "nope"}),
+    ("generate", {"tessellation": "nope"}),
+    ("generate", {"surface": "torus", "tessellation": "mixed"}),
+    ("generate", {"vertices": 3}),
+    ("generate", {"noise": -1}),
+]
+
+
+@pytest.mark.parametrize("function, options", BAD_OPTIONS,
+                         ids=[f"{f}-{'-'.join(map(str, o.items()))}" for f, o in BAD_OPTIONS])
+def test_bad_option_value_is_usage_error(small, function, options):
+    with pytest.raises(curv.UsageError) as raised:
+        KEYWORD_CALLS[function](*small, **options)
+    assert isinstance(raised.value, ValueError)
+
+
+def test_progress_of_another_type_is_refused(small):
+    """progress is None, a callable or True; a string is neither (TypeError or UsageError)."""
+    with pytest.raises((TypeError, curv.UsageError)):
+        curv.estimate(*small, progress="yes")
+
+
+def test_method_without_point_cloud_support_is_usage_error(small):
+    """As the CLI: 'rusinkiewicz needs a triangle mesh' is exit code 1."""
+    cloud = curv.Surface.from_arrays(small[0], N=small[0])
+    for m in curv.methods():
+        if not m["point_clouds"]:
+            with pytest.raises(curv.UsageError):
+                curv.estimate(cloud, method=m["name"])
+
+
+def test_evaluate_with_mismatched_truth_is_usage_error(generated):
+    torus, sphere = generated("torus", "regular"), generated("sphere", "regular")
+    assert torus.surface.num_vertices != sphere.surface.num_vertices
+    with pytest.raises(curv.UsageError):
+        curv.evaluate(curv.estimate(torus.surface, method="rusinkiewicz"), sphere.truth)
+
+
+def test_segment_with_curvature_of_another_mesh(small, fandisk):
+    """The CLI refuses a curvature CSV with another row count (exit 2)."""
+    other = curv.estimate(*small, method="rusinkiewicz")
+    with pytest.raises((curv.InputError, curv.UsageError)):
+        curv.segment(fandisk, curvature=other)
+
+
+def test_missing_file_is_input_error(tmp_path):
+    path = tmp_path / "nowhere.off"
+    with pytest.raises(curv.InputError) as raised:
+        curv.read(str(path))
+    assert str(path) in str(raised.value)
+    assert isinstance(raised.value, ValueError)
+
+
+def test_malformed_corpus_gives_the_readers_messages(source_dir):
+    """Every file of tests/data/malformed raises InputError with the message that the C++ reader
+    test expects (expected.tsv), not a crash or another exception."""
+    corpus = source_dir / "tests" / "data" / "malformed"
+    cases = [line.split("\t", 1) for line in (corpus / "expected.tsv").read_text().splitlines()
+             if line and not line.startswith("#")]
+    assert len(cases) > 50
+    wrong = []
+    for name, message in cases:
+        path = str(corpus / name)
+        try:
+            curv.read(path)
+        except curv.InputError as error:
+            if message.replace("{file}", path) not in str(error):
+                wrong.append(f"{name}: {error}")
+        except Exception as error:  # noqa: BLE001 - the wrong type is what this reports
+            wrong.append(f"{name}: {type(error).__name__}: {error}")
+        else:
+            wrong.append(f"{name}: no exception")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_image_save_to_missing_folder_is_output_error(small, tmp_path):
+    image = curv.render(*small, size="40x30")
+    with pytest.raises(curv.OutputError) as raised:
+        image.save(str(tmp_path / "no" / "such" / "folder" / "x.png"))
+    assert isinstance(raised.value, OSError)
+    with pytest.raises(curv.OutputError):
+        image.save(str(tmp_path))  # a folder is not a file
+    assert list(tmp_path.iterdir()) == [], "a failed save must leave nothing behind"
+    image.save(str(tmp_path / "ok.png"))  # and the image is still usable
+    assert (tmp_path / "ok.png").stat().st_size > 0

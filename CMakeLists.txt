@@ -23,6 +23,11 @@ option(CURV_BUILD_RENDER "Build the line-drawing renderer (render/: OSMesa, Open
 option(CURV_BUILD_APPS
        "Build the curv tool and its report (apps/, report/: CLI11, nlohmann_json; segment, render)"
        ON)
+option(CURV_BUILD_PYTHON
+       "Build the Python package curv (python/: pybind11, numpy) into <build>/python" ON)
+if(CURV_BUILD_PYTHON AND NOT CURV_BUILD_APPS)
+  message(FATAL_ERROR "CURV_BUILD_PYTHON needs CURV_BUILD_APPS (it shares the command's options)")
+endif()
 if(CURV_BUILD_APPS AND NOT (CURV_BUILD_SEGMENT AND CURV_BUILD_RENDER))
   message(FATAL_ERROR "CURV_BUILD_APPS needs CURV_BUILD_SEGMENT and CURV_BUILD_RENDER")
 endif()
@@ -91,6 +96,9 @@ if(CURV_BUILD_APPS)
   add_subdirectory(frontend)
   add_subdirectory(report)
   add_subdirectory(apps)
+endif()
+if(CURV_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(CURV_BUILD_BENCH)
   add_subdirectory(bench)

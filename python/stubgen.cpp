@@ -1,0 +1,65 @@
+// Writes the curv module's type stubs: the template python/curv/__init__.pyi.in with each
+// @JOB@ marker replaced by that job's keyword options, read from the frontend tables.
+// Usage: curv_stubgen TEMPLATE OUTPUT
+#include "options.h"
+
+#include "curv/io/atomic_file.h"
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+template <class Target>
+std::string keywords(const curv::frontend::Table<Target>& table) {
+  static const char* kTypes[] = {"bool", "int", "float", "str"};
+  std::string s;
+  for (const auto& row : table) {
+    std::string k(row.name);
+    for (char& c : k)
+      if (c == '-') c = '_';
+    std::string type = kTypes[static_cast<int>(row.kind)];
+    if (row.kind == curv::frontend::Kind::number) type = "float";
+    if (row.kind == curv::frontend::Kind::text) type = "Union[str, float]";
+    s += "    " + k + ": Optional[" + type + "] = ...,\n";
+  }
+  if (!s.empty()) s.erase(s.size() - 2);  // the last ",\n": the template closes the list
+  return s;
+}
+
+void replace(std::string& text, const std::string& marker, const std::string& by) {
+  for (size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at)) {
+    text.replace(at, marker.size(), by);
+    at += by.size();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: curv_stubgen TEMPLATE OUTPUT\n";
+    return 1;
+  }
+  std::ifstream in(argv[1]);
+  if (!in) {
+    std::cerr << "curv_stubgen: cannot read " << argv[1] << "\n";
+    return 2;
+  }
+  std::stringstream buf;
+  buf << in.rdbuf();
+  std::string text = buf.str();
+  replace(text, "@ESTIMATE@", keywords(curv::frontend::estimate_options()));
+  replace(text, "@SEGMENT@", keywords(curv::frontend::segment_options()));
+  replace(text, "@RENDER@", keywords(curv::frontend::render_options()));
+  replace(text, "@GENERATE@", keywords(curv::frontend::generate_options()));
+  try {
+    curv::write_file_atomically(argv[2], text);
+  } catch (const std::exception& e) {
+    std::cerr << "curv_stubgen: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -99,8 +99,7 @@ Value parse_value(Kind kind, std::string_view text, std::string_view name) {
         throw UsageError(flag(name) + " " + std::string(text) + ": expected a number");
       return x;
     }
-    case Kind::text:
-      return std::string(text);
+    case Kind::text: return std::string(text);
   }
   return std::string(text);
 }
@@ -128,7 +127,7 @@ void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
 
 // Rows as captureless lambdas: each reads its field for the default and checks what it stores.
 #define CURV_GET(...) []([[maybe_unused]] const T& t) -> Value { return __VA_ARGS__; }
-#define CURV_SET(...) []([[maybe_unused]] T & t, [[maybe_unused]] const Value& v) { __VA_ARGS__; }
+#define CURV_SET(...) []([[maybe_unused]] T& t, [[maybe_unused]] const Value& v) { __VA_ARGS__; }
 
 const Table<EstimateTarget>& estimate_options() {
   using T = EstimateTarget;
@@ -149,8 +148,7 @@ const Table<EstimateTarget>& estimate_options() {
          }
          double x = 0.0;
          const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !(x > 0.0) ||
-             !std::isfinite(x))
+         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !(x > 0.0) || !std::isfinite(x))
            throw UsageError("--region-scale " + s + ": expected a number > 0 or auto");
          t.options.robust.region_scale = x;
        })},
@@ -224,8 +222,8 @@ const Table<EstimateTarget>& estimate_options() {
       {"rings", "", B, Kind::integer, "cubic on meshes: neighbourhood rings", "",
        CURV_GET(static_cast<long long>(t.options.cubic.rings)),
        CURV_SET(t.options.cubic.rings = integer_in(v, "rings", 1, 10))},
-      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it",
-       "", CURV_GET(static_cast<long long>(t.run.threads)),
+      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it", "",
+       CURV_GET(static_cast<long long>(t.run.threads)),
        CURV_SET(t.run.threads = integer_in(v, "threads", 0, 4096))},
       // Last: robust[:N] reads the refinement passes the rows above configured.
       {"normals", "", "", Kind::text,
@@ -249,12 +247,11 @@ const Table<segment::SegmentOptions>& segment_options() {
       {"merge-threshold", "t", "", Kind::number, "Merge while the cheapest pair costs less", "",
        CURV_GET(t.merge_threshold),
        CURV_SET(t.merge_threshold = non_negative(v, "merge-threshold", false))},
-      {"sharp-angle", "", "", Kind::number,
-       "Dihedral angle (degrees) above which an edge is sharp", "", CURV_GET(t.sharp_angle),
+      {"sharp-angle", "", "", Kind::number, "Dihedral angle (degrees) above which an edge is sharp",
+       "", CURV_GET(t.sharp_angle),
        CURV_SET(t.sharp_angle = number_in(v, "sharp-angle", 0.0, 180.0, false))},
       {"curvature-scale", "", "", Kind::number, "s of the descriptor tanh(k L / s)", "",
-       CURV_GET(t.curvature_scale),
-       CURV_SET(t.curvature_scale = positive(v, "curvature-scale"))},
+       CURV_GET(t.curvature_scale), CURV_SET(t.curvature_scale = positive(v, "curvature-scale"))},
       {"no-rectify", "", "", Kind::flag, "Skip boundary rectification", "", CURV_GET(!t.rectify),
        CURV_SET(t.rectify = !as_flag(v))},
       {"seed", "", "", Kind::integer, "Seed of the k-means++ draws", "",
@@ -262,8 +259,8 @@ const Table<segment::SegmentOptions>& segment_options() {
          if (as_integer(v) < 0) throw UsageError("--seed: expected an integer >= 0");
          t.seed = static_cast<std::uint64_t>(as_integer(v));
        })},
-      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it",
-       "", CURV_GET(static_cast<long long>(t.threads)),
+      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it", "",
+       CURV_GET(static_cast<long long>(t.threads)),
        CURV_SET(t.threads = integer_in(v, "threads", 0, 4096))},
   };
   return table;
@@ -319,14 +316,12 @@ const Table<RenderRequest>& render_options() {
        "Suggestive-contour threshold t (test D/(n.v) > t/fs^2)", "", CURV_GET(t.sc_threshold),
        CURV_SET(t.sc_threshold = non_negative(v, "sc-threshold", false))},
       {"ar-threshold", "", "", Kind::number, "Apparent-ridge threshold AR (keep q1 > AR/fs)", "",
-       CURV_GET(t.ar_threshold),
-       CURV_SET(t.ar_threshold = non_negative(v, "ar-threshold", false))},
+       CURV_GET(t.ar_threshold), CURV_SET(t.ar_threshold = non_negative(v, "ar-threshold", false))},
       {"no-fade", "", "", Kind::flag,
-       "Draw suggestive contours, ridges and apparent ridges without fading", "",
-       CURV_GET(!t.fade), CURV_SET(t.fade = !as_flag(v))},
-      {"feature-size", "", "", Kind::text,
-       "auto (rtsc's 1%/k10 rule) or a length in world units", "",
-       CURV_GET(t.feature_size > 0.0 ? format_value(t.feature_size) : std::string("auto")),
+       "Draw suggestive contours, ridges and apparent ridges without fading", "", CURV_GET(!t.fade),
+       CURV_SET(t.fade = !as_flag(v))},
+      {"feature-size", "", "", Kind::text, "auto (rtsc's 1%/k10 rule) or a length in world units",
+       "", CURV_GET(t.feature_size > 0.0 ? format_value(t.feature_size) : std::string("auto")),
        CURV_SET({
          const std::string& s = as_text(v);
          if (s == "auto") {
@@ -335,8 +330,7 @@ const Table<RenderRequest>& render_options() {
          }
          double x = 0.0;
          const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !(x > 0.0) ||
-             !std::isfinite(x))
+         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !(x > 0.0) || !std::isfinite(x))
            throw UsageError("--feature-size: 'auto' or a positive number");
          t.feature_size = x;
        })},
@@ -361,8 +355,8 @@ const Table<RenderRequest>& render_options() {
          parse_normal_method(as_text(v));  // throws for a bad name
          t.normals = as_text(v);
        })},
-      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it",
-       "", CURV_GET(static_cast<long long>(t.threads)),
+      {"threads", "j", "", Kind::integer, "Threads (0: all cores); results do not depend on it", "",
+       CURV_GET(static_cast<long long>(t.threads)),
        CURV_SET(t.threads = integer_in(v, "threads", 0, 4096))},
   };
   return table;
@@ -374,8 +368,9 @@ render::RenderSettings render_settings(const RenderRequest& r) {
   size_t start = 0;
   while (start <= r.lines.size()) {
     const size_t comma = std::min(r.lines.find(',', start), r.lines.size());
-    settings.lines.enabled[static_cast<int>(
-        render::parse_line_type(r.lines.substr(start, comma - start)))] = true;
+    settings.lines
+        .enabled[static_cast<int>(render::parse_line_type(r.lines.substr(start, comma - start)))] =
+        true;
     start = comma + 1;
   }
   settings.lines.sc_threshold = r.sc_threshold;
@@ -466,8 +461,7 @@ const Table<GenerateOptions>& generate_options() {
          if (as_integer(v) < 0) throw UsageError("--seed: expected an integer >= 0");
          t.seed = static_cast<std::uint64_t>(as_integer(v));
        })},
-      {"slivers", "", "", Kind::number,
-       "slivers: share of near-duplicate vertices, in [0, 0.5]",
+      {"slivers", "", "", Kind::number, "slivers: share of near-duplicate vertices, in [0, 0.5]",
        "", CURV_GET(t.sliver_fraction ? *t.sliver_fraction : kDefaultSliverFraction),
        CURV_SET(t.sliver_fraction = as_number(v))},
   };

@@ -9,6 +9,7 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 REQUIRED CONFIG)
+set(CURV_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpreter the tests run")
 
 set(_pkg ${PROJECT_BINARY_DIR}/python/curv)
 # NO_EXTRAS: no link-time optimisation (minutes of build for nothing measurable here).

@@ -45,8 +45,8 @@ PyObject* g_internal_error = nullptr;
 PyObject* new_error(py::module_& m, const char* name, PyObject* base, const char* doc) {
   const std::string qualified = std::string("curv.") + name;
   PyObject* bases = base ? PyTuple_Pack(2, g_curv_error, base) : nullptr;
-  PyObject* cls = PyErr_NewExceptionWithDoc(qualified.c_str(), doc,
-                                            base ? bases : PyExc_Exception, nullptr);
+  PyObject* cls =
+      PyErr_NewExceptionWithDoc(qualified.c_str(), doc, base ? bases : PyExc_Exception, nullptr);
   Py_XDECREF(bases);
   if (!cls) throw py::error_already_set();
   m.attr(name) = py::handle(cls);
@@ -145,8 +145,7 @@ std::vector<Face> faces_of(const py::handle& obj) {
   if (!a) throw InputError("F: expected an integer array of shape (m, 3)");
   const char kind = a.dtype().kind();
   if (kind != 'i' && kind != 'u')
-    throw InputError("F: expected an integer array, not dtype " +
-                     std::string(py::str(a.dtype())));
+    throw InputError("F: expected an integer array, not dtype " + std::string(py::str(a.dtype())));
   if (a.ndim() != 2 || a.shape(1) != 3)
     throw InputError("F: expected shape (m, 3), not " +
                      std::string(py::str(py::getattr(a, "shape"))));
@@ -235,7 +234,8 @@ frontend::Value value_of(frontend::Kind kind, const py::handle& v, const std::st
       if (is_int) return py::int_(py::reinterpret_borrow<py::object>(v)).cast<long long>();
       break;
     case frontend::Kind::number:
-      if (is_int || is_float) return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+      if (is_int || is_float)
+        return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
       break;
     case frontend::Kind::text:
       if (py::isinstance<py::str>(v)) return v.cast<std::string>();
@@ -263,8 +263,8 @@ frontend::Given<Target> given_of(const frontend::Table<Target>& table, const py:
     if (!row) {
       std::string known;
       for (const auto& r : table) known += (known.empty() ? "" : ", ") + keyword(r.name);
-      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" +
-                           key + "' (its options: " + known + ")");
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key +
+                           "' (its options: " + known + ")");
     }
     if (v.is_none()) continue;
     g.give(row->name, value_of(row->kind, v, key));
@@ -425,9 +425,9 @@ py::array render_surface(const py::handle& surface_or_V, const py::handle& F,
     const CurvatureField field =
         frontend::drawing_curvature(s, topology, scene, req, method, derivs, pr.fn());
     render::Renderer renderer;
-    image = render::render_lines(renderer, s, scene.normals, field, scene.camera, settings,
-                                 &topology)
-                .draw.image;
+    image =
+        render::render_lines(renderer, s, scene.normals, field, scene.camera, settings, &topology)
+            .draw.image;
   }
   pr.raise_if_failed();
   const py::ssize_t h = image.height, w = image.width;
@@ -502,7 +502,7 @@ constexpr py::ssize_t kCurvStride = sizeof(VertexCurvature);
 constexpr py::ssize_t kTruthStride = sizeof(TruthVertex);
 
 template <class M>
-py::array curvature_view(const py::object& self, M VertexCurvature::* member, py::ssize_t cols) {
+py::array curvature_view(const py::object& self, M VertexCurvature::*member, py::ssize_t cols) {
   const auto& c = self.cast<const PyCurvature&>();
   const auto& v = c.field->vertices;
   const auto n = static_cast<py::ssize_t>(v.size());
@@ -519,7 +519,7 @@ py::array curvature_view(const py::object& self, M VertexCurvature::* member, py
 }
 
 template <class M>
-py::array truth_view(const py::object& self, M TruthVertex::* member, py::ssize_t cols) {
+py::array truth_view(const py::object& self, M TruthVertex::*member, py::ssize_t cols) {
   const auto& t = *self.cast<const PyTruth&>().truth;
   const auto n = static_cast<py::ssize_t>(t.size());
   static const TruthVertex probe{};
@@ -530,6 +530,13 @@ py::array truth_view(const py::object& self, M TruthVertex::* member, py::ssize_
   } else {
     return view<double>(data, n, cols, kTruthStride, self);
   }
+}
+
+//! Column `col` of the standard errors (k1: 0, k2: 1), or None.
+py::object standard_error(const py::object& self, int col) {
+  const auto& f = *self.cast<const PyCurvature&>().field;
+  if (f.standard_error.size() != f.vertices.size() || f.vertices.empty()) return py::none();
+  return view<float>(f.standard_error.data()->data() + col, f.size(), 0, sizeof(float) * 2, self);
 }
 
 void bind(py::module_& m) {
@@ -567,8 +574,8 @@ void bind(py::module_& m) {
           [](py::object self) {
             const auto& s = self.cast<const PySurface&>().surface();
             static const Face none{};
-            return view<int>(s.faces.empty() ? none.data() : s.faces.data()->data(),
-                             s.num_faces(), 3, sizeof(Face), self);
+            return view<int>(s.faces.empty() ? none.data() : s.faces.data()->data(), s.num_faces(),
+                             3, sizeof(Face), self);
           },
           "(m, 3) int32 triangles ((0, 3) for a point cloud)")
       .def_property_readonly(
@@ -584,14 +591,12 @@ void bind(py::module_& m) {
           [](py::object self) {
             const auto& s = self.cast<const PySurface&>().surface();
             static const int none = 0;
-            return view<int>(s.face_source.empty() ? &none : s.face_source.data(), s.num_faces(),
-                             0, sizeof(int), self);
+            return view<int>(s.face_source.empty() ? &none : s.face_source.data(), s.num_faces(), 0,
+                             sizeof(int), self);
           },
           "(m,) int32: the input polygon of each triangle")
-      .def_property_readonly("kind",
-                             [](const PySurface& p) {
-                               return p.surface().is_mesh() ? "mesh" : "point_cloud";
-                             })
+      .def_property_readonly(
+          "kind", [](const PySurface& p) { return p.surface().is_mesh() ? "mesh" : "point_cloud"; })
       .def_property_readonly("num_vertices",
                              [](const PySurface& p) { return p.surface().num_vertices(); })
       .def_property_readonly("num_faces",
@@ -610,8 +615,8 @@ void bind(py::module_& m) {
       .def("__repr__", [](const PySurface& p) {
         const auto& s = p.surface();
         std::ostringstream o;
-        o << "<curv.Surface " << (s.is_mesh() ? "mesh" : "point cloud") << ", "
-          << s.num_vertices() << " vertices";
+        o << "<curv.Surface " << (s.is_mesh() ? "mesh" : "point cloud") << ", " << s.num_vertices()
+          << " vertices";
         if (s.is_mesh()) o << ", " << s.num_faces() << " triangles";
         o << ">";
         return o.str();
@@ -658,6 +663,47 @@ void bind(py::module_& m) {
           },
           "(n, 2) float32 standard errors of (k1, k2) (the CSV's se_k1, se_k2), or None where "
           "the method does not estimate them")
+      .def_property_readonly(
+          "se_k1", [](py::object self) -> py::object { return standard_error(self, 0); },
+          "(n,) float32 standard error of k1 (the CSV's se_k1), or None")
+      .def_property_readonly(
+          "se_k2", [](py::object self) -> py::object { return standard_error(self, 1); },
+          "(n,) float32 standard error of k2 (the CSV's se_k2), or None")
+      .def_property_readonly(
+          "ok",
+          [](const PyCurvature& c) {
+            py::array_t<bool> out(static_cast<py::ssize_t>(c.field->size()));
+            bool* o = out.mutable_data();
+            for (const auto& v : c.field->vertices) *o++ = status_has_estimate(v.status);
+            return out;
+          },
+          "(n,) bool: the vertex has an estimate (status ok or not_converged)")
+      .def_property_readonly(
+          "mean",
+          [](const PyCurvature& c) {
+            py::array_t<double> out(static_cast<py::ssize_t>(c.field->size()));
+            double* o = out.mutable_data();
+            for (const auto& v : c.field->vertices) *o++ = v.mean();
+            return out;
+          },
+          "(n,) mean curvature (k1 + k2) / 2")
+      .def_property_readonly(
+          "gaussian",
+          [](const PyCurvature& c) {
+            py::array_t<double> out(static_cast<py::ssize_t>(c.field->size()));
+            double* o = out.mutable_data();
+            for (const auto& v : c.field->vertices) *o++ = v.gaussian();
+            return out;
+          },
+          "(n,) Gaussian curvature k1 k2")
+      .def_property_readonly(
+          "status_names",
+          [](const PyCurvature& c) {
+            py::list out;
+            for (const auto& v : c.field->vertices) out.append(std::string(status_name(v.status)));
+            return out;
+          },
+          "the status of each vertex by its CSV name (a list of str)")
       .def_property_readonly("method", [](const PyCurvature& c) { return c.method; })
       .def_property_readonly("has_derivatives",
                              [](const PyCurvature& c) { return c.field->has_derivatives; })
@@ -665,19 +711,18 @@ void bind(py::module_& m) {
 
   py::class_<PyTruth, std::shared_ptr<PyTruth>>(m, "Truth",
                                                 "Exact differential geometry at each vertex.")
-      .def_property_readonly(
-          "k1", [](py::object self) { return truth_view(self, &TruthVertex::k1, 0); })
-      .def_property_readonly(
-          "k2", [](py::object self) { return truth_view(self, &TruthVertex::k2, 0); })
+      .def_property_readonly("k1",
+                             [](py::object self) { return truth_view(self, &TruthVertex::k1, 0); })
+      .def_property_readonly("k2",
+                             [](py::object self) { return truth_view(self, &TruthVertex::k2, 0); })
       .def_property_readonly(
           "normals", [](py::object self) { return truth_view(self, &TruthVertex::normal, 3); })
+      .def_property_readonly("d1",
+                             [](py::object self) { return truth_view(self, &TruthVertex::d1, 3); })
+      .def_property_readonly("d2",
+                             [](py::object self) { return truth_view(self, &TruthVertex::d2, 3); })
       .def_property_readonly(
-          "d1", [](py::object self) { return truth_view(self, &TruthVertex::d1, 3); })
-      .def_property_readonly(
-          "d2", [](py::object self) { return truth_view(self, &TruthVertex::d2, 3); })
-      .def_property_readonly(
-          "derivatives",
-          [](py::object self) { return truth_view(self, &TruthVertex::dcurv, 4); })
+          "derivatives", [](py::object self) { return truth_view(self, &TruthVertex::dcurv, 4); })
       .def_property_readonly(
           "derivatives_valid",
           [](py::object self) { return truth_view(self, &TruthVertex::has_dcurv, 0); })

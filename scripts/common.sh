@@ -11,3 +11,6 @@ configure_and_build() {
   cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$type" "$@" >/dev/null
   cmake --build "$build_dir" -j "$jobs"
 }
+# Debian's interpreter (its numpy, pytest, matplotlib come from the package list), as CMake uses.
+python="${CURV_PYTHON:-/usr/bin/python3}"
+[[ -x "$python" ]] || python="$(command -v python3)"

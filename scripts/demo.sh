@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Quick start, part 1: installs what is missing, builds Release, runs the main job on the bundled
-# example and writes its outputs to out/.
+# example (from the command line and from Python) and writes its outputs to out/.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$root/scripts/install-deps.sh"
@@ -30,8 +30,13 @@ echo "== the fandisk segmented into regions of near-constant curvature (labels, 
 echo "== the estimators compared on the fandisk: a report (open out/report/index.html)"
 "$curv" compare "$example" --methods robust,rusinkiewicz,normal-cycle,cubic --view 150,-40 -o "$out/report" -q
 
+echo "== the fandisk's curvature from Python (examples/python/curvature_histogram.py): a histogram"
+PYTHONPATH="$build_dir/python" "$python" "$root/examples/python/curvature_histogram.py" "$example" \
+  "$out/fandisk_curvature_histogram.png"
+
 echo
 echo "curv demo: outputs in $out"
 ls -1 "$out" | sed 's/^/  /'
-echo "Look at out/nefertiti_compare.png and out/report/index.html; open out/fandisk_curvature.ply in"
-echo "MeshLab (colour = mean curvature)."
+echo "Look at out/nefertiti_compare.png, out/report/index.html and"
+echo "out/fandisk_curvature_histogram.png; open out/fandisk_curvature.ply in MeshLab (colour = mean"
+echo "curvature). From Python: PYTHONPATH=$build_dir/python $python -c 'import curv; help(curv)'"

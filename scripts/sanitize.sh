@@ -23,9 +23,14 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}" CCACHE_NOHASHDIR="${CCACHE_NOHA
 # reached from tests/io/openmesh_oracle_test.cpp) and libstdc++'s <regex> compiler
 # (std_function.h, from report/curv/report/report.cpp and tests/report/report_cli_test.cpp). The warnings stay
 # visible; every other warning stays an error.
+# -DCURV_BUILD_PYTHON=OFF: the Python module cannot be loaded by the uninstrumented Debian python3
+# (the ASan runtime must come first, and the interpreter's own allocations would fill
+# LeakSanitizer's report); the Python tests run in the release suite. The library code they reach
+# is the code the C++ suites run here.
 start=$SECONDS
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCURV_SANITIZE=ON \
-  -DCURV_WERROR=ON -DCURV_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS=-Wno-error=maybe-uninitialized >/dev/null
+  -DCURV_WERROR=ON -DCURV_BUILD_TESTS=ON -DCURV_BUILD_PYTHON=OFF \
+  -DCMAKE_CXX_FLAGS=-Wno-error=maybe-uninitialized >/dev/null
 cmake --build "$build" -j "$jobs"
 built=$SECONDS
 

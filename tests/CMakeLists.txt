@@ -53,8 +53,19 @@ endforeach()
 # The installed package: find_package(curv) from another project, and the installed binary.
 add_test(NAME install_and_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -DPYTHON=${CURV_PYTHON_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
+# The Python package: pytest (tests/python) on the module in <build>/python, against analytic truth
+# and the curv binary's outputs.
+if(TARGET curv_python)
+  add_test(NAME python_tests
+           COMMAND ${CURV_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CURV_EXE=$<TARGET_FILE:curv_app>;CURV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600)
+endif()
 
 # The house style: every C++ file formatted as .clang-format says (skipped without clang-format).
 add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

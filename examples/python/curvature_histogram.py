@@ -57,7 +57,7 @@ def main(argv):
     # Rows without an estimate (unreferenced or degenerate vertices) hold zeros: leave them out
     # rather than let them pile up in the bin at H = 0.
     H = k.mean[k.ok]
-    share_ok = np.mean(k.status == k.status_names.index("ok"))
+    share_ok = np.mean(np.asarray(k.status_names) == "ok")  # one status name per vertex
     print(f"{mesh.name}: {len(k)} vertices, mean |H| = {np.mean(np.abs(H)):.4g}, "
           f"{share_ok:.1%} of the statuses ok")
 

@@ -2,7 +2,7 @@
 # are exactly the public ones (the include/ folders of libcurv/, segment/ and render/, nothing of
 # their src/); configure and build a downstream project against the prefix with
 # find_package(curv), which compiles every installed header on its own and links a program with
-# curv::curv only; run it, and run the installed `curv` binary.
+# curv::curv only; run it, and run the installed `curv` binary and Python package.
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "${v} not set")
@@ -100,3 +100,29 @@ if(rc OR NOT out MATCHES "consumer: 2000 vertices")
   message(FATAL_ERROR "the pkg-config consumer does not run: ${rc} ${out}")
 endif()
 message(STATUS "pkg-config consumer: ${out}")
+
+# The installed Python package (when the build has it): imported from the prefix alone, with no
+# LD_LIBRARY_PATH (its RPATH finds the installed libraries), it estimates a generated sphere.
+if(DEFINED PYTHON AND NOT PYTHON STREQUAL "")
+  file(GLOB_RECURSE py_init ${prefix}/__init__.py)
+  list(FILTER py_init INCLUDE REGEX "/curv/__init__\\.py$")
+  list(LENGTH py_init n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "expected one installed curv/__init__.py under ${prefix}, found: ${py_init}")
+  endif()
+  get_filename_component(py_pkg ${py_init} DIRECTORY)
+  get_filename_component(py_dir ${py_pkg} DIRECTORY)
+  foreach(f __init__.pyi py.typed)
+    if(NOT EXISTS ${py_pkg}/${f})
+      message(FATAL_ERROR "the installed Python package has no ${f}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${py_dir} PYTHONDONTWRITEBYTECODE=1
+                          ${PYTHON} -c
+                          "import curv; g = curv.generate(surface='sphere', vertices=2000); c = curv.estimate(g.surface); assert curv.__file__.startswith('${py_dir}'), curv.__file__; assert abs(float(c.k1.mean()) - 1.0) < 0.01, c.k1.mean(); print('python', curv.__version__, c.k1.mean())"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the installed Python package does not work: ${rc} ${out} ${err}")
+  endif()
+  message(STATUS "installed Python package: ${out}")
+endif()

@@ -128,7 +128,11 @@ def curvature_columns(result):
     if result.se_k1 is not None:
         columns["se_k1"] = result.se_k1
         columns["se_k2"] = result.se_k2
-    columns["status"] = np.asarray(result.status_names, dtype=object)[result.status]
+    # status_names: one CSV name per vertex; curv.status_names: the names of the codes.
+    names = np.asarray(result.status_names, dtype=object)
+    assert names.shape == result.status.shape
+    assert np.array_equal(names, np.asarray(curv.status_names, dtype=object)[result.status])
+    columns["status"] = names
     return columns
 
 

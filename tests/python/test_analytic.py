@@ -26,6 +26,14 @@ ROBUST_BOUNDS = {
     ("torus", "irregular"): (0.018, 0.050),
 }
 
+# (mean, p99) bounds of the normal error in degrees; measured values at the assertion.
+NORMAL_ERROR_BOUNDS_DEG = {
+    ("sphere", "regular"): (0.02, 0.06),
+    ("sphere", "irregular"): (0.09, 0.3),
+    ("torus", "regular"): (0.07, 0.11),
+    ("torus", "irregular"): (0.5, 1.3),
+}
+
 CASES = sorted(ROBUST_BOUNDS)
 
 
@@ -36,7 +44,7 @@ def errors_on_interior(result, truth):
     missing = interior & ~result.ok
     assert not missing.any(), (
         f"{missing.sum()} interior vertices without an estimate, statuses "
-        f"{sorted(set(np.asarray(result.status_names)[result.status[missing]]))}")
+        f"{sorted(set(np.asarray(result.status_names)[missing]))}")
     return (np.abs(result.k1 - truth.k1)[interior], np.abs(result.k2 - truth.k2)[interior])
 
 
@@ -95,9 +103,11 @@ def test_robust_matches_analytic_truth(generated, surface, tessellation):
     mean_error = (result.k1 + result.k2) / 2 - (g.truth.k1 + g.truth.k2) / 2
     assert stats["rms_mean"] == pytest.approx(rms(mean_error), rel=1e-9)
     assert stats["gross_fraction"] == 0.0
-    # measured normal error: sphere 0.01-0.1 deg, torus 0.04-0.37 deg (mean); 1 deg is a miss.
-    assert stats["normal_error_mean_deg"] < 1.0
-    assert stats["normal_error_p99_deg"] < 3.0
+    # Normal error (degrees), measured mean / p99: sphere regular 0.014 / 0.042, irregular
+    # 0.063 / 0.22; torus regular 0.051 / 0.078, irregular 0.37 / 0.98.
+    mean_bound, p99_bound = NORMAL_ERROR_BOUNDS_DEG[surface, tessellation]
+    assert stats["normal_error_mean_deg"] < mean_bound
+    assert stats["normal_error_p99_deg"] < p99_bound
 
 
 def test_evaluate_uses_interior_vertices_only(generated):

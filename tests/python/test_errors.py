@@ -127,7 +127,7 @@ KEYWORD_CALLS = {
     "estimate": lambda V, F, **kw: curv.estimate(V, F, **kw),
     "principal_curvature": lambda V, F, **kw: curv.principal_curvature(V, F, **kw),
     "segment": lambda V, F, **kw: curv.segment(V, F, **kw),
-    "render": lambda V, F, **kw: curv.render(V, F, size="40x30", **kw),
+    "render": lambda V, F, **kw: curv.render(V, F, **{"size": "40x30", **kw}),
     "generate": lambda V, F, **kw: curv.generate(**{"vertices": 100, **kw}),
 }
 
@@ -152,7 +152,7 @@ BAD_OPTIONS = [
     ("estimate", {"method": "normal-cycle", "derivatives": True}),
     ("principal_curvature", {"method": "nope"}),
     ("segment", {"clusters": 0}),
-    ("segment", {"regions": 0}),
+    ("segment", {"regions": -1}),  # 0 is the default: "by the threshold"
     ("segment", {"sharp_angle": 200}),
     ("segment", {"curvature_scale": 0}),
     ("segment", {"regions": 3, "merge_threshold": 0.1}),

@@ -37,34 +37,54 @@ def test_render_is_independent_of_threads(fandisk):
 # ---------------------------------------------------------------- GIL
 
 
-# A Python thread that only counts does ~10^6-10^7 increments a second when it can run; with
-# the GIL held by a native call it does none. 1000 during a call of >= 0.2 s is far from both.
+# A Python thread that only counts runs ~10^6-10^7 increments a second whenever it holds the GIL.
+# If a native call keeps the GIL, the counter stalls for the whole call (the longest pause it
+# sees is the call's length); if the call releases it, the counter keeps going, pausing no longer
+# than the interpreter's switch interval (5 ms) plus the scheduler's slices. A count alone can
+# mislead: the spinner also runs for a switch interval before the call starts (~2*10^4 increments
+# measured with a GIL-holding builtin), hence the longest pause as well.
 MIN_INCREMENTS = 1000
+MAX_PAUSE_SHARE = 0.25  # of the call's duration
 
 
 def increments_during(call):
-    count = [0]
+    """(increments while `call` ran, the spinner's longest pause then, the call's duration)."""
+    state = {"count": 0, "pause": 0.0, "inside": False}
     stop = threading.Event()
     running = threading.Event()
 
     def spin():
+        last = time.perf_counter()
         running.set()
         while not stop.is_set():
-            count[0] += 1
+            now = time.perf_counter()
+            if state["inside"]:
+                state["count"] += 1
+                state["pause"] = max(state["pause"], now - last)
+            last = now
 
     spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
     running.wait()
     try:
-        before = count[0]
         start = time.perf_counter()
+        state["inside"] = True
         call()
+        state["inside"] = False
         elapsed = time.perf_counter() - start
-        during = count[0] - before
     finally:
+        state["inside"] = False
         stop.set()
         spinner.join()
-    return during, elapsed
+    return state["count"], state["pause"], elapsed
+
+
+def assert_gil_released(what, call):
+    count, pause, elapsed = increments_during(call)
+    assert elapsed > 0.1, f"{what}: the call ({elapsed:.2f} s) is too short to tell"
+    assert count > MIN_INCREMENTS and pause < MAX_PAUSE_SHARE * elapsed, (
+        f"{what}: {count} increments in {elapsed:.2f} s, longest pause {pause:.3f} s: "
+        "the GIL was held")
 
 
 @pytest.fixture(scope="module")
@@ -74,18 +94,23 @@ def big_torus():
 
 def test_gil_released_during_estimate(big_torus):
     assert big_torus.num_vertices >= 190000
-    during, elapsed = increments_during(lambda: curv.estimate(big_torus, method="robust"))
-    assert elapsed > 0.2, "the call is too short to tell"
-    assert during > MIN_INCREMENTS, f"{during} increments in {elapsed:.2f} s: GIL held"
+    # threads=1 leaves the second core to the counting thread: its pauses are then the GIL's.
+    assert_gil_released("estimate", lambda: curv.estimate(big_torus, method="robust", threads=1))
 
 
 def test_gil_released_during_segment_and_render(examples):
     nefertiti = curv.read(str(examples / "nefertiti_lowres.obj"))
-    for name, call in (("segment", lambda: curv.segment(nefertiti, method="rusinkiewicz")),
-                       ("render", lambda: curv.render(nefertiti, method="rusinkiewicz",
-                                                      size="400x320"))):
-        during, elapsed = increments_during(call)
-        assert during > MIN_INCREMENTS, f"{name}: {during} increments in {elapsed:.2f} s"
+    assert_gil_released("segment", lambda: curv.segment(nefertiti, method="rusinkiewicz",
+                                                        threads=1))
+    assert_gil_released("render", lambda: curv.render(nefertiti, method="rusinkiewicz",
+                                                      size="400x320", supersample=2,
+                                                      threads=1))
+
+
+def test_gil_check_detects_a_held_gil():
+    """The check itself must be able to fail: sum() over a range keeps the GIL throughout."""
+    count, pause, elapsed = increments_during(lambda: sum(range(10 ** 8)))
+    assert elapsed > 0.1 and pause > 0.5 * elapsed, (count, pause, elapsed)
 
 # ---------------------------------------------------------------- progress
 
@@ -101,8 +126,10 @@ def check_fractions(fractions, what):
 def test_progress_callback(fandisk):
     calls = (
         ("estimate", lambda p: curv.estimate(fandisk, progress=p), lambda r: r.k1),
-        ("segment", lambda p: curv.segment(fandisk, progress=p), np.asarray),
-        ("render", lambda p: curv.render(fandisk, size="120x90", progress=p), np.asarray),
+        ("segment", lambda p: curv.segment(fandisk, method="rusinkiewicz", progress=p),
+         np.asarray),
+        ("render", lambda p: curv.render(fandisk, method="rusinkiewicz", size="120x90",
+                                         progress=p), np.asarray),
     )
     for what, call, values in calls:
         fractions = []

@@ -27,9 +27,10 @@ class CliOptions {
         slot->option = sub.add_flag(names, slot->flag, help);
       } else {
         slot->option = sub.add_option(names, slot->text, help);
-        slot->option->type_name(row.kind == frontend::Kind::integer  ? "INT"
-                                : row.kind == frontend::Kind::number ? "FLOAT"
-                                                                     : "TEXT");
+        slot->option->type_name(row.kind == frontend::Kind::integer          ? "INT"
+                                : row.kind == frontend::Kind::number         ? "FLOAT"
+                                : row.kind == frontend::Kind::number_or_text ? "FLOAT|TEXT"
+                                                                             : "TEXT");
         const std::string def = frontend::format_value(row.get(defaults));
         if (!def.empty()) slot->option->default_str(def);
       }

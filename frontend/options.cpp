@@ -99,9 +99,21 @@ Value parse_value(Kind kind, std::string_view text, std::string_view name) {
         throw UsageError(flag(name) + " " + std::string(text) + ": expected a number");
       return x;
     }
-    case Kind::text: return std::string(text);
+    case Kind::text:
+    case Kind::number_or_text: return std::string(text);
   }
   return std::string(text);
+}
+
+std::string_view python_type(Kind kind) {
+  switch (kind) {
+    case Kind::flag: return "bool";
+    case Kind::integer: return "int";
+    case Kind::number: return "float";
+    case Kind::text: return "str";
+    case Kind::number_or_text: return "Union[float, str]";
+  }
+  return "str";
 }
 
 void apply_normals_spec(const std::string& spec, EstimateOptions& o) {
@@ -137,7 +149,7 @@ const Table<EstimateTarget>& estimate_options() {
        "robust: the paper's exact settings (region 3x, pure 1/d^2 prior, no normal refinement) "
        "instead of the project's defaults",
        "", CURV_GET(false), CURV_SET(if (as_flag(v)) t.options.robust = RobustOptions::paper())},
-      {"region-scale", "", R, Kind::text,
+      {"region-scale", "", R, Kind::number_or_text,
        "robust: operating radius / mean 6-NN distance, or auto: the re-estimation passes choose "
        "each vertex's radius from the data (see robust.h)",
        "", CURV_GET(format_value(t.options.robust.region_scale)), CURV_SET({
@@ -320,7 +332,7 @@ const Table<RenderRequest>& render_options() {
       {"no-fade", "", "", Kind::flag,
        "Draw suggestive contours, ridges and apparent ridges without fading", "", CURV_GET(!t.fade),
        CURV_SET(t.fade = !as_flag(v))},
-      {"feature-size", "", "", Kind::text, "auto (rtsc's 1%/k10 rule) or a length in world units",
+      {"feature-size", "", "", Kind::number_or_text, "auto (rtsc's 1%/k10 rule) or a length in world units",
        "", CURV_GET(t.feature_size > 0.0 ? format_value(t.feature_size) : std::string("auto")),
        CURV_SET({
          const std::string& s = as_text(v);

@@ -26,7 +26,12 @@
 
 namespace curv::frontend {
 
-enum class Kind : std::uint8_t { flag, integer, number, text };
+//! number_or_text: a number or a word (--region-scale 3 or auto), read as a text.
+enum class Kind : std::uint8_t { flag, integer, number, text, number_or_text };
+
+//! The Python type of a kind, as the stubs and docstrings write it ("bool", "int", "float",
+//! "str", "Union[float, str]").
+std::string_view python_type(Kind kind);
 
 //! A value as given: a flag's bool, an integer, a number or a text, by the row's kind.
 using Value = std::variant<bool, long long, double, std::string>;

@@ -239,12 +239,14 @@ frontend::Value value_of(frontend::Kind kind, const py::handle& v, const std::st
       break;
     case frontend::Kind::text:
       if (py::isinstance<py::str>(v)) return v.cast<std::string>();
-      // Numbers where a text row also takes them (region_scale=3.5): Python's repr of a float
-      // reads back to the same double.
+      break;
+    case frontend::Kind::number_or_text:
+      if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+      // region_scale=3.5: Python's repr of a float reads back to the same double.
       if (is_int || is_float) return std::string(py::repr(v));
       break;
   }
-  static const char* kNames[] = {"a bool", "an int", "a number", "a str"};
+  static const char* kNames[] = {"a bool", "an int", "a number", "a str", "a number or a str"};
   throw py::type_error(key + ": expected " + kNames[static_cast<int>(kind)] + ", not " +
                        std::string(py::str(py::type::of(v).attr("__name__"))));
 }
@@ -278,8 +280,7 @@ std::string describe(const frontend::Table<Target>& table) {
   std::string s;
   const Target defaults{};
   for (const auto& r : table) {
-    static const char* kTypes[] = {"bool", "int", "float", "str"};
-    s += "    " + keyword(r.name) + " (" + kTypes[static_cast<int>(r.kind)];
+    s += "    " + keyword(r.name) + " (" + std::string(frontend::python_type(r.kind));
     const std::string def = frontend::format_value(r.get(defaults));
     s += def.empty() ? ", default None" : ", default " + def;
     s += "): " + std::string(r.help) + "\n";
@@ -292,9 +293,8 @@ template <class Target>
 py::list table_rows(const frontend::Table<Target>& table) {
   py::list out;
   const Target defaults{};
-  static const char* kTypes[] = {"bool", "int", "float", "str"};
   for (const auto& r : table)
-    out.append(py::make_tuple(keyword(r.name), kTypes[static_cast<int>(r.kind)],
+    out.append(py::make_tuple(keyword(r.name), std::string(frontend::python_type(r.kind)),
                               frontend::format_value(r.get(defaults)), std::string(r.help),
                               std::string(r.group)));
   return out;
@@ -377,6 +377,9 @@ py::array segment_surface(const py::handle& surface_or_V, const py::handle& F,
   std::shared_ptr<const CurvatureField> field;
   if (!curvature.is_none()) {
     if (!method.is_none()) throw UsageError("curvature and method exclude each other");
+    if (!py::isinstance<PyCurvature>(curvature))
+      throw py::type_error("segment: curvature must be a curv.Curvature, not " +
+                           std::string(py::str(py::type::of(curvature).attr("__name__"))));
     field = curvature.cast<std::shared_ptr<PyCurvature>>()->field;
     if (field->size() != s.num_vertices())
       throw InputError("curvature: " + std::to_string(field->size()) + " vertices, the mesh has " +
@@ -476,10 +479,19 @@ std::shared_ptr<PyGenerated> generate(const py::dict& options) {
   return out;
 }
 
-py::dict evaluate(const PyCurvature& c, const py::handle& truth) {
-  std::shared_ptr<PyTruth> t = py::isinstance<PyGenerated>(truth)
-                                   ? truth.cast<std::shared_ptr<PyGenerated>>()->truth
-                                   : truth.cast<std::shared_ptr<PyTruth>>();
+py::dict evaluate(const py::handle& curvature, const py::handle& truth) {
+  if (!py::isinstance<PyCurvature>(curvature))
+    throw py::type_error("evaluate: curvature must be a curv.Curvature, not " +
+                         std::string(py::str(py::type::of(curvature).attr("__name__"))));
+  const PyCurvature& c = curvature.cast<const PyCurvature&>();
+  std::shared_ptr<PyTruth> t;
+  if (py::isinstance<PyGenerated>(truth))
+    t = truth.cast<std::shared_ptr<PyGenerated>>()->truth;
+  else if (py::isinstance<PyTruth>(truth))
+    t = truth.cast<std::shared_ptr<PyTruth>>();
+  else
+    throw py::type_error("evaluate: truth must be a curv.Truth or curv.Generated, not " +
+                         std::string(py::str(py::type::of(truth).attr("__name__"))));
   const AccuracyStats st = measure_accuracy(*c.field, *t->truth);
   py::dict d;
   d["vertices"] = st.vertices;
@@ -736,8 +748,7 @@ void bind(py::module_& m) {
       .def_readonly("truth", &PyGenerated::truth)
       .def_readonly("regions", &PyGenerated::regions, "(m,) int32 true piece of each face");
 
-  m.def("read", &read, py::arg("path"),
-        "Reads a mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ). Raises InputError.");
+  m.def("_read", &read, py::arg("path"));
   m.def("_estimate", &estimate);
   m.def("_segment", &segment_surface);
   m.def("_render", &render_surface);

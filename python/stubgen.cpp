@@ -14,16 +14,13 @@ namespace {
 
 template <class Target>
 std::string keywords(const curv::frontend::Table<Target>& table) {
-  static const char* kTypes[] = {"bool", "int", "float", "str"};
   std::string s;
   for (const auto& row : table) {
     std::string k(row.name);
     for (char& c : k)
       if (c == '-') c = '_';
-    std::string type = kTypes[static_cast<int>(row.kind)];
-    if (row.kind == curv::frontend::Kind::number) type = "float";
-    if (row.kind == curv::frontend::Kind::text) type = "Union[str, float]";
-    s += "    " + k + ": Optional[" + type + "] = ...,\n";
+    s += "    " + k + ": Optional[" + std::string(curv::frontend::python_type(row.kind)) +
+         "] = ...,\n";
   }
   if (!s.empty()) s.erase(s.size() - 2);  // the last ",\n": the template closes the list
   return s;

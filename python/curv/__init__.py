@@ -32,7 +32,6 @@ from ._curv import (
     __version__,
     evaluate,
     methods,
-    read,
     status_names,
 )
 
@@ -41,6 +40,12 @@ __all__ = [
     "Curvature", "Truth", "Generated", "Image", "read", "estimate", "principal_curvature",
     "segment", "render", "generate", "evaluate", "methods", "status_names", "__version__",
 ]
+
+
+def read(path):
+    """Reads a mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ): a str or os.PathLike path.
+    Raises InputError for a missing, unreadable or malformed file."""
+    return _curv._read(_os.fspath(path))
 
 
 class _Bar:

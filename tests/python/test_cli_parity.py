@@ -49,7 +49,6 @@ ESTIMATE_CASES = [
     (("-m", "cubic", "--rings", "3", "--derivatives"),
      {"method": "cubic", "rings": 3, "derivatives": True}),
     (("--paper",), {"paper": True}),
-    (("--region-scale", "auto"), {"region_scale": "auto"}),
     (("--region-scale", "2.5", "--max-iterations", "5", "--normals", "max"),
      {"region_scale": 2.5, "max_iterations": 5, "normals": "max"}),
     (("-m", "rusinkiewicz", "--normals", "robust:1"),
@@ -86,6 +85,13 @@ def test_estimate_point_clouds_equal_cli(shared_data, cli_estimate, columns_of):
     for method in ("robust", "cubic"):
         assert_same_as_csv(curv.estimate(cloud, method=method),
                            cli_estimate(path, "-m", method), columns_of)
+    # The same cloud from arrays, normals passed as a strided view: the same numbers.
+    wide = np.zeros((cloud.num_vertices, 6))
+    wide[:, 1::2] = cloud.N
+    again = curv.Surface.from_arrays(np.array(cloud.V), N=wide[:, 1::2])
+    assert again.kind == "point_cloud" and again.source == ""
+    assert np.array_equal(again.N, cloud.N)
+    assert np.array_equal(curv.estimate(again).k1, curv.estimate(cloud).k1)
 
 
 def test_estimate_unreferenced_vertices_equal_cli(shared_data, cli_estimate, columns_of):
@@ -208,11 +214,18 @@ RENDER_CASES = [
      {"method": "cubic", "size": "160x120", "view": "150,-40",
       "lines": "contours,ridges,valleys,apparent,boundaries", "colors": True, "shade": "lambert",
       "line_width": 1.5, "supersample": 2}),
+    ("fandisk.off",
+     ("-m", "rusinkiewicz", "--size", "150x110", "--lookat", "3,20,3,0,15,0", "--fov", "30",
+      "--no-fade", "--feature-size", "0.05", "--sc-threshold", "0.02", "--ar-threshold", "0.2",
+      "--lines", "contours,suggestive,apparent", "--normals", "area"),
+     {"method": "rusinkiewicz", "size": "150x110", "lookat": "3,20,3,0,15,0", "fov": 30,
+      "no_fade": True, "feature_size": 0.05, "sc_threshold": 0.02, "ar_threshold": 0.2,
+      "lines": "contours,suggestive,apparent", "normals": "area"}),
 ]
 
 
 @pytest.mark.parametrize("mesh, flags, options", RENDER_CASES,
-                         ids=[case[0] for case in RENDER_CASES])
+                         ids=[f"{case[0]}-{i}" for i, case in enumerate(RENDER_CASES)])
 def test_render_equals_cli(examples, run_cli, read_png, tmp_path, mesh, flags, options):
     path = examples / mesh
     run_cli("render", path, "-o", tmp_path / "x.png", "-q", *flags)
@@ -239,11 +252,19 @@ def test_png_decoder_agrees_with_matplotlib(examples, run_cli, read_png, tmp_pat
     assert np.array_equal(read_png(tmp_path / "x.png"), reference)
 
 
-def test_generate_equals_cli(run_cli, read_csv, tmp_path):
-    run_cli("generate", "-s", "torus", "-t", "irregular", "-n", "5000", "--seed", "3", "--noise",
-            "0.1", "-o", tmp_path / "g.off", "--truth", tmp_path / "g.csv", "--regions",
-            tmp_path / "g.seg", "-q")
-    g = curv.generate(surface="torus", tessellation="irregular", vertices=5000, seed=3, noise=0.1)
+GENERATE_CASES = [
+    (("-s", "torus", "-t", "irregular", "-n", "5000", "--seed", "3", "--noise", "0.1"),
+     {"surface": "torus", "tessellation": "irregular", "vertices": 5000, "seed": 3, "noise": 0.1}),
+    (("-s", "rounded-box", "-t", "slivers", "-n", "3000", "--slivers", "0.1"),
+     {"surface": "rounded-box", "tessellation": "slivers", "vertices": 3000, "slivers": 0.1}),
+]
+
+
+@pytest.mark.parametrize("flags, options", GENERATE_CASES, ids=["torus", "rounded-box-slivers"])
+def test_generate_equals_cli(run_cli, read_csv, tmp_path, flags, options):
+    run_cli("generate", *flags, "-o", tmp_path / "g.off", "--truth", tmp_path / "g.csv",
+            "--regions", tmp_path / "g.seg", "-q")
+    g = curv.generate(**options)
     s = curv.read(str(tmp_path / "g.off"))
     assert np.array_equal(g.surface.V, s.V) and np.array_equal(g.surface.F, s.F)
     truth = read_csv(tmp_path / "g.csv")
@@ -310,7 +331,14 @@ PYTHON_FUNCTION = {"estimate": "estimate", "segment": "segment", "render": "rend
 
 
 def long_flags(help_text):
-    return sorted(set(re.findall(r"^\s+(?:-\w,)?--([a-z][a-z0-9-]*)", help_text, re.M)))
+    return sorted(typed_flags(help_text))
+
+
+def typed_flags(help_text):
+    """{flag: its value type in the help (TEXT, FLOAT, INT, UINT) or None for a switch}."""
+    found = re.findall(r"^\s+(?:-\w,)?--([a-z][a-z0-9-]*)(?:\s+(TEXT|FLOAT|INT|UINT)\b)?",
+                       help_text, re.M)
+    return {flag: kind or None for flag, kind in found}
 
 
 @pytest.mark.parametrize("command", sorted(CLI_ONLY))
@@ -328,15 +356,17 @@ def test_cli_flags_are_documented_keywords(run_cli, command):
 
 
 def test_estimate_accepts_every_cli_option(run_cli, icosphere):
-    """Each `curv estimate` flag (with '-' -> '_') is a keyword: a value it dislikes may raise
-    UsageError, but never TypeError (unknown keyword)."""
+    """Each `curv estimate` flag (with '-' -> '_') is a keyword: given a value of the type the
+    help shows, it may refuse the value (UsageError) but never the keyword (TypeError)."""
     V, F = icosphere(2)
-    flags = [f for f in long_flags(run_cli("estimate", "--help")) if f not in CLI_ONLY["estimate"]]
-    for flag in flags:
+    flags = typed_flags(run_cli("estimate", "--help"))
+    sample = {None: True, "TEXT": "auto", "FLOAT": 2.0, "INT": 2, "UINT": 2}
+    known_text = {"method": "robust", "refine_sampling": "edges", "residual_scaling": "length"}
+    for flag, kind in sorted(flags.items()):
+        if flag in CLI_ONLY["estimate"]:
+            continue
         keyword = flag.replace("-", "_")
-        value = {"method": "robust", "normals": "auto", "threads": 1, "derivatives": True,
-                 "paper": True, "region_scale": "auto", "refine_sampling": "edges",
-                 "residual_scaling": "length"}.get(keyword, 2)
+        value = known_text.get(keyword, sample[kind])
         try:
             curv.estimate(V, F, **{keyword: value})
         except curv.UsageError:

@@ -3,6 +3,10 @@ the interpreter: wrong shapes and dtypes, non-finite positions, face indices out
 empty arrays, unknown keywords, bad option values, missing and malformed files, unwritable
 outputs."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -210,6 +214,56 @@ def test_segment_with_curvature_of_another_mesh(small, fandisk):
     other = curv.estimate(*small, method="rusinkiewicz")
     with pytest.raises((curv.InputError, curv.UsageError)):
         curv.segment(fandisk, curvature=other)
+
+
+def test_segment_and_render_need_a_mesh(small):
+    """As the CLI (exit code 2: 'a point cloud (no faces), but a mesh is required')."""
+    cloud = curv.Surface.from_arrays(small[0], N=small[0])
+    with pytest.raises(curv.InputError):
+        curv.segment(cloud)
+    with pytest.raises(curv.InputError):
+        curv.render(cloud, size="40x30")
+
+
+# Arguments of the wrong Python type. Each runs in a child interpreter, so that a crash (a null
+# pointer taken for a missing object) fails its test instead of killing the suite.
+WRONG_TYPES = {
+    "evaluate(curvature, None)": "curv.evaluate(k, None)",
+    "evaluate(None, truth)": "curv.evaluate(None, g.truth)",
+    "evaluate(curvature, 'x')": "curv.evaluate(k, 'x')",
+    "evaluate(truth, curvature)": "curv.evaluate(g.truth, k)",
+    "segment(curvature='x')": "curv.segment(g.surface, curvature='x')",
+    "segment(curvature=truth)": "curv.segment(g.surface, curvature=g.truth)",
+    "estimate(None)": "curv.estimate(None)",
+    "read(None)": "curv.read(None)",
+}
+
+
+@pytest.mark.parametrize("call", sorted(WRONG_TYPES))
+def test_wrong_argument_type_is_type_error(call):
+    code = ("import curv\n"
+            "g = curv.generate(vertices=500)\n"
+            "k = curv.estimate(g.surface, method='rusinkiewicz')\n"
+            "try:\n"
+            f"    {WRONG_TYPES[call]}\n"
+            "except TypeError:\n"
+            "    print('TypeError')\n"
+            "except curv.InputError:\n"  # estimate(None): "V: expected a numeric array" is fair
+            "    print('InputError')\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, env=env, check=False)
+    assert done.returncode == 0, (
+        f"{call}: the interpreter died (exit code {done.returncode})" if done.returncode < 0
+        else f"{call}: {done.stderr.strip().splitlines()[-1]}")
+    expected = ("TypeError", "InputError") if call.startswith("estimate") else ("TypeError",)
+    assert done.stdout.strip() in expected, f"{call}: {done.stdout!r}"
+
+
+def test_read_accepts_path_objects(examples):
+    """curv.read takes an os.PathLike as Image.save does (both are paths)."""
+    path = examples / "fandisk.off"
+    assert np.array_equal(curv.read(path).V, curv.read(str(path)).V)
 
 
 def test_missing_file_is_input_error(tmp_path):

@@ -332,8 +332,9 @@ const Table<RenderRequest>& render_options() {
       {"no-fade", "", "", Kind::flag,
        "Draw suggestive contours, ridges and apparent ridges without fading", "", CURV_GET(!t.fade),
        CURV_SET(t.fade = !as_flag(v))},
-      {"feature-size", "", "", Kind::number_or_text, "auto (rtsc's 1%/k10 rule) or a length in world units",
-       "", CURV_GET(t.feature_size > 0.0 ? format_value(t.feature_size) : std::string("auto")),
+      {"feature-size", "", "", Kind::number_or_text,
+       "auto (rtsc's 1%/k10 rule) or a length in world units", "",
+       CURV_GET(t.feature_size > 0.0 ? format_value(t.feature_size) : std::string("auto")),
        CURV_SET({
          const std::string& s = as_text(v);
          if (s == "auto") {

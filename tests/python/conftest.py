@@ -26,10 +26,6 @@ except ImportError as error:  # a wrong PYTHONPATH would otherwise look like a t
         f"cannot import the curv module ({error}); run the suite with "
         "PYTHONPATH=<build>/python (the folder holding curv/_curv*.so)") from error
 
-# Statuses whose row carries an estimate (README: the others hold zeros).
-STATUSES_WITH_ESTIMATE = ("ok", "not_converged")
-
-
 @pytest.fixture(scope="session")
 def source_dir():
     """The repository root: CURV_SOURCE_DIR, else two folders above this file."""

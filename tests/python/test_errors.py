@@ -306,3 +306,16 @@ def test_image_save_to_missing_folder_is_output_error(small, tmp_path):
     assert list(tmp_path.iterdir()) == [], "a failed save must leave nothing behind"
     image.save(str(tmp_path / "ok.png"))  # and the image is still usable
     assert (tmp_path / "ok.png").stat().st_size > 0
+
+
+def test_image_save_refuses_other_dtypes_and_shapes(small, tmp_path):
+    """A float image in [0, 1] would be cast to an all-black PNG: refused instead, and nothing is
+    written."""
+    image = curv.render(*small, method="rusinkiewicz", lines="contours", size="32x24")
+    out = tmp_path / "x.png"
+    for bad in (image.astype(np.float64) / 255.0, image[:, :, :3], image[:, :, 0]):
+        with pytest.raises(curv.UsageError):
+            bad.view(curv.Image).save(out)
+    assert not out.exists()
+    image.save(out)
+    assert out.stat().st_size > 0

@@ -155,6 +155,7 @@ def test_progress_callback_exception_propagates(fandisk):
 def test_progress_true_with_tqdm(fandisk, capsys):
     pytest.importorskip("tqdm", reason="tqdm is not installed: the tqdm bar is not exercised")
     result = curv.estimate(fandisk, method="rusinkiewicz", progress=True)
+    assert "100%" in capsys.readouterr().err, "no tqdm bar reached 100% on stderr"
     assert np.array_equal(result.k1, curv.estimate(fandisk, method="rusinkiewicz").k1)
 
 

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -72,6 +73,32 @@ std::vector<double> parse_numbers(const std::string& s, const char* what) {
     if (used != part.size() || !std::isfinite(v))
       throw UsageError(std::string(what) + ": '" + part + "' is not a finite number");
     out.push_back(v);
+  }
+  return out;
+}
+
+const CLI::Validator& finite_positive() {
+  static const CLI::Validator v(
+      [](std::string& s) -> std::string {
+        double x = 0.0;
+        const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+        if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x) || !(x > 0))
+          return "expected a finite number > 0, not '" + s + "'";
+        return {};
+      },
+      "POSITIVE");
+  return v;
+}
+
+std::vector<int> parse_integers(const std::string& s, const char* what, long lo, long hi) {
+  std::vector<int> out;
+  for (const std::string& part : split_list(s)) {
+    long v = 0;
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (r.ec != std::errc() || r.ptr != part.data() + part.size() || v < lo || v > hi)
+      throw UsageError(std::string(what) + ": '" + part + "' is not an integer in [" +
+                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out.push_back(static_cast<int>(v));
   }
   return out;
 }

@@ -62,6 +62,12 @@ std::vector<std::string> split_list(const std::string& s);
 //! `what` for a part that is not a finite number.
 std::vector<double> parse_numbers(const std::string& s, const char* what);
 
+//! CLI11's PositiveNumber lets "nan" through (nan <= 0 is false): a finite number > 0.
+const CLI::Validator& finite_positive();
+
+//! Parses "16,2000" as integers in [lo, hi]. \throw UsageError naming the flag `what`.
+std::vector<int> parse_integers(const std::string& s, const char* what, long lo, long hi);
+
 //! An image size in pixels.
 struct Size {
   int width = 0, height = 0;

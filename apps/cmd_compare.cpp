@@ -230,7 +230,7 @@ Runner register_compare(CLI::App& sub, Globals& g) {
   sub.add_option("--threshold", a->threshold,
                  "Difference threshold as a fraction of the reference's p95 |k|")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
   sub.add_option(
@@ -251,16 +251,16 @@ Runner register_compare(CLI::App& sub, Globals& g) {
       ->group(r);
   sub.add_option("--clamp", a->clamp,
                  "Curvature colour scale +-C (default: 95th percentile of |H| of the reference)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive())
       ->group(r);
   sub.add_option("--clusters", a->clusters,
                  "Segmentations: K-means clusters K (the same for every method)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive())
       ->group(r);
   sub.add_option("--regions", a->regions,
                  "Segmentations: merge down to R regions (default: by the merge threshold)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_positive())
       ->group(r);
   return [a, &g] { return run_compare(*a, g); };
 }

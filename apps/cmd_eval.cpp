@@ -35,11 +35,14 @@ std::string fmt(const char* f, double x) {
 int run_eval(const EvalArgs& a, const Globals& g) {
   const auto surfaces = split_list(a.surfaces), tessellations = split_list(a.tessellations),
              methods = split_list(a.methods);
-  std::vector<int> counts;
-  for (const auto& s : split_list(a.vertices)) counts.push_back(std::stoi(s));
-  std::vector<double> noises;
-  for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
-  for (const auto& m : methods) parse_method(m);  // fail early on unknown names
+  // Every list checked before any case runs.
+  const std::vector<int> counts = parse_integers(a.vertices, "--vertices", 16, 50000000);
+  const std::vector<double> noises = parse_numbers(a.noise, "--noise");
+  for (double p : noises)
+    if (p < 0.0 || p > 10.0) throw UsageError("--noise: each level must be in [0, 10]");
+  for (const auto& m : methods) parse_method(m);
+  for (const auto& s : surfaces) parse_analytic_surface(s);
+  for (const auto& t : tessellations) parse_tessellation(t);
   const bool slivers_given = a.slivers_option->count() > 0;
   if (slivers_given &&
       std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())

@@ -59,8 +59,14 @@ int run_segeval(const SegevalArgs& a, const Globals& g) {
   segment::ScoreOptions so;
   so.cut_discrepancy = !a.no_cut;
   std::vector<segment::SegmentationScores> scores;
-  for (const auto& ref : a.references)
-    scores.push_back(segment::score_segmentation(mesh, labels, segment::read_seg(ref, n), so));
+  for (const auto& ref : a.references) {
+    const std::vector<int> reference = segment::read_seg(ref, n);
+    try {
+      scores.push_back(segment::score_segmentation(mesh, labels, reference, so));
+    } catch (const InputError& e) {
+      throw InputError(a.mesh + ": " + e.what());  // the mesh is what cannot be scored
+    }
+  }
   const segment::SegmentationScores mean = segment::mean_scores(scores);
 
   std::string table;

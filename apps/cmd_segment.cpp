@@ -36,13 +36,9 @@ struct SegmentArgs {
 
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
 //! library is given per-face colours), with contours and boundaries drawn over it.
-void render_segmentation(const SegmentArgs& a, const Surface& surface, const MeshTopology& topology,
+void render_segmentation(const std::string& png, const frontend::RenderRequest& picture,
+                         const Surface& surface, const MeshTopology& topology,
                          const std::vector<int>& labels) {
-  const auto view = split_list(a.view);
-  const auto size = a.size.find('x');
-  if (view.size() < 2 || view.size() > 3 || size == std::string::npos)
-    throw UsageError("--view takes AZ,EL[,DIST] and --size WxH");
-  const int width = std::stoi(a.size.substr(0, size)), height = std::stoi(a.size.substr(size + 1));
   NormalOptions no;
   no.method = NormalMethod::max1999;
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
@@ -57,13 +53,21 @@ void render_segmentation(const SegmentArgs& a, const Surface& surface, const Mes
   CurvatureField flat;  // contours need only n.v: zero curvature keeps every contour segment
   flat.vertices.resize(surface.positions.size());
   const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
-  const render::Camera camera = render::orbit_camera(
-      sphere, std::stod(view[0]), std::stod(view[1]),
-      view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0, width, height);
+  const render::Camera camera = frontend::make_camera(picture, sphere);
   render::Renderer renderer;
   const auto out =
       render::render_lines(renderer, surface, normals, flat, camera, settings, &topology);
-  render::write_png(a.png, out.draw.image);
+  render::write_png(png, out.draw.image);
+}
+
+//! --view and --size, checked as `curv render` checks them.
+frontend::RenderRequest picture_request(const SegmentArgs& a) {
+  frontend::Given<frontend::RenderRequest> given(frontend::render_options());
+  given.give("size", a.size);
+  given.give("view", a.view);
+  frontend::RenderRequest r;
+  given.apply(r);
+  return r;
 }
 
 //! `robust` when the suite has it, else `rusinkiewicz`.
@@ -87,6 +91,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   ReadReport report;
   segment::SegmentOptions opt;
   a.options->given().apply(opt);
+  const frontend::RenderRequest picture = picture_request(a);  // checked before any work
   const Surface surface = read_surface(a.input, ro, &report);
   if (!surface.is_mesh())
     throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
@@ -146,7 +151,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t2 = std::chrono::steady_clock::now();
   if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
   if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
-  if (!a.png.empty()) render_segmentation(a, surface, topology, seg.face_label);
+  if (!a.png.empty()) render_segmentation(a.png, picture, surface, topology, seg.face_label);
   const double t_write = seconds_since(t2);
   if (!a.json.empty()) {
     nlohmann::json j;

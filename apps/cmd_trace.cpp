@@ -2,6 +2,7 @@
 // paper's Fig. 8), and the final sample weights around it (Figs. 6 and 7).
 #include "app.h"
 #include "method_options.h"
+#include "option_table.h"
 
 #include "curv/core/error.h"
 #include "curv/core/topology.h"
@@ -20,14 +21,14 @@
 namespace curv::app {
 
 namespace {
+//! The noise of the generated surface unless --noise says otherwise: a trace is for noisy data.
+constexpr double kTraceNoise = 0.2;
+
 struct TraceArgs {
-  std::string input, surface = "torus", tessellation = "regular", near = "5,0,0", csv, weights,
-                     method = "robust";
-  int vertices = 10000, vertex = -1;
-  double noise = 0.2, slivers = kDefaultSliverFraction;
-  std::uint64_t seed = 1;
+  std::string input, near = "5,0,0", csv, weights, method = "robust";
+  int vertex = -1;
+  std::shared_ptr<CliOptions<GenerateOptions>> generate;  // the surface when there is no input
   std::shared_ptr<MethodCli> flags;
-  CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
 };
 
 int run_trace(const TraceArgs& a, const Globals& g) {
@@ -36,19 +37,16 @@ int run_trace(const TraceArgs& a, const Globals& g) {
     surface = read_surface(a.input);
   } else {
     GenerateOptions go;
-    go.surface = parse_analytic_surface(a.surface);
-    go.tessellation = parse_tessellation(a.tessellation);
-    go.vertices = a.vertices;
-    go.noise = a.noise;
-    go.seed = a.seed;
-    if (a.slivers_option->count() > 0) go.sliver_fraction = a.slivers;
+    go.noise = kTraceNoise;
+    a.generate->given().apply(go);
     surface = generate_surface(go).mesh;
   }
   int vertex = a.vertex;
   if (vertex < 0) {  // the vertex nearest to --near
     const auto parts = split_list(a.near);
     if (parts.size() != 3) throw UsageError("--near takes X,Y,Z");
-    const Vec3 q(std::stod(parts[0]), std::stod(parts[1]), std::stod(parts[2]));
+    const auto xyz = parse_numbers(a.near, "--near");
+    const Vec3 q(xyz[0], xyz[1], xyz[2]);
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < surface.num_vertices(); ++i)
       if (const double d = (surface.positions[i] - q).squaredNorm(); d < best) {
@@ -121,19 +119,8 @@ Runner register_trace(CLI::App& sub, Globals& g) {
       "containing each vertex (grey outside the operating region), as in Figs. 6 and 7.");
   sub.add_option("input", a->input, "Mesh or point cloud (instead of a generated surface)");
   sub.add_option("-m,--method", a->method, "robust or robust-edge")->capture_default_str();
-  sub.add_option("-s,--surface", a->surface, "Generated surface")->capture_default_str();
-  sub.add_option("-t,--tessellation", a->tessellation,
-                 "Tessellation: regular, irregular, mixed or slivers")
-      ->capture_default_str();
-  sub.add_option("-n,--vertices", a->vertices, "Vertex count")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 50000000));
-  sub.add_option("--noise", a->noise, "Noise (fraction of the median edge length)")
-      ->capture_default_str();
-  sub.add_option("--seed", a->seed, "Random seed")->capture_default_str();
-  a->slivers_option = sub.add_option("--slivers", a->slivers,
-                                     "slivers: share of near-duplicate vertices, in [0, 0.5]")
-                          ->capture_default_str();
+  a->generate = std::make_shared<CliOptions<GenerateOptions>>(sub, frontend::generate_options());
+  a->generate->option("noise")->default_str(frontend::format_value(kTraceNoise));
   sub.add_option("--vertex", a->vertex, "Vertex index (default: nearest to --near)");
   sub.add_option("--near", a->near, "Pick the vertex nearest to X,Y,Z")->capture_default_str();
   sub.add_option("--csv", a->csv, "Write the per-iteration table as CSV");

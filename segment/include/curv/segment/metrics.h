@@ -49,7 +49,7 @@ struct ScoreOptions {
 //! Scores `labels` against `reference`, both one label per input face of `mesh` (mesh.face_source
 //! maps triangles to input faces). Labels need not be compact.
 //! \throw UsageError if a size differs from mesh.input_face_count (or the triangle count when the
-//! mesh has no face_source), a label is negative, or the mesh has no area.
+//! mesh has no face_source) or a label is negative; InputError if the mesh has no area.
 CURV_API SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int>& labels,
                                                const std::vector<int>& reference,
                                                const ScoreOptions& options = {});

@@ -79,7 +79,7 @@ SegmentationScores score_segmentation(const Surface& mesh, const std::vector<int
   }
   double total = 0.0;
   for (double a : area) total += a;
-  if (!(total > 0.0)) throw UsageError("score_segmentation: the mesh has no area");
+  if (!(total > 0.0)) throw InputError("the mesh has no area to score a segmentation on");
 
   SegmentationScores s;
   int k1 = 0, k2 = 0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 namespace curv::app {
@@ -75,6 +76,28 @@ std::vector<double> parse_numbers(const std::string& s, const char* what) {
     out.push_back(v);
   }
   return out;
+}
+
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, std::string>> seen;  // (flag, resolved path)
+  for (const auto& [flag, path] : outputs) {
+    if (path.empty()) continue;
+    std::error_code ec;
+    std::string resolved = path == "-" ? path : fs::weakly_canonical(path, ec).string();
+    if (ec) resolved = path;
+    for (const auto& [other, p] : seen)
+      if (p == resolved)
+        throw UsageError(other + " and " + flag + " name the same file (" + path +
+                         "): give each output its own");
+    seen.emplace_back(flag, resolved);
+  }
+}
+
+void add_keep_orientation(CLI::App& sub, bool& keep) {
+  sub.add_flag("--keep-orientation", keep,
+               "Keep the faces' winding as read (default: where adjacent faces disagree, orient "
+               "each edge-connected component consistently, a closed one outward)");
 }
 
 const CLI::Validator& finite_positive() {

@@ -68,6 +68,16 @@ const CLI::Validator& finite_positive();
 //! Parses "16,2000" as integers in [lo, hi]. \throw UsageError naming the flag `what`.
 std::vector<int> parse_integers(const std::string& s, const char* what, long lo, long hi);
 
+//! Throws UsageError when two of a command's outputs (flag, path; empty paths skipped) name the
+//! same file, however spelled ("-" is the standard output): the second would overwrite the first.
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+
+//! --keep-orientation on `sub`, stored in `keep`.
+void add_keep_orientation(CLI::App& sub, bool& keep);
+
+//! The reader's notes on an input (orientation fixed, unreferenced vertices, non-manifold or
+//! degenerate elements), one line each.
+
 //! An image size in pixels.
 struct Size {
   int width = 0, height = 0;

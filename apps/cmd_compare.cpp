@@ -35,6 +35,7 @@ struct CompareArgs {
   std::string output, what, view, size = "400x340", truth;
   double clamp = 0.0;
   int clusters = 6, regions = 0;
+  bool keep_orientation = false;
 };
 
 std::vector<std::string> default_methods(const Surface& s) {
@@ -116,7 +117,9 @@ int run_compare(const CompareArgs& a, const Globals& g) {
     }
   } joiner{png_preload};
 
-  const Surface surface = read_surface(a.input);
+  ReadOptions read_options;
+  read_options.orient = !a.keep_orientation;
+  const Surface surface = read_surface(a.input, read_options);
   std::vector<TruthVertex> truth;
   if (!a.truth.empty()) {
     truth = read_truth_csv(a.truth);
@@ -233,6 +236,7 @@ Runner register_compare(CLI::App& sub, Globals& g) {
       ->check(finite_positive());
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
+  add_keep_orientation(sub, a->keep_orientation);
   sub.add_option(
       "--truth", a->truth,
       "Ground truth CSV (`curv generate --truth`): adds RMS errors (and error maps to the report)");

@@ -16,7 +16,7 @@ namespace {
 struct EstimateArgs {
   std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)),
                                   diagnostics, refined_normals;
-  bool derivatives = false, ascii = false;
+  bool derivatives = false, ascii = false, keep_orientation = false;
   std::shared_ptr<MethodCli> flags;
 };
 
@@ -46,12 +46,17 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
     throw UsageError(
         "nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
+  check_distinct_outputs({{"-o", a.output},
+                          {"--csv", a.csv},
+                          {"--diagnostics", a.diagnostics},
+                          {"--refine-normals", a.refined_normals}});
   if (!a.diagnostics.empty() && a.method != "robust" && a.method != "robust-edge")
     throw UsageError("--diagnostics is recorded by the robust methods only");
   const auto t0 = std::chrono::steady_clock::now();
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
+  read_options.orient = !a.keep_orientation;
   const MethodFlags flags = a.flags->given();
   read_options.threads = threads_of(flags);
   const Surface surface = read_surface(a.input, read_options, &report);
@@ -63,6 +68,12 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
     if (surface.is_mesh()) s << ", " << surface.num_faces() << " triangles";
     s << " (" << report.format << ", read in " << t_read << " s)";
     info(g, s.str());
+    if (report.inconsistent_edges)
+      info(g, "  note: inconsistent face orientation (" +
+                  std::to_string(report.inconsistent_edges) +
+                  " edges traversed the same way by both faces): " +
+                  (report.flipped_faces ? std::to_string(report.flipped_faces) + " faces reoriented"
+                                        : std::string("kept as read (--keep-orientation)")));
     if (report.unreferenced_vertices)
       info(g, "  note: " + std::to_string(report.unreferenced_vertices) +
                   " unreferenced vertices (status 'unreferenced')");
@@ -132,6 +143,7 @@ Runner register_estimate(CLI::App& sub, Globals& g) {
                  "Write the robustly re-estimated normals (paper section 3) to this PLY; with a "
                  "baseline method they are also its input normals");
   sub.add_flag("--ascii", a->ascii, "Write ascii PLY instead of binary");
+  add_keep_orientation(sub, a->keep_orientation);
   a->flags = add_method_flags(sub);
   return [a, &g] { return run_estimate(*a, g); };
 }

@@ -15,6 +15,7 @@ struct GenerateArgs {
 };
 
 int run_generate(const GenerateArgs& a, const Globals& g) {
+  check_distinct_outputs({{"-o", a.output}, {"--truth", a.truth}, {"--regions", a.regions}});
   GenerateOptions opt;
   a.options->given().apply(opt);
   const auto t0 = std::chrono::steady_clock::now();

@@ -31,6 +31,7 @@ constexpr const char* kDefaultRenderMethod = "robust";
 
 struct RenderArgs {
   std::string input, output, method = kDefaultRenderMethod, compare, svg, stats, curvature_csv;
+  bool keep_orientation = false;
   std::shared_ptr<CliOptions<frontend::RenderRequest>> options;  // the drawing's
   const CLI::Option* method_option = nullptr;  // to tell a given -m from its default
 };
@@ -98,6 +99,7 @@ std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
 }
 
 RenderPlan plan_render(const RenderArgs& a) {
+  check_distinct_outputs({{"-o", a.output}, {"--svg", a.svg}, {"--stats", a.stats}});
   RenderPlan p;
   a.options->given().apply(p.request);
   p.width = p.request.width;
@@ -112,9 +114,10 @@ RenderPlan plan_render(const RenderArgs& a) {
   return p;
 }
 
-Surface read_mesh(const std::string& input, const Globals& g) {
+Surface read_mesh(const std::string& input, bool keep_orientation, const Globals& g) {
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
+  ro.orient = !keep_orientation;
   ro.require_mesh = true;
   Surface surface = read_surface(input, ro);
   const double t_read = seconds_since(t0);
@@ -256,7 +259,7 @@ int run_render(const RenderArgs& a, const Globals& g) {
       if (t.joinable()) t.join();
     }
   } joiner{png_preload};
-  const Surface surface = read_mesh(a.input, g);
+  const Surface surface = read_mesh(a.input, a.keep_orientation, g);
   const MeshTopology topology(surface);  // one for the normals, every estimate and every drawing
   const frontend::RenderScene drawing = frontend::make_scene(surface, topology, plan.request);
   const Scene scene{surface, topology, drawing};
@@ -294,6 +297,7 @@ Runner register_render(CLI::App& sub, Globals& g) {
       "Use this curvature CSV (from `curv estimate --derivatives --csv`) instead of estimating");
   a->options =
       std::make_shared<CliOptions<frontend::RenderRequest>>(sub, frontend::render_options());
+  add_keep_orientation(sub, a->keep_orientation);
   sub.add_option("--svg", a->svg, "Also write the visible lines as SVG polylines");
   sub.add_option("--stats", a->stats, "Write statistics as JSON");
   return [a, &g] { return run_render(*a, g); };

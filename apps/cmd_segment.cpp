@@ -31,7 +31,7 @@ struct SegmentArgs {
   std::string input, output, ply, json, curvature_csv, method, png, view = "-90,90",
                                                                     size = "800x800";
   std::shared_ptr<CliOptions<segment::SegmentOptions>> options;
-  bool ascii = false;
+  bool ascii = false, keep_orientation = false;
 };
 
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
@@ -84,8 +84,11 @@ nlohmann::json finite_or_null(double x) {
 int run_segment(SegmentArgs& a, const Globals& g) {
   if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
     throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
+  check_distinct_outputs(
+      {{"-o", a.output}, {"--ply", a.ply}, {"--png", a.png}, {"--json", a.json}});
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
+  ro.orient = !a.keep_orientation;
   ro.require_mesh = true;
   ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
@@ -236,6 +239,7 @@ Runner register_segment(CLI::App& sub, Globals& g) {
       ->capture_default_str();
   sub.add_option("--size", a->size, "--png size WxH")->capture_default_str();
   sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
+  add_keep_orientation(sub, a->keep_orientation);
   sub.add_option("--json", a->json,
                  "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
   return [a, &g] { return run_segment(*a, g); };

@@ -15,10 +15,12 @@
 
 namespace {
 
-// Ctrl-C or SIGTERM: remove temporary output files, so no partial file is ever left behind.
+// Ctrl-C, SIGTERM, SIGHUP or SIGQUIT: remove the temporary and
+// staged output files, so no partial output and no output of an unfinished run is left behind.
+// (SIGKILL cannot be caught: the next run writing the same output removes what it left.)
 extern "C" void on_signal(int sig) {
-  const char* paths[64];
-  const int n = curv::pending_temp_files(paths, 64);
+  static const char* paths[4096];
+  const int n = curv::pending_temp_files(paths, 4096);
   for (int i = 0; i < n; ++i) ::unlink(paths[i]);
   ::_exit(128 + sig);
 }
@@ -30,6 +32,10 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGHUP, on_signal);
+  std::signal(SIGQUIT, on_signal);
+  // A file-size limit (ulimit -f): the write fails with EFBIG instead of killing the process, so
+  // the run ends as on a full disk: exit 2 naming the output, every temporary removed.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   using namespace curv::app;
   CLI::App app{
@@ -72,7 +78,13 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   try {
-    return runner ? runner() : kUsage;
+    if (!runner) return kUsage;
+    // One run's outputs together: written under temporary names, renamed at the end of a run
+    // that succeeded, removed otherwise.
+    curv::OutputTransaction outputs;
+    const int rc = runner();
+    if (rc == kOk) outputs.commit();
+    return rc;
   } catch (const curv::UsageError& e) {
     std::cerr << "curv: error: " << e.what() << "\n";
     return kUsage;

@@ -199,9 +199,10 @@ std::shared_ptr<PySurface> surface_of(const py::handle& surface_or_V, const py::
   return from_arrays(surface_or_V, F, py::none());
 }
 
-std::shared_ptr<PySurface> read(const std::string& path) {
+std::shared_ptr<PySurface> read(const std::string& path, bool keep_orientation) {
   ReadOptions ro;
   ro.keep_topology = true;
+  ro.orient = !keep_orientation;
   ReadReport report;
   Surface s;
   {
@@ -748,7 +749,7 @@ void bind(py::module_& m) {
       .def_readonly("truth", &PyGenerated::truth)
       .def_readonly("regions", &PyGenerated::regions, "(m,) int32 true piece of each face");
 
-  m.def("_read", &read, py::arg("path"));
+  m.def("_read", &read, py::arg("path"), py::arg("keep_orientation") = false);
   m.def("_estimate", &estimate);
   m.def("_segment", &segment_surface);
   m.def("_render", &render_surface);

@@ -42,10 +42,13 @@ __all__ = [
 ]
 
 
-def read(path):
+def read(path, *, keep_orientation=False):
     """Reads a mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ): a str or os.PathLike path.
-    Raises InputError for a missing, unreadable or malformed file."""
-    return _curv._read(_os.fspath(path))
+    Where adjacent faces traverse their shared edge the same way, each edge-connected component
+    is oriented consistently (a closed one outward), as the `curv` command reads it, unless
+    keep_orientation (the command's --keep-orientation). Raises InputError for a missing,
+    unreadable or malformed file."""
+    return _curv._read(_os.fspath(path), keep_orientation)
 
 
 class _Bar:

@@ -2,11 +2,13 @@
 // about 260 shared libraries (OpenCV, FFmpeg, DCMTK, ...) whose loading costs ~0.5 s of CPU at
 // every process start; keeping it out of libcurv_render keeps every `curv` command fast.
 // C interface only; see curv/render/image.cpp.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace {
 void set_error(char* err, int len, const std::string& msg) {
@@ -18,21 +20,30 @@ void set_error(char* err, int len, const std::string& msg) {
 
 extern "C" {
 
-// Writes an RGBA8 image (rows top to bottom) as PNG. Returns 1 on success.
-__attribute__((visibility("default"))) int curv_oiio_write_png(const char* path, int width,
-                                                               int height,
-                                                               const unsigned char* rgba,
-                                                               int compression, char* err,
-                                                               int errlen) {
+// Encodes an RGBA8 image (rows top to bottom) as PNG bytes in memory (malloc'ed into *png, its
+// length in *size; free with curv_oiio_free). Returns 1 on success. In memory, so that the caller
+// writes the file through its own checked, atomic path: OpenImageIO's own file writes lose their
+// errors (a full disk gave a truncated PNG and success).
+__attribute__((visibility("default"))) int curv_oiio_encode_png(int width, int height,
+                                                                const unsigned char* rgba,
+                                                                int compression,
+                                                                unsigned char** png, size_t* size,
+                                                                char* err, int errlen) {
   try {
     auto out = OIIO::ImageOutput::create("png");
     if (!out) {
       set_error(err, errlen, "OpenImageIO has no PNG writer");
       return 0;
     }
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    if (!out->set_ioproxy(&proxy)) {
+      set_error(err, errlen, "OpenImageIO's PNG writer cannot write to memory");
+      return 0;
+    }
     OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
     spec.attribute("png:compressionLevel", compression);
-    if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgba)) {
+    if (!out->open("memory.png", spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgba)) {
       set_error(err, errlen, out->geterror());
       out->close();
       return 0;
@@ -41,6 +52,13 @@ __attribute__((visibility("default"))) int curv_oiio_write_png(const char* path,
       set_error(err, errlen, out->geterror());
       return 0;
     }
+    *png = static_cast<unsigned char*>(std::malloc(bytes.empty() ? 1 : bytes.size()));
+    if (!*png) {
+      set_error(err, errlen, "out of memory");
+      return 0;
+    }
+    std::memcpy(*png, bytes.data(), bytes.size());
+    *size = bytes.size();
     return 1;
   } catch (const std::exception& e) {
     set_error(err, errlen, e.what());

@@ -25,8 +25,8 @@ std::string fandisk() { return shell_quoted(fs::path(CURV_SOURCE_DIR) / "example
 //! Runs `command INPUT args` in a fresh folder whose outputs are named o.*; expects exit 1, a
 //! message naming `flag`, and no file left in the folder.
 void expect_usage_error(const std::string& command, const Case& c, const std::string& input) {
-  const fs::path dir = temp_dir() / ("case" + std::to_string(std::hash<std::string>{}(
-                                                  command + c.args)));
+  const fs::path dir =
+      temp_dir() / ("case" + std::to_string(std::hash<std::string>{}(command + c.args)));
   fs::create_directories(dir);
   const std::string cmd = command + " -q " + input + " " + c.args;
   std::string with_dir = cmd;
@@ -41,17 +41,17 @@ void expect_usage_error(const std::string& command, const Case& c, const std::st
 }
 
 TEST(OptionValues, SegmentPictureOptionsAreCheckedBeforeAnyWork) {
-  for (const Case& c : {Case{"-o @/o.seg --png @/o.png --size 8x", "--size"},
-                        Case{"-o @/o.seg --png @/o.png --size x8", "--size"},
-                        Case{"-o @/o.seg --png @/o.png --size 1e3x1e3", "--size"},
-                        Case{"-o @/o.seg --png @/o.png --view ''", "--view"},
-                        Case{"-o @/o.seg --png @/o.png --view 0,0,-5", "--view"},
-                        Case{"-o @/o.seg --png @/o.png --view 0,0,0", "--view"},
-                        Case{"-o @/o.seg --seed ''", "--seed"},
-                        Case{"-o @/o.seg --seed -1", "--seed"},
-                        Case{"-o @/o.seg --seed 99999999999999999999", "--seed"},
-                        Case{"-o @/o.seg --sharp-angle nan", "--sharp-angle"},
-                        Case{"-o @/o.seg --curvature-scale inf", "--curvature-scale"}})
+  for (const Case& c :
+       {Case{"-o @/o.seg --png @/o.png --size 8x", "--size"},
+        Case{"-o @/o.seg --png @/o.png --size x8", "--size"},
+        Case{"-o @/o.seg --png @/o.png --size 1e3x1e3", "--size"},
+        Case{"-o @/o.seg --png @/o.png --view ''", "--view"},
+        Case{"-o @/o.seg --png @/o.png --view 0,0,-5", "--view"},
+        Case{"-o @/o.seg --png @/o.png --view 0,0,0", "--view"},
+        Case{"-o @/o.seg --seed ''", "--seed"}, Case{"-o @/o.seg --seed -1", "--seed"},
+        Case{"-o @/o.seg --seed 99999999999999999999", "--seed"},
+        Case{"-o @/o.seg --sharp-angle nan", "--sharp-angle"},
+        Case{"-o @/o.seg --curvature-scale inf", "--curvature-scale"}})
     expect_usage_error("segment", c, fandisk());
 }
 
@@ -81,10 +81,9 @@ TEST(OptionValues, RenderListsAndNumbersAreUsageErrors) {
 
 TEST(OptionValues, ListsAreCheckedBeforeTheFirstCase) {
   // eval would run every torus case before failing on the unknown surface.
-  for (const Case& c : {Case{"-s torus,blob -n 2000", "blob"},
-                        Case{"-t regular,nope -n 2000", "nope"},
-                        Case{"-n 2000,20x0", "--vertices"},
-                        Case{"-n 2000 --noise 0,nan", "--noise"}})
+  for (const Case& c :
+       {Case{"-s torus,blob -n 2000", "blob"}, Case{"-t regular,nope -n 2000", "nope"},
+        Case{"-n 2000,20x0", "--vertices"}, Case{"-n 2000 --noise 0,nan", "--noise"}})
     expect_usage_error("eval", c, "");
   for (const Case& c : {Case{"--noise nan", "--noise"}, Case{"--near 1,2,x", "--near"}})
     expect_usage_error("trace", c, "");
@@ -103,9 +102,9 @@ TEST(OptionValues, SegevalOnAMeshWithoutAreaIsBadInput) {
     std::fputs("0\n", f);
     std::fclose(f);
   }
-  const CommandResult r = run_curv("segeval " + shell_quoted(dir / "flat.off") + " " +
-                                   shell_quoted(dir / "one.seg") + " " +
-                                   shell_quoted(dir / "one.seg"));
+  const CommandResult r =
+      run_curv("segeval " + shell_quoted(dir / "flat.off") + " " + shell_quoted(dir / "one.seg") +
+               " " + shell_quoted(dir / "one.seg"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("flat.off"), std::string::npos) << r.err;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;

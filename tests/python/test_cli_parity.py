@@ -2,6 +2,7 @@
 (the CLI prints every number round-trip, so np.array_equal is the right test), the same labels,
 the same pixels, and the same option names (the CLI's help is the one source of truth)."""
 
+import os
 import re
 
 import numpy as np
@@ -319,13 +320,16 @@ def test_methods_equal_cli(run_cli):
 
 
 # Flags of each subcommand that are about files or the terminal, not options of the computation
-# (the spec gives them no keyword). Every other flag must be a documented keyword.
+# (the spec gives them no keyword), or about reading the input: --keep-orientation is
+# curv.read(path, keep_orientation=True) (test_read_keeps_orientation_when_asked). Every other
+# flag must be a documented keyword.
 CLI_ONLY = {
     "estimate": {"help", "help-all", "quiet", "output", "csv", "ascii", "diagnostics",
-                 "refine-normals"},
+                 "refine-normals", "keep-orientation"},
     "segment": {"help", "help-all", "quiet", "output", "ply", "png", "view", "size", "ascii",
-                "json"},
-    "render": {"help", "help-all", "quiet", "output", "compare", "curvature", "svg", "stats"},
+                "json", "keep-orientation"},
+    "render": {"help", "help-all", "quiet", "output", "compare", "curvature", "svg", "stats",
+               "keep-orientation"},
 }
 PYTHON_FUNCTION = {"estimate": "estimate", "segment": "segment", "render": "render"}
 
@@ -373,3 +377,24 @@ def test_estimate_accepts_every_cli_option(run_cli, icosphere):
             pass  # known keyword, value refused: the keyword exists, which is what this checks
         except TypeError as error:
             pytest.fail(f"--{flag} has no keyword {keyword}: {error}")
+
+
+def test_read_keeps_orientation_when_asked(tmp_path):
+    """Faces wound inconsistently are oriented by read() as by the command, or kept when asked."""
+    s = curv.read(os.path.join(os.environ["CURV_SOURCE_DIR"], "examples", "fandisk.off"))
+    F = s.F.copy()
+    F[1::2] = F[1::2, ::-1]  # every other face reversed
+    path = tmp_path / "mixed.off"
+    with open(path, "w") as out:
+        out.write(f"OFF\n{s.num_vertices} {s.num_faces} 0\n")
+        for p in s.V:
+            out.write(f"{p[0]!r} {p[1]!r} {p[2]!r}\n")
+        for t in F:
+            out.write(f"3 {t[0]} {t[1]} {t[2]}\n")
+    fixed = curv.read(path)
+    kept = curv.read(path, keep_orientation=True)
+    assert np.array_equal(np.sort(fixed.F, axis=1), np.sort(s.F, axis=1))
+    # Reoriented: each face runs as the original's does (a rotation of its corners).
+    same = [(tuple(a) in {tuple(np.roll(b, k)) for k in range(3)}) for a, b in zip(fixed.F, s.F)]
+    assert all(same)
+    assert np.array_equal(kept.F, F)

@@ -194,20 +194,18 @@ void expect_clean_interrupt(int sig) {
     ASSERT_TRUE(WIFEXITED(status))
         << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
-    // Neither a temporary file nor a partial output; a file committed before the signal (the
-    // PLY when the CSV was being written) is complete.
+    // Neither a temporary file nor any output: the run did not finish, so not even the PLY
+    // finished before the CSV was interrupted is kept (one run's outputs come together or not).
     EXPECT_FALSE(has_temp_file(dir));
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      EXPECT_TRUE(name == "k.ply") << "left behind " << name;
-      EXPECT_EQ(check_output(e.path()), "") << name;
-    }
+    for (const auto& e : fs::directory_iterator(dir))
+      ADD_FAILURE() << "left behind " << e.path().filename().string();
   }
   EXPECT_EQ(hit, 1) << "no write was ever in progress to interrupt";
 }
 
 TEST(Interrupt, CtrlCDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGINT); }
 TEST(Interrupt, SigtermDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGTERM); }
+TEST(Interrupt, SigquitDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGQUIT); }
 
 }  // namespace
 }  // namespace curv::test

@@ -3,6 +3,15 @@
 //! Atomic output: write to a temporary file in the destination's directory, then rename it
 //! over the destination. A failure (exception, crash, Ctrl-C) never leaves a partial file under
 //! the destination's name.
+//!
+//! - A destination that exists and is not a regular file (a device such as /dev/null, a FIFO)
+//!   is written straight into, never replaced; "-" is the standard output. A symbolic link to a
+//!   regular file is followed: its target is replaced, the link kept.
+//! - Temporaries are named `<dir>/.<name>.tmp.<pid>.<n>` (the name shortened with a hash where
+//!   that would pass NAME_MAX); creating one removes those of processes that no longer exist,
+//!   left by a SIGKILL or a power cut.
+//! - Within an OutputTransaction, commit() leaves each output under its temporary name and the
+//!   transaction's commit() renames them all at the end: a run that fails leaves none of them.
 #include "curv/export.h"
 
 #include <cstdio>
@@ -13,8 +22,8 @@ namespace curv {
 
 class CURV_API AtomicFile {
  public:
-  //! Opens `<dir>/.<name>.tmp.<pid>.<n>` for binary writing.
-  //! \throw OutputError if the temporary file cannot be created.
+  //! Opens the temporary file (or the destination itself: see above) for binary writing.
+  //! \throw OutputError if it cannot be created, or the destination is a directory.
   explicit AtomicFile(std::string path);
   //! Removes the temporary file unless commit() succeeded.
   ~AtomicFile();
@@ -23,24 +32,43 @@ class CURV_API AtomicFile {
 
   void write(const void* data, std::size_t size);
   void write(std::string_view text) { write(text.data(), text.size()); }
-  //! Flushes, fsyncs and renames onto the destination. \throw OutputError on any failure.
+  //! Flushes, fsyncs and renames onto the destination (within an OutputTransaction: stages it,
+  //! renamed by the transaction's commit). \throw OutputError on any failure.
   void commit();
 
   const std::string& path() const { return path_; }
+  //! The file written: the temporary, or the destination itself when it is written directly.
   const std::string& temp_path() const { return temp_; }
 
  private:
-  std::string path_, temp_;
+  std::string path_, target_, temp_;
   std::FILE* file_ = nullptr;
   std::size_t written_ = 0, flushed_ = 0;  //!< bytes written; bytes handed to writeback
   bool committed_ = false;
+  bool direct_ = false;  //!< writing into a device, FIFO or stdout: no temporary
 };
 
 //! Writes `contents` to `path` atomically.
 CURV_API void write_file_atomically(const std::string& path, std::string_view contents);
 
-//! Temporary files currently open, so an app's signal handler can unlink them before exiting
-//! (async-signal-safe: fills `out` with up to `max` C strings owned by the registry).
+//! One run's outputs committed together: while it lives (one at a time per process), every
+//! AtomicFile::commit() stages its file; commit() renames all of them into place; the destructor
+//! removes the staged files of a transaction that was not committed. Outputs written directly
+//! (devices, FIFOs, stdout) are not staged.
+class CURV_API OutputTransaction {
+ public:
+  //! \throw std::logic_error if another transaction is active.
+  OutputTransaction();
+  ~OutputTransaction();
+  OutputTransaction(const OutputTransaction&) = delete;
+  OutputTransaction& operator=(const OutputTransaction&) = delete;
+  //! Renames every staged output onto its destination, in the order they were staged.
+  //! \throw OutputError if a rename fails (the outputs not yet renamed are removed).
+  void commit();
+};
+
+//! Temporary files currently open or staged, so an app's signal handler can unlink them before
+//! exiting (async-signal-safe: fills `out` with up to `max` C strings owned by the registry).
 CURV_API int pending_temp_files(const char** out, int max);
 
 }  // namespace curv

@@ -38,6 +38,11 @@ struct ReadOptions {
   bool keep_topology = false;
   //! Threads for parsing large OFF files (0: all cores); the result does not depend on it.
   int threads = 0;
+  //! Meshes whose adjacent faces traverse a shared edge the same way (inconsistent winding,
+  //! which makes every normal-based estimate wrong near the seam) are oriented consistently per
+  //! edge-connected component: a closed component outward, an open one as most of its faces
+  //! were (ReadReport::flipped_faces). False: kept as given, only counted.
+  bool orient = true;
 };
 
 //! What the reader saw besides the surface itself.
@@ -52,6 +57,12 @@ struct ReadReport {
   int boundary_edges = 0;
   int duplicate_positions = 0;  //!< vertices whose exact position repeats an earlier vertex
   bool normals_read = false;
+  //! Manifold edges whose two faces traversed them the same way, as read.
+  int inconsistent_edges = 0;
+  //! Faces whose corner order the reader reversed (ReadOptions::orient).
+  int flipped_faces = 0;
+  //! Components with no consistent orientation (a Moebius strip), left as read.
+  int nonorientable_components = 0;
   //! The mesh's topology, with ReadOptions::keep_topology (otherwise null).
   std::shared_ptr<const MeshTopology> topology;
 };

@@ -4,6 +4,7 @@
 #include "curv/io/read.h"
 
 #include "curv/core/error.h"
+#include "curv/core/orientation.h"
 #include "curv/core/parallel.h"
 #include "curv/core/topology.h"
 #include "curv/core/topology_access.h"
@@ -130,19 +131,23 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
 }
 
 void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& options,
-                 ReadReport* report) {
+                 const detail::OrientationResult& orientation,
+                 std::shared_ptr<const MeshTopology> topology, ReadReport* report) {
   if (report != nullptr) {
     ReadReport r;
     r.format = parsed.format;
     r.polygons = parsed.polygons;
     r.triangulated_polygons = parsed.triangulated_polygons;
     r.normals_read = s.has_normals();
+    r.inconsistent_edges = orientation.inconsistent_edges;
+    r.flipped_faces = orientation.flipped_faces;
+    r.nonorientable_components = orientation.nonorientable;
     r.duplicate_positions = count_duplicate_positions(s.positions, options.threads);
     if (s.is_mesh()) {
       // The counts through a transient copy of the edges: the topology kept holds no edge
       // structures until they are used (never, for `rusinkiewicz`), so the estimate reuses their
       // memory.
-      auto topo = std::make_shared<const MeshTopology>(s);
+      auto topo = topology ? std::move(topology) : std::make_shared<const MeshTopology>(s);
       detail::TopologyAccess::make_flags(*topo, s.faces);
       r.unreferenced_vertices = topo->num_unreferenced_vertices();
       r.degenerate_faces = topo->num_degenerate_faces();
@@ -163,7 +168,14 @@ Surface read_guarded(const std::string& name, std::string_view bytes, const Read
     Parsed parsed;
     Surface s = read_checked(name, bytes, options, parsed);
     release();
-    make_report(parsed, s, options, report);
+    detail::OrientationResult orientation;
+    std::shared_ptr<const MeshTopology> topology;
+    if (s.is_mesh()) {
+      topology = std::make_shared<const MeshTopology>(s);
+      orientation = detail::orient_faces(s, *topology, options.orient);
+      if (orientation.flipped_faces > 0) topology.reset();  // its corner order changed
+    }
+    make_report(parsed, s, options, orientation, std::move(topology), report);
     return s;
   } catch (const std::bad_alloc&) {
     throw InputError(name + ": out of memory while reading");

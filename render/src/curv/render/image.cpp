@@ -33,10 +33,11 @@ namespace {
 // OpenImageIO lives in a plugin (render/plugin/oiio_png.cpp) loaded on first use, so programs
 // linking this library do not pay for loading OpenImageIO's ~260 dependencies at start-up.
 struct Codec {
-  using WriteFn = int (*)(const char*, int, int, const unsigned char*, int, char*, int);
+  using EncodeFn = int (*)(int, int, const unsigned char*, int, unsigned char**, size_t*, char*,
+                           int);
   using ReadFn = int (*)(const char*, int*, int*, unsigned char**, char*, int);
   using FreeFn = void (*)(void*);
-  WriteFn write = nullptr;
+  EncodeFn encode = nullptr;
   ReadFn read = nullptr;
   FreeFn free = nullptr;
   std::string error;
@@ -60,10 +61,10 @@ const Codec& codec() {
       k.error = std::string("cannot load the PNG plugin libcurv_render_oiio.so: ") + (e ? e : "?");
       return k;
     }
-    k.write = reinterpret_cast<Codec::WriteFn>(dlsym(h, "curv_oiio_write_png"));
+    k.encode = reinterpret_cast<Codec::EncodeFn>(dlsym(h, "curv_oiio_encode_png"));
     k.read = reinterpret_cast<Codec::ReadFn>(dlsym(h, "curv_oiio_read_rgba"));
     k.free = reinterpret_cast<Codec::FreeFn>(dlsym(h, "curv_oiio_free"));
-    if (!k.write || !k.read || !k.free)
+    if (!k.encode || !k.read || !k.free)
       k.error = "the PNG plugin libcurv_render_oiio.so is incomplete";
     return k;
   }();
@@ -72,7 +73,7 @@ const Codec& codec() {
 
 }  // namespace
 
-bool preload_png_codec() { return codec().write != nullptr; }
+bool preload_png_codec() { return codec().encode != nullptr; }
 
 void write_png(const std::string& path, const Image& image, int compression) {
   if (image.width <= 0 || image.height <= 0)
@@ -80,12 +81,20 @@ void write_png(const std::string& path, const Image& image, int compression) {
   if (image.rgba.size() != 4 * static_cast<size_t>(image.width) * image.height)
     throw OutputError(path + ": image buffer does not match its size");
   const Codec& c = codec();
-  if (!c.write) throw std::runtime_error(c.error);
-  AtomicFile file(path);  // creates the temporary file; OpenImageIO rewrites it by name
+  if (!c.encode) throw std::runtime_error(c.error);
+  AtomicFile file(path);  // first: an output that cannot be created fails before the encoding
   char err[512] = {0};
-  if (!c.write(file.temp_path().c_str(), image.width, image.height, image.rgba.data(),
-               std::clamp(compression, 0, 9), err, sizeof err))
-    throw OutputError(path + ": cannot write PNG: " + err);
+  unsigned char* png = nullptr;
+  size_t size = 0;
+  if (!c.encode(image.width, image.height, image.rgba.data(), std::clamp(compression, 0, 9), &png,
+                &size, err, sizeof err))
+    throw OutputError(path + ": cannot encode PNG: " + err);
+  struct Freer {
+    const Codec& c;
+    unsigned char* p;
+    ~Freer() { c.free(p); }
+  } freer{c, png};
+  file.write(png, size);  // checked writes, fsync and rename, as every other output
   file.commit();
 }
 

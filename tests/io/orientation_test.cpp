@@ -99,7 +99,8 @@ TEST(Orientation, AConsistentMeshIsLeftAsItIs) {
   EXPECT_EQ(report.inconsistent_edges, 0);
   EXPECT_EQ(report.flipped_faces, 0);
   for (int f = 0; f < helicoid.num_faces(); ++f)
-    EXPECT_EQ(read.faces[f], (Face{helicoid.faces[f][0], helicoid.faces[f][2], helicoid.faces[f][1]}));
+    EXPECT_EQ(read.faces[f],
+              (Face{helicoid.faces[f][0], helicoid.faces[f][2], helicoid.faces[f][1]}));
 }
 
 TEST(Orientation, TheCommandSaysWhatItReoriented) {
@@ -112,17 +113,18 @@ TEST(Orientation, TheCommandSaysWhatItReoriented) {
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
   }
-  const auto r = run_curv("estimate " + shell_quoted(dir / "mixed.off") + " -m rusinkiewicz --csv " +
-                          shell_quoted(dir / "fixed.csv"));
+  const auto r = run_curv("estimate " + shell_quoted(dir / "mixed.off") +
+                          " -m rusinkiewicz --csv " + shell_quoted(dir / "fixed.csv"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("faces reoriented"), std::string::npos) << r.err;
-  const auto clean = run_curv("estimate -q " CURV_SOURCE_DIR "/examples/fandisk.off -m rusinkiewicz --csv " +
-                              shell_quoted(dir / "clean.csv"));
+  const auto clean =
+      run_curv("estimate -q " CURV_SOURCE_DIR "/examples/fandisk.off -m rusinkiewicz --csv " +
+               shell_quoted(dir / "clean.csv"));
   ASSERT_EQ(clean.exit_code, 0) << clean.err;
   EXPECT_EQ(read_file(dir / "fixed.csv"), read_file(dir / "clean.csv"));
-  const auto kept = run_curv("estimate " + shell_quoted(dir / "mixed.off") +
-                             " -m rusinkiewicz --keep-orientation --csv " +
-                             shell_quoted(dir / "kept.csv"));
+  const auto kept =
+      run_curv("estimate " + shell_quoted(dir / "mixed.off") +
+               " -m rusinkiewicz --keep-orientation --csv " + shell_quoted(dir / "kept.csv"));
   EXPECT_EQ(kept.exit_code, 0) << kept.err;
   EXPECT_NE(kept.err.find("kept as read"), std::string::npos) << kept.err;
   EXPECT_NE(read_file(dir / "kept.csv"), read_file(dir / "clean.csv"));

@@ -31,8 +31,8 @@ std::string example(const char* name) {
 //! they would with ENOSPC on a full disk. Returns the exit code; stderr in `err`.
 int run_limited(int blocks, const std::string& args, std::string& err) {
   const fs::path e = temp_dir() / "stderr.txt";
-  const std::string inner = "ulimit -f " + std::to_string(blocks) + "; exec '" +
-                            curv_exe().string() + "' " + args;
+  const std::string inner =
+      "ulimit -f " + std::to_string(blocks) + "; exec '" + curv_exe().string() + "' " + args;
   std::string quoted;
   for (char c : inner) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   const std::string cmd = "sh -c '" + quoted + "' >/dev/null 2>'" + e.string() + "' </dev/null";
@@ -52,11 +52,11 @@ TEST(Outputs, AFullDiskFailsThePngInsteadOfTruncatingIt) {
   const fs::path dir = temp_dir();
   std::string err;
   // A 1000x1000 drawing is well over 4 KiB of PNG.
-  const int rc = run_limited(8,
-                             "render -q " + example("nefertiti_lowres.obj") +
-                                 " -m rusinkiewicz --size 1000x1000 -o " +
-                                 shell_quoted(dir / "o.png"),
-                             err);
+  const int rc =
+      run_limited(8,
+                  "render -q " + example("nefertiti_lowres.obj") +
+                      " -m rusinkiewicz --size 1000x1000 -o " + shell_quoted(dir / "o.png"),
+                  err);
   EXPECT_EQ(rc, 2) << err;
   EXPECT_NE(err.find("o.png"), std::string::npos) << err;
   EXPECT_TRUE(entries(dir).empty()) << "left: " << testing::PrintToString(entries(dir));
@@ -66,11 +66,11 @@ TEST(Outputs, AFailedRunKeepsNoneOfTheOutputsItFinished) {
   const fs::path dir = temp_dir();
   std::string err;
   // The .seg (about 40 KB) fits under 300 KB; the PLY written after it (about 600 KB) does not.
-  const int rc = run_limited(600,
-                             "segment -q " + example("fandisk.off") + " -o " +
-                                 shell_quoted(dir / "o.seg") + " --ply " +
-                                 shell_quoted(dir / "s.ply"),
-                             err);
+  const int rc =
+      run_limited(600,
+                  "segment -q " + example("fandisk.off") + " -o " + shell_quoted(dir / "o.seg") +
+                      " --ply " + shell_quoted(dir / "s.ply"),
+                  err);
   EXPECT_EQ(rc, 2) << err;
   EXPECT_NE(err.find("s.ply"), std::string::npos) << err;
   EXPECT_TRUE(entries(dir).empty()) << "left: " << testing::PrintToString(entries(dir));
@@ -90,9 +90,8 @@ TEST(Outputs, AFifoIsWrittenIntoNotReplaced) {
     std::ifstream in(fifo, std::ios::binary);
     received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   });
-  const auto r =
-      run_curv("estimate -q " + example("fandisk.off") + " -m rusinkiewicz --csv " +
-               shell_quoted(fifo));
+  const auto r = run_curv("estimate -q " + example("fandisk.off") + " -m rusinkiewicz --csv " +
+                          shell_quoted(fifo));
   reader.join();
   EXPECT_EQ(r.exit_code, 0) << r.err;
   struct stat st {};

@@ -100,8 +100,7 @@ OrientationResult orient_faces(Surface& mesh, const MeshTopology& topology, bool
       double volume = 0.0;  // six times the signed volume, as the faces will be
       for (int f : members) {
         const Face& t = faces[f];
-        const Vec3 &p = mesh.positions[t[0]], &q = mesh.positions[t[1]],
-                   &s = mesh.positions[t[2]];
+        const Vec3 &p = mesh.positions[t[0]], &q = mesh.positions[t[1]], &s = mesh.positions[t[2]];
         const double v = p.dot(q.cross(s));
         volume += flip[f] ? -v : v;
       }

@@ -199,7 +199,43 @@ struct FileBytes {
   std::string_view view() const { return {data.get(), size}; }
 };
 
+// What a stream (no size to check against the memory limit) must show in its first bytes before
+// more is read: a PLY its magic and, within kStreamHead bytes, its end_header; a text format no
+// NUL byte; a binary STL its declared size, beyond which nothing is read. So /dev/zero or a
+// runaway pipe is refused at once instead of being read up to the memory limit.
+constexpr std::size_t kStreamHead = std::size_t{1} << 20;
+
+//! Checks the head of a stream (`complete`: the stream ended within it); returns the number of
+//! bytes the stream may hold at most (0: no bound but the memory limit). \throw InputError.
+std::size_t check_stream_head(const std::string& path, const std::string& ext,
+                              std::string_view head, bool complete, std::size_t limit) {
+  const std::string_view h = head.substr(0, kStreamHead);
+  const bool full = complete || h.size() == kStreamHead;
+  const bool ascii_stl = ext == ".stl" && h.substr(0, 5) == "solid";
+  if (ext == ".ply") {
+    if (h.size() >= 3 && h.substr(0, 3) != "ply")
+      throw InputError(path + ": not a PLY file (it does not start with 'ply')");
+    if (full && h.find("end_header") == std::string_view::npos)
+      throw InputError(path + ": no end_header in the first " + std::to_string(kStreamHead) +
+                       " bytes of the stream");
+  } else if (ext == ".off" || ext == ".obj" || ext == ".xyz" || ascii_stl) {
+    if (h.find('\0') != std::string_view::npos)
+      throw InputError(path + ": a NUL byte in the first " + std::to_string(h.size()) +
+                       " bytes of a text format");
+  } else if (ext == ".stl" && h.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, h.data() + 80, 4);  // little-endian, as the format is
+    const std::uintmax_t bytes = 84 + 50 * static_cast<std::uintmax_t>(n);
+    if (bytes > limit)
+      throw InputError(path + ": declares " + std::to_string(n) +
+                       " triangles, more than the memory limit allows");
+    return static_cast<std::size_t>(bytes);
+  }
+  return 0;
+}
+
 FileBytes load_file(const std::string& path, std::size_t limit) {
+  const std::string ext = lower_extension(path);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
   struct Closer {
@@ -217,6 +253,8 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
                      " bytes is larger than the memory limit of " + std::to_string(limit) +
                      " bytes");
   FileBytes out;
+  bool head_checked = false;   // a stream's head (check_stream_head)
+  std::size_t stream_end = 0;  // a stream's declared size, or 0
   try {
     // One byte more than a regular file's size, so its end is seen without a second buffer.
     std::size_t cap = regular ? static_cast<std::size_t>(st.st_size) + 1 : std::size_t{1} << 16;
@@ -230,13 +268,29 @@ FileBytes load_file(const std::string& path, std::size_t limit) {
         out.data = std::move(bigger);
         cap = grown;
       }
-      const ssize_t got = ::read(fd, out.data.get() + out.size, cap - out.size);
+      std::size_t want = cap - out.size;
+      if (stream_end > 0) want = std::min(want, stream_end - out.size);
+      // A stream's STL header first, alone: its count bounds what follows.
+      if (!regular && !head_checked && ext == ".stl" && out.size < 84)
+        want = std::min(want, 84 - out.size);
+      const ssize_t got = want == 0 ? 0 : ::read(fd, out.data.get() + out.size, want);
       if (got < 0) {
         if (errno == EINTR) continue;
         throw InputError(path + ": read error (" + std::strerror(errno) + ")");
       }
-      if (got == 0) break;
+      if (got == 0) {
+        if (!regular && !head_checked) check_stream_head(path, ext, out.view(), true, limit);
+        break;
+      }
       out.size += static_cast<std::size_t>(got);
+      if (!regular && !head_checked &&
+          (out.size >= kStreamHead || (ext == ".stl" && out.size >= 84) ||
+           (ext == ".ply" && out.size >= 3))) {
+        stream_end = check_stream_head(path, ext, out.view(), false, limit);
+        // A PLY is checked again once its first kStreamHead bytes are in (its end_header).
+        head_checked = ext != ".ply" || out.size >= kStreamHead ||
+                       out.view().find("end_header") != std::string_view::npos;
+      }
       if (!regular && out.size > limit)
         throw InputError(path + ": file larger than the memory limit of " + std::to_string(limit) +
                          " bytes");

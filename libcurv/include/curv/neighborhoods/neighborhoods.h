@@ -47,9 +47,11 @@ class CURV_API GeodesicBall {
 //! Vertices within `rings` edge hops of `center` (centre excluded), in increasing index.
 //! `scratch_mark` must hold only zeros (or be empty: it is grown with zeros to the vertex count);
 //! it is left all zero, so one scratch array serves many calls. \throw UsageError if `center` is
-//! out of range or rings < 0.
+//! out of range or rings < 0. `max_points` > 0 stops the search once that many are found (the
+//! rings nearest in hops first): a hub of valence n would otherwise make every 2-ring around it
+//! cost O(n).
 CURV_API void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
-                     std::vector<int>& scratch_mark);
+                     std::vector<int>& scratch_mark, std::size_t max_points = 0);
 
 //! A kd-tree (nanoflann) over a fixed point set (the positions are copied). Queries are const and
 //! safe to run concurrently from several threads. Results are deterministic: the k nearest are

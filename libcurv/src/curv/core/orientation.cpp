@@ -11,22 +11,15 @@ namespace {
 //! The one other face sharing the edge (a, b) with face f, or -1 (a boundary edge) or -2 (more
 //! than one: a non-manifold edge). Intersects the sorted vertex -> face lists.
 int neighbour_across(const MeshTopology& t, int f, int a, int b) {
-  const auto fa = t.vertex_faces(a), fb = t.vertex_faces(b);
+  auto small = t.vertex_faces(a), large = t.vertex_faces(b);
+  if (small.size() > large.size()) std::swap(small, large);
+  // Each face of the shorter list looked up in the longer one: a fan's hub (valence 200,000)
+  // costs a binary search per edge, not a walk of its whole list.
   int found = -1;
-  auto i = fa.begin(), j = fb.begin();
-  while (i != fa.end() && j != fb.end()) {
-    if (*i < *j) {
-      ++i;
-    } else if (*j < *i) {
-      ++j;
-    } else {
-      if (*i != f) {
-        if (found >= 0) return -2;
-        found = *i;
-      }
-      ++i;
-      ++j;
-    }
+  for (const int g : small) {
+    if (g == f || !std::binary_search(large.begin(), large.end(), g)) continue;
+    if (found >= 0) return -2;
+    found = g;
   }
   return found;
 }

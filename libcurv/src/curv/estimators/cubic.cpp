@@ -16,6 +16,11 @@ namespace curv {
 
 namespace {
 
+// Neighbours a mesh fit takes at most: the 2-ring of an ordinary vertex holds ~18, but around a
+// hub (a fan-triangulated polygon of 200,000 corners) every 2-ring is the whole polygon, which
+// made cubic quadratic (84 s on a 30,000-fan cap). The search stops there (k_ring max_points).
+constexpr std::size_t kMaxRingPoints = 256;
+
 // Per-thread scratch, handed to one chunk of vertices at a time (at most one per concurrently
 // running thread is created). Every query leaves it as it found it (the ring marks all zero), so
 // results never depend on which workspace a chunk gets.
@@ -82,7 +87,7 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
           // Neighbour indices into ws->ring.
           ws->ring.clear();
           if (mesh) {
-            k_ring(*topology, c, options.rings, ws->ring, ws->ring_mark);
+            k_ring(*topology, c, options.rings, ws->ring, ws->ring_mark, kMaxRingPoints);
           } else {
             index->knn_of(c, options.k, ws->knn);
             for (const Neighbor& nb : ws->knn) ws->ring.push_back(nb.index);

@@ -83,6 +83,8 @@ constexpr int kNearest = 6;  // the paper's 6 nearest neighbours
 // outlier) has a large 6-NN spacing and its radius can take in most of the cloud, whose all pairs
 // would need memory quadratic in it (the 362K-point registered bunny scans: > 22 GB).
 constexpr std::size_t kMaxRegionPoints = 512;
+// Incident faces above which a vertex's distinct face normals are kept for the pruning (Context).
+constexpr std::size_t kHubFaces = 64;
 constexpr double kRegionGrowth = 1.25;     // radius factor of one step of the region's growth
 constexpr double kMad = 1.4826;            // median absolute residual -> Gaussian sigma
 constexpr double kRidge = 1e-12;           // x trace, added to the normal equations' diagonal
@@ -105,6 +107,13 @@ struct Context {
   int threads = 0;                             // RunOptions::threads
   std::vector<std::array<double, 3>> corners;  // meshes: mixed area per face corner
   std::vector<Vec3> face_normals;              // meshes: unit face normals (0 if degenerate)
+  // Meshes: for the vertices of more than kHubFaces faces, the distinct normals of those faces
+  // (hub_of[v] indexes hub_normals, -1 elsewhere). The pruning asks whether any incident face
+  // opposes the centre's normal, for every region the vertex is in; a fan-triangulated polygon's
+  // hub is in every region (the one-ring of each corner), and its 200,000 coplanar faces made that
+  // question quadratic. The distinct normals give the same answer.
+  std::vector<int> hub_of;
+  std::vector<std::vector<Vec3>> hub_normals;
   std::optional<PointIndex> index;             // clouds: radius queries
   std::optional<detail::EdgeLengths> lengths;  // meshes: for the bounded Dijkstra
   // Per point: mean distance to its 6 nearest other points (the scale of the operating region),
@@ -118,6 +127,21 @@ struct Context {
       corners = corner_areas(s);
       face_normals = curv::face_normals(s);
       lengths.emplace(s, *t, threads);
+      for (int v = 0; v < s.num_vertices(); ++v) {
+        const auto faces = t->vertex_faces(v);
+        if (faces.size() <= kHubFaces) continue;
+        std::vector<Vec3> distinct;
+        distinct.reserve(faces.size());
+        for (int f : faces) distinct.push_back(face_normals[f]);
+        const auto less = [](const Vec3& a, const Vec3& b) {
+          return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+        };
+        std::sort(distinct.begin(), distinct.end(), less);
+        distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+        if (hub_of.empty()) hub_of.assign(static_cast<size_t>(s.num_vertices()), -1);
+        hub_of[v] = static_cast<int>(hub_normals.size());
+        hub_normals.push_back(std::move(distinct));
+      }
     }
     const int n = s.num_vertices();
     const bool cloud = !s.is_mesh();
@@ -268,7 +292,26 @@ void collect_region(const Context& ctx, Workspace& ws, int c, double rho) {
     ws.region.push_back({q, (pos[q] - pos[c]).norm()});
   };
   if (ctx.mesh()) {
-    for (int q : ctx.topology->vertex_neighbors(c)) add_missing(q);
+    const auto ring = ctx.topology->vertex_neighbors(c);
+    std::size_t missing = 0;
+    for (int q : ring) missing += q != c && ws.local_of[q] == -1;
+    if (ws.region.size() + missing <= kMaxRegionPoints) {
+      for (int q : ring) add_missing(q);
+    } else {
+      // A hub (a fan-triangulated polygon's first corner: one neighbour per polygon vertex): the
+      // nearest of its one-ring up to kMaxRegionPoints, or its all-pairs samples would be
+      // quadratic in its valence (200,000: > 20 GB).
+      std::vector<Neighbor> far;
+      for (int q : ring)
+        if (q != c && ws.local_of[q] == -1) far.push_back({q, (pos[q] - pos[c]).norm()});
+      std::sort(far.begin(), far.end(), [](const Neighbor& a, const Neighbor& b) {
+        return a.distance < b.distance || (a.distance == b.distance && a.index < b.index);
+      });
+      for (const Neighbor& q : far) {
+        if (ws.region.size() >= kMaxRegionPoints) break;
+        add_missing(q.index);
+      }
+    }
   } else {
     for (int q : ctx.nearest[c])
       if (q >= 0) add_missing(q);
@@ -301,12 +344,21 @@ void prune_and_place(const Context& ctx, Workspace& ws, int c, const std::vector
     if (p != c) {
       if (!(np.squaredNorm() > 0.0) || !np.allFinite() || !pos[p].allFinite() || np.dot(nc) < 0.0)
         keep = false;
-      if (keep && ctx.mesh())
-        for (int f : ctx.topology->vertex_faces(p))
-          if (fn[f].dot(nc) < 0.0) {
-            keep = false;
-            break;
-          }
+      if (keep && ctx.mesh()) {
+        if (!ctx.hub_of.empty() && ctx.hub_of[p] >= 0) {
+          for (const Vec3& n : ctx.hub_normals[ctx.hub_of[p]])
+            if (n.dot(nc) < 0.0) {
+              keep = false;
+              break;
+            }
+        } else {
+          for (int f : ctx.topology->vertex_faces(p))
+            if (fn[f].dot(nc) < 0.0) {
+              keep = false;
+              break;
+            }
+        }
+      }
     }
     if (!keep) {
       ws.pruned.push_back(p);
@@ -521,14 +573,23 @@ void add_samples(const Context& ctx, Workspace& ws) {
   } else {
     int cap = 0;
     for (int a = 0; a < m; ++a)
-      cap += static_cast<int>(ctx.topology->vertex_neighbors(ws.pid[a]).size());
+      cap += std::min(static_cast<int>(ctx.topology->vertex_neighbors(ws.pid[a]).size()), m - 1);
     ws.reserve_samples(cap);
     std::vector<int>& bs = ws.row;
     for (int a = 0; a < m; ++a) {
       bs.clear();
-      for (int q : ctx.topology->vertex_neighbors(ws.pid[a])) {
-        const int b = ws.local_of[q];
-        if (b > a) bs.push_back(b);
+      const auto nb = ctx.topology->vertex_neighbors(ws.pid[a]);
+      if (nb.size() <= static_cast<size_t>(m)) {
+        for (int q : nb) {
+          const int b = ws.local_of[q];
+          if (b > a) bs.push_back(b);
+        }
+      } else {
+        // A hub (more neighbours than the region has points): the region's points looked up in
+        // its sorted neighbour list, then put in that list's order, the samples as above.
+        for (int b = a + 1; b < m; ++b)
+          if (std::binary_search(nb.begin(), nb.end(), ws.pid[b])) bs.push_back(b);
+        std::sort(bs.begin(), bs.end(), [&](int x, int y) { return ws.pid[x] < ws.pid[y]; });
       }
       w.row(a, bs.data(), static_cast<int>(bs.size()));
     }

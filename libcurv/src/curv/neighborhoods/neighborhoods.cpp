@@ -55,7 +55,8 @@ void GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int
 // k_ring
 
 void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
-            std::vector<int>& scratch_mark) {
+            std::vector<int>& scratch_mark, std::size_t max_points) {
+  const std::size_t cap = max_points > 0 ? max_points : std::numeric_limits<std::size_t>::max();
   out.clear();
   const int nv = topology.num_vertices();
   if (center < 0 || center >= nv)
@@ -70,18 +71,21 @@ void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int
     const size_t ring_end = out.size();
     if (r == 0) {
       for (int w : topology.vertex_neighbors(center))
-        if (!scratch_mark[w]) {
+        if (!scratch_mark[w] && out.size() < cap) {
           scratch_mark[w] = 1;
           out.push_back(w);
         }
     } else {
-      for (size_t i = ring_begin; i < ring_end; ++i)
-        for (int w : topology.vertex_neighbors(out[i]))
+      for (size_t i = ring_begin; i < ring_end && out.size() < cap; ++i)
+        for (int w : topology.vertex_neighbors(out[i])) {
+          if (out.size() >= cap) break;
           if (!scratch_mark[w]) {
             scratch_mark[w] = 1;
             out.push_back(w);
           }
+        }
     }
+    if (out.size() >= cap) break;
     if (out.size() == ring_end) break;  // nothing new: the component is exhausted
     ring_begin = ring_end;
   }

@@ -72,7 +72,7 @@ target_compile_options(curv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wno-sign-conversion
                        # g++ 12 at -O3 reports false -Wrestrict on std::string concatenation
                        # (GCC bug 105651): keep it from failing -Werror builds.
-                       -Wno-restrict)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(CURV_WERROR)
   target_compile_options(curv_warnings INTERFACE -Werror)
 endif()

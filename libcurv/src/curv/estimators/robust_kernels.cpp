@@ -9,7 +9,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__GNUC__) && defined(__x86_64__)
+// The AVX2 and AVX-512 kernels are compiled with GCC's target pragmas; clang (the fuzz build,
+// scripts/fuzz.sh) ignores those, so it builds the portable kernels only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #include <immintrin.h>
 #define CURV_ROBUST_AVX2 1
 #else

@@ -369,13 +369,17 @@ ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
     case AnalyticSurface::ellipsoid: return sphere_regular(s, n);
     case AnalyticSurface::torus: {
       // (p, t) grid, both periodic; t = 0 (outer equator) and t = pi (inner) are grid lines.
-      const auto [np, nt] = grid_shape(n, kTorusr / kTorusR, 3, 4, true);
+      // Named ints, not a structured binding: the lambdas capture them (clang 14, the fuzz
+      // build's compiler, cannot capture a structured binding).
+      const std::pair<int, int> shape = grid_shape(n, kTorusr / kTorusR, 3, 4, true);
+      const int np = shape.first, nt = shape.second;
       return grid_mesh(np, nt, true, true,
                        [&](int i, int j) { return Param(kTwoPi * i / np, kTwoPi * j / nt, 0.0); });
     }
     case AnalyticSurface::cylinder: {
       const double ratio = 2.0 * kCylinderHalfHeight / kTwoPi;
-      const auto [na, nb] = grid_shape(n, ratio, 3, 2, false);
+      const std::pair<int, int> shape = grid_shape(n, ratio, 3, 2, false);
+      const int na = shape.first, nb = shape.second;
       return grid_mesh(na, nb, true, false, [&](int i, int j) {
         return Param(kTwoPi * i / na,
                      -kCylinderHalfHeight + 2.0 * kCylinderHalfHeight * j / (nb - 1), 0.0);
@@ -389,7 +393,8 @@ ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
         mean_speed += std::sqrt(u * u + kHelicoidPitch * kHelicoidPitch) / 1000.0;
       }
       const double ratio = kTwoPi * mean_speed / 2.0;
-      const auto [nu, nv] = grid_shape(n, ratio, 2, 2, false);
+      const std::pair<int, int> shape = grid_shape(n, ratio, 2, 2, false);
+      const int nu = shape.first, nv = shape.second;
       return grid_mesh(nu, nv, false, false, [&](int i, int j) {
         return Param(-1.0 + 2.0 * i / (nu - 1), -kPi + kTwoPi * j / (nv - 1), 0.0);
       });
@@ -399,7 +404,8 @@ ParamMesh regular(const AnalyticModel& model, AnalyticSurface s, int n) {
     case AnalyticSurface::box:
     case AnalyticSurface::rounded_box: return box_regular(n, s == AnalyticSurface::rounded_box);
     case AnalyticSurface::gaussian_bump: {
-      const auto [na, nb] = grid_shape(n, 1.0, 2, 2, false);
+      const std::pair<int, int> shape = grid_shape(n, 1.0, 2, 2, false);
+      const int na = shape.first, nb = shape.second;
       return grid_mesh(na, nb, false, false, [&](int i, int j) {
         return Param(-1.0 + 2.0 * i / (na - 1), -1.0 + 2.0 * j / (nb - 1), 0.0);
       });

@@ -137,7 +137,8 @@ CurvatureField read_curvature_csv(const std::string& path) {
   for (size_t k = 11; k < cols.size(); ++k) tail += (k > 11 ? "," : "") + cols[k];
   const bool known_tail = tail == "status" || tail == "a,b,c,d,status" ||
                           tail == "se_k1,se_k2,status" || tail == "a,b,c,d,se_k1,se_k2,status";
-  if (!known_tail) throw InputError(path + ":1: unexpected columns after nz: '" + tail + "'");
+  if (!known_tail)
+    throw InputError(path + ":1: unexpected columns after nz: " + detail::quote(tail));
   field.has_derivatives = tail.rfind("a,", 0) == 0;
   const bool has_se = tail.find("se_k1") != std::string::npos;
   const size_t se_at = field.has_derivatives ? 15 : 11;

@@ -49,7 +49,7 @@ std::vector<std::string> split_list(const std::string& s) {
   std::string cur;
   for (char c : s + ",") {
     if (c == ',') {
-      if (cur.empty()) throw CLI::ValidationError("empty item in list '" + s + "'");
+      if (cur.empty()) throw UsageError("empty item in list '" + s + "'");
       out.push_back(cur);
       cur.clear();
     } else if (c != ' ') {

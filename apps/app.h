@@ -16,17 +16,26 @@ struct Globals {
   bool quiet = false;
 };
 
-//! A subcommand: registers its options on `sub` and returns the function that runs it.
-using Runner = std::function<int()>;
-Runner register_estimate(CLI::App& sub, Globals& g);
-Runner register_generate(CLI::App& sub, Globals& g);
-Runner register_eval(CLI::App& sub, Globals& g);
-Runner register_compare(CLI::App& sub, Globals& g);
-Runner register_trace(CLI::App& sub, Globals& g);
-Runner register_methods(CLI::App& sub, Globals& g);
-Runner register_segment(CLI::App& sub, Globals& g);
-Runner register_segeval(CLI::App& sub, Globals& g);
-Runner register_render(CLI::App& sub, Globals& g);
+//! A subcommand's job, as its registration returns it.
+struct Job {
+  //! Runs the job: checks the options, reads, computes and writes; returns the exit code.
+  std::function<int()> run;
+  //! Makes every check of the options that `run` makes before it reads or writes anything (the
+  //! option tables' rows applied to their targets, lists and sizes parsed, flags that exclude
+  //! each other), and nothing else. \throw UsageError as `run` would.
+  std::function<void()> check;
+};
+
+//! A subcommand: registers its options on `sub` and returns its job.
+Job register_estimate(CLI::App& sub, Globals& g);
+Job register_generate(CLI::App& sub, Globals& g);
+Job register_eval(CLI::App& sub, Globals& g);
+Job register_compare(CLI::App& sub, Globals& g);
+Job register_trace(CLI::App& sub, Globals& g);
+Job register_methods(CLI::App& sub, Globals& g);
+Job register_segment(CLI::App& sub, Globals& g);
+Job register_segeval(CLI::App& sub, Globals& g);
+Job register_render(CLI::App& sub, Globals& g);
 
 //! Prints to stderr unless quiet.
 void info(const Globals& g, const std::string& line);
@@ -55,7 +64,8 @@ class Progress {
 //! Seconds since `t0`.
 double seconds_since(std::chrono::steady_clock::time_point t0);
 
-//! Splits "a,b,c" into its parts (empty parts rejected with CLI::ValidationError).
+//! Splits "a,b,c" into its parts (spaces dropped). \throw UsageError for an empty part (a
+//! CLI11 error would reach main() after the parse, as an internal failure).
 std::vector<std::string> split_list(const std::string& s);
 
 //! Parses "1,2.5,-3" (split_list's parts) as finite numbers. \throw UsageError naming the flag

@@ -86,9 +86,8 @@ void parse_report_view(const std::string& view, ReportOptions& o) {
   }
 }
 
-//! Parses --size WxH into `o`.
-int run_compare(const CompareArgs& a, const Globals& g) {
-  // Report options are checked before any estimate runs.
+//! The report's options and the methods' flags, checked before any input is read.
+ReportOptions plan_compare(const CompareArgs& a, const Globals& g) {
   ReportOptions ro;
   if (!a.output.empty()) {
     ro.dir = a.output;
@@ -106,6 +105,17 @@ int run_compare(const CompareArgs& a, const Globals& g) {
   } else if (!a.what.empty() || !a.view.empty() || a.clamp > 0.0) {
     throw UsageError("--what, --view and --clamp are options of the report: give -o REPORT_DIR");
   }
+  EstimateOptions eo;
+  RunOptions run;
+  apply_method_flags(a.flags->given(), eo, run);
+  if (!a.methods.empty())
+    for (const auto& m : split_list(a.methods)) parse_method(m);
+  return ro;
+}
+
+int run_compare(const CompareArgs& a, const Globals& g) {
+  // Report options are checked before any estimate runs.
+  const ReportOptions ro = plan_compare(a, g);
   // Load the PNG codec (~0.5 s) while the estimators run.
   std::thread png_preload;
   if (!a.output.empty()) png_preload = std::thread([] { render::preload_png_codec(); });
@@ -213,7 +223,7 @@ int run_compare(const CompareArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_compare(CLI::App& sub, Globals& g) {
+Job register_compare(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<CompareArgs>();
   sub.footer(
       "Runs each method on the same input and normals; prints per method the time, the\n"
@@ -262,7 +272,7 @@ Runner register_compare(CLI::App& sub, Globals& g) {
                  "Segmentations: merge down to R regions (default: by the merge threshold)")
       ->check(CLI::PositiveNumber)
       ->group(r);
-  return [a, &g] { return run_compare(*a, g); };
+  return {[a, &g] { return run_compare(*a, g); }, [a, &g] { plan_compare(*a, g); }};
 }
 
 }  // namespace curv::app

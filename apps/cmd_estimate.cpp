@@ -42,18 +42,35 @@ void ensure_refined_normals(const MethodFlags& flags, EstimateOptions& opt) {
   opt.robust_input_normals = true;
 }
 
-int run_estimate(const EstimateArgs& a, const Globals& g) {
+//! What the flags give before any input is read: every check that needs no surface.
+struct EstimatePlan {
+  EstimateOptions options;
+  RunOptions run;  // without the progress
+};
+
+EstimatePlan plan_estimate(const EstimateArgs& a) {
   if (a.output.empty() && a.csv.empty() && a.refined_normals.empty())
     throw UsageError(
         "nothing to write: give -o OUT.ply, --csv OUT.csv or --refine-normals OUT.ply");
   if (!a.diagnostics.empty() && a.method != "robust" && a.method != "robust-edge")
     throw UsageError("--diagnostics is recorded by the robust methods only");
+  const MethodFlags flags = a.flags->given();
+  EstimatePlan p;
+  apply_method_flags(flags, p.options, p.run);
+  p.options.method = parse_method(a.method);
+  p.run.derivatives = a.derivatives;
+  p.options.robust.diagnostics = !a.diagnostics.empty();
+  if (!a.refined_normals.empty()) ensure_refined_normals(flags, p.options);
+  return p;
+}
+
+int run_estimate(const EstimateArgs& a, const Globals& g) {
+  const EstimatePlan plan = plan_estimate(a);
   const auto t0 = std::chrono::steady_clock::now();
   ReadReport report;
   ReadOptions read_options;
   read_options.keep_topology = true;  // built once, for the report and the estimate
-  const MethodFlags flags = a.flags->given();
-  read_options.threads = threads_of(flags);
+  read_options.threads = plan.run.threads;
   const Surface surface = read_surface(a.input, read_options, &report);
   const double t_read = seconds_since(t0);
   {
@@ -74,13 +91,8 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
       info(g, "  note: " + std::to_string(report.degenerate_faces) +
                   " degenerate faces (skipped by estimators)");
   }
-  EstimateOptions opt;
-  RunOptions run;
-  apply_method_flags(flags, opt, run);
-  opt.method = parse_method(a.method);
-  run.derivatives = a.derivatives;
-  opt.robust.diagnostics = !a.diagnostics.empty();
-  if (!a.refined_normals.empty()) ensure_refined_normals(flags, opt);
+  const EstimateOptions& opt = plan.options;
+  RunOptions run = plan.run;
   Progress progress(g, "estimate " + a.method);
   run.progress = progress.fn();
   const auto t1 = std::chrono::steady_clock::now();
@@ -109,7 +121,7 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_estimate(CLI::App& sub, Globals& g) {
+Job register_estimate(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<EstimateArgs>();
   sub.footer(
       "Methods:\n" + method_list() +
@@ -133,7 +145,7 @@ Runner register_estimate(CLI::App& sub, Globals& g) {
                  "baseline method they are also its input normals");
   sub.add_flag("--ascii", a->ascii, "Write ascii PLY instead of binary");
   a->flags = add_method_flags(sub);
-  return [a, &g] { return run_estimate(*a, g); };
+  return {[a, &g] { return run_estimate(*a, g); }, [a] { plan_estimate(*a); }};
 }
 
 }  // namespace curv::app

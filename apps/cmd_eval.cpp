@@ -10,8 +10,10 @@
 #include "curv/surfaces/ground_truth.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 namespace curv::app {
 
@@ -32,20 +34,51 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
-int run_eval(const EvalArgs& a, const Globals& g) {
-  const auto surfaces = split_list(a.surfaces), tessellations = split_list(a.tessellations),
-             methods = split_list(a.methods);
+//! The lists of cases, every name and number checked before the first case runs.
+struct EvalPlan {
+  std::vector<std::string> surfaces, tessellations, methods, normal_specs;
   std::vector<int> counts;
-  for (const auto& s : split_list(a.vertices)) counts.push_back(std::stoi(s));
   std::vector<double> noises;
-  for (const auto& s : split_list(a.noise)) noises.push_back(std::stod(s));
-  for (const auto& m : methods) parse_method(m);  // fail early on unknown names
+};
+
+EvalPlan plan_eval(const EvalArgs& a) {
+  EvalPlan p;
+  p.surfaces = split_list(a.surfaces);
+  p.tessellations = split_list(a.tessellations);
+  p.methods = split_list(a.methods);
+  for (const auto& s : p.surfaces) parse_analytic_surface(s);
+  for (const auto& t : p.tessellations) parse_tessellation(t);
+  for (const auto& s : split_list(a.vertices)) {
+    const double n = parse_numbers(s, "--vertices")[0];
+    if (!(n >= 0 && n <= std::numeric_limits<int>::max() && n == std::floor(n)))
+      throw UsageError("--vertices: '" + s + "' is not a vertex count");
+    p.counts.push_back(static_cast<int>(n));
+  }
+  p.noises = parse_numbers(a.noise, "--noise");
+  for (const auto& m : p.methods) parse_method(m);  // fail early on unknown names
   const bool slivers_given = a.slivers_option->count() > 0;
   if (slivers_given &&
-      std::find(tessellations.begin(), tessellations.end(), "slivers") == tessellations.end())
+      std::find(p.tessellations.begin(), p.tessellations.end(), "slivers") == p.tessellations.end())
     throw UsageError(
         "--slivers applies to the slivers tessellation only (add it to --tessellation)");
-  const auto normal_specs = split_list(a.flags->given().text("normals"));
+  p.normal_specs = split_list(a.flags->given().text("normals"));
+  for (const auto& spec : p.normal_specs) {
+    MethodFlags flags = a.flags->given();
+    flags.give("normals", spec);
+    EstimateOptions eo;
+    RunOptions run;
+    apply_method_flags(flags, eo, run);
+  }
+  return p;
+}
+
+int run_eval(const EvalArgs& a, const Globals& g) {
+  const EvalPlan plan = plan_eval(a);
+  const auto &surfaces = plan.surfaces, &tessellations = plan.tessellations,
+             &methods = plan.methods, &normal_specs = plan.normal_specs;
+  const auto& counts = plan.counts;
+  const auto& noises = plan.noises;
+  const bool slivers_given = a.slivers_option->count() > 0;
 
   std::string csv =
       "surface,tessellation,target_vertices,vertices,noise,seed,method,rms_k1,rms_k2,rms_mean,"
@@ -115,7 +148,7 @@ int run_eval(const EvalArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_eval(CLI::App& sub, Globals& g) {
+Job register_eval(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<EvalArgs>();
   sub.footer(
       "Prints per case and method: RMS error of k1 and k2 over interior vertices, gross\n"
@@ -140,7 +173,7 @@ Runner register_eval(CLI::App& sub, Globals& g) {
                "Drop the faces: estimate on the vertices as a point cloud");
   a->flags = add_method_flags(sub);
   sub.add_option("--csv", a->csv, "Also write the table as CSV");
-  return [a, &g] { return run_eval(*a, g); };
+  return {[a, &g] { return run_eval(*a, g); }, [a] { plan_eval(*a); }};
 }
 
 }  // namespace curv::app

@@ -14,9 +14,14 @@ struct GenerateArgs {
   std::shared_ptr<CliOptions<GenerateOptions>> options;
 };
 
-int run_generate(const GenerateArgs& a, const Globals& g) {
+GenerateOptions plan_generate(const GenerateArgs& a) {
   GenerateOptions opt;
   a.options->given().apply(opt);
+  return opt;
+}
+
+int run_generate(const GenerateArgs& a, const Globals& g) {
+  const GenerateOptions opt = plan_generate(a);
   const auto t0 = std::chrono::steady_clock::now();
   const GeneratedSurface gen = generate_surface(opt);
   write_off(a.output, gen.mesh);
@@ -34,7 +39,7 @@ int run_generate(const GenerateArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_generate(CLI::App& sub, Globals& g) {
+Job register_generate(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<GenerateArgs>();
   sub.footer(
       "Surfaces: sphere, ellipsoid, torus (R=4, r=1), cylinder, helicoid, monkey-saddle,\n"
@@ -49,7 +54,7 @@ Runner register_generate(CLI::App& sub, Globals& g) {
   sub.add_option("--truth", a->truth, "Output ground truth CSV, one row per vertex");
   sub.add_option("--regions", a->regions,
                  "Output the true region of each face (.seg: one label per line)");
-  return [a, &g] { return run_generate(*a, g); };
+  return {[a, &g] { return run_generate(*a, g); }, [a] { plan_generate(*a); }};
 }
 
 }  // namespace curv::app

@@ -269,7 +269,7 @@ int run_render(const RenderArgs& a, const Globals& g) {
 
 }  // namespace
 
-Runner register_render(CLI::App& sub, Globals& g) {
+Job register_render(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<RenderArgs>();
   sub.footer(
       "Lines: contours (n.v = 0, kept where the radial curvature is >= 0), suggestive (DeCarlo et\n"
@@ -296,7 +296,7 @@ Runner register_render(CLI::App& sub, Globals& g) {
       std::make_shared<CliOptions<frontend::RenderRequest>>(sub, frontend::render_options());
   sub.add_option("--svg", a->svg, "Also write the visible lines as SVG polylines");
   sub.add_option("--stats", a->stats, "Write statistics as JSON");
-  return [a, &g] { return run_render(*a, g); };
+  return {[a, &g] { return run_render(*a, g); }, [a] { plan_render(*a); }};
 }
 
 }  // namespace curv::app

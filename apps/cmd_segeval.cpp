@@ -96,7 +96,7 @@ int run_segeval(const SegevalArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_segeval(CLI::App& sub, Globals& g) {
+Job register_segeval(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<SegevalArgs>();
   sub.footer(
       "Metrics (Chen, Golovinskiy & Funkhouser 2009): 1-RI = 1 - Rand index over faces; HD = "
@@ -112,7 +112,7 @@ Runner register_segeval(CLI::App& sub, Globals& g) {
   sub.add_option("--json", a->json, "Also write the scores as JSON");
   sub.add_flag("--no-cut-discrepancy", a->no_cut,
                "Skip the cut discrepancy (the only metric needing distances)");
-  return [a, &g] { return run_segeval(*a, g); };
+  return {[a, &g] { return run_segeval(*a, g); }, [] {}};  // files only, nothing to check
 }
 
 }  // namespace curv::app

@@ -34,15 +34,45 @@ struct SegmentArgs {
   bool ascii = false;
 };
 
+//! `robust` when the suite has it, else `rusinkiewicz`.
+std::string default_method() {
+  for (const auto& m : available_methods())
+    if (m.name == "robust") return "robust";
+  return "rusinkiewicz";
+}
+
+//! What the flags give before any input is read: every check that needs no mesh.
+struct SegmentPlan {
+  segment::SegmentOptions options;
+  Method method = Method::robust;  // when not --curvature
+  std::vector<double> view;        // --png: AZ,EL[,DIST]
+  Size size;                       // --png
+};
+
+SegmentPlan plan_segment(const SegmentArgs& a) {
+  if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
+    throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
+  SegmentPlan p;
+  a.options->given().apply(p.options);
+  if (!a.curvature_csv.empty()) {
+    if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
+  } else {
+    p.method = parse_method(a.method.empty() ? default_method() : a.method);
+  }
+  if (!a.png.empty()) {
+    p.view = parse_numbers(a.view, "--view");
+    if (p.view.size() < 2 || p.view.size() > 3) throw UsageError("--view takes AZ,EL[,DIST]");
+    p.size = parse_size(a.size, "--size", 1, 16384, "800x800");
+  }
+  return p;
+}
+
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
 //! library is given per-face colours), with contours and boundaries drawn over it.
-void render_segmentation(const SegmentArgs& a, const Surface& surface, const MeshTopology& topology,
-                         const std::vector<int>& labels) {
-  const auto view = split_list(a.view);
-  const auto size = a.size.find('x');
-  if (view.size() < 2 || view.size() > 3 || size == std::string::npos)
-    throw UsageError("--view takes AZ,EL[,DIST] and --size WxH");
-  const int width = std::stoi(a.size.substr(0, size)), height = std::stoi(a.size.substr(size + 1));
+void render_segmentation(const SegmentArgs& a, const SegmentPlan& p, const Surface& surface,
+                         const MeshTopology& topology, const std::vector<int>& labels) {
+  const std::vector<double>& view = p.view;
+  const int width = p.size.width, height = p.size.height;
   NormalOptions no;
   no.method = NormalMethod::max1999;
   const std::vector<Vec3> normals = vertex_normals(surface, &topology, no);
@@ -58,19 +88,11 @@ void render_segmentation(const SegmentArgs& a, const Surface& surface, const Mes
   flat.vertices.resize(surface.positions.size());
   const render::BoundingSphere sphere = render::bounding_sphere(surface.positions, surface.faces);
   const render::Camera camera = render::orbit_camera(
-      sphere, std::stod(view[0]), std::stod(view[1]),
-      view.size() == 3 ? std::stod(view[2]) * sphere.radius : 0.0, width, height);
+      sphere, view[0], view[1], view.size() == 3 ? view[2] * sphere.radius : 0.0, width, height);
   render::Renderer renderer;
   const auto out =
       render::render_lines(renderer, surface, normals, flat, camera, settings, &topology);
   render::write_png(a.png, out.draw.image);
-}
-
-//! `robust` when the suite has it, else `rusinkiewicz`.
-std::string default_method() {
-  for (const auto& m : available_methods())
-    if (m.name == "robust") return "robust";
-  return "rusinkiewicz";
 }
 
 nlohmann::json finite_or_null(double x) {
@@ -78,15 +100,13 @@ nlohmann::json finite_or_null(double x) {
 }
 
 int run_segment(SegmentArgs& a, const Globals& g) {
-  if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
-    throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
+  const SegmentPlan plan = plan_segment(a);
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
   ro.require_mesh = true;
   ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
-  segment::SegmentOptions opt;
-  a.options->given().apply(opt);
+  segment::SegmentOptions opt = plan.options;
   const Surface surface = read_surface(a.input, ro, &report);
   if (!surface.is_mesh())
     throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
@@ -106,7 +126,6 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   CurvatureField field;
   std::string method = a.method;
   if (!a.curvature_csv.empty()) {
-    if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
     field = read_curvature_csv(a.curvature_csv);
     if (field.size() != surface.num_vertices())
       throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) +
@@ -116,7 +135,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   } else {
     if (method.empty()) method = default_method();
     EstimateOptions eo;
-    eo.method = parse_method(method);
+    eo.method = plan.method;
     RunOptions run;
     run.threads = opt.threads;
     Progress progress(g, "curvature " + method);
@@ -146,7 +165,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t2 = std::chrono::steady_clock::now();
   if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
   if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
-  if (!a.png.empty()) render_segmentation(a, surface, topology, seg.face_label);
+  if (!a.png.empty()) render_segmentation(a, plan, surface, topology, seg.face_label);
   const double t_write = seconds_since(t2);
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -205,7 +224,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_segment(CLI::App& sub, Globals& g) {
+Job register_segment(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<SegmentArgs>();
   sub.footer(
       "Pipeline: sharp edges -> K-means of per-vertex (tanh(k1 L/s), tanh(k2 L/s)), L = sqrt(area) "
@@ -233,7 +252,7 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   sub.add_flag("--ascii", a->ascii, "Ascii PLY instead of binary");
   sub.add_option("--json", a->json,
                  "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
-  return [a, &g] { return run_segment(*a, g); };
+  return {[a, &g] { return run_segment(*a, g); }, [a] { plan_segment(*a); }};
 }
 
 }  // namespace curv::app

@@ -30,7 +30,23 @@ struct TraceArgs {
   CLI::Option* slivers_option = nullptr;  // --slivers, to tell its default from a given value
 };
 
+//! What the flags give before a surface is read or generated: the point --near names.
+Vec3 plan_trace(const TraceArgs& a) {
+  if (a.method != "robust" && a.method != "robust-edge")
+    throw UsageError("trace follows robust or robust-edge");
+  MethodFlags flags = a.flags->given();
+  if (!flags.find("normals")) flags.give("normals", std::string("max"));
+  EstimateOptions eo;
+  RunOptions run;
+  apply_method_flags(flags, eo, run);
+  if (a.vertex >= 0) return Vec3::Zero();
+  const std::vector<double> near = parse_numbers(a.near, "--near");
+  if (near.size() != 3) throw UsageError("--near takes X,Y,Z");
+  return Vec3(near[0], near[1], near[2]);
+}
+
 int run_trace(const TraceArgs& a, const Globals& g) {
+  const Vec3 q = plan_trace(a);
   Surface surface;
   if (!a.input.empty()) {
     surface = read_surface(a.input);
@@ -46,9 +62,6 @@ int run_trace(const TraceArgs& a, const Globals& g) {
   }
   int vertex = a.vertex;
   if (vertex < 0) {  // the vertex nearest to --near
-    const auto parts = split_list(a.near);
-    if (parts.size() != 3) throw UsageError("--near takes X,Y,Z");
-    const Vec3 q(std::stod(parts[0]), std::stod(parts[1]), std::stod(parts[2]));
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < surface.num_vertices(); ++i)
       if (const double d = (surface.positions[i] - q).squaredNorm(); d < best) {
@@ -70,8 +83,6 @@ int run_trace(const TraceArgs& a, const Globals& g) {
   ro.sampling = a.method == "robust-edge" ? RobustSampling::edges : RobustSampling::all_pairs;
   // The fit on the --normals ones, re-estimated by the trace's own passes only with robust[:N].
   if (!eo.robust_input_normals) ro.refine_normals = 0;
-  if (a.method != "robust" && a.method != "robust-edge")
-    throw UsageError("trace follows robust or robust-edge");
   std::optional<MeshTopology> topology;
   if (surface.is_mesh()) topology.emplace(surface);
   const std::vector<Vec3> normals =
@@ -112,7 +123,7 @@ int run_trace(const TraceArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_trace(CLI::App& sub, Globals& g) {
+Job register_trace(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<TraceArgs>();
   sub.footer(
       "Without INPUT a surface is generated (default: the torus of the paper's Fig. 8 with\n"
@@ -141,14 +152,16 @@ Runner register_trace(CLI::App& sub, Globals& g) {
                  "Write the final weights around the vertex as a coloured PLY");
   a->flags = add_method_flags(sub);
   a->flags->option("normals")->default_str("max");  // the default --help shows (meshes)
-  return [a, &g] { return run_trace(*a, g); };
+  return {[a, &g] { return run_trace(*a, g); }, [a] { plan_trace(*a); }};
 }
 
-Runner register_methods(CLI::App& sub, Globals& g) {
+Job register_methods(CLI::App& sub, Globals& g) {
   auto mesh = std::make_shared<bool>(false), cloud = std::make_shared<bool>(false);
   sub.add_flag("--mesh", *mesh, "Only methods for triangle meshes");
   sub.add_flag("--cloud", *cloud, "Only methods for point clouds");
-  return [mesh, cloud, &g] {
+  Job job;
+  job.check = [] {};  // two flags, nothing to check
+  job.run = [mesh, cloud, &g] {
     (void)g;
     if (*mesh || *cloud) {
       std::printf("%s\n", methods_for(*mesh).c_str());
@@ -160,6 +173,7 @@ Runner register_methods(CLI::App& sub, Globals& g) {
                   std::string(m.summary).c_str());
     return static_cast<int>(kOk);
   };
+  return job;
 }
 
 }  // namespace curv::app

@@ -1,6 +1,6 @@
 // curv: robust curvature estimation on discretized surfaces (Kalogerakis et al. 2007) and the
 // tools built on it. One executable, one subcommand per job.
-#include "app.h"
+#include "command_line.h"
 #include "process_memory.h"
 
 #include "curv/core/error.h"
@@ -32,39 +32,8 @@ int main(int argc, char** argv) {
   std::signal(SIGHUP, on_signal);
 
   using namespace curv::app;
-  CLI::App app{
-      "curv: robust statistical curvature estimation on meshes and point clouds\n"
-      "(Kalogerakis, Simari, Nowrouzezahrai & Singh, SGP 2007) and its baselines.\n"
-      "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 internal failure.",
-      "curv"};
-  app.require_subcommand(1);
-  app.set_help_all_flag("--help-all", "Show help for all subcommands");
-  Globals globals;
-  Runner runner;
-  auto add = [&](const char* name, const char* desc, Runner (*reg)(CLI::App&, Globals&)) {
-    CLI::App* sub = app.add_subcommand(name, desc);
-    sub->add_flag("-q,--quiet", globals.quiet, "No progress or summary on stderr");
-    Runner r = reg(*sub, globals);
-    sub->callback([&runner, r] { runner = r; });
-  };
-  add("estimate", "Estimate curvature of a mesh or point cloud; write PLY and/or CSV",
-      register_estimate);
-  add("generate", "Tessellate an analytic surface; write the mesh and its exact curvature",
-      register_generate);
-  add("eval", "Measure estimators against analytic ground truth (the paper's Fig. 10)",
-      register_eval);
-  add("compare", "Run several estimators on one input and compare their outputs", register_compare);
-  add("trace", "Follow the robust IRLS at one vertex (cost per iteration, final weights)",
-      register_trace);
-  add("methods", "List the curvature estimators", register_methods);
-  add("segment", "Segment a mesh by curvature clustering; write .seg labels, coloured PLY, JSON",
-      register_segment);
-  add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
-      register_segeval);
-  add("render",
-      "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
-      register_render);
-
+  CommandLine cli;
+  CLI::App& app = cli.app();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,7 +41,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   try {
-    return runner ? runner() : kUsage;
+    return cli.job().run ? cli.job().run() : kUsage;
   } catch (const curv::UsageError& e) {
     std::cerr << "curv: error: " << e.what() << "\n";
     return kUsage;

@@ -63,6 +63,22 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_EQ(run_curv("generate --surface klein-bottle -o x.off").exit_code, 1);
 }
 
+//! Malformed list items and numbers are usage errors (exit 1, not internal failures), found before
+//! any input is read (the input named does not exist). fuzz/regressions/options/ has them too.
+TEST(Cli, MalformedListsAndNumbersAreUsageErrorsBeforeAnyInput) {
+  const std::string missing = shell_quoted(temp_dir() / "missing.off");
+  for (const std::string& args :
+       {"render " + missing + " -o x.png --compare robust,,cubic",
+        "segment " + missing + " --png x.png --size x600",
+        "segment " + missing + " --png x.png --view 90,up",
+        "compare " + missing + " -o report --view 1,,2", std::string("eval -n 2000,many"),
+        std::string("eval --noise 0,x"), std::string("trace --near 5,zero,0")}) {
+    const auto r = run_curv(args + " --quiet");
+    EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << args << ": " << r.err;
+  }
+}
+
 //! --slivers sets the share of near-duplicates of the slivers tessellation; given for another
 //! tessellation (or none in eval's list) or outside [0, 0.5] it is a usage error.
 TEST(Cli, SliversFractionOnlyForTheSliversTessellation) {

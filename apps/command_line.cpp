@@ -1,0 +1,38 @@
+#include "command_line.h"
+
+namespace curv::app {
+
+CommandLine::CommandLine()
+    : app_{
+          "curv: robust statistical curvature estimation on meshes and point clouds\n"
+          "(Kalogerakis, Simari, Nowrouzezahrai & Singh, SGP 2007) and its baselines.\n"
+          "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 internal failure.",
+          "curv"} {
+  app_.require_subcommand(1);
+  app_.set_help_all_flag("--help-all", "Show help for all subcommands");
+  auto add = [this](const char* name, const char* desc, Job (*reg)(CLI::App&, Globals&)) {
+    CLI::App* sub = app_.add_subcommand(name, desc);
+    sub->add_flag("-q,--quiet", globals_.quiet, "No progress or summary on stderr");
+    Job job = reg(*sub, globals_);
+    sub->callback([this, job] { job_ = job; });
+  };
+  add("estimate", "Estimate curvature of a mesh or point cloud; write PLY and/or CSV",
+      register_estimate);
+  add("generate", "Tessellate an analytic surface; write the mesh and its exact curvature",
+      register_generate);
+  add("eval", "Measure estimators against analytic ground truth (the paper's Fig. 10)",
+      register_eval);
+  add("compare", "Run several estimators on one input and compare their outputs", register_compare);
+  add("trace", "Follow the robust IRLS at one vertex (cost per iteration, final weights)",
+      register_trace);
+  add("methods", "List the curvature estimators", register_methods);
+  add("segment", "Segment a mesh by curvature clustering; write .seg labels, coloured PLY, JSON",
+      register_segment);
+  add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
+      register_segeval);
+  add("render",
+      "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
+      register_render);
+}
+
+}  // namespace curv::app

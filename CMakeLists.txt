@@ -31,6 +31,20 @@ endif()
 if(CURV_BUILD_APPS AND NOT (CURV_BUILD_SEGMENT AND CURV_BUILD_RENDER))
   message(FATAL_ERROR "CURV_BUILD_APPS needs CURV_BUILD_SEGMENT and CURV_BUILD_RENDER")
 endif()
+# The libFuzzer targets of fuzz/ (the readers and the command's option parsing), built from the
+# project's own targets in a build of their own, where every translation unit is instrumented:
+# scripts/fuzz.sh configures it (build-fuzz).
+option(CURV_BUILD_FUZZ "Build the libFuzzer targets (fuzz/; clang, ASan + UBSan everywhere)" OFF)
+if(CURV_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CURV_BUILD_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  if(CURV_SANITIZE OR NOT CURV_BUILD_APPS)
+    message(FATAL_ERROR "CURV_BUILD_FUZZ brings its own sanitizers (no CURV_SANITIZE) and needs "
+                        "CURV_BUILD_APPS (the option parser's target)")
+  endif()
+endif()
 if((CURV_BUILD_TESTS OR CURV_BUILD_BENCH) AND NOT CURV_BUILD_APPS)
   message(FATAL_ERROR
           "CURV_BUILD_TESTS and CURV_BUILD_BENCH need CURV_BUILD_APPS (they run the curv binary)")
@@ -80,6 +94,15 @@ if(CURV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(CURV_BUILD_FUZZ)
+  # Every translation unit of the build, the libraries' and the targets' alike, is instrumented
+  # for libFuzzer's coverage and checked by ASan + UBSan; UB aborts (no recovery) so the fuzzer
+  # saves the input. -O1 (after the build type's flags, so it wins) with frame pointers and debug
+  # info for readable reports; configure it as Debug so that assertions stay on.
+  add_compile_options(-O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/CurvLibrary.cmake)
@@ -99,6 +122,9 @@ if(CURV_BUILD_APPS)
 endif()
 if(CURV_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(CURV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(CURV_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,95 +1,44 @@
-# libFuzzer targets for curv's input readers: a standalone project (clang only), apart from the main
-# build so its sanitizer flags reach nothing else.
-#   cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
-#   cmake --build build-fuzz
+# libFuzzer targets for curv's input readers and the `curv` command's option parsing: a part of
+# the main build, added by -DCURV_BUILD_FUZZ=ON (clang only), which also instruments every
+# translation unit (top-level CMakeLists.txt):
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++
+#         -DCMAKE_C_COMPILER=clang -DCURV_BUILD_FUZZ=ON -DCURV_BUILD_TESTS=OFF
+#         -DCURV_BUILD_BENCH=OFF -DCURV_BUILD_PYTHON=OFF
+#   cmake --build build-fuzz --target curv_fuzz_targets
 # scripts/fuzz.sh does both and runs the targets. Needs Debian's clang and libclang-rt-14-dev.
-cmake_minimum_required(VERSION 3.25)
-project(curv_fuzz LANGUAGES C CXX DESCRIPTION "libFuzzer targets for curv's readers")
+#
+# Why inside the main build, not a project of its own: the targets link the very library targets
+# the command and the tests link (curv::curv, curv::segment, the command's objects), so no list
+# of sources is kept here to fall behind the library's, and a configuration the library gets
+# (definitions, dependencies, warnings) the fuzz build gets with it.
 
-if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "curv_fuzz needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
-                      "-DCMAKE_C_COMPILER=clang")
-endif()
-
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-
-get_filename_component(CURV_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenMP REQUIRED)
-
-# Every translation unit, project and target alike, is instrumented for coverage and checked by
-# ASan + UBSan; UB aborts (no recovery) so the fuzzer saves the input. Optimised a little for
-# speed, with frame pointers and debug info for readable reports.
-set(CURV_FUZZ_SANITIZERS address,undefined)
-set(CURV_FUZZ_COMPILE_FLAGS -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,${CURV_FUZZ_SANITIZERS}
-    -fno-sanitize-recover=undefined)
-
-# The readers and what they need (the linker's answer: read*.cpp need MeshTopology, the surface
-# helpers of surface.cpp, the status names of curvature.cpp and parallel_for of parallel.cpp, with
-# OpenMP; the CSV readers are read_csv.cpp; the .seg reader's source file also writes, with
-# atomic_file.cpp, write.cpp and its colormap.cpp).
-set(CURV_READER_SOURCES
-  ${CURV_ROOT}/libcurv/src/curv/io/read.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/parse.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_obj.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_off.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_ply.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_stl.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_xyz.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/read_csv.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/atomic_file.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/write.cpp
-  ${CURV_ROOT}/libcurv/src/curv/io/colormap.cpp
-  ${CURV_ROOT}/libcurv/src/curv/core/curvature.cpp
-  ${CURV_ROOT}/libcurv/src/curv/core/parallel.cpp
-  ${CURV_ROOT}/libcurv/src/curv/core/surface.cpp
-  ${CURV_ROOT}/libcurv/src/curv/core/topology.cpp)
-add_library(curv_fuzz_readers STATIC ${CURV_READER_SOURCES})
-target_include_directories(curv_fuzz_readers PUBLIC ${CURV_ROOT}/libcurv/include ${CURV_ROOT}/libcurv/src)
-target_link_libraries(curv_fuzz_readers PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_options(curv_fuzz_readers PUBLIC ${CURV_FUZZ_COMPILE_FLAGS})
-
-# Warnings as errors for the targets themselves (the library's own warnings are the main build's).
-set(CURV_FUZZ_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
-
+# Warnings as errors for the targets too.
 set(CURV_FUZZ_TARGETS "")
+add_custom_target(curv_fuzz_targets)
 function(curv_fuzz_target target source)
   set(exe fuzz_${target})
   add_executable(${exe} ${source})
+  set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   target_compile_definitions(${exe} PRIVATE CURV_FUZZ_TARGET="${target}")
-  target_compile_options(${exe} PRIVATE ${CURV_FUZZ_WARNINGS})
-  target_link_libraries(${exe} PRIVATE ${ARGN} curv_fuzz_readers)
-  target_link_options(${exe} PRIVATE -fsanitize=fuzzer,${CURV_FUZZ_SANITIZERS})
+  target_link_libraries(${exe} PRIVATE ${ARGN} curv_warnings)
+  target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(curv_fuzz_targets ${exe})
   set(CURV_FUZZ_TARGETS ${CURV_FUZZ_TARGETS} ${target} PARENT_SCOPE)
 endfunction()
 
+# The readers, through libcurv's exported API as tests/io reaches them.
 foreach(t off obj ply_ascii ply_binary_le ply_binary_be stl_ascii stl_binary xyz)
-  curv_fuzz_target(${t} fuzz_surface.cpp)
+  curv_fuzz_target(${t} fuzz_surface.cpp curv::curv)
 endforeach()
 foreach(t curvature_csv truth_csv)
-  curv_fuzz_target(${t} fuzz_csv.cpp)
+  curv_fuzz_target(${t} fuzz_csv.cpp curv::curv)
 endforeach()
-
-# The .seg reader of segment/ (written alongside; the target is built once its sources exist).
-set(CURV_SEG_SOURCES ${CURV_ROOT}/segment/src/curv/segment/seg_file.cpp ${CURV_ROOT}/segment/src/curv/segment/palette.cpp)
-set(_seg_ok TRUE)
-foreach(src ${CURV_SEG_SOURCES})
-  if(NOT EXISTS ${src})
-    set(_seg_ok FALSE)
-  endif()
-endforeach()
-if(_seg_ok)
-  add_library(curv_fuzz_seg_reader STATIC ${CURV_SEG_SOURCES})
-  target_include_directories(curv_fuzz_seg_reader PUBLIC ${CURV_ROOT}/segment/include ${CURV_ROOT}/segment/src)
-  target_link_libraries(curv_fuzz_seg_reader PUBLIC curv_fuzz_readers)
-  curv_fuzz_target(seg fuzz_seg.cpp curv_fuzz_seg_reader)
-else()
-  message(WARNING "segment/src/curv/segment/seg_file.cpp or palette.cpp missing: no fuzz_seg target")
-endif()
+# The .seg reader of segment/.
+curv_fuzz_target(seg fuzz_seg.cpp curv::segment)
+# The command line of `curv`: argument vectors parsed by the command's own app, each subcommand's
+# option checks run (apps/command_line.h), no job.
+curv_fuzz_target(options fuzz_options.cpp curv_app_objects)
 
 # The list scripts/fuzz.sh runs, one name a line.
 list(JOIN CURV_FUZZ_TARGETS "\n" _targets_text)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/targets.txt "${_targets_text}\n")
+file(WRITE ${PROJECT_BINARY_DIR}/fuzz-targets.txt "${_targets_text}\n")

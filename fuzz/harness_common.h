@@ -15,6 +15,8 @@ inline constexpr std::string_view kSurfaceTargets[] = {
     "off", "obj", "ply_ascii", "ply_binary_le", "ply_binary_be", "stl_ascii", "stl_binary", "xyz"};
 inline constexpr std::string_view kSegTarget = "seg";
 inline constexpr std::string_view kCsvTargets[] = {"curvature_csv", "truth_csv"};
+//! The `curv` command line (harness_options.h; replayed by tests/apps, which links the command).
+inline constexpr std::string_view kOptionsTarget = "options";
 
 //! The file name a target gives its input: "fuzz.off", "fuzz.ply" (both PLY targets), "fuzz.stl",
 //! "fuzz.seg", "fuzz.csv", ... The readers choose the format by this extension.

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ (clang, ASan + UBSan) and runs each in turn, one process at
-# a time, for SECONDS_PER_TARGET seconds (default 60).
+# Builds the libFuzzer targets of fuzz/ (the main project configured with clang and
+# -DCURV_BUILD_FUZZ=ON: the library's own targets, every translation unit instrumented with
+# libFuzzer's coverage, ASan and UBSan) and runs each in turn, one process at a time, for
+# SECONDS_PER_TARGET seconds (default 60).
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     e.g. scripts/fuzz.sh 600   (all targets)
 #                                                             scripts/fuzz.sh 120 ply_ascii seg
+#                                                             scripts/fuzz.sh 20   (CI, .ci/run)
 #
 # Targets: off obj ply_ascii ply_binary_le ply_binary_be stl_ascii stl_binary xyz curvature_csv
-# truth_csv seg. Each starts from its seed corpus: the matching files of tests/data/valid and
+# truth_csv seg options. Each starts from its seed corpus: the matching files of tests/data/valid and
 # tests/data/malformed, fuzz/seeds/<target>/ and fuzz/regressions/<target>/, copied into
 # <build>/work/<target>/corpus (the corpus grows there from run to run; CURV_FUZZ_FRESH=1 starts
 # again from the seeds). Nothing in the repository is modified. Crashes, leaks, timeouts and
@@ -14,15 +17,15 @@
 # <build>/work/<target>/fuzz.log. Prints one summary line per target; exits 1 if any target found
 # something, 2 on a build or usage error.
 #
-# Environment: CURV_FUZZ_BUILD_DIR (default <repo>/build-fuzz), CURV_JOBS (build jobs),
+# Environment: CURV_FUZZ_BUILD_DIR (default <repo>/build-fuzz), CURV_JOBS (build jobs; ccache
+# keyed as scripts/common.sh keys it, so a rebuild of unchanged sources is cheap),
 # CURV_FUZZ_FRESH=1, CURV_FUZZ_MAX_LEN (default 8192), CURV_FUZZ_TIMEOUT (seconds per input,
 # default 10). A finding is replayed with `<build>/fuzz_<target> <artifact>`; add it, minimised
 # (`<build>/fuzz_<target> -minimize_crash=1 -runs=10000 <artifact>`), to fuzz/regressions/<target>/
-# so tests/io/fuzz_regression_test.cpp replays it.
+# so the tests replay it (tests/io/fuzz_regression_test.cpp; tests/apps/ for the options target).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"  # root, jobs, CCACHE_BASEDIR
 build="${CURV_FUZZ_BUILD_DIR:-$root/build-fuzz}"
-jobs="${CURV_JOBS:-$(nproc)}"
 max_len="${CURV_FUZZ_MAX_LEN:-8192}"
 per_input_timeout="${CURV_FUZZ_TIMEOUT:-10}"
 
@@ -39,10 +42,26 @@ for tool in clang clang++ cmake ninja; do
   command -v "$tool" >/dev/null || { echo "fuzz.sh: $tool not found (see scripts/deps.txt)" >&2; exit 2; }
 done
 
-cmake -S "$root/fuzz" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ >/dev/null
-cmake --build "$build" -j "$jobs" >"$build/build.log" 2>&1 || { tail -n 40 "$build/build.log" >&2; exit 2; }
+# The main project with -DCURV_BUILD_FUZZ=ON: the library's own targets, every translation unit
+# instrumented. Debug, so assertions stay on (CMakeLists.txt sets -O1 for the fuzz build); no
+# tests, benchmark or Python module; only the targets and what they link are built.
+start=$SECONDS
+mkdir -p "$build"
+# A build directory configured from another source tree (the former standalone fuzz/ project) is
+# configured afresh.
+if [[ -f "$build/CMakeCache.txt" ]] &&
+  ! grep -qxF "CMAKE_HOME_DIRECTORY:INTERNAL=$root" "$build/CMakeCache.txt"; then
+  rm -rf "$build/CMakeCache.txt" "$build/CMakeFiles"
+fi
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang \
+  -DCMAKE_CXX_COMPILER=clang++ -DCURV_BUILD_FUZZ=ON -DCURV_WERROR=ON -DCURV_BUILD_TESTS=OFF \
+  -DCURV_BUILD_BENCH=OFF -DCURV_BUILD_PYTHON=OFF >"$build/configure.log" 2>&1 ||
+  { tail -n 40 "$build/configure.log" >&2; exit 2; }
+cmake --build "$build" -j "$jobs" --target curv_fuzz_targets >"$build/build.log" 2>&1 ||
+  { tail -n 40 "$build/build.log" >&2; exit 2; }
+echo "fuzz.sh: targets built in $((SECONDS - start)) s"
 
-mapfile -t all_targets <"$build/targets.txt"
+mapfile -t all_targets <"$build/fuzz-targets.txt"
 targets=("$@")
 ((${#targets[@]} > 0)) || targets=("${all_targets[@]}")
 for t in "${targets[@]}"; do

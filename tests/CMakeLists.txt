@@ -5,6 +5,7 @@ set(CURV_TEST_EXTRA_LIBS_io curv_openmesh curv::segment)  # io: OpenMesh as an o
 set(CURV_TEST_EXTRA_LIBS_render curv::render)  # render: the line-drawing library
 set(CURV_TEST_EXTRA_LIBS_segment curv::segment)  # segment: the segmentation library
 set(CURV_TEST_EXTRA_LIBS_report curv::report curv::render curv::segment)  # report: the report library; colour maps, sheets, PNG reading; segmentations
+set(CURV_TEST_EXTRA_LIBS_apps curv_app_objects)  # apps: the command's own code (its command line)
 # The libcurv of each test executable: the shared library curv::curv, whose exported API is all
 # most suites use (so they also check that it is exported), or for the suites of private code
 # curv_objects, libcurv's object files (every symbol, and the private headers of libcurv/src/):

@@ -99,9 +99,11 @@ INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(all_target
                            return target.param;
                          });
 
-// A folder of fuzz/regressions/ or fuzz/seeds/ that names no target would never be replayed.
+// A folder of fuzz/regressions/ or fuzz/seeds/ that names no target would never be replayed (the
+// options target's are replayed by tests/apps/options_fuzz_regression_test.cpp).
 TEST(FuzzRegressionLayout, EveryFolderNamesATarget) {
-  const std::vector<std::string> targets = all_targets();
+  std::vector<std::string> targets = all_targets();
+  targets.emplace_back(curv::fuzz::kOptionsTarget);
   const std::set<std::string> known(targets.begin(), targets.end());
   for (const char* kind : {"regressions", "seeds"}) {
     const fs::path dir = kFuzzDir / kind;

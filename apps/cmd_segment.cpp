@@ -34,6 +34,46 @@ struct SegmentArgs {
   bool ascii = false, keep_orientation = false;
 };
 
+//! `robust` when the suite has it, else `rusinkiewicz`.
+std::string default_method() {
+  for (const auto& m : available_methods())
+    if (m.name == "robust") return "robust";
+  return "rusinkiewicz";
+}
+
+//! What the flags give before any input is read: every check that needs no mesh.
+struct SegmentPlan {
+  segment::SegmentOptions options;
+  Method method = Method::robust;   // when not --curvature
+  frontend::RenderRequest picture;  // --png: --view and --size
+};
+
+//! --view and --size, checked as `curv render` checks them.
+frontend::RenderRequest picture_request(const SegmentArgs& a) {
+  frontend::Given<frontend::RenderRequest> given(frontend::render_options());
+  given.give("size", a.size);
+  given.give("view", a.view);
+  frontend::RenderRequest r;
+  given.apply(r);
+  return r;
+}
+
+SegmentPlan plan_segment(const SegmentArgs& a) {
+  if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
+    throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
+  check_distinct_outputs(
+      {{"-o", a.output}, {"--ply", a.ply}, {"--png", a.png}, {"--json", a.json}});
+  SegmentPlan p;
+  a.options->given().apply(p.options);
+  if (!a.curvature_csv.empty()) {
+    if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
+  } else {
+    p.method = parse_method(a.method.empty() ? default_method() : a.method);
+  }
+  p.picture = picture_request(a);  // checked with or without --png: a bad value is a mistake
+  return p;
+}
+
 //! The segmentation as a picture: each region flat-shaded in its palette colour (the render
 //! library is given per-face colours), with contours and boundaries drawn over it.
 void render_segmentation(const std::string& png, const frontend::RenderRequest& picture,
@@ -60,41 +100,19 @@ void render_segmentation(const std::string& png, const frontend::RenderRequest& 
   render::write_png(png, out.draw.image);
 }
 
-//! --view and --size, checked as `curv render` checks them.
-frontend::RenderRequest picture_request(const SegmentArgs& a) {
-  frontend::Given<frontend::RenderRequest> given(frontend::render_options());
-  given.give("size", a.size);
-  given.give("view", a.view);
-  frontend::RenderRequest r;
-  given.apply(r);
-  return r;
-}
-
-//! `robust` when the suite has it, else `rusinkiewicz`.
-std::string default_method() {
-  for (const auto& m : available_methods())
-    if (m.name == "robust") return "robust";
-  return "rusinkiewicz";
-}
-
 nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
 int run_segment(SegmentArgs& a, const Globals& g) {
-  if (a.output.empty() && a.ply.empty() && a.json.empty() && a.png.empty())
-    throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
-  check_distinct_outputs(
-      {{"-o", a.output}, {"--ply", a.ply}, {"--png", a.png}, {"--json", a.json}});
+  const SegmentPlan plan = plan_segment(a);
   const auto t0 = std::chrono::steady_clock::now();
   ReadOptions ro;
   ro.orient = !a.keep_orientation;
   ro.require_mesh = true;
   ro.keep_topology = true;  // one for the estimate, the segmentation and the picture
   ReadReport report;
-  segment::SegmentOptions opt;
-  a.options->given().apply(opt);
-  const frontend::RenderRequest picture = picture_request(a);  // checked before any work
+  segment::SegmentOptions opt = plan.options;
   const Surface surface = read_surface(a.input, ro, &report);
   if (!surface.is_mesh())
     throw InputError(a.input + ": segmentation needs a triangle mesh; this is a point cloud");
@@ -114,7 +132,6 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   CurvatureField field;
   std::string method = a.method;
   if (!a.curvature_csv.empty()) {
-    if (!a.method.empty()) throw UsageError("--curvature and --method exclude each other");
     field = read_curvature_csv(a.curvature_csv);
     if (field.size() != surface.num_vertices())
       throw InputError(a.curvature_csv + ": " + std::to_string(field.size()) +
@@ -124,7 +141,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   } else {
     if (method.empty()) method = default_method();
     EstimateOptions eo;
-    eo.method = parse_method(method);
+    eo.method = plan.method;
     RunOptions run;
     run.threads = opt.threads;
     Progress progress(g, "curvature " + method);
@@ -154,7 +171,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
   const auto t2 = std::chrono::steady_clock::now();
   if (!a.output.empty()) segment::write_seg(a.output, seg.input_face_label);
   if (!a.ply.empty()) segment::write_segmentation_ply(a.ply, surface, seg.face_label, {a.ascii});
-  if (!a.png.empty()) render_segmentation(a.png, picture, surface, topology, seg.face_label);
+  if (!a.png.empty()) render_segmentation(a.png, plan.picture, surface, topology, seg.face_label);
   const double t_write = seconds_since(t2);
   if (!a.json.empty()) {
     nlohmann::json j;
@@ -213,7 +230,7 @@ int run_segment(SegmentArgs& a, const Globals& g) {
 }
 }  // namespace
 
-Runner register_segment(CLI::App& sub, Globals& g) {
+Job register_segment(CLI::App& sub, Globals& g) {
   auto a = std::make_shared<SegmentArgs>();
   sub.footer(
       "Pipeline: sharp edges -> K-means of per-vertex (tanh(k1 L/s), tanh(k2 L/s)), L = sqrt(area) "
@@ -242,7 +259,7 @@ Runner register_segment(CLI::App& sub, Globals& g) {
   add_keep_orientation(sub, a->keep_orientation);
   sub.add_option("--json", a->json,
                  "Also write a JSON summary (regions: faces, area, mean k1/k2; timings)");
-  return [a, &g] { return run_segment(*a, g); };
+  return {[a, &g] { return run_segment(*a, g); }, [a] { plan_segment(*a); }};
 }
 
 }  // namespace curv::app

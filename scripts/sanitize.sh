@@ -61,8 +61,10 @@ tested=$SECONDS
 echo
 echo "sanitize.sh: build $((built - start)) s, tests $((tested - built)) s, total $((tested - start)) s"
 echo "slowest tests under ASan+UBSan:"
+# awk, not head: head would leave the pipeline early and sort's SIGPIPE would fail the script
+# under pipefail.
 grep -E '^ *[0-9]+/[0-9]+ Test +#' "$build/ctest.log" | sed -E 's/.* Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec$/\2 \1/' |
-  sort -rn | head -n 10 | awk '{printf "  %8.1f s  %s\n", $1, $2}'
+  sort -rn | awk 'NR <= 10 {printf "  %8.1f s  %s\n", $1, $2}'
 reports=("$logs"/*)
 if [[ -e "${reports[0]}" ]]; then
   echo "sanitize.sh: ${#reports[@]} sanitizer report file(s) in $logs:" >&2

@@ -4,6 +4,7 @@
 #include "curv/normals/normals.h"
 #include "curv/render/lines.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -114,6 +115,12 @@ std::string_view python_type(Kind kind) {
     case Kind::number_or_text: return "Union[float, str]";
   }
   return "str";
+}
+
+std::string python_keyword(std::string_view name) {
+  std::string k(name);
+  std::replace(k.begin(), k.end(), '-', '_');
+  return k;
 }
 
 void apply_normals_spec(const std::string& spec, EstimateOptions& o) {

@@ -33,6 +33,9 @@ enum class Kind : std::uint8_t { flag, integer, number, text, number_or_text };
 //! "str", "Union[float, str]").
 std::string_view python_type(Kind kind);
 
+//! The Python keyword of a row named `name`: '-' written '_' (region-scale: region_scale).
+std::string python_keyword(std::string_view name);
+
 //! A value as given: a flag's bool, an integer, a number or a text, by the row's kind.
 using Value = std::variant<bool, long long, double, std::string>;
 

@@ -214,13 +214,6 @@ std::shared_ptr<PySurface> read(const std::string& path, bool keep_orientation) 
 
 // --- options -------------------------------------------------------------------------------------
 
-std::string keyword(std::string_view name) {
-  std::string k(name);
-  for (char& c : k)
-    if (c == '-') c = '_';
-  return k;
-}
-
 //! The Python value of a keyword as the row's kind. \throw TypeError for another type.
 frontend::Value value_of(frontend::Kind kind, const py::handle& v, const std::string& key) {
   const bool is_bool = py::isinstance<py::bool_>(v) ||
@@ -262,10 +255,11 @@ frontend::Given<Target> given_of(const frontend::Table<Target>& table, const py:
     const std::string key = py::str(k);
     const frontend::Option<Target>* row = nullptr;
     for (const auto& r : table)
-      if (keyword(r.name) == key) row = &r;
+      if (frontend::python_keyword(r.name) == key) row = &r;
     if (!row) {
       std::string known;
-      for (const auto& r : table) known += (known.empty() ? "" : ", ") + keyword(r.name);
+      for (const auto& r : table)
+        known += (known.empty() ? "" : ", ") + frontend::python_keyword(r.name);
       throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key +
                            "' (its options: " + known + ")");
     }
@@ -281,7 +275,8 @@ std::string describe(const frontend::Table<Target>& table) {
   std::string s;
   const Target defaults{};
   for (const auto& r : table) {
-    s += "    " + keyword(r.name) + " (" + std::string(frontend::python_type(r.kind));
+    s += "    " + frontend::python_keyword(r.name) + " (" +
+         std::string(frontend::python_type(r.kind));
     const std::string def = frontend::format_value(r.get(defaults));
     s += def.empty() ? ", default None" : ", default " + def;
     s += "): " + std::string(r.help) + "\n";
@@ -295,9 +290,9 @@ py::list table_rows(const frontend::Table<Target>& table) {
   py::list out;
   const Target defaults{};
   for (const auto& r : table)
-    out.append(py::make_tuple(keyword(r.name), std::string(frontend::python_type(r.kind)),
-                              frontend::format_value(r.get(defaults)), std::string(r.help),
-                              std::string(r.group)));
+    out.append(py::make_tuple(
+        frontend::python_keyword(r.name), std::string(frontend::python_type(r.kind)),
+        frontend::format_value(r.get(defaults)), std::string(r.help), std::string(r.group)));
   return out;
 }
 
@@ -522,13 +517,10 @@ py::array curvature_view(const py::object& self, M VertexCurvature::*member, py:
   static const VertexCurvature probe{};
   const void* data = v.empty() ? static_cast<const void*>(&(probe.*member))
                                : static_cast<const void*>(&(v.data()->*member));
-  if constexpr (std::is_same_v<M, double>) {
-    return view<double>(data, n, cols, kCurvStride, self);
-  } else if constexpr (std::is_same_v<M, VertexStatus>) {
+  if constexpr (std::is_same_v<M, VertexStatus>)
     return view<std::uint8_t>(data, n, cols, kCurvStride, self);
-  } else {
+  else  // double, Vec3 or std::array<double, 4>: doubles from the member's address
     return view<double>(data, n, cols, kCurvStride, self);
-  }
 }
 
 template <class M>

@@ -16,11 +16,8 @@ template <class Target>
 std::string keywords(const curv::frontend::Table<Target>& table) {
   std::string s;
   for (const auto& row : table) {
-    std::string k(row.name);
-    for (char& c : k)
-      if (c == '-') c = '_';
-    s += "    " + k + ": Optional[" + std::string(curv::frontend::python_type(row.kind)) +
-         "] = ...,\n";
+    s += "    " + curv::frontend::python_keyword(row.name) + ": Optional[" +
+         std::string(curv::frontend::python_type(row.kind)) + "] = ...,\n";
   }
   if (!s.empty()) s.erase(s.size() - 2);  // the last ",\n": the template closes the list
   return s;

@@ -5,6 +5,8 @@
 // UsageError or an InputError comes out.
 #include "../../fuzz/harness_options.h"
 
+#include "support/test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,31 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> inputs() {
-  std::vector<fs::path> files;
-  for (const char* kind : {"regressions", "seeds"}) {
-    const fs::path dir =
-        fs::path(CURV_SOURCE_DIR) / "fuzz" / kind / std::string(curv::fuzz::kOptionsTarget);
-    if (!fs::is_directory(dir)) continue;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(FuzzOptions, SeedsAndRegressionsParseOrFailAsUsage) {
-  const std::vector<fs::path> files = inputs();
+  const std::vector<fs::path> files =
+      curv::test::fuzz_inputs(std::string(curv::fuzz::kOptionsTarget));
   ASSERT_FALSE(files.empty()) << "no seeds nor regressions for the options target";
   for (const fs::path& f : files)
-    EXPECT_EQ(curv::fuzz::check_options_input(read_bytes(f)), "") << f;
+    EXPECT_EQ(curv::fuzz::check_options_input(curv::test::read_file(f)), "") << f;
 }
 
 TEST(FuzzOptions, WordsSplitAtNulAndNewline) {

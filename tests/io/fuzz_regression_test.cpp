@@ -40,26 +40,6 @@ std::vector<std::string> all_targets() {
   return t;
 }
 
-// The files of fuzz/regressions/<target>/ and fuzz/seeds/<target>/, sorted.
-std::vector<fs::path> inputs_of(const std::string& target) {
-  std::vector<fs::path> files;
-  for (const char* kind : {"regressions", "seeds"}) {
-    const fs::path dir = kFuzzDir / kind / target;
-    if (!fs::is_directory(dir)) continue;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs one input through the checks of its target; "" when the guarantees hold.
 std::string check(const std::string& target, const std::string& bytes) {
   for (std::string_view t : curv::fuzz::kSurfaceTargets)
@@ -89,9 +69,9 @@ TEST_P(FuzzRegression, InputsReadOrThrowOneLineInputError) {
     GTEST_SKIP()
         << "curv/segment/seg_file.h is not on this test's include path (link curv::segment)";
 #endif
-  const std::vector<fs::path> files = inputs_of(target);
+  const std::vector<fs::path> files = curv::test::fuzz_inputs(target);
   ASSERT_FALSE(files.empty()) << "no seeds nor regressions for target " << target;
-  for (const fs::path& f : files) EXPECT_EQ(check(target, read_bytes(f)), "") << f;
+  for (const fs::path& f : files) EXPECT_EQ(check(target, curv::test::read_file(f)), "") << f;
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(all_targets()),

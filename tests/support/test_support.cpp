@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -36,6 +37,18 @@ struct TempRoot {
   }
 };
 }  // namespace
+
+std::vector<fs::path> fuzz_inputs(const std::string& target) {
+  std::vector<fs::path> files;
+  for (const char* kind : {"regressions", "seeds"}) {
+    const fs::path dir = fs::path(CURV_SOURCE_DIR) / "fuzz" / kind / target;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -2,6 +2,7 @@
 // Paths and small helpers shared by the test executables.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace curv::test {
 
@@ -9,6 +10,9 @@ namespace curv::test {
 std::filesystem::path test_data_dir();
 //! ../shared/data beside the repository, or "" when absent (a user's clone).
 std::filesystem::path shared_data_dir();
+//! The files of fuzz/regressions/<target>/ and fuzz/seeds/<target>/ (hidden files left out),
+//! sorted: the inputs the fuzz regression tests replay.
+std::vector<std::filesystem::path> fuzz_inputs(const std::string& target);
 //! The built `curv` executable.
 std::filesystem::path curv_exe();
 //! A fresh empty temporary directory, removed at process exit.

@@ -19,9 +19,7 @@ namespace {
 // staged output files, so no partial output and no output of an unfinished run is left behind.
 // (SIGKILL cannot be caught: the next run writing the same output removes what it left.)
 extern "C" void on_signal(int sig) {
-  static const char* paths[4096];
-  const int n = curv::pending_temp_files(paths, 4096);
-  for (int i = 0; i < n; ++i) ::unlink(paths[i]);
+  curv::remove_pending_temp_files();
   ::_exit(128 + sig);
 }
 

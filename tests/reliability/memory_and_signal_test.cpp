@@ -20,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
 extern char** environ;
@@ -206,6 +207,58 @@ void expect_clean_interrupt(int sig) {
 TEST(Interrupt, CtrlCDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGINT); }
 TEST(Interrupt, SigtermDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGTERM); }
 TEST(Interrupt, SigquitDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGQUIT); }
+
+// Every file of `dir` with its bytes.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = read_file(e.path());
+  return out;
+}
+
+// Ctrl-C while a report is being written over an earlier one: the earlier report stays byte
+// for byte and the half-built one goes (before, its finished files had replaced the earlier
+// report's under their final names, beside the earlier index.html).
+TEST(Interrupt, CtrlCDuringAReportKeepsTheEarlierReport) {
+  const fs::path dir = temp_dir();
+  const fs::path rep = dir / "rep";
+  const std::string input = (fs::path(CURV_SOURCE_DIR) / "examples" / "fandisk.off").string();
+  const auto first =
+      run_curv("compare -q " + shell_quoted(input) +
+               " --methods rusinkiewicz,normal-cycle --what curvature -o " + shell_quoted(rep));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto earlier = snapshot(rep);
+  int hit = 0;
+  for (int attempt = 0; attempt < 5 && hit == 0; ++attempt) {
+    const pid_t pid = spawn_curv({"compare", input, "--methods", "rusinkiewicz,cubic,robust-edge",
+                                  "-o", rep.string(), "-q"});
+    ASSERT_GT(pid, 0);
+    bool sent = false;
+    int status = 0;
+    for (;;) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) break;
+      if (!sent) {
+        // The staging directory beside rep, once the report has its first file.
+        for (const auto& e : fs::directory_iterator(dir))
+          if (e.path().filename().string().rfind(".rep.tmp.", 0) == 0 &&
+              fs::exists(e.path() / "stats.csv")) {
+            ::kill(pid, SIGINT);
+            sent = true;
+          }
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (!sent) continue;
+    ++hit;
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    EXPECT_EQ(names, (std::vector<std::string>{"rep"}));
+    EXPECT_EQ(snapshot(rep), earlier);
+  }
+  EXPECT_EQ(hit, 1) << "the report was never caught while being written";
+}
 
 }  // namespace
 }  // namespace curv::test

@@ -20,6 +20,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 
@@ -216,33 +217,91 @@ TEST(Report, PointCloudGetsTheTablesAndTheReason) {
             std::string::npos);
 }
 
+// Every file of a report directory with its bytes.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    out[e.path().filename().string()] = read_file(e.path());
+  return out;
+}
+
 // A step that fails part-way (the segmentation refuses K = 0, after the maps and the drawings
-// are written) leaves no partial report: a directory this call created is removed, and in one
-// that existed only what the call added goes.
-TEST(Report, FailurePartWayLeavesNoPartialReport) {
+// are written) leaves REPORT_DIR as it was: no directory where there was none, and an earlier
+// report byte for byte, nothing of the new one even while it is being written (it is built
+// beside the destination and swapped in; before, the new pictures went into the earlier report
+// and stayed beside its old index.html when the run failed).
+TEST(Report, FailurePartWayLeavesTheDestinationAsItWas) {
   const Fixture& f = fixture();
   for (bool existed : {false, true}) {
     const fs::path dir = temp_dir() / (existed ? "existing" : "new");
+    std::map<std::string, std::string> earlier;
     if (existed) {
-      fs::create_directories(dir);
-      std::ofstream(dir / "keep.txt") << "mine\n";
+      report::ReportOptions first = small_report(dir, nullptr);
+      first.kinds = {"contours"};
+      report::write_report(f.input(/*with_truth=*/false), first);
+      earlier = snapshot(dir);
+      ASSERT_EQ(earlier.size(), 4u);
     }
     report::ReportOptions o = small_report(dir, nullptr);
     o.clusters = 0;
-    std::set<std::string> at_segmentation;  // the directory when the segmentation starts
+    bool reached_segmentation = false;
+    std::set<std::string> at_segmentation;  // the destination when the segmentation starts
     o.log = [&](const std::string& line) {
-      if (line.rfind("report: segmentations", 0) == 0) at_segmentation = listing(dir);
+      if (line.rfind("report: segmentations", 0) != 0) return;
+      reached_segmentation = true;
+      if (fs::exists(dir)) at_segmentation = listing(dir);
     };
     EXPECT_THROW(report::write_report(f.input(/*with_truth=*/true), o), UsageError);
-    std::set<std::string> written = {"stats.csv", "curvature.png", "errors.png", "contours.png"};
-    if (existed) written.insert("keep.txt");
-    EXPECT_EQ(at_segmentation, written) << "the files the failure must remove were written";
+    ASSERT_TRUE(reached_segmentation);
+    std::set<std::string> earlier_names;
+    for (const auto& [name, bytes] : earlier) earlier_names.insert(name);
+    EXPECT_EQ(at_segmentation, earlier_names) << "the new report showed in the destination";
     if (existed) {
-      EXPECT_EQ(listing(dir), (std::set<std::string>{"keep.txt"}));
+      EXPECT_EQ(snapshot(dir), earlier);
     } else {
       EXPECT_FALSE(fs::exists(dir));
     }
+    // Nothing is left beside it either: the staging directory went with the failure.
+    EXPECT_EQ(listing(dir.parent_path()),
+              existed ? std::set<std::string>{"existing"} : std::set<std::string>{});
   }
+}
+
+// A report written over an earlier one replaces it whole: the earlier report's pictures that
+// this one does not draw are gone, so index.html lists exactly what is there.
+TEST(Report, ARerunReplacesTheEarlierReportWhole) {
+  const fs::path dir = temp_dir() / "report";
+  report::write_report(fixture().input(/*with_truth=*/true), small_report(dir, nullptr));
+  ASSERT_TRUE(fs::exists(dir / "curvature.png"));
+  report::ReportOptions o = small_report(dir, nullptr);
+  o.kinds = {"contours"};
+  report::write_report(fixture().input(/*with_truth=*/false), o);
+  EXPECT_EQ(listing(dir),
+            (std::set<std::string>{"stats.csv", "contours.png", "report.json", "index.html"}));
+  EXPECT_EQ(listing(dir.parent_path()), (std::set<std::string>{"report"}));
+}
+
+// A directory holding files that are not a report's is refused, not emptied.
+TEST(Report, ADirectoryOfOtherFilesIsRefusedAndKept) {
+  const fs::path dir = temp_dir() / "mine";
+  fs::create_directories(dir);
+  std::ofstream(dir / "keep.txt") << "mine\n";
+  try {
+    report::write_report(fixture().input(false), small_report(dir, nullptr));
+    ADD_FAILURE() << "no error";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a curv report"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"keep.txt"}));
+  EXPECT_EQ(read_file(dir / "keep.txt"), "mine\n");
+  EXPECT_EQ(listing(dir.parent_path()), (std::set<std::string>{"mine"}));
+  // An empty directory is fine.
+  const fs::path empty = temp_dir() / "empty";
+  fs::create_directories(empty);
+  report::ReportOptions o = small_report(empty, nullptr);
+  o.kinds = {};
+  report::write_report(fixture().input(false), o);
+  EXPECT_TRUE(fs::exists(empty / "index.html"));
 }
 
 TEST(Report, UncreatableDirectoryIsAnOutputError) {

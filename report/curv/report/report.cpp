@@ -24,7 +24,6 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <set>
 
 namespace curv::report {
 
@@ -195,7 +194,7 @@ struct SheetOut {
 
 //! The report while it is written: its inputs, report.json, the page and the files so far.
 struct Report {
-  Report(const ReportInput& input, const ReportOptions& options)
+  Report(const ReportInput& input, const ReportOptions& options, const std::string& staging)
       : in(input),
         o(options),
         surface(*input.surface),
@@ -205,7 +204,7 @@ struct Report {
         ref(input.methods[input.reference]),
         mesh(surface.is_mesh() && surface.num_faces() > 0),
         has_truth(input.truth != nullptr),
-        dir(options.dir) {}
+        dir(staging) {}
 
   const ReportInput& in;
   const ReportOptions& o;
@@ -214,9 +213,9 @@ struct Report {
   const Comparison& c;
   const std::vector<std::string>& methods;
   const std::string& ref;
-  const bool mesh;       // pictures can be drawn
-  const bool has_truth;  // error maps and RMS errors
-  const fs::path dir;
+  const bool mesh;             // pictures can be drawn
+  const bool has_truth;        // error maps and RMS errors
+  const fs::path dir;          // the staging directory, swapped in at the end
   json j;                      // report.json
   json files = json::array();  // written so far, in order
   HtmlPage page;
@@ -257,13 +256,16 @@ void add_panel_rects(const render::Sheet& sheet, json& panels) {
 
 // --- The sections, in page order -----------------------------------------------------------------
 
-void create_report_directory(const ReportOptions& o) {
+//! The destination may be new, empty or an earlier report (it is replaced whole); a directory
+//! holding anything else is refused rather than deleted.
+void check_report_destination(const ReportOptions& o) {
   const fs::path dir = o.dir;
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw OutputError(o.dir + ": cannot create the report directory" +
-                      (ec ? ": " + ec.message() : ""));
+  if (!fs::is_directory(dir, ec) || fs::exists(dir / "report.json", ec)) return;
+  if (fs::directory_iterator(dir, ec) != fs::directory_iterator() || ec)
+    throw OutputError(o.dir +
+                      ": exists and is not a curv report (no report.json); the report replaces "
+                      "its directory whole, so give a new or empty one");
 }
 
 //! The head of report.json and of the page: input, methods, options.
@@ -784,17 +786,15 @@ void write_page(Report& r) {
                           "scales, camera, panel rectangles and counts behind the pictures");
   page.footer = "Written by curv compare -o. Same input and options give byte-identical files.";
   write_file_atomically((r.dir / "index.html").string(), render_html(page));
-  r.log("report: " + (r.dir / "index.html").string());
+  r.log("report: " + (fs::path(r.o.dir) / "index.html").string());
 }
 
 //! The driver: the sections in page order.
-void write_report_files(const ReportInput& in, const ReportOptions& o) {
-  create_report_directory(o);
-  Report r(in, o);
+void write_report_files(Report& r) {
   add_facts(r);
   add_summary(r);
   write_stats_csv(r);
-  if (r.mesh && (!o.kinds.empty() || r.has_truth)) set_up_scene(r);
+  if (r.mesh && (!r.o.kinds.empty() || r.has_truth)) set_up_scene(r);
   if (r.wants("curvature")) add_curvature_maps(r);
   if (r.has_truth) add_error_maps(r);
   if (r.wants("contours")) add_line_drawings(r);
@@ -806,25 +806,13 @@ void write_report_files(const ReportInput& in, const ReportOptions& o) {
 }  // namespace
 
 void write_report(const ReportInput& in, const ReportOptions& o) {
-  const fs::path dir = o.dir;
-  std::error_code ec;
-  const bool existed = fs::exists(dir, ec);
-  std::set<fs::path> before;
-  if (existed && fs::is_directory(dir, ec))
-    for (const auto& e : fs::directory_iterator(dir, ec)) before.insert(e.path());
-  try {
-    write_report_files(in, o);
-  } catch (...) {
-    if (!existed) {
-      fs::remove_all(dir, ec);
-    } else if (fs::is_directory(dir, ec)) {
-      std::vector<fs::path> added;
-      for (const auto& e : fs::directory_iterator(dir, ec))
-        if (!before.count(e.path())) added.push_back(e.path());
-      for (const auto& p : added) fs::remove_all(p, ec);
-    }
-    throw;
-  }
+  check_report_destination(o);
+  // Built beside the destination and swapped in whole: a failure part-way leaves the directory
+  // as it was (an earlier report intact, a new one never created).
+  AtomicDirectory staging(o.dir);
+  Report r(in, o, staging.path());
+  write_report_files(r);
+  staging.commit();
 }
 
 }  // namespace curv::report

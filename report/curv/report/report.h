@@ -1,9 +1,10 @@
 #pragma once
 //! \file The estimators compared as a report a person would rather look at (`curv compare INPUT
 //! -o REPORT_DIR`): contact sheets drawn by render/, segmentations by segment/, tables from the
-//! comparison of eval/, and a page. write_report writes into the report directory (created if
-//! needed; files of the same names are replaced, others are left alone), every file atomically,
-//! index.html last. One section of the page each:
+//! comparison of eval/, and a page. write_report builds the report in a directory beside
+//! REPORT_DIR and swaps it in whole (AtomicDirectory): REPORT_DIR is new, empty or an earlier
+//! report, which the new one replaces at once; a directory holding other files is refused.
+//! One section of the page each:
 //!   summary        the statistics table; stats.csv is the same table (as `curv compare --csv`,
 //!                  without the timing column; RMS errors with ground truth);
 //!   curvature.png  mean curvature H and k1, k2 of every method (rows H, k1, k2; one column per
@@ -71,9 +72,10 @@ struct ReportInput {
   std::vector<AccuracyStats> accuracy;              //!< per method, with truth
 };
 
-//! Writes the report. A failure part-way leaves no partial report: the files written so far are
-//! removed, and the directory too when this call created it.
-//! \throw OutputError when the directory cannot be created or a file written; UsageError and
+//! Writes the report. A failure part-way leaves REPORT_DIR as it was: an earlier report intact,
+//! no directory where there was none. Within an OutputTransaction the swap waits for its commit.
+//! \throw OutputError when the directory cannot be created or a file written, or REPORT_DIR
+//! holds files that are not a report's; UsageError and
 //! InputError as the renderer and the segmentation throw them (e.g. `clusters` < 1).
 void write_report(const ReportInput& in, const ReportOptions& options);
 

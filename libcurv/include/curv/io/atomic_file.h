@@ -48,6 +48,37 @@ class CURV_API AtomicFile {
   bool direct_ = false;  //!< writing into a device, FIFO or stdout: no temporary
 };
 
+//! An output directory built beside its destination and swapped in whole: a run that fails (or
+//! is interrupted) leaves the destination as it was, a run that succeeds replaces it at once.
+//! Files are written into path() (with AtomicFile as usual: they go straight into the staging
+//! directory, not through the transaction); commit() exchanges the staging directory with the
+//! destination (renameat2 RENAME_EXCHANGE; where the file system lacks it, two renames) and
+//! removes the old contents. Within an OutputTransaction the swap waits for its commit().
+//! The staging directory is `<parent>/.<name>.tmp.<pid>.<n>` and is removed on failure, on a
+//! signal (by remove_pending_temp_files) and, after a SIGKILL, by the next run writing there.
+class CURV_API AtomicDirectory {
+ public:
+  //! Creates the destination's parent directories and the staging directory.
+  //! \throw OutputError if they cannot be created or `path` exists and is not a directory.
+  explicit AtomicDirectory(std::string path);
+  //! Removes the staging directory unless commit() succeeded.
+  ~AtomicDirectory();
+  AtomicDirectory(const AtomicDirectory&) = delete;
+  AtomicDirectory& operator=(const AtomicDirectory&) = delete;
+
+  //! The staging directory, where the files are written.
+  const std::string& path() const { return temp_; }
+  //! The destination.
+  const std::string& destination() const { return target_; }
+  //! Swaps the staging directory in (or stages it in the active transaction).
+  //! \throw OutputError on failure (the destination then is as it was).
+  void commit();
+
+ private:
+  std::string target_, temp_;
+  bool committed_ = false;
+};
+
 //! Writes `contents` to `path` atomically.
 CURV_API void write_file_atomically(const std::string& path, std::string_view contents);
 
@@ -67,8 +98,8 @@ class CURV_API OutputTransaction {
   void commit();
 };
 
-//! Temporary files currently open or staged, so an app's signal handler can unlink them before
-//! exiting (async-signal-safe: fills `out` with up to `max` C strings owned by the registry).
-CURV_API int pending_temp_files(const char** out, int max);
+//! Removes every temporary file and staging directory of this process: for an app's signal
+//! handler before it exits (async-signal-safe: system calls only, no allocation).
+CURV_API void remove_pending_temp_files();
 
 }  // namespace curv

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <array>
@@ -46,10 +47,81 @@ std::string errno_text() { return std::strerror(errno); }
 // the signal table may point into it).
 struct Staged {
   std::string temp, target;
+  bool directory = false;
 };
 std::mutex g_stage_mutex;
 bool g_transaction = false;
 std::list<Staged> g_staged;
+std::list<std::string> g_staging_dirs;  // AtomicDirectory's, while files are written into them
+
+//! Whether `target` lies directly in a staging directory (its file then goes straight in: the
+//! directory is the unit the transaction swaps). Call with g_stage_mutex held.
+bool in_staging_dir(const std::string& target) {
+  const std::string parent = std::filesystem::path(target).parent_path().string();
+  for (const std::string& d : g_staging_dirs)
+    if (d == parent) return true;
+  return false;
+}
+
+//! Removes `path` whether it is a file or a (staging) directory.
+void remove_output(const std::string& path, bool directory) {
+  if (!directory) {
+    std::remove(path.c_str());
+    return;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(path, ec);
+}
+
+//! Puts the staging directory `temp` in place of `target`: a rename where there is nothing, an
+//! exchange (then the old contents, now under `temp`, removed) where a directory is.
+void swap_in_directory(const std::string& temp, const std::string& target) {
+  struct stat st {};
+  if (::lstat(target.c_str(), &st) != 0) {
+    if (std::rename(temp.c_str(), target.c_str()) != 0)
+      throw OutputError(target + ": cannot move the directory into place: " + errno_text());
+    return;
+  }
+  if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+    if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+      throw OutputError(target + ": cannot swap the new directory in: " + errno_text());
+    // No exchange on this file system: the old one aside, the new one in, the old one back on
+    // failure.
+    const std::string old = temp + ".old";
+    if (std::rename(target.c_str(), old.c_str()) != 0)
+      throw OutputError(target + ": cannot move the old directory aside: " + errno_text());
+    if (std::rename(temp.c_str(), target.c_str()) != 0) {
+      const std::string why = errno_text();
+      std::rename(old.c_str(), target.c_str());
+      throw OutputError(target + ": cannot move the directory into place: " + why);
+    }
+    remove_output(old, true);
+    return;
+  }
+  remove_output(temp, true);  // the old contents
+}
+
+//! Empties and removes a flat directory with system calls only (for a signal handler).
+void remove_flat_directory(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  alignas(8) char buf[4096];
+  for (;;) {
+    const long n = ::syscall(SYS_getdents64, fd, buf, sizeof buf);
+    if (n <= 0) break;
+    for (long off = 0; off < n;) {
+      // struct linux_dirent64: ino (8), off (8), reclen (2), type (1), name.
+      unsigned short reclen = 0;
+      std::memcpy(&reclen, buf + off + 16, sizeof reclen);
+      const char* name = buf + off + 19;
+      if (!(name[0] == '.' && (name[1] == 0 || (name[1] == '.' && name[2] == 0))))
+        ::unlinkat(fd, name, 0);
+      off += reclen;
+    }
+  }
+  ::close(fd);
+  ::rmdir(path);
+}
 
 #ifndef NAME_MAX
 constexpr std::size_t kNameMax = 255;
@@ -82,8 +154,10 @@ void remove_stale_temporaries(const std::string& dir, const std::string& prefix)
     const auto r = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
     if (r.ec != std::errc() || r.ptr == rest.data() || *r.ptr != '.' || pid <= 0 || pid == self)
       continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH)
-      ::unlink((dir + "/" + std::string(name)).c_str());
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      const std::string stale = dir + "/" + std::string(name);
+      if (::unlink(stale.c_str()) != 0 && errno == EISDIR) remove_output(stale, true);
+    }
   }
   ::closedir(d);
 }
@@ -176,7 +250,7 @@ void AtomicFile::commit() {
   if (!ok || close_rc != 0) throw OutputError(path_ + ": write failed: " + errno_text());
   {
     std::lock_guard<std::mutex> lock(g_stage_mutex);
-    if (g_transaction) {
+    if (g_transaction && !in_staging_dir(target_)) {
       for (const Staged& s : g_staged)
         if (s.target == target_) throw OutputError(path_ + ": written twice in one run");
       g_staged.push_back({temp_, target_});
@@ -206,7 +280,7 @@ OutputTransaction::OutputTransaction() {
 OutputTransaction::~OutputTransaction() {
   std::lock_guard<std::mutex> lock(g_stage_mutex);
   for (const Staged& s : g_staged) {
-    std::remove(s.temp.c_str());
+    remove_output(s.temp, s.directory);
     unregister_temp(s.temp.c_str());
   }
   g_staged.clear();
@@ -217,10 +291,19 @@ void OutputTransaction::commit() {
   std::lock_guard<std::mutex> lock(g_stage_mutex);
   while (!g_staged.empty()) {
     const Staged& s = g_staged.front();
-    if (std::rename(s.temp.c_str(), s.target.c_str()) != 0) {
-      const std::string why = s.target + ": cannot move output into place: " + errno_text();
+    std::string why;
+    if (s.directory) {
+      try {
+        swap_in_directory(s.temp, s.target);
+      } catch (const OutputError& e) {
+        why = e.what();
+      }
+    } else if (std::rename(s.temp.c_str(), s.target.c_str()) != 0) {
+      why = s.target + ": cannot move output into place: " + errno_text();
+    }
+    if (!why.empty()) {
       for (const Staged& rest : g_staged) {
-        std::remove(rest.temp.c_str());
+        remove_output(rest.temp, rest.directory);
         unregister_temp(rest.temp.c_str());
       }
       g_staged.clear();
@@ -231,13 +314,74 @@ void OutputTransaction::commit() {
   }
 }
 
-int pending_temp_files(const char** out, int max) {
-  int n = 0;
+AtomicDirectory::AtomicDirectory(std::string path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  target_ = fs::is_symlink(path, ec) ? fs::weakly_canonical(path, ec).string() : path;
+  if (ec || target_.empty()) target_ = path;
+  // "." or "dir/": the directory by its name, so that its parent is where the staging goes.
+  const auto by_name = [](fs::path p) {
+    p = p.lexically_normal();
+    return p.filename().empty() && p.has_parent_path() ? p.parent_path() : p;
+  };
+  fs::path dest = by_name(target_);
+  if (dest.filename() == "." || dest.filename() == ".." || dest.filename().empty())
+    dest = by_name(fs::absolute(dest, ec));
+  target_ = dest.string();
+  struct stat st {};
+  if (::stat(target_.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    throw OutputError(path + ": exists and is not a directory");
+  fs::path parent = dest.parent_path();
+  if (parent.empty()) parent = ".";
+  fs::create_directories(parent, ec);
+  if (ec || !fs::is_directory(parent))
+    throw OutputError(path + ": cannot create the directory" + (ec ? ": " + ec.message() : ""));
+  const std::string prefix = temp_prefix(dest.filename().string());
+  remove_stale_temporaries(parent.string(), prefix);
+  temp_ = (parent /
+           (prefix + std::to_string(::getpid()) + "." + std::to_string(g_counter.fetch_add(1))))
+              .string();
+  register_temp(temp_.c_str());
+  if (::mkdir(temp_.c_str(), 0777) != 0) {
+    const std::string why = errno_text();
+    unregister_temp(temp_.c_str());
+    throw OutputError(path + ": cannot create the directory: " + why);
+  }
+  std::lock_guard<std::mutex> lock(g_stage_mutex);
+  g_staging_dirs.push_back(temp_);
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  {
+    std::lock_guard<std::mutex> lock(g_stage_mutex);
+    g_staging_dirs.remove(temp_);
+  }
+  if (!committed_) remove_output(temp_, true);
+  unregister_temp(temp_.c_str());
+}
+
+void AtomicDirectory::commit() {
+  if (committed_) throw OutputError(target_ + ": directory already committed");
+  std::lock_guard<std::mutex> lock(g_stage_mutex);
+  g_staging_dirs.remove(temp_);
+  if (g_transaction) {
+    for (const Staged& s : g_staged)
+      if (s.target == target_) throw OutputError(target_ + ": written twice in one run");
+    g_staged.push_back({temp_, target_, /*directory=*/true});
+    register_temp(g_staged.back().temp.c_str());
+    unregister_temp(temp_.c_str());
+    committed_ = true;
+    return;
+  }
+  swap_in_directory(temp_, target_);
+  committed_ = true;
+}
+
+void remove_pending_temp_files() {
   for (auto& slot : g_pending) {
     const char* p = slot.load();
-    if (p && n < max) out[n++] = p;
+    if (p && ::unlink(p) != 0 && errno == EISDIR) remove_flat_directory(p);
   }
-  return n;
 }
 
 }  // namespace curv

@@ -235,6 +235,11 @@ const Table<EstimateTarget>& estimate_options() {
        "normal-cycle-ball: absolute radius (overrides --radius; 0: unset)", "",
        CURV_GET(t.options.normal_cycle_ball.radius_abs),
        CURV_SET(t.options.normal_cycle_ball.radius_abs = non_negative(v, "radius-abs", false))},
+      {"ball-bound", "", B, Kind::number,
+       "normal-cycle-ball: a ball holding more than this many times the edges of a regular "
+       "mesh's ball of its radius is cut (status truncated; 0: never)",
+       "", CURV_GET(t.options.normal_cycle_ball.ball_bound),
+       CURV_SET(t.options.normal_cycle_ball.ball_bound = non_negative(v, "ball-bound", false))},
       {"k", "", B, Kind::integer, "cubic on point clouds: neighbours", "",
        CURV_GET(static_cast<long long>(t.options.cubic.k)),
        CURV_SET(t.options.cubic.k = integer_in(v, "k", 3, 10000))},

@@ -682,7 +682,7 @@ void bind(py::module_& m) {
             for (const auto& v : c.field->vertices) *o++ = status_has_estimate(v.status);
             return out;
           },
-          "(n,) bool: the vertex has an estimate (status ok or not_converged)")
+          "(n,) bool: the vertex has an estimate (status ok, not_converged or truncated)")
       .def_property_readonly(
           "mean",
           [](const PyCurvature& c) {

@@ -21,7 +21,8 @@ import json
 import math
 import sys
 
-STATUSES = ["ok", "not_converged", "unreferenced", "too_few_samples", "ill_conditioned", "degenerate"]
+STATUSES = ["ok", "not_converged", "unreferenced", "too_few_samples", "ill_conditioned", "degenerate",
+            "truncated"]
 OVER = 50.0  # the "extreme" threshold, a multiple of p99
 
 FIELDS = ["file", "vertices", "not_ok_pct", "failed_pct"] + STATUSES[1:] + [

@@ -10,7 +10,7 @@ import pytest
 
 import curv
 
-STATUSES_WITH_ESTIMATE = ("ok", "not_converged")
+STATUSES_WITH_ESTIMATE = ("ok", "not_converged", "truncated")
 
 
 def assert_same_as_csv(result, table, columns_of):

@@ -2,8 +2,10 @@
 // every other vertex, and every other vertex's one-ring holds the hub. Each neighbourhood and the
 // work per vertex are bounded, so the estimators and the segmenter run in the memory of an
 // ordinary mesh of that size. Before: `robust` took 24 GB (all pairs of the hub's one-ring),
-// `cubic` 25 s (every 2-ring was the whole polygon) and the pruning of every region walked the
-// hub's 20,000 faces; the reader's orientation check walked them once per edge.
+// `cubic` 25 s (every 2-ring was the whole polygon), `normal-cycle-ball` work quadratic in the
+// corners (every ball was the whole polygon) and the pruning of every region walked the hub's
+// 20,000 faces; the reader's orientation check walked them once per edge. The vertices where a
+// bound bites are `truncated` (tests/estimators/truncated_test.cpp).
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -57,7 +59,8 @@ TEST(HighValence, EveryEstimatorRunsInBoundedMemoryAroundAHub) {
 #endif
   const fs::path mesh = polygon(20000);
   const fs::path dir = temp_dir();
-  for (const char* m : {"robust", "robust-edge", "cubic", "rusinkiewicz", "normal-cycle"}) {
+  for (const char* m :
+       {"robust", "robust-edge", "cubic", "rusinkiewicz", "normal-cycle", "normal-cycle-ball"}) {
     std::string err;
     const int rc = run_in(kAddressSpaceMiB,
                           "estimate -q " + shell_quoted(mesh) + " -m " + m + " --csv " +

@@ -33,14 +33,16 @@ enum class VertexStatus : std::uint8_t {
   too_few_samples,  //!< not enough neighbours or samples to fit the tensor
   ill_conditioned,  //!< the fit's normal equations were (near) singular
   degenerate,       //!< zero normal, zero-area neighbourhood or non-finite input around the vertex
+  truncated,        //!< the neighbourhood was cut at its size bound (a hub's fan, a far outlier);
+                    //!< estimate valid but flagged
 };
-inline constexpr int kVertexStatusCount = 6;
+inline constexpr int kVertexStatusCount = 7;
 
 //! Stable lowercase names used in CSV files and summaries ("ok", "too_few_samples", ...).
 CURV_API std::string_view status_name(VertexStatus status);
 //! Whether k1, k2, d1, d2 of a vertex with this status are meaningful.
 inline bool status_has_estimate(VertexStatus s) {
-  return s == VertexStatus::ok || s == VertexStatus::not_converged;
+  return s == VertexStatus::ok || s == VertexStatus::not_converged || s == VertexStatus::truncated;
 }
 
 struct VertexCurvature {

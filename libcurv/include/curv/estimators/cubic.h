@@ -59,7 +59,9 @@ struct CubicOptions {
 //! non-finite normal, neighbours all at c's position along the tangent plane, or a normal at odds
 //! with the neighbours' (see above);
 //! `too_few_samples` with fewer than 3 neighbours or fewer than 7 equations;
-//! `ill_conditioned` when the neighbours do not determine the seven coefficients.
+//! `ill_conditioned` when the neighbours do not determine the seven coefficients; `truncated`
+//! (estimate valid) where a mesh's rings hold more than 256 vertices (around a hub of a
+//! fan-triangulated polygon) and the fit took the 256 nearest in hops.
 //! \throw UsageError if the normals' count differs from the points', `topology` is null (or built
 //! for another vertex count) for a mesh, rings < 1, k < 3, or min_normal_z is not in [0, 1).
 CURV_API CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topology,

@@ -81,6 +81,14 @@ struct NormalCycleBallOptions {
   NormalCycleBallArea ball_area = NormalCycleBallArea::faces;
   //! As NormalCycleOptions::tensor_normal.
   bool tensor_normal = false;
+  //! Bound on a ball's work, as a multiple of the edges (the incidences of its vertices) that
+  //! the ball of the same radius holds on a regular triangulation of the mean edge length,
+  //! 6 (1 + 8 pi rho^2 / sqrt 3) for a radius of rho mean edges (~350 at the default). A ball
+  //! that would pass it (a hub whose fan spans the mesh, edges far shorter than the mean) is cut
+  //! to the vertices nearer than the first one that would, the clipping radius to half that
+  //! distance, and the vertex gets the status `truncated`. Finite, >= 0; 0: no bound (the
+  //! work per vertex then grows with the ball's size).
+  double ball_bound = 16.0;
 };
 
 //! Normal-cycle curvature at every vertex of a triangle mesh, over the one-ring. `normals` (unit,

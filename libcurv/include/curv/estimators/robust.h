@@ -273,7 +273,9 @@ struct RobustOptions {
 //! (zero or non-finite normal), `too_few_samples` (fewer than 3 points left in the region, fewer
 //! than 3 samples, or fewer than min_fit_points points carrying weight in the final fit),
 //! `ill_conditioned` (singular normal equations, or a standard error above max_standard_error /
-//! spacing), `not_converged` (iteration cap reached; the estimate is valid). The field's
+//! spacing), `not_converged` (iteration cap reached; the estimate is valid), `truncated` (the
+//! operating region held more than 512 points, a far outlier's or a hub's, and the nearest 512
+//! were kept; the estimate is valid). The field's
 //! standard_error holds se(k1), se(k2) per point (0 without an estimate).
 //! With `run.derivatives`, also the symmetric 2x2x2 derivative tensor C, fitted to the curvature
 //! tensor variation samples S(p2) - S(p1), each tensor re-expressed in c's frame, with the final

@@ -7,6 +7,7 @@
 #include "curv/core/topology.h"
 #include "curv/export.h"
 
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -29,10 +30,14 @@ class CURV_API GeodesicBall {
   //! All vertices within edge-path distance <= radius of `center` (edge lengths are Euclidean
   //! lengths of mesh edges), centre first (distance 0), then in order of increasing distance
   //! (ties by index). Clears `out` first. Only vertices connected to the centre are reached.
+  //! `max_work` > 0 bounds the work: the search stops before the vertex whose edges would take
+  //! the edges relaxed from vertices other than the centre past it (a hub of a fan-triangulated
+  //! polygon), and `out` is then every vertex nearer than that vertex. Returns that vertex's
+  //! distance, or +infinity when the whole radius was searched.
   //! \throw UsageError if the mesh or topology size differs from the workspace's, `center` is out
   //! of range, or radius is negative or NaN.
-  void gather(const Surface& mesh, const MeshTopology& topology, int center, double radius,
-              std::vector<Neighbor>& out);
+  double gather(const Surface& mesh, const MeshTopology& topology, int center, double radius,
+                std::vector<Neighbor>& out, std::size_t max_work = 0);
 
  private:
   struct Entry {
@@ -49,8 +54,8 @@ class CURV_API GeodesicBall {
 //! it is left all zero, so one scratch array serves many calls. \throw UsageError if `center` is
 //! out of range or rings < 0. `max_points` > 0 stops the search once that many are found (the
 //! rings nearest in hops first): a hub of valence n would otherwise make every 2-ring around it
-//! cost O(n).
-CURV_API void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
+//! cost O(n). Returns whether the cap left out a vertex of the rings.
+CURV_API bool k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
                      std::vector<int>& scratch_mark, std::size_t max_points = 0);
 
 //! A kd-tree (nanoflann) over a fixed point set (the positions are copied). Queries are const and

@@ -15,6 +15,7 @@ std::string_view status_name(VertexStatus status) {
     case VertexStatus::too_few_samples: return "too_few_samples";
     case VertexStatus::ill_conditioned: return "ill_conditioned";
     case VertexStatus::degenerate: return "degenerate";
+    case VertexStatus::truncated: return "truncated";
   }
   return "unknown";
 }

@@ -18,7 +18,8 @@ namespace {
 
 // Neighbours a mesh fit takes at most: the 2-ring of an ordinary vertex holds ~18, but around a
 // hub (a fan-triangulated polygon of 200,000 corners) every 2-ring is the whole polygon, which
-// made cubic quadratic (84 s on a 30,000-fan cap). The search stops there (k_ring max_points).
+// made cubic quadratic (84 s on a 30,000-fan cap). The search stops there (k_ring max_points)
+// and the vertex is `truncated`.
 constexpr std::size_t kMaxRingPoints = 256;
 
 // Per-thread scratch, handed to one chunk of vertices at a time (at most one per concurrently
@@ -86,8 +87,9 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
 
           // Neighbour indices into ws->ring.
           ws->ring.clear();
+          bool cut = false;
           if (mesh) {
-            k_ring(*topology, c, options.rings, ws->ring, ws->ring_mark, kMaxRingPoints);
+            cut = k_ring(*topology, c, options.rings, ws->ring, ws->ring_mark, kMaxRingPoints);
           } else {
             index->knn_of(c, options.k, ws->knn);
             for (const Neighbor& nb : ws->knn) ws->ring.push_back(nb.index);
@@ -180,7 +182,7 @@ CurvatureField cubic_curvature(const Surface& surface, const MeshTopology* topol
                               -6.0 * x(6) / s_2};
             out.dcurv = rotate_tensor(cuv, out.d1.dot(u), out.d1.dot(v));
           }
-          out.status = VertexStatus::ok;
+          out.status = cut ? VertexStatus::truncated : VertexStatus::ok;
         }
         pool.release(std::move(ws));
       },

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -211,13 +212,18 @@ void one_ring_sum(const Geometry& g, int v, VertexSum& sum) {
 }
 
 // The geodesic ball of `radius`: every edge reached, clipped to the Euclidean ball, and the area
-// of the faces inside it (or of the disc).
-void ball_sum(const Geometry& g, int v, double radius, NormalCycleBallArea ball_area,
-              BallWorkspace& ws, VertexSum& sum) {
+// of the faces inside it (or of the disc). A ball cut at `max_work` edges (the gather stopped at
+// geodesic distance d) is the ball of radius d / 2, the one whose gather the cut vertices lie
+// beyond; returns whether it was cut.
+bool ball_sum(const Geometry& g, int v, double radius, std::size_t max_work,
+              NormalCycleBallArea ball_area, BallWorkspace& ws, VertexSum& sum) {
   const auto& pos = g.mesh.positions;
   const auto& edges = g.topology.edges();
   const Vec3& c = pos[v];
-  ws.ball.gather(g.mesh, g.topology, v, 2.0 * radius, ws.reached);
+  const double stopped_at =
+      ws.ball.gather(g.mesh, g.topology, v, 2.0 * radius, ws.reached, max_work);
+  const bool cut = stopped_at < std::numeric_limits<double>::infinity();
+  if (cut) radius = 0.5 * stopped_at;
   for (const Neighbor& nb : ws.reached) ws.in_ball[nb.index] = 1;
   for (const Neighbor& nb : ws.reached) {
     const int w = nb.index;
@@ -242,6 +248,7 @@ void ball_sum(const Geometry& g, int v, double radius, NormalCycleBallArea ball_
   }
   for (const Neighbor& nb : ws.reached) ws.in_ball[nb.index] = 0;
   if (ball_area == NormalCycleBallArea::disc) sum.area = std::numbers::pi * radius * radius;
+  return cut;
 }
 
 // The eigenvector of T nearest to n when its eigenvalue is separated from the other two, else n.
@@ -264,10 +271,26 @@ Vec3 tensor_normal(const Eigen::Matrix3d& T, const Vec3& n) {
   return normal;
 }
 
+// The edges a ball may take (0: no bound): `bound` x those of the ball of the same radius on a
+// regular triangulation of the mean edge length.
+std::size_t ball_work_bound(const Surface& mesh, double radius, double bound) {
+  if (!std::isfinite(bound) || bound < 0.0)
+    throw UsageError("normal-cycle-ball: ball_bound must be finite and >= 0");
+  if (bound == 0.0) return 0;
+  const double edge = mean_edge_length(mesh);
+  if (!(edge > 0.0)) return 0;  // no edge to measure by: nothing to bound either
+  const double rho = radius / edge;
+  const double regular = 6.0 * (1.0 + 8.0 * std::numbers::pi * rho * rho / std::sqrt(3.0));
+  const double work = std::ceil(bound * regular);
+  constexpr double kMax = 1e15;  // a bound no ball reaches: none
+  return work >= kMax ? 0 : static_cast<std::size_t>(work);
+}
+
 // What a region is: the one-ring, or a ball of `radius` with its area measure.
 struct Region {
   bool ball = false;
   double radius = 0.0;
+  std::size_t max_work = 0;  // the ball's bound (0: none)
   NormalCycleBallArea ball_area = NormalCycleBallArea::faces;
   bool tensor_normal = false;
 };
@@ -287,10 +310,11 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals, const 
   }
   const Vec3 n = n_in / nn;
   VertexSum sum;
+  bool cut = false;
   if (!ws)
     one_ring_sum(g, v, sum);
   else
-    ball_sum(g, v, region.radius, region.ball_area, *ws, sum);
+    cut = ball_sum(g, v, region.radius, region.max_work, region.ball_area, *ws, sum);
 
   out.normal = n;
   if (!(sum.area > 0.0) || !std::isfinite(sum.area)) {
@@ -312,7 +336,7 @@ void estimate_vertex(const Geometry& g, const std::vector<Vec3>& normals, const 
   const double e = u.dot(T * u), f = u.dot(T * w), gg = w.dot(T * w);
   // Swapped directions: rotate the tangential tensor by 90 degrees.
   set_principal_from_tensor(gg, -f, e, u, w, normal, out);
-  out.status = VertexStatus::ok;
+  out.status = cut ? VertexStatus::truncated : VertexStatus::ok;
 }
 
 // Checks the inputs (shared by both regions).
@@ -374,6 +398,7 @@ CurvatureField normal_cycle_ball_curvature(const Surface& mesh, const MeshTopolo
   region.radius = ball_radius(mesh, options);
   region.ball_area = options.ball_area;
   region.tensor_normal = options.tensor_normal;
+  region.max_work = ball_work_bound(mesh, region.radius, options.ball_bound);
   return estimate_all(mesh, topology, normals, region, run);
 }
 

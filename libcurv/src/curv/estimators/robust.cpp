@@ -180,6 +180,7 @@ void grow(std::vector<T>& v, int n) {
 struct Workspace {
   std::optional<detail::RegionBall> ball;
   std::vector<Neighbor> region;
+  bool region_cut = false;    // the region was cut at kMaxRegionPoints
   std::vector<int> local_of;  // vertex -> local point index, -1 elsewhere (reset after use)
 
   // Points kept after pruning; point 0 is the centre.
@@ -281,7 +282,8 @@ void collect_region(const Context& ctx, Workspace& ws, int c, double rho) {
   else
     ctx.index->radius(pos[c], rho, ws.region);
   // Both come centre first, then by increasing distance (ties by index): keep the nearest.
-  if (ws.region.size() > kMaxRegionPoints) ws.region.resize(kMaxRegionPoints);
+  ws.region_cut = ws.region.size() > kMaxRegionPoints;
+  if (ws.region_cut) ws.region.resize(kMaxRegionPoints);
 
   // Mark the region, then add the one-ring (clouds: the 6 nearest) where it lies beyond rho.
   // local_of holds -2 for "in region, not yet placed".
@@ -311,6 +313,7 @@ void collect_region(const Context& ctx, Workspace& ws, int c, double rho) {
         if (ws.region.size() >= kMaxRegionPoints) break;
         add_missing(q.index);
       }
+      ws.region_cut = true;
     }
   } else {
     for (int q : ctx.nearest[c])
@@ -1017,6 +1020,9 @@ VertexFit fit_vertex(const Context& ctx, Workspace& ws, int c, const std::vector
       return out;
     }
   }
+  // A region cut at its bound: the estimate stands, flagged (not_converged is kept, the rarer).
+  if (!new_normal && ws.region_cut && out.vc.status == VertexStatus::ok)
+    out.vc.status = VertexStatus::truncated;
   if (curvature) set_principal_from_tensor(fit.S.e, fit.S.f, fit.S.g, u, v, nc, out.vc);
   if (ctx.options.diagnostics) {
     double wsum = 0.0;

@@ -28,10 +28,17 @@ namespace curv::detail {
 //! entries (a radius of many edge lengths) turns the rest of the queue into a binary heap, so that
 //! insertions stay logarithmic. The output is sorted only when the pops came out of (distance,
 //! index) order (ties through zero-length or absorbed edges).
+//!
+//! `max_work` > 0 bounds the edges relaxed from vertices other than the centre (whose own edges
+//! are always taken): the search stops before settling a vertex whose edges would pass it, and
+//! drops the settled vertices at that vertex's distance d, so `out` is every vertex at distance
+//! < d. Returns d, or +infinity when the search reached `radius` within the bound. Entries are
+//! popped in (distance, index) order, so which vertices are kept does not depend on the queue.
 template <class Length, class Entry>
-void bounded_dijkstra(const MeshTopology& topology, int center, double radius, Length&& length,
-                      std::vector<double>& distances, std::vector<int>& touched,
-                      std::vector<Entry>& queue_buffer, std::vector<Neighbor>& out) {
+double bounded_dijkstra(const MeshTopology& topology, int center, double radius, Length&& length,
+                        std::vector<double>& distances, std::vector<int>& touched,
+                        std::vector<Entry>& queue_buffer, std::vector<Neighbor>& out,
+                        std::size_t max_work = 0) {
   struct {
     std::vector<int>& touched;
     std::vector<Entry>& queue;
@@ -47,11 +54,20 @@ void bounded_dijkstra(const MeshTopology& topology, int center, double radius, L
   s.queue.push_back({0.0, center});
   std::size_t head = 0;
   bool sorted = true;  // out[1..] in (distance, index) order so far
+  double stopped_at = kInf;
+  std::size_t work = 0;
   auto before = [](double d, int v, const Entry& e) { return d < e.d || (d == e.d && v < e.v); };
   // Settles a popped entry unless it is stale, and relaxes its edges: `queue` takes each entry
-  // that improves a distance.
+  // that improves a distance. False when the work bound stops the search.
   auto settle = [&](const Entry e, auto&& queue) {  // e by value: queue may reallocate
-    if (e.d > dist[e.v]) return;                    // stale
+    if (e.d > dist[e.v]) return true;               // stale
+    if (max_work > 0 && e.v != center) {
+      work += topology.vertex_neighbors(e.v).size();
+      if (work > max_work) {
+        stopped_at = e.d;
+        return false;
+      }
+    }
     if (out.size() > 1) {
       const Neighbor& last = out.back();
       if (e.d < last.distance || (e.d == last.distance && e.v < last.index)) sorted = false;
@@ -66,6 +82,7 @@ void bounded_dijkstra(const MeshTopology& topology, int center, double radius, L
       dist[w] = nd;
       queue(Entry{nd, w});
     }
+    return true;
   };
   // Sorted-array phase: insertion by shifting the larger entries up.
   auto insert_sorted = [&](const Entry& x) {
@@ -78,9 +95,12 @@ void bounded_dijkstra(const MeshTopology& topology, int center, double radius, L
     }
     q[i] = x;
   };
-  bool heap = false;
+  bool heap = false, stopped = false;
   while (head < s.queue.size()) {
-    settle(s.queue[head++], insert_sorted);
+    if (!settle(s.queue[head++], insert_sorted)) {
+      stopped = true;
+      break;
+    }
     if (s.queue.size() - head > kSortedMax) {
       heap = true;
       break;
@@ -101,15 +121,21 @@ void bounded_dijkstra(const MeshTopology& topology, int center, double radius, L
       std::pop_heap(s.queue.begin(), s.queue.end(), greater);
       const Entry e = s.queue.back();
       s.queue.pop_back();
-      settle(e, push_heap);
+      if (!settle(e, push_heap)) {
+        stopped = true;
+        break;
+      }
     }
   }
   if (!sorted)
     std::sort(out.begin() + 1, out.end(), [](const Neighbor& a, const Neighbor& b) {
       return a.distance != b.distance ? a.distance < b.distance : a.index < b.index;
     });
+  if (stopped)  // the vertices tied with the one not settled go too (out[0] is the centre)
+    while (out.size() > 1 && out.back().distance >= stopped_at) out.pop_back();
   for (int v : s.touched) dist[v] = kInf;
   s.touched.clear();
+  return stopped_at;
 }
 
 }  // namespace curv::detail

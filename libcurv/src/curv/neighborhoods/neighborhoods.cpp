@@ -33,8 +33,8 @@ GeodesicBall::GeodesicBall(int num_vertices) {
   queue_.reserve(256);
 }
 
-void GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int center,
-                          double radius, std::vector<Neighbor>& out) {
+double GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int center,
+                            double radius, std::vector<Neighbor>& out, std::size_t max_work) {
   out.clear();
   const int nv = static_cast<int>(dist_.size());
   if (topology.num_vertices() != nv || mesh.num_vertices() != nv)
@@ -45,16 +45,16 @@ void GeodesicBall::gather(const Surface& mesh, const MeshTopology& topology, int
   if (!(radius >= 0.0)) throw UsageError("GeodesicBall: radius must be >= 0");
 
   const auto& pos = mesh.positions;
-  detail::bounded_dijkstra(
+  return detail::bounded_dijkstra(
       topology, center, radius,
       [&](int v, std::size_t k) { return (pos[topology.vertex_neighbors(v)[k]] - pos[v]).norm(); },
-      dist_, touched_, queue_, out);
+      dist_, touched_, queue_, out, max_work);
 }
 
 // ---------------------------------------------------------------------------------------------
 // k_ring
 
-void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
+bool k_ring(const MeshTopology& topology, int center, int rings, std::vector<int>& out,
             std::vector<int>& scratch_mark, std::size_t max_points) {
   const std::size_t cap = max_points > 0 ? max_points : std::numeric_limits<std::size_t>::max();
   out.clear();
@@ -64,34 +64,38 @@ void k_ring(const MeshTopology& topology, int center, int rings, std::vector<int
   if (rings < 0) throw UsageError("k_ring: negative ring count");
   if (static_cast<int>(scratch_mark.size()) < nv) scratch_mark.resize(nv, 0);
 
-  // Breadth-first, one ring at a time; `out` doubles as the queue.
+  // Breadth-first, one ring at a time; `out` doubles as the queue. `cut`: a vertex of the rings
+  // was left out at the cap.
+  bool cut = false;
+  const auto visit = [&](int w) {
+    if (scratch_mark[w]) return true;
+    if (out.size() >= cap) {
+      cut = true;
+      return false;
+    }
+    scratch_mark[w] = 1;
+    out.push_back(w);
+    return true;
+  };
   scratch_mark[center] = 1;
   size_t ring_begin = 0;
-  for (int r = 0; r < rings; ++r) {
+  for (int r = 0; r < rings && !cut; ++r) {
     const size_t ring_end = out.size();
     if (r == 0) {
       for (int w : topology.vertex_neighbors(center))
-        if (!scratch_mark[w] && out.size() < cap) {
-          scratch_mark[w] = 1;
-          out.push_back(w);
-        }
+        if (!visit(w)) break;
     } else {
-      for (size_t i = ring_begin; i < ring_end && out.size() < cap; ++i)
-        for (int w : topology.vertex_neighbors(out[i])) {
-          if (out.size() >= cap) break;
-          if (!scratch_mark[w]) {
-            scratch_mark[w] = 1;
-            out.push_back(w);
-          }
-        }
+      for (size_t i = ring_begin; i < ring_end && !cut; ++i)
+        for (int w : topology.vertex_neighbors(out[i]))
+          if (!visit(w)) break;
     }
-    if (out.size() >= cap) break;
     if (out.size() == ring_end) break;  // nothing new: the component is exhausted
     ring_begin = ring_end;
   }
   scratch_mark[center] = 0;
   for (int v : out) scratch_mark[v] = 0;
   std::sort(out.begin(), out.end());
+  return cut;
 }
 
 // ---------------------------------------------------------------------------------------------

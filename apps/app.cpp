@@ -96,8 +96,10 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
 
 void add_keep_orientation(CLI::App& sub, bool& keep) {
   sub.add_flag("--keep-orientation", keep,
-               "Keep the faces' winding as read (default: where adjacent faces disagree, orient "
-               "each edge-connected component consistently, a closed one outward)");
+               "Keep the faces' winding and a cloud's normals as read (default: where adjacent "
+               "faces disagree, orient each edge-connected component consistently, a closed one "
+               "outward; reverse the given normals of a cloud that point against their "
+               "neighbours')");
 }
 
 const CLI::Validator& finite_positive() {

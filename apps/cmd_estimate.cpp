@@ -91,6 +91,11 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
                   " edges traversed the same way by both faces): " +
                   (report.flipped_faces ? std::to_string(report.flipped_faces) + " faces reoriented"
                                         : std::string("kept as read (--keep-orientation)")));
+    if (report.inconsistent_normals)
+      info(g, "  note: " + std::to_string(report.inconsistent_normals) +
+                  " given normals point against their neighbours': " +
+                  (report.flipped_normals ? std::string("reversed")
+                                          : std::string("kept as read (--keep-orientation)")));
     if (report.unreferenced_vertices)
       info(g, "  note: " + std::to_string(report.unreferenced_vertices) +
                   " unreferenced vertices (status 'unreferenced')");

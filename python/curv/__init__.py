@@ -45,7 +45,8 @@ __all__ = [
 def read(path, *, keep_orientation=False):
     """Reads a mesh (OFF, OBJ, PLY, STL) or point cloud (PLY, XYZ): a str or os.PathLike path.
     Where adjacent faces traverse their shared edge the same way, each edge-connected component
-    is oriented consistently (a closed one outward), as the `curv` command reads it, unless
+    is oriented consistently (a closed one outward), and a point cloud's given normals that point
+    against their neighbours' are reversed, as the `curv` command reads it, unless
     keep_orientation (the command's --keep-orientation). Raises InputError for a missing,
     unreadable or malformed file."""
     return _curv._read(_os.fspath(path), keep_orientation)

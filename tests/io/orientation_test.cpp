@@ -2,7 +2,8 @@
 // counts them and orients each edge-connected component consistently (a closed one outward), so
 // the estimates are those of the consistently wound mesh; ReadOptions::orient = false keeps the
 // faces as read. Before, a fandisk with every other face reversed gave exit 0, status ok
-// everywhere and k1 off by more than 25% at half its vertices.
+// everywhere and k1 off by more than 25% at half its vertices. Point clouds: given normals that
+// point against their neighbours' are found and reversed (before, they were used as given).
 #include "support/test_support.h"
 
 #include "curv/estimators/estimate.h"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -128,6 +130,134 @@ TEST(Orientation, TheCommandSaysWhatItReoriented) {
   EXPECT_EQ(kept.exit_code, 0) << kept.err;
   EXPECT_NE(kept.err.find("kept as read"), std::string::npos) << kept.err;
   EXPECT_NE(read_file(dir / "kept.csv"), read_file(dir / "clean.csv"));
+}
+
+// `cloud` as XYZ text with normals, those `reverse` selects written reversed.
+template <class Reverse>
+std::string xyz_text(const std::vector<Vec3>& pos, const std::vector<Vec3>& normals,
+                     Reverse reverse) {
+  std::ostringstream s;
+  s.precision(17);
+  for (size_t i = 0; i < pos.size(); ++i) {
+    const Vec3 n = reverse(static_cast<int>(i)) ? Vec3(-normals[i]) : normals[i];
+    s << pos[i].x() << " " << pos[i].y() << " " << pos[i].z() << " " << n.x() << " " << n.y() << " "
+      << n.z() << "\n";
+  }
+  return s.str();
+}
+
+GeneratedSurface torus_points(double noise) {
+  GenerateOptions g;
+  g.surface = AnalyticSurface::torus;
+  g.tessellation = Tessellation::irregular;
+  g.vertices = 6000;
+  g.noise = noise;
+  return generate_surface(g);
+}
+
+std::vector<Vec3> truth_normals(const GeneratedSurface& s) {
+  std::vector<Vec3> n;
+  for (const auto& t : s.truth) n.push_back(t.normal);
+  return n;
+}
+
+// One point in eleven (about 9%) reversed, scattered: every one is found and put back, on a
+// clean and on a noisy cloud; kept (and counted) with orient = false.
+TEST(CloudOrientation, ScatteredReversedNormalsArePutBack) {
+  for (double noise : {0.0, 0.05}) {
+    const GeneratedSurface torus = torus_points(noise);
+    const std::vector<Vec3> normals = truth_normals(torus);
+    const auto reversed = [](int i) { return (i * 7919) % 11 == 3; };
+    int expected = 0;
+    for (int i = 0; i < torus.mesh.num_vertices(); ++i) expected += reversed(i);
+    const std::string text = xyz_text(torus.mesh.positions, normals, reversed);
+    ReadReport report;
+    const Surface fixed = read_surface_from_memory("torus.xyz", text, {}, &report);
+    EXPECT_EQ(report.inconsistent_normals, expected) << noise;
+    EXPECT_EQ(report.flipped_normals, expected) << noise;
+    int wrong = 0;
+    for (int i = 0; i < fixed.num_vertices(); ++i) wrong += fixed.normals[i].dot(normals[i]) < 0.0;
+    EXPECT_EQ(wrong, 0) << noise;
+
+    ReadOptions keep;
+    keep.orient = false;
+    const Surface kept = read_surface_from_memory("torus.xyz", text, keep, &report);
+    EXPECT_EQ(report.inconsistent_normals, expected);
+    EXPECT_EQ(report.flipped_normals, 0);
+    wrong = 0;
+    for (int i = 0; i < kept.num_vertices(); ++i) wrong += kept.normals[i].dot(normals[i]) < 0.0;
+    EXPECT_EQ(wrong, expected);
+  }
+}
+
+// Consistent normals are left alone: a torus, and a thin sheet whose two sides lie closer than
+// the points' spacing, with opposite normals (a neighbour across the sheet lies along the normal
+// and is not trusted), and a point of either side flipped is still put back.
+TEST(CloudOrientation, ConsistentNormalsAndThinSheetsAreLeftAlone) {
+  const GeneratedSurface torus = torus_points(0.0);
+  ReadReport report;
+  read_surface_from_memory(
+      "torus.xyz", xyz_text(torus.mesh.positions, truth_normals(torus), [](int) { return false; }),
+      {}, &report);
+  EXPECT_EQ(report.inconsistent_normals, 0);
+
+  std::vector<Vec3> pos, normals;
+  constexpr int kSide = 40;
+  constexpr double kGap = 0.3;  // the sheet's thickness, in grid spacings
+  for (int side = 0; side < 2; ++side)
+    for (int y = 0; y < kSide; ++y)
+      for (int x = 0; x < kSide; ++x) {
+        pos.emplace_back(x, y, side * kGap);
+        normals.emplace_back(0.0, 0.0, side ? 1.0 : -1.0);
+      }
+  const Surface sheet = read_surface_from_memory(
+      "sheet.xyz", xyz_text(pos, normals, [](int) { return false; }), {}, &report);
+  EXPECT_EQ(report.inconsistent_normals, 0);
+  for (size_t i = 0; i < pos.size(); ++i) EXPECT_EQ(sheet.normals[i], normals[i]) << i;
+  const int bottom = 20 * kSide + 20, top = kSide * kSide + 10 * kSide + 10;
+  const Surface fixed = read_surface_from_memory(
+      "sheet.xyz", xyz_text(pos, normals, [&](int i) { return i == bottom || i == top; }), {},
+      &report);
+  EXPECT_EQ(report.flipped_normals, 2);
+  EXPECT_EQ(fixed.normals[bottom], normals[bottom]);
+  EXPECT_EQ(fixed.normals[top], normals[top]);
+}
+
+// The CGAL kitten's normals (the data README: "about 91% outward", i.e. against the direction
+// away from the centroid) are consistent with their neighbours': the 9% are concave regions, not
+// reversed normals, and nothing is changed.
+TEST(CloudOrientation, TheKittenIsConsistentAsGiven) {
+  CURV_REQUIRE_SHARED_DATA();
+  const fs::path kitten = shared_data_dir() / "clouds" / "cgal_kitten_normals.xyz";
+  ReadReport report;
+  const Surface s = read_surface(kitten.string(), {}, &report);
+  EXPECT_EQ(s.num_vertices(), 5210);
+  EXPECT_EQ(report.inconsistent_normals, 0);
+}
+
+TEST(CloudOrientation, TheCommandSaysWhatItReversed) {
+  const GeneratedSurface torus = torus_points(0.0);
+  const fs::path dir = temp_dir();
+  {
+    std::FILE* f = std::fopen((dir / "mixed.xyz").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    const std::string text =
+        xyz_text(torus.mesh.positions, truth_normals(torus), [](int i) { return i % 13 == 0; });
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+  }
+  const auto r = run_curv("estimate " + shell_quoted(dir / "mixed.xyz") +
+                          " -m cubic --normals input --csv " + shell_quoted(dir / "k.csv"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("given normals point against their neighbours': reversed"),
+            std::string::npos)
+      << r.err;
+  const auto kept = run_curv("estimate " + shell_quoted(dir / "mixed.xyz") +
+                             " -m cubic --normals input --keep-orientation --csv " +
+                             shell_quoted(dir / "kept.csv"));
+  EXPECT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_NE(kept.err.find("kept as read"), std::string::npos) << kept.err;
+  EXPECT_NE(read_file(dir / "k.csv"), read_file(dir / "kept.csv"));
 }
 
 }  // namespace

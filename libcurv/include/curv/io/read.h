@@ -41,7 +41,10 @@ struct ReadOptions {
   //! Meshes whose adjacent faces traverse a shared edge the same way (inconsistent winding,
   //! which makes every normal-based estimate wrong near the seam) are oriented consistently per
   //! edge-connected component: a closed component outward, an open one as most of its faces
-  //! were (ReadReport::flipped_faces). False: kept as given, only counted.
+  //! were (ReadReport::flipped_faces). Point clouds: given normals that disagree with their
+  //! neighbours' are reversed so that each piece keeps the orientation most of its normals have
+  //! (ReadReport::flipped_normals; the rule is in normals/cloud_orientation.h). False: kept as
+  //! given, only counted.
   bool orient = true;
 };
 
@@ -63,6 +66,10 @@ struct ReadReport {
   int flipped_faces = 0;
   //! Components with no consistent orientation (a Moebius strip), left as read.
   int nonorientable_components = 0;
+  //! Point clouds: given normals opposite to the orientation their neighbours agree on, as read.
+  int inconsistent_normals = 0;
+  //! Of those, the ones the reader reversed (ReadOptions::orient).
+  int flipped_normals = 0;
   //! The mesh's topology, with ReadOptions::keep_topology (otherwise null).
   std::shared_ptr<const MeshTopology> topology;
 };

@@ -9,6 +9,7 @@
 #include "curv/core/topology.h"
 #include "curv/core/topology_access.h"
 #include "curv/io/parse.h"
+#include "curv/normals/cloud_orientation.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -132,6 +133,7 @@ Surface read_checked(const std::string& name, std::string_view bytes, const Read
 
 void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& options,
                  const detail::OrientationResult& orientation,
+                 const detail::CloudOrientationResult& cloud_orientation,
                  std::shared_ptr<const MeshTopology> topology, ReadReport* report) {
   if (report != nullptr) {
     ReadReport r;
@@ -142,6 +144,8 @@ void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& opti
     r.inconsistent_edges = orientation.inconsistent_edges;
     r.flipped_faces = orientation.flipped_faces;
     r.nonorientable_components = orientation.nonorientable;
+    r.inconsistent_normals = cloud_orientation.disagreeing;
+    r.flipped_normals = cloud_orientation.flipped;
     r.duplicate_positions = count_duplicate_positions(s.positions, options.threads);
     if (s.is_mesh()) {
       // The counts through a transient copy of the edges: the topology kept holds no edge
@@ -169,13 +173,16 @@ Surface read_guarded(const std::string& name, std::string_view bytes, const Read
     Surface s = read_checked(name, bytes, options, parsed);
     release();
     detail::OrientationResult orientation;
+    detail::CloudOrientationResult cloud_orientation;
     std::shared_ptr<const MeshTopology> topology;
     if (s.is_mesh()) {
       topology = std::make_shared<const MeshTopology>(s);
       orientation = detail::orient_faces(s, *topology, options.orient);
       if (orientation.flipped_faces > 0) topology.reset();  // its corner order changed
+    } else {
+      cloud_orientation = detail::orient_cloud_normals(s, options.orient);
     }
-    make_report(parsed, s, options, orientation, std::move(topology), report);
+    make_report(parsed, s, options, orientation, cloud_orientation, std::move(topology), report);
     return s;
   } catch (const std::bad_alloc&) {
     throw InputError(name + ": out of memory while reading");

@@ -1,4 +1,5 @@
 #include "curv/normals/normals.h"
+#include "curv/normals/cloud_orientation.h"
 
 #include "curv/core/error.h"
 #include "curv/core/validate.h"
@@ -494,5 +495,81 @@ std::vector<Vec3> vertex_normals(const Surface& surface, const MeshTopology* top
   }
   throw UsageError("vertex_normals: unhandled method");
 }
+
+namespace detail {
+
+CloudOrientationResult orient_cloud_normals(Surface& cloud, bool fix) {
+  CloudOrientationResult result;
+  const int n = cloud.num_vertices();
+  if (cloud.is_mesh() || !cloud.has_normals() || static_cast<int>(cloud.normals.size()) != n ||
+      n < 2)
+    return result;
+  constexpr int kNeighbors = 8;
+  constexpr double kParallel = 0.5;  // |n_i . n_j|: within 60 degrees of (anti)parallel
+  constexpr double kTangent = 0.25;  // |d . n| / |d|: within ~14 degrees of the tangent plane
+  // In Morton order, as the PCA normals: neighbours in space close in memory (the kNN queries
+  // are most of the cost).
+  const std::vector<int> order = morton_order(cloud.positions);
+  std::vector<Vec3> pos(static_cast<size_t>(n)), unit(static_cast<size_t>(n), Vec3::Zero());
+  for (int j = 0; j < n; ++j) {
+    const int i = order[j];
+    pos[j] = cloud.positions[i];
+    const double len = cloud.normals[i].norm();
+    if (std::isfinite(len) && len > 0.0 && pos[j].allFinite()) unit[j] = cloud.normals[i] / len;
+  }
+  // The trusted edges, as the neighbour table symmetric_adjacency reads (-1: not an edge).
+  std::vector<int> nbr(static_cast<size_t>(n) * kNeighbors, -1);
+  const PointIndex index(pos);
+#pragma omp parallel
+  {
+    std::vector<Neighbor> nb;
+#pragma omp for schedule(dynamic, 256)
+    for (int i = 0; i < n; ++i) {
+      if (unit[i].isZero(0.0)) continue;
+      index.knn_of(i, kNeighbors, nb);
+      int* row = nbr.data() + static_cast<size_t>(i) * kNeighbors;
+      for (size_t t = 0; t < nb.size(); ++t) {
+        const int j = nb[t].index;
+        if (unit[j].isZero(0.0) || std::abs(unit[i].dot(unit[j])) < kParallel) continue;
+        const Vec3 d = pos[j] - pos[i];
+        const double len = d.norm();
+        if (!(len > 0.0) || std::abs(d.dot(unit[i])) > kTangent * len ||
+            std::abs(d.dot(unit[j])) > kTangent * len)
+          continue;
+        row[t] = j;
+      }
+    }
+  }
+  const Adjacency g = symmetric_adjacency(nbr, kNeighbors, unit);
+  // Point by point in (Morton) order, a normal that more of its trusted neighbours oppose than
+  // agree with is reversed at once. Each reversal turns more trusted edges into agreeing ones
+  // than it turns into opposing ones, so the sweeps end (the bound is a safeguard).
+  std::vector<unsigned char> reversed(static_cast<size_t>(n), 0);
+  constexpr int kMaxSweeps = 64;
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      int agree = 0, oppose = 0;
+      for (int t = g.offset[i]; t < g.offset[i + 1]; ++t)
+        (unit[i].dot(unit[g.adj[t]]) < 0.0 ? oppose : agree) += 1;
+      if (oppose <= agree) continue;
+      unit[i] = -unit[i];
+      reversed[i] ^= 1;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  for (int j = 0; j < n; ++j) {
+    if (!reversed[j]) continue;
+    ++result.disagreeing;
+    if (fix) {
+      cloud.normals[order[j]] = -cloud.normals[order[j]];
+      ++result.flipped;
+    }
+  }
+  return result;
+}
+
+}  // namespace detail
 
 }  // namespace curv

@@ -18,10 +18,11 @@ struct CloudOrientationResult {
 //!   within about 14 degrees of the other's tangent plane (|d . n| <= 0.25 |d|): a neighbour
 //!   across a thin sheet, along the normal, is not trusted.
 //! - A normal is reversed when more of its trusted neighbours oppose it (n_i . n_j < 0) than
-//!   agree with it, point by point in a fixed (Morton) order until none is: scattered reversed normals are
-//!   outvoted by their neighbours, while no decision travels beyond a point's neighbours, so a
-//!   thin sheet keeps its two opposite sides and a whole region reversed consistently is left as
-//!   it is (the PCA normals' spanning-tree orientation is the tool for that).
+//!   agree with it, point by point in a fixed (Morton) order until none is: scattered reversed
+//!   normals are outvoted by their neighbours, while no decision travels beyond a point's
+//!   neighbours, so a thin sheet keeps its two opposite sides and a whole region reversed
+//!   consistently is left as it is (the PCA normals' spanning-tree orientation is the tool for
+//!   that).
 //! With `fix` false only counts. Zero or non-finite normals are left alone. Deterministic.
 CloudOrientationResult orient_cloud_normals(Surface& cloud, bool fix);
 

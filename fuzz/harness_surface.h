@@ -20,8 +20,9 @@ inline constexpr std::size_t kFuzzMemoryLimit = std::size_t{1} << 28;
 
 //! The guarantees of a successful read (read.h): at least one vertex; a mesh has faces and a
 //! point cloud none; every index in range; finite positions and normals, one normal per vertex if
-//! any; face_source maps the fan triangles, in order, onto the input polygons 0..n-1; the report
-//! agrees with the surface (recounted here where cheap); an STL is welded (no repeated position).
+//! any; face_source maps the fan triangles, in order, onto the input polygons 0..n-1 (a PLY strip
+//! triangle is one input face); the report agrees with the surface (recounted here where cheap);
+//! an STL is welded (no repeated position).
 inline std::string check_surface(const std::string& name, const Surface& s, const ReadReport& r) {
   const std::size_t nv = s.positions.size(), nf = s.faces.size();
   if (nv == 0) return "no vertices";
@@ -71,6 +72,9 @@ inline std::string check_surface(const std::string& name, const Surface& s, cons
   if (r.polygons != s.input_face_count) return "report.polygons differs from input_face_count";
   if (r.triangulated_polygons < 0 || r.triangulated_polygons > r.polygons)
     return "report.triangulated_polygons out of range";
+  if (r.strip_triangles < 0 || r.strip_triangles > r.polygons - r.triangulated_polygons)
+    return "report.strip_triangles out of range";
+  if (r.strip_glue < 0) return "report.strip_glue is negative";
   if ((r.triangulated_polygons == 0) != (nf == static_cast<std::size_t>(r.polygons)))
     return "report.triangulated_polygons disagrees with the triangle count";
   if (r.duplicate_positions < 0 || static_cast<std::size_t>(r.duplicate_positions) >= nv)

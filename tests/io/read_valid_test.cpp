@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -371,6 +373,191 @@ TEST(ReadPly, ScalarTypesNormalsAndListTypesBigEndian) {
   EXPECT_EQ(s.faces, (std::vector<Face>{{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}}));
   EXPECT_EQ(r.boundary_edges, 0);
   EXPECT_EQ(r.triangulated_polygons, 0);
+}
+
+namespace {
+
+// Triangle strips (element tristrips, -1 ending a strip, as trimesh2 and rtsc write them), with
+// a face element before or after them. The positions: a band of 2 x 5 vertices 0..9 (x = i / 2,
+// y = i % 2) and the row y = 2 above it (10..14), in the plane z = 0, and a quad 15..18 at z = 5.
+struct StripCase {
+  std::vector<Vec3> positions;
+  std::vector<int> items;                  // the strips list
+  std::vector<std::vector<int>> polygons;  // the face element
+};
+
+StripCase strip_case(bool glue) {
+  StripCase c;
+  for (int i = 0; i < 10; ++i) c.positions.emplace_back(0.5 * (i / 2), 0.25 * (i % 2), 0.0);
+  for (int i = 0; i < 5; ++i) c.positions.emplace_back(0.5 * i, 0.5, 0.0);
+  c.positions.emplace_back(0, 0, 5);
+  c.positions.emplace_back(1, 0, 5);
+  c.positions.emplace_back(1, 1, 5);
+  c.positions.emplace_back(0, 1, 5);
+  // Strip A: 0..8 (9 vertices, 7 triangles: an odd count, so strip B starts at an odd position
+  // whether positions or triangles are counted); strip B on the upper band.
+  const std::vector<int> a = {0, 1, 2, 3, 4, 5, 6, 7, 8}, b = {1, 10, 3, 11, 5, 12, 7, 13};
+  c.items = a;
+  if (glue)
+    c.items.insert(c.items.end(), {8, 8, 1});  // degenerate joins: B starts at an even position
+  else
+    c.items.push_back(-1);
+  c.items.insert(c.items.end(), b.begin(), b.end());
+  c.items.push_back(-1);
+  c.polygons = {{15, 16, 17, 18}};
+  return c;
+}
+
+// The PLY of `c`: ascii, binary little or big endian; the face element first or last.
+std::string strip_ply(const StripCase& c, const std::string& format, bool faces_first) {
+  const bool ascii = format == "ascii";
+  Bytes b;
+  b.big = format == "binary_big_endian";
+  const std::string face_header = "element face " + std::to_string(c.polygons.size()) +
+                                  "\nproperty list uchar int vertex_indices\n";
+  const std::string strip_header = "element tristrips 1\nproperty list int int vertex_indices\n";
+  b.s = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(c.positions.size()) +
+        "\nproperty float x\nproperty float y\nproperty float z\n" +
+        (faces_first ? face_header + strip_header : strip_header + face_header) + "end_header\n";
+  auto put_faces = [&] {
+    for (const auto& f : c.polygons) {
+      if (ascii) {
+        b.s += std::to_string(f.size());
+        for (int i : f) b.s += " " + std::to_string(i);
+        b.s += "\n";
+      } else {
+        b.put(static_cast<std::uint8_t>(f.size()));
+        for (int i : f) b.put<std::int32_t>(i);
+      }
+    }
+  };
+  auto put_strips = [&] {
+    if (ascii) {
+      b.s += std::to_string(c.items.size());
+      for (int i : c.items) b.s += " " + std::to_string(i);
+      b.s += "\n";
+    } else {
+      b.put<std::int32_t>(static_cast<std::int32_t>(c.items.size()));
+      for (int i : c.items) b.put<std::int32_t>(i);
+    }
+  };
+  for (const Vec3& p : c.positions) {
+    if (ascii) {
+      b.s += num(p.x()) + " " + num(p.y()) + " " + num(p.z()) + "\n";
+    } else {
+      for (int k = 0; k < 3; ++k) b.put(static_cast<float>(p[k]));
+    }
+  }
+  if (faces_first) put_faces();
+  put_strips();
+  if (!faces_first) put_faces();
+  return b.s;
+}
+
+// The z of the normal of triangle f (orientation in the plane z = 0).
+double normal_z(const Surface& s, const Face& f) {
+  return (s.positions[f[1]] - s.positions[f[0]]).cross(s.positions[f[2]] - s.positions[f[0]]).z();
+}
+
+}  // namespace
+
+TEST(ReadPly, TriangleStripsAsciiAndBinaryKeepOneWindingAndNumberTheirTriangles) {
+  for (const bool glue : {false, true}) {
+    const StripCase c = strip_case(glue);
+    // What the strips hold, counted here from the list: windows of three indices within a strip,
+    // those repeating an index being glue.
+    int windows = 0, degenerate = 0;
+    std::vector<std::array<int, 3>> sorted_windows;
+    for (std::size_t j = 0; j + 2 < c.items.size(); ++j) {
+      std::array<int, 3> w = {c.items[j], c.items[j + 1], c.items[j + 2]};
+      if (w[0] < 0 || w[1] < 0 || w[2] < 0) continue;
+      ++windows;
+      if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) {
+        ++degenerate;
+        continue;
+      }
+      std::sort(w.begin(), w.end());
+      sorted_windows.push_back(w);
+    }
+    const int strip_triangles = windows - degenerate;
+    ASSERT_EQ(strip_triangles, 13);  // the case as built: 7 + 6
+    for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"})
+      for (const bool faces_first : {true, false}) {
+        SCOPED_TRACE(format + (faces_first ? ", faces first" : ", strips first") +
+                     (glue ? ", glued" : ", -1 restarts"));
+        ReadReport r;
+        ReadOptions o;
+        o.orient = false;  // the winding as read
+        const Surface s = read("strips.ply", strip_ply(c, format, faces_first), &r, o);
+        ASSERT_EQ(s.num_vertices(), static_cast<int>(c.positions.size()));
+        ASSERT_EQ(s.num_faces(), strip_triangles + 2);
+        EXPECT_EQ(r.polygons, strip_triangles + 1);
+        EXPECT_EQ(s.input_face_count, strip_triangles + 1);
+        EXPECT_EQ(r.strip_triangles, strip_triangles);
+        EXPECT_EQ(r.strip_glue, degenerate);
+        EXPECT_EQ(r.triangulated_polygons, 1);
+        EXPECT_EQ(r.degenerate_faces, 0);  // glue is dropped, not kept
+        EXPECT_EQ(r.inconsistent_edges, 0);
+        // The quad's two fan triangles and its number among the input faces.
+        const int quad_source = faces_first ? 0 : strip_triangles;
+        const int first_strip = faces_first ? 2 : 0;
+        const int quad_first = faces_first ? 0 : strip_triangles;
+        EXPECT_EQ(s.faces[quad_first], (Face{15, 16, 17}));
+        EXPECT_EQ(s.faces[quad_first + 1], (Face{15, 17, 18}));
+        EXPECT_EQ(s.face_source[quad_first], quad_source);
+        EXPECT_EQ(s.face_source[quad_first + 1], quad_source);
+        // Strip triangles: the first as written, every one wound as the first (the flips), the
+        // set of triangles that of the strip windows, one input face each in order.
+        EXPECT_EQ(s.faces[first_strip], (Face{c.items[0], c.items[1], c.items[2]}));
+        const double z0 = normal_z(s, s.faces[first_strip]);
+        ASSERT_NE(z0, 0.0);
+        std::vector<std::array<int, 3>> got;
+        for (int t = 0; t < strip_triangles; ++t) {
+          const Face& f = s.faces[first_strip + t];
+          EXPECT_GT(normal_z(s, f) * z0, 0.0) << "strip triangle " << t << " flipped";
+          EXPECT_EQ(s.face_source[first_strip + t], (faces_first ? 1 : 0) + t);
+          std::array<int, 3> w = f;
+          std::sort(w.begin(), w.end());
+          got.push_back(w);
+        }
+        EXPECT_EQ(got, sorted_windows);
+      }
+  }
+}
+
+TEST(ReadPly, TriangleStripErrorsNameTheEntry) {
+  const StripCase c = strip_case(false);
+  // Binary: the element and entry are named (ascii: the line, in the malformed corpus).
+  StripCase bad = c;
+  bad.items[3] = static_cast<int>(c.positions.size());
+  EXPECT_EQ(error_of("s.ply", strip_ply(bad, "binary_big_endian", true)),
+            "s.ply: tristrips 0: vertex index 19 out of range (19 vertices)");
+  bad = c;
+  bad.items[3] = -7;
+  EXPECT_EQ(error_of("s.ply", strip_ply(bad, "binary_little_endian", false)),
+            "s.ply: tristrips 0: negative vertex index -7");
+  bad = c;
+  bad.items = {0, 1, 2, -1, 3, -1};
+  EXPECT_EQ(error_of("s.ply", strip_ply(bad, "binary_little_endian", false)),
+            "s.ply: tristrips 0: triangle strip 1 has 1 vertex (at least 3 needed)");
+  // Only glue: the strips give no faces (the quad remains; without it, none).
+  bad.items = {0, 0, 1, -1, 2, 2, 2};
+  ReadReport r;
+  EXPECT_EQ(read("s.ply", strip_ply(bad, "ascii", true), &r).num_faces(), 2);
+  EXPECT_EQ(r.strip_glue, 2);
+  EXPECT_EQ(r.strip_triangles, 0);
+  bad.polygons.clear();
+  EXPECT_EQ(error_of("s.ply", strip_ply(bad, "ascii", true)), "s.ply: no faces");
+  // Empty strips (-1 alone) are no error.
+  bad = c;
+  bad.items.insert(bad.items.begin(), {-1, -1});
+  EXPECT_EQ(read("s.ply", strip_ply(bad, "ascii", true)).num_faces(), 15);
+  // A second tristrips element.
+  std::string two = strip_ply(c, "ascii", true);
+  two.replace(two.find("end_header"), 0,
+              "element tristrips 0\nproperty list int int vertex_indices\n");
+  EXPECT_NE(error_of("s.ply", two).find("second 'tristrips' element"), std::string::npos)
+      << error_of("s.ply", two);
 }
 
 TEST(ReadPly, WithoutFacesIsAPointCloud) {

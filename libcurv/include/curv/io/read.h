@@ -11,6 +11,12 @@
 //! - vertex i of the Surface is vertex i of the file (unreferenced vertices are kept; they are
 //!   counted in the report, and MeshTopology marks them);
 //! - polygons are fan-triangulated, face_source maps each triangle to its input polygon;
+//! - PLY triangle strips (element `tristrips`, list `vertex_indices`, -1 ending a strip, as
+//!   trimesh2 and rtsc write them) are unpacked with every second triangle flipped, so the strip
+//!   keeps one winding; a strip triangle repeating an index (the glue joining strips) is dropped
+//!   and counted (ReadReport::strip_glue), every other one is an input face of its own. The input
+//!   faces are numbered in file order (a `face` element's polygons and the strip triangles, by
+//!   which element comes first): face_source[t] is that number;
 //! - non-manifold configurations are kept as they are and counted, never rewritten;
 //! - STL (a triangle soup) is welded by exact position equality, in order of first appearance.
 #include "curv/core/surface.h"
@@ -48,8 +54,10 @@ struct ReadOptions {
 //! What the reader saw besides the surface itself.
 struct ReadReport {
   std::string format;  //!< "off", "obj", "ply-ascii", "ply-binary-le", "stl-binary", "xyz", ...
-  int polygons = 0;    //!< input faces (polygons)
+  int polygons = 0;    //!< input faces (polygons and PLY strip triangles)
   int triangulated_polygons = 0;  //!< input faces with more than three corners
+  int strip_triangles = 0;        //!< input faces read from PLY triangle strips
+  int strip_glue = 0;             //!< strip triangles repeating an index (joins of strips), dropped
   int unreferenced_vertices = 0;
   int degenerate_faces = 0;  //!< faces repeating a vertex index (kept; estimators skip them)
   int nonmanifold_edges = 0;

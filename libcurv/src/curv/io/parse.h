@@ -20,8 +20,10 @@ namespace curv::detail {
 struct Parsed {
   Surface surface;     //!< positions, faces, face_source, input_face_count, normals
   std::string format;  //!< ReadReport::format
-  int polygons = 0;    //!< input faces
+  int polygons = 0;    //!< input faces (polygons and strip triangles)
   int triangulated_polygons = 0;
+  int strip_triangles = 0;  //!< ReadReport::strip_triangles
+  int strip_glue = 0;       //!< ReadReport::strip_glue
 };
 
 //! Everything a parser needs: the bytes, the name for messages, the memory budget.

@@ -138,6 +138,8 @@ void make_report(const Parsed& parsed, const Surface& s, const ReadOptions& opti
     r.format = parsed.format;
     r.polygons = parsed.polygons;
     r.triangulated_polygons = parsed.triangulated_polygons;
+    r.strip_triangles = parsed.strip_triangles;
+    r.strip_glue = parsed.strip_glue;
     r.normals_read = s.has_normals();
     r.inconsistent_edges = orientation.inconsistent_edges;
     r.flipped_faces = orientation.flipped_faces;

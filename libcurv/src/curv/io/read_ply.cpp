@@ -1,6 +1,7 @@
 // PLY reader: ascii, binary_little_endian, binary_big_endian. The vertex element gives x y z
 // (any scalar type) and optionally nx ny nz; the face element's vertex_indices (or vertex_index)
-// list gives the polygons; every other property and element is skipped, lists included.
+// list gives the polygons, the tristrips element's (trimesh2, rtsc) triangle strips; every other
+// property and element is skipped, lists included.
 #include "curv/io/parse.h"
 
 #include <algorithm>
@@ -118,15 +119,15 @@ long long load_int(const unsigned char* p, Type t, bool swap) {
 }
 
 // Roles of the vertex and face properties the reader uses.
-enum Role : int { skip = -1, px = 0, py, pz, pnx, pny, pnz, pindices };
+enum Role : int { skip = -1, px = 0, py, pz, pnx, pny, pnz, pindices, pstrip };
 
 struct Header {
   Encoding encoding = Encoding::ascii;
   std::vector<Element> elements;
   std::size_t data_start = 0;
-  long data_line = 0;          // lines before the data (ascii line numbers continue from here)
-  int vertex = -1, face = -1;  // element indices
-  std::vector<int> vertex_roles, face_roles;
+  long data_line = 0;  // lines before the data (ascii line numbers continue from here)
+  int vertex = -1, face = -1, strips = -1;  // element indices
+  std::vector<int> vertex_roles, face_roles, strip_roles;
   bool normals = false;
 };
 
@@ -172,9 +173,8 @@ Element parse_element(const Context& ctx, long ln, std::string_view rest,
   e.name = std::string(name);
   e.count = static_cast<std::uint64_t>(c);
   e.line = ln;
-  if (e.name == "tristrips") ctx.fail_line(ln, "unsupported element 'tristrips' (triangle strips)");
   for (const auto& other : elements)
-    if (other.name == e.name && (e.name == "vertex" || e.name == "face"))
+    if (other.name == e.name && (e.name == "vertex" || e.name == "face" || e.name == "tristrips"))
       ctx.fail_line(ln, "second '" + e.name + "' element");
   return e;
 }
@@ -266,23 +266,25 @@ void locate_vertex_properties(const Context& ctx, Header& h) {
   h.normals = normal_parts == 3;
 }
 
-// The face element's one integer list of vertex indices.
-void locate_face_properties(const Context& ctx, Header& h) {
-  const Element& fe = h.elements[h.face];
-  h.face_roles.assign(fe.props.size(), skip);
+// The one integer list of vertex indices of the face or the tristrips element: its roles, with
+// `role` at the list.
+std::vector<int> locate_index_list(const Context& ctx, const Element& fe, Role role) {
+  std::vector<int> roles(fe.props.size(), skip);
   int idx = -1;
   for (std::size_t k = 0; k < fe.props.size(); ++k) {
     const Property& p = fe.props[k];
     if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
     if (idx >= 0)
-      ctx.fail_line(fe.line, "face element has both 'vertex_indices' and 'vertex_index'");
-    if (!p.list) ctx.fail_line(fe.line, "face property '" + p.name + "' is not a list");
+      ctx.fail_line(fe.line, fe.name + " element has both 'vertex_indices' and 'vertex_index'");
+    if (!p.list) ctx.fail_line(fe.line, fe.name + " property '" + p.name + "' is not a list");
     if (!is_integer(p.type))
-      ctx.fail_line(fe.line, "face property '" + p.name + "' does not have an integer type");
+      ctx.fail_line(fe.line, fe.name + " property '" + p.name + "' does not have an integer type");
     idx = static_cast<int>(k);
-    h.face_roles[k] = pindices;
+    roles[k] = role;
   }
-  if (idx < 0 && fe.count > 0) ctx.fail_line(fe.line, "face element has no 'vertex_indices' list");
+  if (idx < 0 && fe.count > 0)
+    ctx.fail_line(fe.line, fe.name + " element has no 'vertex_indices' list");
+  return roles;
 }
 
 // Locates the elements and properties the reader uses.
@@ -290,10 +292,12 @@ void locate_properties(const Context& ctx, Header& h) {
   for (std::size_t i = 0; i < h.elements.size(); ++i) {
     if (h.elements[i].name == "vertex") h.vertex = static_cast<int>(i);
     if (h.elements[i].name == "face") h.face = static_cast<int>(i);
+    if (h.elements[i].name == "tristrips") h.strips = static_cast<int>(i);
   }
   if (h.vertex < 0) ctx.fail_line(h.data_line, "no vertex element in the PLY header");
   locate_vertex_properties(ctx, h);
-  if (h.face >= 0) locate_face_properties(ctx, h);
+  if (h.face >= 0) h.face_roles = locate_index_list(ctx, h.elements[h.face], pindices);
+  if (h.strips >= 0) h.strip_roles = locate_index_list(ctx, h.elements[h.strips], pstrip);
 }
 
 // Declared counts against the bytes that follow the header. Binary: every entry needs at least
@@ -346,6 +350,53 @@ Header parse_header(const Context& ctx) {
   return h;
 }
 
+// Triangle strips, as trimesh2 and rtsc write them: one list of vertex indices in which -1 ends
+// a strip. Triangle j of a strip v is (v[j], v[j+1], v[j+2]) for even j and (v[j+1], v[j], v[j+2])
+// for odd j, so that every triangle keeps the winding of the first; each strip starts again at
+// j = 0. A triangle repeating an index (the glue that joins two strips into one) is dropped and
+// counted in `strip_glue`; every other triangle is one input face: its face_source is its number
+// among the input faces (the polygons and strip triangles before it, in file order). `fail`
+// reports a strip of one or two vertices, which holds no triangle, as a face of two is refused.
+template <class Fail>
+void add_strips(Surface& s, Parsed& out, const std::vector<int>& items, Fail fail) {
+  std::size_t begin = 0;
+  long long strip = 0;
+  for (std::size_t k = 0; k <= items.size(); ++k) {
+    if (k < items.size() && items[k] >= 0) continue;
+    const std::size_t n = k - begin;
+    if (n == 1 || n == 2)
+      fail("triangle strip " + std::to_string(strip) + " has " +
+           counted(static_cast<long long>(n), "vertex", "vertices") + " (at least 3 needed)");
+    for (std::size_t j = begin; j + 2 < k; ++j) {
+      int a = items[j], b = items[j + 1];
+      const int c = items[j + 2];
+      if ((j - begin) % 2 == 1) std::swap(a, b);
+      if (a == b || b == c || a == c) {
+        ++out.strip_glue;
+        continue;
+      }
+      if (s.faces.size() >= static_cast<std::size_t>(INT_MAX) || out.polygons == INT_MAX)
+        fail("too many triangles");
+      s.faces.push_back({a, b, c});
+      s.face_source.push_back(out.polygons);
+      ++out.polygons;
+      ++out.strip_triangles;
+    }
+    if (n > 0) ++strip;
+    begin = k + 1;
+  }
+}
+
+// The memory a strip list of `n` more items may need: the items and a triangle per item, besides
+// what the surface holds already.
+long double strip_memory(const Surface& s, long long n) {
+  return static_cast<long double>(s.positions.size()) * kBytesPerVertex +
+         static_cast<long double>(s.normals.size()) * kBytesPerNormal +
+         (static_cast<long double>(s.faces.size()) + static_cast<long double>(n)) *
+             kBytesPerTriangle +
+         static_cast<long double>(n) * sizeof(int);
+}
+
 // Binary data: a bounds-checked cursor.
 struct Cursor {
   const unsigned char* p;
@@ -363,8 +414,11 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
   std::vector<int> corners;
   for (int ei = 0; ei < static_cast<int>(h.elements.size()); ++ei) {
     const Element& e = h.elements[ei];
-    const bool is_vertex = ei == h.vertex, is_face = ei == h.face;
-    const std::vector<int>* roles = is_vertex ? &h.vertex_roles : is_face ? &h.face_roles : nullptr;
+    const bool is_vertex = ei == h.vertex, is_face = ei == h.face, is_strips = ei == h.strips;
+    const std::vector<int>* roles = is_vertex   ? &h.vertex_roles
+                                    : is_face   ? &h.face_roles
+                                    : is_strips ? &h.strip_roles
+                                                : nullptr;
     for (std::uint64_t i = 0; i < e.count; ++i) {
       double v[6] = {0, 0, 0, 0, 0, 0};
       auto truncated = [&]() {
@@ -390,6 +444,26 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
             static_cast<long double>(c.left()))
           ctx.fail_element(e.name, i,
                            "list of " + std::to_string(n) + " items runs past the end of the file");
+        if (role == pstrip) {
+          ctx.require_memory(0, strip_memory(s, n),
+                             e.name + " " + std::to_string(i) + ": a list of " + std::to_string(n) +
+                                 " vertex indices");
+          corners.clear();
+          corners.reserve(static_cast<std::size_t>(n));
+          for (long long q = 0; q < n; ++q, c.p += isz) {
+            const long long idx = load_int(c.p, p.type, c.swap);
+            if (idx < -1)
+              ctx.fail_element(e.name, i, "negative vertex index " + std::to_string(idx));
+            if (idx >= nv)
+              ctx.fail_element(e.name, i,
+                               "vertex index " + std::to_string(idx) + " out of range (" +
+                                   counted(nv, "vertex", "vertices") + ")");
+            corners.push_back(static_cast<int>(idx));
+          }
+          add_strips(s, out, corners,
+                     [&](const std::string& why) { ctx.fail_element(e.name, i, why); });
+          continue;
+        }
         if (role != pindices) {
           c.p += static_cast<std::size_t>(n) * isz;
           continue;
@@ -408,7 +482,7 @@ void read_binary(const Context& ctx, const Header& h, Parsed& out) {
         }
         if (s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
           ctx.fail_element(e.name, i, "too many triangles");
-        add_polygon(s, corners.data(), corners.size(), static_cast<int>(i));
+        add_polygon(s, corners.data(), corners.size(), out.polygons);
         ++out.polygons;
         if (n > 3) ++out.triangulated_polygons;
       }
@@ -436,8 +510,11 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
   std::vector<int> corners;
   for (int ei = 0; ei < static_cast<int>(h.elements.size()); ++ei) {
     const Element& e = h.elements[ei];
-    const bool is_vertex = ei == h.vertex, is_face = ei == h.face;
-    const std::vector<int>* roles = is_vertex ? &h.vertex_roles : is_face ? &h.face_roles : nullptr;
+    const bool is_vertex = ei == h.vertex, is_face = ei == h.face, is_strips = ei == h.strips;
+    const std::vector<int>* roles = is_vertex   ? &h.vertex_roles
+                                    : is_face   ? &h.face_roles
+                                    : is_strips ? &h.strip_roles
+                                                : nullptr;
     for (std::uint64_t i = 0; i < e.count; ++i) {
       if (!lines.next_content(line, false))
         ctx.fail_line(base + lines.line(), "file ends after " + std::to_string(i) + " of " +
@@ -476,11 +553,21 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
                           "face with " + counted(n, "vertex", "vertices") + " (at least 3 needed)");
           corners.clear();
         }
+        if (role == pstrip) {
+          // An ascii item takes at least two bytes: more items than that cannot be on the line.
+          if (static_cast<unsigned long long>(n) > rest.size() / 2 + 1)
+            ctx.fail_line(ln, "list " + quote(p.name) + " declares " + std::to_string(n) +
+                                  " items, more than the line holds");
+          ctx.require_memory(ln, strip_memory(s, n),
+                             "a list of " + std::to_string(n) + " vertex indices");
+          corners.clear();
+          corners.reserve(static_cast<std::size_t>(n));
+        }
         for (long long q = 0; q < n; ++q) {
           if (!next_token(rest, tok))
             ctx.fail_line(ln, "list " + quote(p.name) + " declares " + std::to_string(n) +
                                   " items but the line ends after " + std::to_string(q));
-          if (role != pindices) {
+          if (role != pindices && role != pstrip) {
             double x = 0;
             if (!parse_double(tok, x)) ctx.fail_line(ln, "expected a number, found " + quote(tok));
             continue;
@@ -488,7 +575,8 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
           long long idx = 0;
           if (!parse_int(tok, idx))
             ctx.fail_line(ln, "expected a vertex index, found " + quote(tok));
-          if (idx < 0) ctx.fail_line(ln, "negative vertex index " + std::to_string(idx));
+          if (idx < (role == pstrip ? -1 : 0))
+            ctx.fail_line(ln, "negative vertex index " + std::to_string(idx));
           if (idx >= nv)
             ctx.fail_line(ln, "vertex index " + std::to_string(idx) + " out of range (" +
                                   counted(nv, "vertex", "vertices") + ")");
@@ -497,10 +585,12 @@ void read_ascii(const Context& ctx, const Header& h, Parsed& out) {
         if (role == pindices) {
           if (s.faces.size() + corners.size() - 2 > static_cast<std::size_t>(INT_MAX))
             ctx.fail_line(ln, "too many triangles");
-          add_polygon(s, corners.data(), corners.size(), static_cast<int>(i));
+          add_polygon(s, corners.data(), corners.size(), out.polygons);
           ++out.polygons;
           if (n > 3) ++out.triangulated_polygons;
         }
+        if (role == pstrip)
+          add_strips(s, out, corners, [&](const std::string& why) { ctx.fail_line(ln, why); });
       }
       if (next_token(rest, tok))
         ctx.fail_line(ln, "unexpected " + quote(tok) + " after the " +
@@ -531,7 +621,8 @@ void parse_ply(const Context& ctx, Parsed& out) {
                                                 : "ply-binary-be";
   const Element& ve = h.elements[h.vertex];
   if (ve.count == 0) ctx.fail("no vertices");
-  const bool has_faces = h.face >= 0 && h.elements[h.face].count > 0;
+  const bool has_faces = (h.face >= 0 && h.elements[h.face].count > 0) ||
+                         (h.strips >= 0 && h.elements[h.strips].count > 0);
   const long long cap_v = static_cast<long long>(ve.cap);
   const long long cap_f = h.face >= 0 ? static_cast<long long>(h.elements[h.face].cap) : 0;
   ctx.require_memory(

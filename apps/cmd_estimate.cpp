@@ -16,7 +16,9 @@ namespace {
 struct EstimateArgs {
   std::string input, output, csv, method = std::string(name_of(EstimateOptions{}.method)),
                                   diagnostics, refined_normals;
-  bool derivatives = false, ascii = false, keep_orientation = false;
+  bool derivatives = false, ascii = false, single_precision = false, keep_orientation = false;
+  int precision = 0;                              // --csv digits; 0: round-trip
+  const CLI::Option* precision_option = nullptr;  // to tell a given --precision from the default
   std::shared_ptr<MethodCli> flags;
 };
 
@@ -56,6 +58,16 @@ EstimatePlan plan_estimate(const EstimateArgs& a) {
                           {"--csv", a.csv},
                           {"--diagnostics", a.diagnostics},
                           {"--refine-normals", a.refined_normals}});
+  if (a.precision_option->count() > 0) {
+    if (a.csv.empty())
+      throw UsageError("--precision is the precision of --csv: give --csv OUT.csv");
+    if (a.precision < 1 || a.precision > 17)
+      throw UsageError("--precision " + std::to_string(a.precision) +
+                       ": significant digits must be 1..17 (without it: the shortest text that "
+                       "reads back as the same double)");
+  }
+  if (a.single_precision && a.output.empty() && a.refined_normals.empty())
+    throw UsageError("--float is for the PLY outputs: give -o OUT.ply or --refine-normals OUT.ply");
   if (!a.diagnostics.empty() && a.method != "robust" && a.method != "robust-edge")
     throw UsageError("--diagnostics is recorded by the robust methods only");
   const MethodFlags flags = a.flags->given();
@@ -112,13 +124,14 @@ int run_estimate(const EstimateArgs& a, const Globals& g) {
   report.topology.reset();
   process_memory::release_free_memory();  // the outputs' page cache reuses the freed heap
 
-  if (!a.output.empty()) write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives});
-  if (!a.csv.empty()) write_curvature_csv(a.csv, field);
+  if (!a.output.empty())
+    write_curvature_ply(a.output, surface, field, {a.ascii, a.derivatives, a.single_precision});
+  if (!a.csv.empty()) write_curvature_csv(a.csv, field, {a.precision});
   if (!a.diagnostics.empty()) write_diagnostics_csv(a.diagnostics, field);
   if (!a.refined_normals.empty()) {
     std::vector<Vec3> normals(field.vertices.size());
     for (size_t i = 0; i < normals.size(); ++i) normals[i] = field.vertices[i].normal;
-    write_normals_ply(a.refined_normals, surface, normals, a.ascii);
+    write_normals_ply(a.refined_normals, surface, normals, a.ascii, a.single_precision);
   }
 
   std::ostringstream s;
@@ -138,6 +151,8 @@ Job register_estimate(CLI::App& sub, Globals& g) {
       "Methods:\n" + method_list() +
       "PLY vertex properties: x y z nx ny nz k1 k2 d1x d1y d1z d2x d2y d2z [a b c d] quality red "
       "green blue\n"
+      "PLY types: x y z float where the input's coordinates are floats (nothing lost), else "
+      "double; the rest double; all float with --float\n"
       "CSV columns: k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,nx,ny,nz[,a,b,c,d],status (input vertex order)\n"
       "Conventions: k1 >= k2 signed, outward normals (sphere: +1/R), (d1, d2, n) right-handed.\n"
       "Diagnostics CSV: iterations,sigma,mean_weight,samples,status");
@@ -155,6 +170,12 @@ Job register_estimate(CLI::App& sub, Globals& g) {
                  "Write the robustly re-estimated normals (paper section 3) to this PLY; with a "
                  "baseline method they are also its input normals");
   sub.add_flag("--ascii", a->ascii, "Write ascii PLY instead of binary");
+  sub.add_flag("--float", a->single_precision,
+               "Write every PLY vertex property as float (about half the size; what trimesh2 and "
+               "rtsc read)");
+  a->precision_option = sub.add_option("--precision", a->precision,
+                                       "Significant digits of the --csv numbers, 1..17 (default: "
+                                       "the shortest text that reads back as the same double)");
   add_keep_orientation(sub, a->keep_orientation);
   a->flags = add_method_flags(sub);
   return {[a, &g] { return run_estimate(*a, g); }, [a] { plan_estimate(*a); }};

@@ -7,9 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace curv::test {
 namespace {
@@ -288,6 +293,182 @@ TEST(Cli, MalformedCorpusFailsFastWithExitTwo) {
 }
 
 // Every command on every file of ../shared/data: tests/reliability/stress_shared_data_test.cpp.
+
+// The vertex element of a binary little-endian PLY the suite wrote: each property's name, whether
+// it is float (else double; uchar properties are read as their byte), and the rows.
+struct PlyVertices {
+  std::vector<std::string> names;
+  std::vector<std::string> types;
+  std::vector<std::vector<double>> rows;
+};
+
+PlyVertices read_ply_vertices(const fs::path& path) {
+  const std::string bytes = read_file(path);
+  PlyVertices v;
+  const size_t end = bytes.find("end_header\n");
+  EXPECT_NE(end, std::string::npos);
+  std::istringstream header(bytes.substr(0, end));
+  std::string line;
+  long count = 0;
+  bool in_vertex = false;
+  while (std::getline(header, line)) {
+    std::istringstream w(line);
+    std::string word, type, name;
+    w >> word;
+    if (word == "element") {
+      w >> name >> count;
+      in_vertex = name == "vertex";
+      if (in_vertex) v.rows.resize(static_cast<size_t>(count));
+    } else if (word == "property" && in_vertex) {
+      w >> type >> name;
+      v.types.push_back(type);
+      v.names.push_back(name);
+    }
+  }
+  size_t at = end + 11;
+  for (auto& row : v.rows)
+    for (const std::string& t : v.types) {
+      if (t == "float") {
+        float f;
+        std::memcpy(&f, bytes.data() + at, 4);
+        row.push_back(f);
+        at += 4;
+      } else if (t == "double") {
+        double d;
+        std::memcpy(&d, bytes.data() + at, 8);
+        row.push_back(d);
+        at += 8;
+      } else {
+        row.push_back(static_cast<unsigned char>(bytes[at]));
+        at += 1;
+      }
+    }
+  return v;
+}
+
+TEST(Cli, FloatPlyIsSmallerReadsBackAndHoldsTheDoublesRounded) {
+  const fs::path dir = temp_dir();
+  const std::string in = shell_quoted(torus().mesh);
+  const fs::path d = dir / "d.ply", f = dir / "f.ply", fa = dir / "fa.ply";
+  const std::string common = " -m rusinkiewicz --derivatives -q";
+  ASSERT_EQ(run_curv("estimate " + in + " -o " + shell_quoted(d) + common).exit_code, 0);
+  const auto r = run_curv("estimate " + in + " -o " + shell_quoted(f) + " --float" + common);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run_curv("estimate " + in + " -o " + shell_quoted(fa) + " --float --ascii" + common)
+                .exit_code,
+            0);
+  const PlyVertices dv = read_ply_vertices(d), fv = read_ply_vertices(f);
+  ASSERT_EQ(dv.names, fv.names);
+  ASSERT_EQ(dv.rows.size(), fv.rows.size());
+  // The generated torus's coordinates are not floats: the default keeps them double.
+  EXPECT_EQ(dv.types[0], "double");
+  for (size_t k = 0; k < fv.types.size(); ++k)
+    EXPECT_EQ(fv.types[k], fv.names[k] == "red" || fv.names[k] == "green" || fv.names[k] == "blue"
+                               ? "uchar"
+                               : "float")
+        << fv.names[k];
+  for (size_t i = 0; i < dv.rows.size(); ++i)
+    for (size_t k = 0; k < dv.names.size(); ++k)
+      ASSERT_EQ(fv.rows[i][k], static_cast<double>(static_cast<float>(dv.rows[i][k])))
+          << "vertex " << i << " " << dv.names[k];
+  EXPECT_LT(fs::file_size(f), fs::file_size(d) * 6 / 10);
+  // Both read back through curv's reader as the float rounding of the positions: the binary one
+  // exactly, the ascii one as the shortest text of that float (read as a double, it rounds to
+  // the same float).
+  const Surface orig = read_surface(torus().mesh.string());
+  for (const fs::path& p : {f, fa}) {
+    const Surface back = read_surface(p.string());
+    ASSERT_EQ(back.num_vertices(), orig.num_vertices());
+    ASSERT_EQ(back.faces, orig.faces);
+    for (int i = 0; i < orig.num_vertices(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const float want = static_cast<float>(orig.positions[i][k]);
+        if (p == f) {
+          ASSERT_EQ(back.positions[i][k], static_cast<double>(want)) << "vertex " << i;
+        } else {
+          ASSERT_EQ(static_cast<float>(back.positions[i][k]), want) << "ascii vertex " << i;
+        }
+      }
+  }
+  // Coordinates that are floats already are written as float by default (lossless), the
+  // curvature as double.
+  const fs::path exact = dir / "exact.off";
+  {
+    std::ofstream o(exact);
+    o << "OFF\n" << orig.num_vertices() << " " << orig.num_faces() << " 0\n";
+    o.precision(17);  // the float's own value, as a double reads it back exactly
+    auto as_float = [](double x) { return static_cast<double>(static_cast<float>(x)); };
+    for (const Vec3& p : orig.positions)
+      o << as_float(p.x()) << " " << as_float(p.y()) << " " << as_float(p.z()) << "\n";
+    for (const Face& t : orig.faces) o << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  }
+  const fs::path e = dir / "e.ply";
+  ASSERT_EQ(
+      run_curv("estimate " + shell_quoted(exact) + " -o " + shell_quoted(e) + common).exit_code, 0);
+  const PlyVertices ev = read_ply_vertices(e);
+  EXPECT_EQ(ev.types[0], "float");
+  EXPECT_EQ(ev.types[2], "float");
+  EXPECT_EQ(ev.types[3], "double");  // nx
+  EXPECT_EQ(ev.types[6], "double");  // k1
+  const Surface eback = read_surface(e.string()), eorig = read_surface(exact.string());
+  EXPECT_EQ(eback.positions, eorig.positions);
+  // --float is for PLY outputs.
+  EXPECT_EQ(run_curv("estimate " + in + " --csv " + shell_quoted(dir / "x.csv") + " --float -q")
+                .exit_code,
+            1);
+  EXPECT_FALSE(fs::exists(dir / "x.csv"));
+}
+
+TEST(Cli, CsvPrecisionGivesThatManySignificantDigits) {
+  const fs::path dir = temp_dir();
+  const std::string in = shell_quoted(torus().mesh);
+  const fs::path full = dir / "full.csv", short5 = dir / "p5.csv";
+  const std::string common = " -m rusinkiewicz --derivatives -q";
+  ASSERT_EQ(run_curv("estimate " + in + " --csv " + shell_quoted(full) + common).exit_code, 0);
+  ASSERT_EQ(
+      run_curv("estimate " + in + " --csv " + shell_quoted(short5) + " --precision 5" + common)
+          .exit_code,
+      0);
+  std::istringstream a(read_file(full)), b(read_file(short5));
+  std::string la, lb;
+  std::getline(a, la);
+  std::getline(b, lb);
+  EXPECT_EQ(la, lb);  // the header
+  int rows = 0, shortened = 0;
+  while (std::getline(a, la)) {
+    ASSERT_TRUE(std::getline(b, lb));
+    std::istringstream fa(la), fb(lb);
+    std::string ta, tb;
+    while (std::getline(fa, ta, ',')) {
+      ASSERT_TRUE(std::getline(fb, tb, ','));
+      if (ta.find_first_of("0123456789") == std::string::npos) {  // status
+        EXPECT_EQ(ta, tb);
+        continue;
+      }
+      char want[40];
+      std::snprintf(want, sizeof want, "%.5g", std::stod(ta));
+      ASSERT_EQ(tb, want) << "row " << rows << ": " << ta;
+      shortened += tb.size() < ta.size();
+    }
+    ++rows;
+  }
+  EXPECT_FALSE(std::getline(b, lb));
+  EXPECT_EQ(rows, read_surface(torus().mesh.string()).num_vertices());
+  EXPECT_GT(shortened, rows);  // most numbers of a round-trip CSV have more than 5 digits
+  EXPECT_LT(fs::file_size(short5), fs::file_size(full));
+  // Out of range or not a number: a usage error before anything is read or written.
+  for (const char* bad : {"0", "-1", "18", "x", "2.5"}) {
+    const auto r = run_curv("estimate " + in + " --csv " + shell_quoted(dir / "bad.csv") +
+                            " --precision " + bad + common);
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.csv")) << bad;
+  }
+  EXPECT_EQ(run_curv("estimate " + in + " -o " + shell_quoted(dir / "bad.ply") + " --precision 5" +
+                     common)
+                .exit_code,
+            1);
+  EXPECT_FALSE(fs::exists(dir / "bad.ply"));
+}
 
 }  // namespace
 }  // namespace curv::test

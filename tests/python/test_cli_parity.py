@@ -324,8 +324,8 @@ def test_methods_equal_cli(run_cli):
 # curv.read(path, keep_orientation=True) (test_read_keeps_orientation_when_asked). Every other
 # flag must be a documented keyword.
 CLI_ONLY = {
-    "estimate": {"help", "help-all", "quiet", "output", "csv", "ascii", "diagnostics",
-                 "refine-normals", "keep-orientation"},
+    "estimate": {"help", "help-all", "quiet", "output", "csv", "ascii", "float", "precision",
+                 "diagnostics", "refine-normals", "keep-orientation"},
     "segment": {"help", "help-all", "quiet", "output", "ply", "png", "view", "size", "ascii",
                 "json", "keep-orientation"},
     "render": {"help", "help-all", "quiet", "output", "compare", "curvature", "svg", "stats",

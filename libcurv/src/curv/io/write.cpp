@@ -11,8 +11,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
+#include <type_traits>
 
 namespace curv {
 
@@ -30,6 +32,23 @@ void append_float(std::string& out, float x) {
   char buf[24];
   if (x == 0.0f || !std::isfinite(x)) x = 0.0f;
   const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, res.ptr);
+}
+
+// `x` with `digits` significant digits (%g style: no trailing zeros), or the shortest round-trip
+// text for digits == 0.
+template <class T>
+void append_digits(std::string& out, T x, int digits) {
+  if (digits == 0) {
+    if constexpr (std::is_same_v<T, float>)
+      append_float(out, x);
+    else
+      append_number(out, x);
+    return;
+  }
+  char buf[48];
+  if (x == T{0} || !std::isfinite(x)) x = T{0};
+  const auto res = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
   out.append(buf, res.ptr);
 }
 
@@ -51,6 +70,52 @@ static_assert(std::endian::native == std::endian::little,
 
 // Values written for a vertex without an estimate: finite zeros, never NaN.
 double finite_or_zero(double x) { return std::isfinite(x) ? x : 0.0; }
+
+// A finite double as the nearest float, clamped to the float range.
+float to_float_clamped(double x) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  return static_cast<float>(std::clamp(x, -kMax, kMax));
+}
+
+// Whether every coordinate is a float exactly (so writing it as float loses nothing).
+bool positions_are_float(const std::vector<Vec3>& positions) {
+  for (const Vec3& p : positions)
+    for (int k = 0; k < 3; ++k)
+      if (static_cast<double>(static_cast<float>(p[k])) != p[k]) return false;
+  return true;
+}
+
+// One vertex property of a PLY: its name and whether it is written as float (else double).
+struct Column {
+  std::string name;
+  bool single = false;
+};
+
+void append_ply_columns(std::string& s, const std::vector<Column>& columns) {
+  for (const Column& c : columns)
+    s += (c.single ? "property float " : "property double ") + c.name + "\n";
+}
+
+// A row of finite values, one per column, ascii (each followed by a blank) or binary.
+void append_ply_row(std::string& s, const std::vector<Column>& columns,
+                    const std::vector<double>& row, bool ascii) {
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    if (columns[k].single) {
+      const float x = to_float_clamped(row[k]);
+      if (ascii) {
+        append_float(s, x);
+        s += ' ';
+      } else {
+        append_binary(s, x);
+      }
+    } else if (ascii) {
+      append_number(s, row[k]);
+      s += ' ';
+    } else {
+      append_binary(s, row[k]);
+    }
+  }
+}
 
 // The face element of a PLY header (meshes only).
 void append_ply_face_header(std::string& s, const Surface& surface) {
@@ -139,6 +204,16 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   const bool deriv = options.derivatives && field.has_derivatives;
   static const char* kNames[] = {"x",  "y",   "z",   "nx",  "ny",  "nz",  "k1",
                                  "k2", "d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
+  const bool float_positions = options.single_precision || positions_are_float(surface.positions);
+  const bool se = field.standard_error.size() == field.vertices.size();
+  std::vector<Column> columns;
+  for (const char* n : kNames)
+    columns.push_back({n, options.single_precision || (float_positions && columns.size() < 3)});
+  if (deriv)
+    for (const char* n : {"a", "b", "c", "d"}) columns.push_back({n, options.single_precision});
+  if (se)
+    for (const char* n : {"se_k1", "se_k2"}) columns.push_back({n, options.single_precision});
+  columns.push_back({"quality", options.single_precision});
   ChunkedFile out(path);
   std::string& s = out.buf();
   s += "ply\nformat ";
@@ -147,11 +222,8 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   s += "element vertex ";
   append_int(s, surface.num_vertices());
   s += '\n';
-  for (const char* n : kNames) s += std::string("property double ") + n + "\n";
-  if (deriv) s += "property double a\nproperty double b\nproperty double c\nproperty double d\n";
-  const bool se = field.standard_error.size() == field.vertices.size();
-  if (se) s += "property double se_k1\nproperty double se_k2\n";
-  s += "property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n";
+  append_ply_columns(s, columns);
+  s += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   append_ply_face_header(s, surface);
   s += "end_header\n";
 
@@ -179,11 +251,8 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
     std::array<unsigned char, 3> rgb =
         has ? diverging_color(v.mean(), limit) : std::array<unsigned char, 3>{128, 128, 128};
     for (auto& x : row) x = finite_or_zero(x);
+    append_ply_row(s, columns, row, options.ascii);
     if (options.ascii) {
-      for (double x : row) {
-        append_number(s, x);
-        s += ' ';
-      }
       append_int(s, rgb[0]);
       s += ' ';
       append_int(s, rgb[1]);
@@ -191,7 +260,6 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
       append_int(s, rgb[2]);
       s += '\n';
     } else {
-      for (double x : row) append_binary(s, x);
       s.append(reinterpret_cast<const char*>(rgb.data()), 3);
     }
   }
@@ -199,7 +267,11 @@ void write_curvature_ply(const std::string& path, const Surface& surface,
   out.commit();
 }
 
-void write_curvature_csv(const std::string& path, const CurvatureField& field) {
+void write_curvature_csv(const std::string& path, const CurvatureField& field,
+                         const CurvatureCsvOptions& options) {
+  const int digits = options.precision;
+  if (digits < 0 || digits > 17)
+    throw UsageError("write_curvature_csv: precision " + std::to_string(digits) + " outside 0..17");
   const bool deriv = field.has_derivatives;
   ChunkedFile out(path);
   std::string& s = out.buf();
@@ -215,17 +287,17 @@ void write_curvature_csv(const std::string& path, const CurvatureField& field) {
     const double vals[11] = {v.k1,     v.k2,     v.d1.x(),     v.d1.y(),     v.d1.z(),    v.d2.x(),
                              v.d2.y(), v.d2.z(), v.normal.x(), v.normal.y(), v.normal.z()};
     for (int k = 0; k < 11; ++k) {
-      append_number(s, (has || k >= 8) ? finite_or_zero(vals[k]) : 0.0);
+      append_digits(s, (has || k >= 8) ? finite_or_zero(vals[k]) : 0.0, digits);
       s += ',';
     }
     if (deriv)
       for (double c : v.dcurv) {
-        append_number(s, has ? finite_or_zero(c) : 0.0);
+        append_digits(s, has ? finite_or_zero(c) : 0.0, digits);
         s += ',';
       }
     if (se)
       for (float e : field.standard_error[i]) {
-        append_float(s, has ? e : 0.0f);
+        append_digits(s, has ? e : 0.0f, digits);
         s += ',';
       }
     s += status_name(v.status);
@@ -257,32 +329,31 @@ void write_diagnostics_csv(const std::string& path, const CurvatureField& field)
 }
 
 void write_normals_ply(const std::string& path, const Surface& surface,
-                       const std::vector<Vec3>& normals, bool ascii) {
+                       const std::vector<Vec3>& normals, bool ascii, bool single_precision) {
   if (normals.size() != surface.positions.size())
     throw UsageError("write_normals_ply: one normal per vertex is required");
+  const bool float_positions = single_precision || positions_are_float(surface.positions);
+  std::vector<Column> columns;
+  for (const char* n : {"x", "y", "z", "nx", "ny", "nz"})
+    columns.push_back({n, single_precision || (float_positions && columns.size() < 3)});
   ChunkedFile out(path);
   std::string& s = out.buf();
   s += "ply\nformat ";
   s += ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
   s += "element vertex ";
   append_int(s, surface.num_vertices());
-  s += "\nproperty double x\nproperty double y\nproperty double z\n"
-       "property double nx\nproperty double ny\nproperty double nz\n";
+  s += '\n';
+  append_ply_columns(s, columns);
   append_ply_face_header(s, surface);
   s += "end_header\n";
+  std::vector<double> row(6);
   for (int i = 0; i < surface.num_vertices(); ++i) {
     out.spill();
-    const double row[6] = {surface.positions[i].x(),       surface.positions[i].y(),
-                           surface.positions[i].z(),       finite_or_zero(normals[i].x()),
-                           finite_or_zero(normals[i].y()), finite_or_zero(normals[i].z())};
-    for (int k = 0; k < 6; ++k) {
-      if (ascii) {
-        append_number(s, row[k]);
-        s += k < 5 ? ' ' : '\n';
-      } else {
-        append_binary(s, row[k]);
-      }
-    }
+    row = {surface.positions[i].x(),       surface.positions[i].y(),
+           surface.positions[i].z(),       finite_or_zero(normals[i].x()),
+           finite_or_zero(normals[i].y()), finite_or_zero(normals[i].z())};
+    append_ply_row(s, columns, row, ascii);
+    if (ascii) s.back() = '\n';
   }
   append_ply_faces(out, surface, ascii);
   out.commit();

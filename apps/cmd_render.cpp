@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -82,7 +83,35 @@ struct RenderPlan {
   bool from_file = false;  // --curvature: the field is read, not estimated
   bool derivs = false;     // a line type needs curvature derivatives
   std::vector<std::string> methods;
+  bool output_svg = false;  // -o names an SVG: the visible lines, no raster
+  render::ImageFormat format = render::ImageFormat::png;  // else the raster format of -o
 };
+
+bool ends_with_svg(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".svg";
+}
+
+//! The format -o asks for by its extension (`-`, the standard output, is PNG).
+void output_format(const RenderArgs& a, RenderPlan& p) {
+  if (a.output == "-") return;
+  if (ends_with_svg(a.output)) {
+    if (!a.compare.empty())
+      throw UsageError("-o " + a.output +
+                       ": an SVG holds the lines of a single render; --compare writes a raster "
+                       "sheet (" +
+                       std::string(render::image_extensions()) + ")");
+    p.output_svg = true;
+    return;
+  }
+  const auto f = render::image_format_of(a.output);
+  if (!f)
+    throw UsageError("-o " + a.output + ": unknown output format (the name must end in " +
+                     std::string(render::image_extensions()) + " or .svg)");
+  p.format = *f;
+}
 
 //! The fields drawn: the curvature file's, the one method's, or the --compare list's.
 std::vector<std::string> render_methods(const RenderArgs& a, bool from_file) {
@@ -111,6 +140,7 @@ RenderPlan plan_render(const RenderArgs& a) {
   p.derivs = frontend::needs_derivatives(p.settings);
   if (!p.from_file)
     for (const auto& m : p.methods) frontend::check_render_method(m, p.derivs);
+  output_format(a, p);
   return p;
 }
 
@@ -196,7 +226,13 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
     j["seconds"]["render"] = t_render;
     if (n == 1) {
       const auto tw = clock::now();
-      render::write_png(a.output, out.draw.image);
+      if (p.output_svg) {
+        const auto polys = render::visible_polylines(out.lines, sc.scene.camera, out.draw);
+        render::write_svg(a.output, polys, p.width, p.height, settings.draw);
+        j["svg_polylines"] = polys.size();
+      } else {
+        render::write_image(a.output, out.draw.image, p.format);
+      }
       j["seconds"]["png"] = seconds_since(tw);
       if (!a.svg.empty()) {
         const auto polys = render::visible_polylines(out.lines, sc.scene.camera, out.draw);
@@ -211,7 +247,7 @@ Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, c
       d.per_method.push_back(j);
     }
   }
-  if (n > 1) render::write_png(a.output, render::side_by_side(images, p.methods));
+  if (n > 1) render::write_image(a.output, render::side_by_side(images, p.methods), p.format);
   return d;
 }
 
@@ -251,8 +287,15 @@ void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc,
 
 int run_render(const RenderArgs& a, const Globals& g) {
   const RenderPlan plan = plan_render(a);
-  // Load the PNG codec (OpenImageIO, ~0.5 s) while the mesh is read and its curvature estimated.
-  std::thread png_preload([] { render::preload_png_codec(); });
+  // A raster format this OpenImageIO cannot write is refused before any work (PNG it always can).
+  if (!plan.output_svg && plan.format != render::ImageFormat::png &&
+      !render::image_format_available(plan.format))
+    throw UsageError("-o " + a.output + ": this OpenImageIO has no " +
+                     std::string(render::name_of(plan.format)) + " writer");
+  // Load the image codec (OpenImageIO, ~0.5 s) while the mesh is read and its curvature estimated.
+  std::thread png_preload([svg = plan.output_svg] {
+    if (!svg) render::preload_png_codec();
+  });
   struct Joiner {
     std::thread& t;
     ~Joiner() {
@@ -288,7 +331,10 @@ Job register_render(CLI::App& sub, Globals& g) {
       "Stats JSON: feature size, thresholds, per line type: segments, length (world units),\n"
       "ink (sum of coverage x alpha), pixels (coverage > 0.5/255); timings.");
   sub.add_option("input", a->input, "Triangle mesh (OFF, OBJ, PLY, STL)")->required();
-  sub.add_option("-o,--output", a->output, "Output PNG (the sheet with --compare)")->required();
+  sub.add_option("-o,--output", a->output,
+                 "Output image, its format by extension: .png, .jpg/.jpeg, .tif/.tiff, .exr, or "
+                 ".svg for the visible lines (the sheet with --compare: raster only)")
+      ->required();
   a->method_option =
       sub.add_option("-m,--method", a->method, "Curvature estimator")->capture_default_str();
   sub.add_option("--compare", a->compare, "Comma-separated estimators drawn side by side");

@@ -63,6 +63,10 @@ SegmentPlan plan_segment(const SegmentArgs& a) {
     throw UsageError("nothing to write: give -o LABELS.seg, --ply, --png and/or --json");
   check_distinct_outputs(
       {{"-o", a.output}, {"--ply", a.ply}, {"--png", a.png}, {"--json", a.json}});
+  // --png writes PNG only (`curv render -o` chooses among formats by extension): another name
+  // would give PNG bytes under it.
+  if (!a.png.empty() && a.png != "-" && render::image_format_of(a.png) != render::ImageFormat::png)
+    throw UsageError("--png " + a.png + ": the name must end in .png");
   SegmentPlan p;
   a.options->given().apply(p.options);
   if (!a.curvature_csv.empty()) {

@@ -470,5 +470,59 @@ TEST(Cli, CsvPrecisionGivesThatManySignificantDigits) {
   EXPECT_FALSE(fs::exists(dir / "bad.ply"));
 }
 
+TEST(Cli, RenderWritesTheFormatItsExtensionNames) {
+  const fs::path dir = temp_dir();
+  const std::string in = shell_quoted(torus().mesh);
+  const std::string common = " -m rusinkiewicz --size 64x48 -q";
+  struct Case {
+    const char* name;
+    std::vector<std::string> magics;  // any of them
+  };
+  const std::vector<Case> cases = {
+      {"a.png", {"\x89PNG\r\n\x1a\n"}},
+      {"b.PNG", {"\x89PNG\r\n\x1a\n"}},
+      {"c.jpg", {"\xff\xd8\xff"}},
+      {"d.jpeg", {"\xff\xd8\xff"}},
+      {"e.tif", {std::string("II*\0", 4), std::string("MM\0*", 4)}},
+      {"f.tiff", {std::string("II*\0", 4), std::string("MM\0*", 4)}},
+      {"g.exr", {"\x76\x2f\x31\x01"}},
+      {"h.svg", {"<?xml", "<svg"}},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = dir / c.name;
+    const auto r = run_curv("render " + in + " -o " + shell_quoted(out) + common);
+    if (r.exit_code == 1 && r.err.find("this OpenImageIO has no") != std::string::npos) {
+      std::cout << "[  SKIPPED ] " << c.name << ": " << r.err;  // a format this OIIO lacks
+      continue;
+    }
+    ASSERT_EQ(r.exit_code, 0) << c.name << ": " << r.err;
+    const std::string bytes = read_file(out);
+    bool matched = false;
+    for (const std::string& m : c.magics) matched |= bytes.rfind(m, 0) == 0;
+    EXPECT_TRUE(matched) << c.name << " starts with " << testing::PrintToString(bytes.substr(0, 8));
+    if (std::string(c.name) == "h.svg") {
+      EXPECT_NE(bytes.find("<polyline"), std::string::npos);
+    }
+  }
+  // An unknown extension is refused before any work, naming the accepted ones; nothing written.
+  const fs::path refused = temp_dir();
+  for (const std::string name : {"x.bmpx", "x", "x.png.txt"}) {
+    const auto r = run_curv("render " + in + " -o " + shell_quoted(refused / name) + common);
+    EXPECT_EQ(r.exit_code, 1) << name;
+    EXPECT_NE(r.err.find(".png, .jpg"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(".svg"), std::string::npos) << r.err;
+  }
+  // An SVG is of one drawing, not of a --compare sheet; segment --png writes PNG only.
+  EXPECT_EQ(run_curv("render " + in + " --compare rusinkiewicz,cubic -o " +
+                     shell_quoted(refused / "s.svg") + " --size 64x48 -q")
+                .exit_code,
+            1);
+  EXPECT_EQ(run_curv("segment " + in + " -m rusinkiewicz --png " + shell_quoted(refused / "s.jpg") +
+                     " --size 64x48 -q")
+                .exit_code,
+            1);
+  EXPECT_TRUE(fs::is_empty(refused));
+}
+
 }  // namespace
 }  // namespace curv::test

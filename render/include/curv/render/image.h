@@ -1,11 +1,12 @@
 #pragma once
 //! \file
-//! 8-bit RGBA images, PNG output through OpenImageIO (atomic: a temporary file in the
-//! destination's directory renamed over it), PNG input for tests, side-by-side sheets with labels
-//! drawn in a small built-in bitmap font (no font files needed).
+//! 8-bit RGBA images, PNG, JPEG, TIFF and OpenEXR output through OpenImageIO (atomic: a temporary
+//! file in the destination's directory renamed over it), PNG input for tests, side-by-side sheets
+//! with labels drawn in a small built-in bitmap font (no font files needed).
 #include "curv/export.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,28 @@ CURV_API std::uint8_t to_byte(double v);
 //! Writes an RGBA PNG atomically. `compression` is zlib's level (0-9; OpenImageIO's default is 6).
 //! \throw OutputError if the file cannot be written.
 CURV_API void write_png(const std::string& path, const Image& image, int compression = 6);
+
+//! The raster formats write_image writes.
+enum class ImageFormat : std::uint8_t { png, jpeg, tiff, exr };
+
+//! The format a file name asks for by its extension, case-insensitive: .png, .jpg or .jpeg,
+//! .tif or .tiff, .exr; nullopt for any other name (or none).
+CURV_API std::optional<ImageFormat> image_format_of(std::string_view path);
+
+//! The extensions image_format_of accepts, for messages: ".png, .jpg, .jpeg, .tif, .tiff, .exr".
+CURV_API std::string_view image_extensions();
+
+//! "PNG", "JPEG", "TIFF", "OpenEXR".
+CURV_API std::string_view name_of(ImageFormat format);
+
+//! Whether the OpenImageIO the plugin links has a writer for `format` (loads the plugin, see
+//! preload_png_codec). \throw std::runtime_error when the plugin is unusable.
+CURV_API bool image_format_available(ImageFormat format);
+
+//! Writes the image atomically in `format`: PNG and TIFF (deflate) as RGBA8; JPEG (quality 95) as
+//! RGB composed over white, JPEG having no alpha; OpenEXR as half RGBA in linear light (the
+//! image's sRGB values linearised). \throw OutputError if it cannot be encoded or written.
+CURV_API void write_image(const std::string& path, const Image& image, ImageFormat format);
 
 //! Reads a PNG (any channel count; converted to RGBA8). \throw InputError if it cannot be read.
 CURV_API Image read_png(const std::string& path);

@@ -33,11 +33,13 @@ namespace {
 // OpenImageIO lives in a plugin (render/plugin/oiio_png.cpp) loaded on first use, so programs
 // linking this library do not pay for loading OpenImageIO's ~260 dependencies at start-up.
 struct Codec {
-  using EncodeFn = int (*)(int, int, const unsigned char*, int, unsigned char**, size_t*, char*,
-                           int);
+  using EncodeFn = int (*)(const char*, int, int, const unsigned char*, int, unsigned char**,
+                           size_t*, char*, int);
+  using CanWriteFn = int (*)(const char*);
   using ReadFn = int (*)(const char*, int*, int*, unsigned char**, char*, int);
   using FreeFn = void (*)(void*);
   EncodeFn encode = nullptr;
+  CanWriteFn can_write = nullptr;
   ReadFn read = nullptr;
   FreeFn free = nullptr;
   std::string error;
@@ -58,24 +60,35 @@ const Codec& codec() {
     if (!h) h = dlopen("libcurv_render_oiio.so", RTLD_NOW | RTLD_LOCAL);
     if (!h) {
       const char* e = dlerror();
-      k.error = std::string("cannot load the PNG plugin libcurv_render_oiio.so: ") + (e ? e : "?");
+      k.error =
+          std::string("cannot load the image plugin libcurv_render_oiio.so: ") + (e ? e : "?");
       return k;
     }
-    k.encode = reinterpret_cast<Codec::EncodeFn>(dlsym(h, "curv_oiio_encode_png"));
+    k.encode = reinterpret_cast<Codec::EncodeFn>(dlsym(h, "curv_oiio_encode"));
+    k.can_write = reinterpret_cast<Codec::CanWriteFn>(dlsym(h, "curv_oiio_can_write"));
     k.read = reinterpret_cast<Codec::ReadFn>(dlsym(h, "curv_oiio_read_rgba"));
     k.free = reinterpret_cast<Codec::FreeFn>(dlsym(h, "curv_oiio_free"));
-    if (!k.encode || !k.read || !k.free)
-      k.error = "the PNG plugin libcurv_render_oiio.so is incomplete";
+    if (!k.encode || !k.can_write || !k.read || !k.free)
+      k.error = "the image plugin libcurv_render_oiio.so is incomplete";
     return k;
   }();
   return c;
 }
 
-}  // namespace
+// OpenImageIO's name of a format.
+const char* oiio_name(ImageFormat format) {
+  switch (format) {
+    case ImageFormat::png: return "png";
+    case ImageFormat::jpeg: return "jpeg";
+    case ImageFormat::tiff: return "tiff";
+    case ImageFormat::exr: return "openexr";
+  }
+  return "png";
+}
 
-bool preload_png_codec() { return codec().encode != nullptr; }
-
-void write_png(const std::string& path, const Image& image, int compression) {
+// Encodes the image in `format` and writes it atomically (`compression`: PNG's zlib level).
+void write_encoded(const std::string& path, const Image& image, ImageFormat format,
+                   int compression) {
   if (image.width <= 0 || image.height <= 0)
     throw OutputError(path + ": cannot write an empty image");
   if (image.rgba.size() != 4 * static_cast<size_t>(image.width) * image.height)
@@ -84,18 +97,61 @@ void write_png(const std::string& path, const Image& image, int compression) {
   if (!c.encode) throw std::runtime_error(c.error);
   AtomicFile file(path);  // first: an output that cannot be created fails before the encoding
   char err[512] = {0};
-  unsigned char* png = nullptr;
+  unsigned char* bytes = nullptr;
   size_t size = 0;
-  if (!c.encode(image.width, image.height, image.rgba.data(), std::clamp(compression, 0, 9), &png,
-                &size, err, sizeof err))
-    throw OutputError(path + ": cannot encode PNG: " + err);
+  if (!c.encode(oiio_name(format), image.width, image.height, image.rgba.data(), compression,
+                &bytes, &size, err, sizeof err))
+    throw OutputError(path + ": cannot encode " + std::string(name_of(format)) + ": " + err);
   struct Freer {
     const Codec& c;
     unsigned char* p;
     ~Freer() { c.free(p); }
-  } freer{c, png};
-  file.write(png, size);  // checked writes, fsync and rename, as every other output
+  } freer{c, bytes};
+  file.write(bytes, size);  // checked writes, fsync and rename, as every other output
   file.commit();
+}
+
+}  // namespace
+
+bool preload_png_codec() { return codec().encode != nullptr; }
+
+std::optional<ImageFormat> image_format_of(std::string_view path) {
+  const size_t slash = path.rfind('/'), dot = path.rfind('.');
+  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash))
+    return std::nullopt;
+  std::string ext(path.substr(dot + 1));
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == "png") return ImageFormat::png;
+  if (ext == "jpg" || ext == "jpeg") return ImageFormat::jpeg;
+  if (ext == "tif" || ext == "tiff") return ImageFormat::tiff;
+  if (ext == "exr") return ImageFormat::exr;
+  return std::nullopt;
+}
+
+std::string_view image_extensions() { return ".png, .jpg, .jpeg, .tif, .tiff, .exr"; }
+
+std::string_view name_of(ImageFormat format) {
+  switch (format) {
+    case ImageFormat::png: return "PNG";
+    case ImageFormat::jpeg: return "JPEG";
+    case ImageFormat::tiff: return "TIFF";
+    case ImageFormat::exr: return "OpenEXR";
+  }
+  return "PNG";
+}
+
+bool image_format_available(ImageFormat format) {
+  const Codec& c = codec();
+  if (!c.can_write) throw std::runtime_error(c.error);
+  return c.can_write(oiio_name(format)) != 0;
+}
+
+void write_image(const std::string& path, const Image& image, ImageFormat format) {
+  write_encoded(path, image, format, 6);
+}
+
+void write_png(const std::string& path, const Image& image, int compression) {
+  write_encoded(path, image, ImageFormat::png, std::clamp(compression, 0, 9));
 }
 
 Image read_png(const std::string& path) {

@@ -433,7 +433,13 @@ py::array render_surface(const py::handle& surface_or_V, const py::handle& F,
   return owning(std::move(image.rgba), {h, w, 4});
 }
 
-void write_png(const std::string& path, const py::array& rgba) {
+// Image.save: the format by the name's extension, as `curv render -o` chooses it (no SVG: the
+// image holds pixels, not lines).
+void write_image(const std::string& path, const py::array& rgba) {
+  const auto format = render::image_format_of(path);
+  if (!format)
+    throw UsageError("save: " + path + ": unknown image format (the name must end in " +
+                     std::string(render::image_extensions()) + ")");
   auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(rgba);
   if (!a || a.ndim() != 3 || a.shape(2) != 4 || a.dtype().kind() != 'u')
     throw UsageError("save: expected an (H, W, 4) uint8 image");
@@ -442,7 +448,7 @@ void write_png(const std::string& path, const py::array& rgba) {
   image.width = static_cast<int>(a.shape(1));
   image.rgba.assign(a.data(), a.data() + a.size());
   py::gil_scoped_release release;
-  render::write_png(path, image);
+  render::write_image(path, image, *format);
 }
 
 // --- ground truth --------------------------------------------------------------------------------
@@ -745,7 +751,7 @@ void bind(py::module_& m) {
   m.def("_estimate", &estimate);
   m.def("_segment", &segment_surface);
   m.def("_render", &render_surface);
-  m.def("_write_png", &write_png);
+  m.def("_write_image", &write_image);
   m.def("_generate", &generate);
   m.def("evaluate", &evaluate, py::arg("curvature"), py::arg("truth"),
         "Accuracy of an estimate against the truth of curv.generate (interior vertices).");

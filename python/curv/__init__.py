@@ -137,12 +137,14 @@ class Image(_np.ndarray):
     """An (H, W, 4) uint8 RGBA picture (rows top to bottom): a numpy array with save(path)."""
 
     def save(self, path):
-        """Writes a PNG atomically. Raises UsageError unless the image is (H, W, 4) uint8 (a float
-        image is not rescaled behind your back), OutputError if it cannot be written."""
+        """Writes the image atomically in the format its extension names: .png, .jpg/.jpeg,
+        .tif/.tiff or .exr (as `curv render -o`). Raises UsageError for another name or unless the
+        image is (H, W, 4) uint8 (a float image is not rescaled behind your back), OutputError if
+        it cannot be written."""
         if self.dtype != _np.uint8 or self.ndim != 3 or self.shape[2] != 4:
             raise UsageError(f"save: expected an (H, W, 4) uint8 image, not {self.shape} "
                              f"{self.dtype}")
-        _curv._write_png(_os.fspath(path), _np.ascontiguousarray(self))
+        _curv._write_image(_os.fspath(path), _np.ascontiguousarray(self))
 
 
 def render(surface, F=None, *, method="robust", progress=None, **options):

@@ -301,11 +301,36 @@ def test_image_save_to_missing_folder_is_output_error(small, tmp_path):
     with pytest.raises(curv.OutputError) as raised:
         image.save(str(tmp_path / "no" / "such" / "folder" / "x.png"))
     assert isinstance(raised.value, OSError)
+    folder = tmp_path / "folder.png"
+    folder.mkdir()
     with pytest.raises(curv.OutputError):
-        image.save(str(tmp_path))  # a folder is not a file
-    assert list(tmp_path.iterdir()) == [], "a failed save must leave nothing behind"
+        image.save(str(folder))  # a folder is not a file
+    assert list(folder.iterdir()) == [], "a failed save must leave nothing behind"
+    assert list(tmp_path.iterdir()) == [folder]
     image.save(str(tmp_path / "ok.png"))  # and the image is still usable
     assert (tmp_path / "ok.png").stat().st_size > 0
+
+
+MAGIC = {".png": [b"\x89PNG\r\n\x1a\n"], ".jpg": [b"\xff\xd8\xff"], ".jpeg": [b"\xff\xd8\xff"],
+         ".tif": [b"II*\x00", b"MM\x00*"], ".tiff": [b"II*\x00", b"MM\x00*"],
+         ".exr": [b"\x76\x2f\x31\x01"]}
+
+
+def test_image_save_writes_the_format_its_extension_names(small, tmp_path):
+    """save chooses the format by extension as `curv render -o` does, and refuses another name
+    (it wrote PNG bytes under any name)."""
+    image = curv.render(*small, size="40x30")
+    for ext, magics in MAGIC.items():
+        path = tmp_path / ("x" + ext)
+        image.save(path)
+        head = path.read_bytes()[:8]
+        assert any(head.startswith(m) for m in magics), f"{ext}: {head!r}"
+    out = tmp_path / "refused"
+    out.mkdir()
+    for name in ("x.bmpx", "x", "x.svg"):
+        with pytest.raises(curv.UsageError, match=r"\.png, \.jpg"):
+            image.save(out / name)
+    assert list(out.iterdir()) == []
 
 
 def test_image_save_refuses_other_dtypes_and_shapes(small, tmp_path):

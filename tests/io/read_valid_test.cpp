@@ -379,7 +379,8 @@ namespace {
 
 // Triangle strips (element tristrips, -1 ending a strip, as trimesh2 and rtsc write them), with
 // a face element before or after them. The positions: a band of 2 x 5 vertices 0..9 (x = i / 2,
-// y = i % 2) and the row y = 2 above it (10..14), in the plane z = 0, and a quad 15..18 at z = 5.
+// y = i % 2) and the row y = 2 above it (10..14), in the plane z = 0, a quad 15..18 at z = 5 and
+// a lone triangle 19..21 at z = 0.
 struct StripCase {
   std::vector<Vec3> positions;
   std::vector<int> items;                  // the strips list
@@ -394,8 +395,12 @@ StripCase strip_case(bool glue) {
   c.positions.emplace_back(1, 0, 5);
   c.positions.emplace_back(1, 1, 5);
   c.positions.emplace_back(0, 1, 5);
-  // Strip A: 0..8 (9 vertices, 7 triangles: an odd count, so strip B starts at an odd position
-  // whether positions or triangles are counted); strip B on the upper band.
+  c.positions.emplace_back(10, 0, 0);
+  c.positions.emplace_back(10, 0.25, 0);
+  c.positions.emplace_back(10.5, 0, 0);
+  // Strip A: 0..8 (9 vertices, 7 triangles: strip B is the 8th triangle, odd had the triangles
+  // been counted across the -1); strip B on the upper band; strip C, one triangle, at an odd
+  // position of the list (flipped had the parity run on across the -1).
   const std::vector<int> a = {0, 1, 2, 3, 4, 5, 6, 7, 8}, b = {1, 10, 3, 11, 5, 12, 7, 13};
   c.items = a;
   if (glue)
@@ -404,6 +409,8 @@ StripCase strip_case(bool glue) {
     c.items.push_back(-1);
   c.items.insert(c.items.end(), b.begin(), b.end());
   c.items.push_back(-1);
+  if (c.items.size() % 2 == 0) c.items.push_back(-1);  // an empty strip: C at an odd position
+  c.items.insert(c.items.end(), {19, 20, 21, -1});
   c.polygons = {{15, 16, 17, 18}};
   return c;
 }
@@ -480,7 +487,7 @@ TEST(ReadPly, TriangleStripsAsciiAndBinaryKeepOneWindingAndNumberTheirTriangles)
       sorted_windows.push_back(w);
     }
     const int strip_triangles = windows - degenerate;
-    ASSERT_EQ(strip_triangles, 13);  // the case as built: 7 + 6
+    ASSERT_EQ(strip_triangles, 14);  // the case as built: 7 + 6 + 1
     for (const std::string format : {"ascii", "binary_little_endian", "binary_big_endian"})
       for (const bool faces_first : {true, false}) {
         SCOPED_TRACE(format + (faces_first ? ", faces first" : ", strips first") +
@@ -531,7 +538,7 @@ TEST(ReadPly, TriangleStripErrorsNameTheEntry) {
   StripCase bad = c;
   bad.items[3] = static_cast<int>(c.positions.size());
   EXPECT_EQ(error_of("s.ply", strip_ply(bad, "binary_big_endian", true)),
-            "s.ply: tristrips 0: vertex index 19 out of range (19 vertices)");
+            "s.ply: tristrips 0: vertex index 22 out of range (22 vertices)");
   bad = c;
   bad.items[3] = -7;
   EXPECT_EQ(error_of("s.ply", strip_ply(bad, "binary_little_endian", false)),
@@ -551,7 +558,7 @@ TEST(ReadPly, TriangleStripErrorsNameTheEntry) {
   // Empty strips (-1 alone) are no error.
   bad = c;
   bad.items.insert(bad.items.begin(), {-1, -1});
-  EXPECT_EQ(read("s.ply", strip_ply(bad, "ascii", true)).num_faces(), 15);
+  EXPECT_EQ(read("s.ply", strip_ply(bad, "ascii", true)).num_faces(), 16);
   // A second tristrips element.
   std::string two = strip_ply(c, "ascii", true);
   two.replace(two.find("end_header"), 0,

@@ -20,16 +20,18 @@ using Face = std::array<int, 3>;  //!< vertex indices, counter-clockwise seen fr
 enum class SurfaceKind : std::uint8_t { mesh, point_cloud };
 
 //! A triangle mesh or a point cloud. Vertex i is the i-th vertex (or point) of the input file;
-//! polygons of the file are fan-triangulated and `face_source[t]` names the input polygon that
+//! polygons of the file are fan-triangulated and `face_source[t]` names the input face that
 //! triangle t came from, so per-face outputs (segmentation labels) can be written in input order.
+//! The input faces are numbered in file order: each polygon is one, and so is each triangle of a
+//! PLY triangle strip (the strips' degenerate glue triangles are dropped, not numbered).
 struct Surface {
   SurfaceKind kind = SurfaceKind::mesh;
   std::vector<Vec3> positions;
   std::vector<Face> faces;       //!< empty for point clouds
   std::vector<Vec3> normals;     //!< normals given by the input, or empty
-  std::vector<int> face_source;  //!< triangle -> index of input polygon (size == faces.size())
-  int input_face_count = 0;  //!< number of polygons in the input (== faces.size() if all triangles)
-  std::string source;        //!< file it was read from, for messages ("" if generated)
+  std::vector<int> face_source;  //!< triangle -> index of its input face (size == faces.size())
+  int input_face_count = 0;      //!< number of input faces (== faces.size() if all triangles)
+  std::string source;            //!< file it was read from, for messages ("" if generated)
 
   bool is_mesh() const { return kind == SurfaceKind::mesh; }
   bool has_normals() const { return !normals.empty(); }

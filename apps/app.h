@@ -14,6 +14,8 @@ enum Exit : int { kOk = 0, kUsage = 1, kBadInput = 2, kInternal = 3 };
 
 struct Globals {
   bool quiet = false;
+  //! The words after "--" on a `curv batch` command line: the task's options (CommandLine::parse).
+  std::vector<std::string> task_words;
 };
 
 //! A subcommand's job, as its registration returns it.
@@ -24,6 +26,10 @@ struct Job {
   //! option tables' rows applied to their targets, lists and sizes parsed, flags that exclude
   //! each other), and nothing else. \throw UsageError as `run` would.
   std::function<void()> check;
+  //! main() runs the job inside one OutputTransaction (its outputs renamed into place together
+  //! when it succeeds) unless this is set: the job commits each output as it writes it (batch:
+  //! its results are kept after every item, and each item's outputs are its child process's).
+  bool commits_as_it_goes = false;
 };
 
 //! A subcommand: registers its options on `sub` and returns its job.
@@ -36,6 +42,7 @@ Job register_methods(CLI::App& sub, Globals& g);
 Job register_segment(CLI::App& sub, Globals& g);
 Job register_segeval(CLI::App& sub, Globals& g);
 Job register_render(CLI::App& sub, Globals& g);
+Job register_batch(CLI::App& sub, Globals& g);
 
 //! Prints to stderr unless quiet.
 void info(const Globals& g, const std::string& line);

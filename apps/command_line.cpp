@@ -1,6 +1,24 @@
 #include "command_line.h"
 
+#include <string_view>
+
 namespace curv::app {
+
+void CommandLine::parse(int argc, const char* const* argv) {
+  // The subcommand is the first word that is not a flag (the app's own flags take no value).
+  int sub = 1;
+  while (sub < argc && argv[sub][0] == '-') ++sub;
+  int end = argc;
+  globals_.task_words.clear();
+  if (sub < argc && std::string_view(argv[sub]) == "batch")
+    for (int i = sub + 1; i < argc; ++i)
+      if (std::string_view(argv[i]) == "--") {
+        globals_.task_words.assign(argv + i + 1, argv + argc);
+        end = i;
+        break;
+      }
+  app_.parse(end, argv);
+}
 
 CommandLine::CommandLine()
     : app_{
@@ -30,6 +48,10 @@ CommandLine::CommandLine()
       register_segment);
   add("segeval", "Score a segmentation against reference .seg files (Princeton benchmark metrics)",
       register_segeval);
+  add("batch",
+      "Run estimate, segment, render or compare over a corpus (a folder, a glob, a manifest) into "
+      "a mirrored output tree; resumable, in parallel worker processes",
+      register_batch);
   add("render",
       "Line drawing (contours, suggestive contours, ridges, apparent ridges) of a mesh to PNG/SVG",
       register_render);

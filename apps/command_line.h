@@ -16,6 +16,12 @@ class CommandLine {
   CommandLine& operator=(const CommandLine&) = delete;
 
   CLI::App& app() { return app_; }
+  //! Parses `argv` with app(). On a `curv batch` command line the words after the first "--"
+  //! are the task's own options: they are kept apart (Globals::task_words) and CLI11 parses the
+  //! words before it (CLI11 would read them as the batch's positional inputs). Every other
+  //! subcommand gets its whole command line, "--" included. \throw CLI::ParseError as
+  //! CLI::App::parse.
+  void parse(int argc, const char* const* argv);
   //! The job of the subcommand the parsed command line chose (empty before a parse chose one).
   const Job& job() const { return job_; }
 

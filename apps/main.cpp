@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <new>
+#include <optional>
 
 namespace {
 
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   CommandLine cli;
   CLI::App& app = cli.app();
   try {
-    app.parse(argc, argv);
+    cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kUsage;
@@ -50,9 +51,10 @@ int main(int argc, char** argv) {
     if (!cli.job().run) return kUsage;
     // One run's outputs together: written under temporary names, renamed at the end of a run
     // that succeeded, removed otherwise.
-    curv::OutputTransaction outputs;
+    std::optional<curv::OutputTransaction> outputs;
+    if (!cli.job().commits_as_it_goes) outputs.emplace();
     const int rc = cli.job().run();
-    if (rc == kOk) outputs.commit();
+    if (rc == kOk && outputs) outputs->commit();
     return rc;
   } catch (const curv::UsageError& e) {
     std::cerr << "curv: error: " << e.what() << "\n";

@@ -53,7 +53,7 @@ inline std::string check_command_line(const std::vector<std::string>& words) {
   for (const std::string& w : words) argv.push_back(w.c_str());
   app::CommandLine cli;
   try {
-    cli.app().parse(static_cast<int>(argv.size()), argv.data());
+    cli.parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError&) {
     return "";
   } catch (const std::exception& e) {

@@ -44,7 +44,7 @@ TEST(FuzzOptions, ChecksAreTheSubcommandsOptionChecks) {
     std::vector<const char*> argv{"curv"};
     for (const std::string& w : words) argv.push_back(w.c_str());
     curv::app::CommandLine cli;
-    cli.app().parse(static_cast<int>(argv.size()), argv.data());
+    cli.parse(static_cast<int>(argv.size()), argv.data());
     ASSERT_TRUE(cli.job().check);
     cli.job().check();
   };

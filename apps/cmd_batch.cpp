@@ -252,20 +252,26 @@ class BatchProgress {
 
 int run_batch(const BatchArgs& a, const Globals& g) {
   const BatchPlan plan = plan_batch(a, g);
+  const std::vector<Item> items = list_items(a.sources, plan.defaults, plan.out_dir);
+  // Every item's options checked before any runs (manifest rows may give their own), and before
+  // anything is written.
+  std::map<std::vector<std::string>, OptionFacts> facts;  // by task, outputs, "--", options
+  const auto facts_key = [](const Item& it) {
+    std::vector<std::string> key{it.task};
+    key.insert(key.end(), it.outputs.begin(), it.outputs.end());
+    key.push_back("--");
+    key.insert(key.end(), it.options.begin(), it.options.end());
+    return key;
+  };
+  for (const Item& it : items)
+    if (!facts.count(facts_key(it))) facts[facts_key(it)] = check_item_options(it, plan.out_dir);
+
   std::error_code ec;
   fs::create_directories(plan.out_dir, ec);
   if (ec || !fs::is_directory(plan.out_dir))
     throw OutputError(plan.out_dir.string() + ": cannot create the output folder: " +
                       (ec ? ec.message() : std::string("not a folder")));
   const TreeLock lock(plan.out_dir);
-  const std::vector<Item> items = list_items(a.sources, plan.defaults, plan.out_dir);
-
-  // Every item's options checked before any runs (manifest rows may give their own).
-  std::map<std::pair<std::string, std::vector<std::string>>, OptionFacts> facts;
-  for (const Item& it : items) {
-    const auto key = std::make_pair(it.task, it.options);
-    if (!facts.count(key)) facts[key] = check_item_options(it, plan.out_dir);
-  }
 
   std::map<Key, Record> records = read_results(plan.out_dir);
   std::deque<size_t> todo;
@@ -352,7 +358,7 @@ int run_batch(const BatchArgs& a, const Globals& g) {
       const size_t i = todo.front();
       todo.pop_front();
       const Item& item = items[i];
-      const OptionFacts& f = facts.at({item.task, item.options});
+      const OptionFacts& f = facts.at(facts_key(item));
       try {
         for (const std::string& out : output_paths(item)) {
           const fs::path dir = (plan.out_dir / out).parent_path();

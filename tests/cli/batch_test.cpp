@@ -226,12 +226,12 @@ TEST(Batch, CtrlCKeepsTheFinishedItemsAndTheRerunDoesTheRest) {
   const int n = 8;
   for (int i = 0; i < n; ++i)
     fs::copy_file(corpus().dir / "b" / "fandisk.off", in / ("f" + std::to_string(i) + ".off"));
-  const std::vector<std::string> args{"batch", in.string(),  "--task", "estimate",
-                                      "-o",    out.string(), "--jobs", "1"};
+  const std::vector<std::string> args{"batch", in.string(),  "--task",      "estimate",
+                                      "-o",    out.string(), "--jobs",      "1",
+                                      "--",    "--method",   "rusinkiewicz"};
   const pid_t pid = spawn_curv(args, dir / "err.txt");
   ASSERT_GT(pid, 0);
-  // Ctrl-C once the first item is recorded (robust, the default method: a fraction of a second
-  // each), before the last.
+  // Ctrl-C once the first item is recorded, before the last (about 0.1 s each).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline &&
          read_file(out / "results.jsonl").find('\n') == std::string::npos)
@@ -249,7 +249,7 @@ TEST(Batch, CtrlCKeepsTheFinishedItemsAndTheRerunDoesTheRest) {
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
   for (const auto& [item, row] : results(out)) EXPECT_TRUE(fs::exists(out / (item + ".ply")));
   const auto rerun = run_curv("batch " + shell_quoted(in) + " --task estimate -o " +
-                              shell_quoted(out) + " --jobs 2");
+                              shell_quoted(out) + " --jobs 2" + kFast);
   EXPECT_EQ(rerun.exit_code, 0) << rerun.err;
   EXPECT_NE(rerun.err.find(std::to_string(n - kept) + " done (" + std::to_string(n - kept) +
                            " ok, 0 failed), " + std::to_string(kept) + " skipped"),
@@ -330,7 +330,7 @@ TEST(Batch, UsageErrorsComeBeforeAnyItem) {
     const auto r = run_curv(args);
     EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << args << "\n" << r.err;
-    EXPECT_FALSE(fs::exists(out / "results.csv")) << args;
+    EXPECT_FALSE(fs::exists(out)) << args;  // nothing written
   }
   // A manifest row's options are checked with the rest, before any item runs.
   const fs::path dir = temp_dir();
@@ -342,7 +342,7 @@ TEST(Batch, UsageErrorsComeBeforeAnyItem) {
   const auto r = run_curv("batch " + shell_quoted(dir / "list.csv") + " -o " + shell_quoted(out));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("list.csv:3"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "x"));
+  EXPECT_FALSE(fs::exists(out));  // nothing written
   // The item column names a row's outputs; an input outside the manifest's folder without one is
   // named by its file.
   std::ofstream(dir / "good.csv") << "input,task,options,item\n"
@@ -372,6 +372,23 @@ TEST(Batch, AFullDiskIsAClearFailure) {
   EXPECT_NE(err.find("File too large"), std::string::npos) << err;
   EXPECT_EQ(results(out).at("fandisk")["status"], "failed");
   EXPECT_FALSE(fs::exists(out / "fandisk.ply"));
+
+  // The results themselves cannot be written (one 512-byte block: the second row passes it):
+  // the batch stops, naming the file; the rows written before it are kept.
+  const fs::path out2 = temp_dir() / "out2";
+  const std::string cmd2 = "sh -c \"ulimit -f 1; exec '" + curv_exe().string() + "' batch '" +
+                           (corpus().dir / "a").string() + "' --task estimate -o '" +
+                           out2.string() + "' -q -- --method rusinkiewicz\" 2>'" + out2.string() +
+                           ".err'";
+  const int status2 = std::system(cmd2.c_str());
+  ASSERT_TRUE(WIFEXITED(status2));
+  EXPECT_EQ(WEXITSTATUS(status2), 2);
+  const std::string err2 = read_file(out2.string() + ".err");
+  EXPECT_NE(err2.find("results"), std::string::npos) << err2;
+  EXPECT_NE(err2.find("File too large"), std::string::npos) << err2;
+  EXPECT_NE(err2.find("the batch stopped"), std::string::npos) << err2;
+  EXPECT_EQ(err2.substr(err2.rfind('\n', err2.size() - 2) + 1).rfind("curv: error: ", 0), 0u)
+      << err2;  // the last line
 }
 
 }  // namespace

@@ -264,8 +264,9 @@ TEST(Batch, CtrlCKeepsTheFinishedItemsAndTheRerunDoesTheRest) {
 TEST(Batch, GlobsAndManifests) {
   // A glob (quoted: the batch expands it, "**" any depth), relative to its folder.
   const fs::path out = temp_dir() / "glob";
-  const auto g = run_curv("batch '" + (corpus().dir / "**" / "*s*.off").string() +
-                          "' --task render -o " + shell_quoted(out) + " -q" + kFast);
+  const auto g =
+      run_curv("batch '" + (corpus().dir / "**" / "*s*.off").string() + "' --task render -o " +
+               shell_quoted(out) + " -q" + kFast + " --size 200x160");
   EXPECT_EQ(g.exit_code, 0) << g.err;
   EXPECT_TRUE(fs::is_regular_file(out / "a" / "sphere.png"));
   EXPECT_TRUE(fs::is_regular_file(out / "a" / "torus.png"));

@@ -2,10 +2,14 @@
 // words, sources, names, manifests and records, without running anything.
 #include "batch_items.h"
 #include "batch_results.h"
+#include "batch_run.h"
 
 #include "support/test_support.h"
 
 #include "curv/core/error.h"
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -169,6 +173,27 @@ TEST(BatchResults, OneBatchPerTree) {
   const fs::path dir = curv::test::temp_dir();
   const TreeLock lock(dir);
   EXPECT_THROW(TreeLock{dir}, OutputError);
+}
+
+//! A memory file holding `text`, as a child's standard error would.
+int stderr_with(const std::string& text) {
+  const int fd = ::memfd_create("test", 0);
+  EXPECT_EQ(::write(fd, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+  return fd;
+}
+
+TEST(BatchRun, TheMessageIsTheTasksLastErrorLineOrWhatEndedIt) {
+  EXPECT_EQ(failure_message(stderr_with("note: x\ncurv: error: in.off:3: bad vertex\n\n"), 2),
+            "in.off:3: bad vertex");
+  EXPECT_EQ(failure_message(stderr_with("curv: internal error: broken\n"), 3),
+            "internal error: broken");
+  EXPECT_EQ(failure_message(stderr_with(""), 2), "exit code 2");
+  EXPECT_EQ(failure_message(stderr_with(""), 128 + 9), "killed by SIGKILL (out of memory?)");
+  EXPECT_EQ(failure_message(stderr_with("half a line"), 128 + 11),
+            "killed by SIGSEGV: half a line");
+  // Only the end of a long log is read.
+  EXPECT_EQ(failure_message(stderr_with(std::string(100000, 'x') + "\ncurv: error: last\n"), 2),
+            "last");
 }
 
 }  // namespace

@@ -299,6 +299,7 @@ int run_batch(const BatchArgs& a, const Globals& g) {
   g_wake_fd = wake[1];
   struct sigaction sa {};
   sa.sa_handler = on_batch_signal;
+  sa.sa_flags = SA_RESTART | SA_NOCLDSTOP;  // poll() still returns at once; file writes restart
   sigemptyset(&sa.sa_mask);
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGCHLD}) ::sigaction(sig, &sa, nullptr);
 
@@ -306,6 +307,7 @@ int run_batch(const BatchArgs& a, const Globals& g) {
     size_t index;
     Child child;
     std::chrono::steady_clock::time_point start;
+    Stamp stamp;  // the input's when the task started: a later change is seen by the next run
   };
   std::map<pid_t, Running> running;
   BatchProgress progress(g.quiet, static_cast<int>(todo.size()));
@@ -329,7 +331,7 @@ int run_batch(const BatchArgs& a, const Globals& g) {
     rec.input = item.input;
     rec.options = item.options;
     rec.outputs = output_paths(item);
-    rec.stamp = stamp_of(item.input);
+    rec.stamp = r.stamp;
     rec.exit_code = e.exit_code;
     rec.status = e.exit_code == 0 ? "ok" : "failed";
     if (e.exit_code == 0)
@@ -366,9 +368,10 @@ int run_batch(const BatchArgs& a, const Globals& g) {
           fs::create_directories(dir, mk);
           if (mk) throw OutputError(dir.string() + ": cannot create the folder: " + mk.message());
         }
+        const Stamp stamp = stamp_of(item.input);
         const Child c =
             spawn_child(item_argv(item, plan.out_dir, f.threads ? 0 : threads, !f.quiet));
-        running[c.pid] = {i, c, std::chrono::steady_clock::now()};
+        running[c.pid] = {i, c, std::chrono::steady_clock::now(), stamp};
       } catch (const OutputError& err) {
         fatal = err.what();
       }

@@ -17,6 +17,17 @@ void CommandLine::parse(int argc, const char* const* argv) {
         end = i;
         break;
       }
+  if (end == argc && sub < argc && std::string_view(argv[sub]) == "batch") {
+    try {
+      app_.parse(end, argv);
+    } catch (const CLI::ExtrasError& e) {  // most likely the task's options without the "--"
+      throw CLI::ExtrasError(std::string(e.what()) +
+                                 " (the task's options go after \"--\": curv batch SOURCE... "
+                                 "--task TASK -o OUT_DIR -- OPTIONS)",
+                             CLI::ExitCodes::ExtrasError);
+    }
+    return;
+  }
   app_.parse(end, argv);
 }
 

@@ -333,6 +333,11 @@ TEST(Batch, UsageErrorsComeBeforeAnyItem) {
     EXPECT_EQ(count_lines(r.err), 1) << args << "\n" << r.err;
     EXPECT_FALSE(fs::exists(out)) << args;  // nothing written
   }
+  // The task's options without the "--": the message says where they go.
+  const auto forgot = run_curv(src + " --task segment --clusters 8");
+  EXPECT_EQ(forgot.exit_code, 1);
+  EXPECT_NE(forgot.err.find("--clusters"), std::string::npos) << forgot.err;
+  EXPECT_NE(forgot.err.find("go after \"--\""), std::string::npos) << forgot.err;
   // A manifest row's options are checked with the rest, before any item runs.
   const fs::path dir = temp_dir();
   std::ofstream(dir / "list.csv") << "input,task,options,item\n"

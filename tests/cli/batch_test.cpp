@@ -261,6 +261,58 @@ TEST(Batch, CtrlCKeepsTheFinishedItemsAndTheRerunDoesTheRest) {
     EXPECT_EQ(read_file(out / ("f" + std::to_string(i) + ".ply")), read_file(out / "f0.ply"));
 }
 
+//! The pids of the children of `pid` (empty where the kernel does not list them).
+std::vector<pid_t> children_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t c; in >> c;) out.push_back(c);
+  return out;
+}
+
+TEST(Batch, AKilledTaskIsAFailedRowAndTheOthersRunOn) {
+  if (!fs::exists("/proc/self/task/" + std::to_string(::getpid()) + "/children"))
+    GTEST_SKIP() << "the kernel does not list a process's children";
+  const fs::path dir = temp_dir();
+  const fs::path in = dir / "in", out = dir / "out";
+  fs::create_directories(in);
+  for (const char* name : {"a", "b", "c"})
+    fs::copy_file(corpus().dir / "b" / "fandisk.off", in / (std::string(name) + ".off"));
+  // robust, the default method: long enough (about a second each) to be killed on the way.
+  const pid_t pid =
+      spawn_curv({"batch", in.string(), "--task", "estimate", "-o", out.string()}, dir / "err.txt");
+  ASSERT_GT(pid, 0);
+  std::vector<pid_t> kids;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (kids.empty() && std::chrono::steady_clock::now() < deadline) {
+    kids = children_of(pid);
+    if (kids.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_EQ(kids.size(), 1u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into its work
+  ::kill(kids[0], SIGKILL);                                     // as the out-of-memory killer would
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << read_file(dir / "err.txt");
+  const auto rows = results(out);
+  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_TRUE(rows.count("a"));
+  EXPECT_EQ(rows.at("a")["status"], "failed");
+  EXPECT_EQ(rows.at("a")["exit_code"], 128 + SIGKILL);
+  EXPECT_EQ(rows.at("a")["message"], "killed by SIGKILL (out of memory?)");
+  EXPECT_FALSE(fs::exists(out / "a.ply"));
+  EXPECT_EQ(rows.at("b")["status"], "ok");
+  EXPECT_EQ(rows.at("c")["status"], "ok");
+  // The rerun does the killed item only; no temporary is left in the tree.
+  const auto rerun =
+      run_curv("batch " + shell_quoted(in) + " --task estimate -o " + shell_quoted(out));
+  EXPECT_EQ(rerun.exit_code, 0) << rerun.err;
+  EXPECT_NE(rerun.err.find("1 done (1 ok, 0 failed), 2 skipped"), std::string::npos) << rerun.err;
+  EXPECT_EQ(read_file(out / "a.ply"), read_file(out / "b.ply"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 TEST(Batch, GlobsAndManifests) {
   // A glob (quoted: the batch expands it, "**" any depth), relative to its folder.
   const fs::path out = temp_dir() / "glob";

@@ -35,7 +35,7 @@ struct BatchArgs {
   std::vector<std::string> sources;
   std::string out_dir, task, outputs;
   int jobs = 1;
-  bool force = false;
+  bool force = false, dry_run = false;
 };
 
 struct BatchPlan {
@@ -152,21 +152,23 @@ BatchPlan plan_batch(const BatchArgs& a, const Globals& g) {
   return p;
 }
 
-//! Whether the record of an earlier run shows `item` done as it would be done now.
-bool is_done(const Item& item, const Record* r, const fs::path& out_dir) {
-  if (!r || r->status != "ok" || r->input != item.input || r->options != item.options ||
-      r->outputs != output_paths(item) || !(r->stamp == stamp_of(item.input)) || r->stamp.bytes < 0)
-    return false;
+//! Why `item` is to be done, given the record of its last run: empty when that run did it as it
+//! would be done now and its outputs are there.
+std::string why_to_do(const Item& item, const Record* r, const fs::path& out_dir) {
+  if (!r) return "new";
+  if (r->status != "ok") return "failed before";
+  if (r->input != item.input) return "another input";
+  if (r->options != item.options) return "options changed";
+  if (r->outputs != output_paths(item)) return "outputs changed";
+  if (r->stamp.bytes < 0 || !(r->stamp == stamp_of(item.input))) return "input changed";
   std::error_code ec;
   for (const std::string& out : r->outputs) {
     const fs::path p = out_dir / out;
-    if (out.back() == '/') {
-      if (!fs::is_regular_file(p / "index.html", ec)) return false;
-    } else if (!fs::is_regular_file(p, ec)) {
-      return false;
-    }
+    if (out.back() == '/' ? !fs::is_regular_file(p / "index.html", ec)
+                          : !fs::is_regular_file(p, ec))
+      return "output missing: " + out;
   }
-  return true;
+  return "";
 }
 
 // The signal handlers' side: a flag and a pipe that wakes the loop (SIGCHLD writes to it too).
@@ -266,6 +268,19 @@ int run_batch(const BatchArgs& a, const Globals& g) {
   for (const Item& it : items)
     if (!facts.count(facts_key(it))) facts[facts_key(it)] = check_item_options(it, plan.out_dir);
 
+  if (a.dry_run) {  // what a run would do, and why; nothing written
+    const std::map<Key, Record> records = read_results(plan.out_dir);
+    for (const Item& it : items) {
+      const auto r = records.find({it.item, it.task});
+      const std::string why =
+          a.force ? "--force"
+                  : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
+      std::printf("%s\t%s\t%s\t%s\n", why.empty() ? "skip" : "run", it.item.c_str(),
+                  it.task.c_str(), why.empty() ? "done before" : why.c_str());
+    }
+    return std::fflush(stdout) == 0 ? kOk : kBadInput;
+  }
+
   std::error_code ec;
   fs::create_directories(plan.out_dir, ec);
   if (ec || !fs::is_directory(plan.out_dir))
@@ -277,7 +292,8 @@ int run_batch(const BatchArgs& a, const Globals& g) {
   std::deque<size_t> todo;
   for (size_t i = 0; i < items.size(); ++i) {
     const auto r = records.find({items[i].item, items[i].task});
-    if (a.force || !is_done(items[i], r == records.end() ? nullptr : &r->second, plan.out_dir))
+    if (a.force ||
+        !why_to_do(items[i], r == records.end() ? nullptr : &r->second, plan.out_dir).empty())
       todo.push_back(i);
   }
   const int skipped = static_cast<int>(items.size() - todo.size());
@@ -462,6 +478,9 @@ Job register_batch(CLI::App& sub, Globals& g) {
                  "give --threads")
       ->capture_default_str();
   sub.add_flag("--force", a->force, "Do every item again, even those done before");
+  sub.add_flag("--dry-run", a->dry_run,
+               "Print what a run would do (run or skip, item, task, why: tab-separated on stdout) "
+               "and do nothing");
   Job job{[a, &g] { return run_batch(*a, g); }, [a, &g] { plan_batch(*a, g); }};
   job.commits_as_it_goes = true;
   return job;

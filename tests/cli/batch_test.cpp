@@ -171,8 +171,14 @@ TEST(Batch, ARerunSkipsWhatIsDoneAndRedoesWhatChanged) {
   EXPECT_EQ(results(out), first);
   EXPECT_TRUE(tree(out) == files);
 
-  // A changed input redoes its item only.
+  // A changed input redoes its item only; --dry-run says so first, and does nothing.
   { std::ofstream(in / "sphere.off", std::ios::app) << "\n"; }
+  const auto dry = run_curv(cmd + " --dry-run" + kFast);
+  EXPECT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_EQ(dry.out,
+            "skip\tfandisk\tsegment\tdone before\nrun\tsphere\tsegment\tinput changed\n"
+            "skip\ttorus\tsegment\tdone before\n");
+  EXPECT_EQ(results(out), first);
   const auto touched = run_curv(cmd + kFast);
   EXPECT_EQ(touched.exit_code, 0) << touched.err;
   EXPECT_NE(touched.err.find("1 done (1 ok, 0 failed), 2 skipped"), std::string::npos)

@@ -208,23 +208,6 @@ TEST(Batch, ARerunSkipsWhatIsDoneAndRedoesWhatChanged) {
             std::string::npos);
 }
 
-//! Starts `curv ARGS...` with stderr to `err`; returns its pid.
-pid_t spawn_curv(const std::vector<std::string>& args, const fs::path& err) {
-  std::vector<std::string> words{curv_exe().string()};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
 TEST(Batch, CtrlCKeepsTheFinishedItemsAndTheRerunDoesTheRest) {
   const fs::path dir = temp_dir();
   const fs::path in = dir / "in", out = dir / "out";

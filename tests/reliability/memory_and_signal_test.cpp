@@ -141,23 +141,6 @@ TEST(MemoryGuard, FileLargerThanTheAvailableMemoryIsRefusedBeforeReading) {
   EXPECT_TRUE(fs::is_empty(out));
 }
 
-// Starts `curv args...` with stdout and stderr to /dev/null; returns its pid.
-pid_t spawn_curv(const std::vector<std::string>& args) {
-  std::vector<std::string> all = {curv_exe().string()};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
 bool has_temp_file(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
@@ -208,14 +191,6 @@ TEST(Interrupt, CtrlCDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(S
 TEST(Interrupt, SigtermDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGTERM); }
 TEST(Interrupt, SigquitDuringAWriteLeavesNoPartialFile) { expect_clean_interrupt(SIGQUIT); }
 
-// Every file of `dir` with its bytes.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    out[e.path().filename().string()] = read_file(e.path());
-  return out;
-}
-
 // Ctrl-C while a report is being written over an earlier one: the earlier report stays byte
 // for byte and the half-built one goes (before, its finished files had replaced the earlier
 // report's under their final names, beside the earlier index.html).
@@ -227,7 +202,7 @@ TEST(Interrupt, CtrlCDuringAReportKeepsTheEarlierReport) {
       run_curv("compare -q " + shell_quoted(input) +
                " --methods rusinkiewicz,normal-cycle --what curvature -o " + shell_quoted(rep));
   ASSERT_EQ(first.exit_code, 0) << first.err;
-  const auto earlier = snapshot(rep);
+  const auto earlier = directory_snapshot(rep);
   int hit = 0;
   for (int attempt = 0; attempt < 5 && hit == 0; ++attempt) {
     const pid_t pid = spawn_curv({"compare", input, "--methods", "rusinkiewicz,cubic,robust-edge",
@@ -255,7 +230,7 @@ TEST(Interrupt, CtrlCDuringAReportKeepsTheEarlierReport) {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
     EXPECT_EQ(names, (std::vector<std::string>{"rep"}));
-    EXPECT_EQ(snapshot(rep), earlier);
+    EXPECT_EQ(directory_snapshot(rep), earlier);
   }
   EXPECT_EQ(hit, 1) << "the report was never caught while being written";
 }

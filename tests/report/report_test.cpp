@@ -217,14 +217,6 @@ TEST(Report, PointCloudGetsTheTablesAndTheReason) {
             std::string::npos);
 }
 
-// Every file of a report directory with its bytes.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    out[e.path().filename().string()] = read_file(e.path());
-  return out;
-}
-
 // A step that fails part-way (the segmentation refuses K = 0, after the maps and the drawings
 // are written) leaves REPORT_DIR as it was: no directory where there was none, and an earlier
 // report byte for byte, nothing of the new one even while it is being written (it is built
@@ -239,7 +231,7 @@ TEST(Report, FailurePartWayLeavesTheDestinationAsItWas) {
       report::ReportOptions first = small_report(dir, nullptr);
       first.kinds = {"contours"};
       report::write_report(f.input(/*with_truth=*/false), first);
-      earlier = snapshot(dir);
+      earlier = directory_snapshot(dir);
       ASSERT_EQ(earlier.size(), 4u);
     }
     report::ReportOptions o = small_report(dir, nullptr);
@@ -257,7 +249,7 @@ TEST(Report, FailurePartWayLeavesTheDestinationAsItWas) {
     for (const auto& [name, bytes] : earlier) earlier_names.insert(name);
     EXPECT_EQ(at_segmentation, earlier_names) << "the new report showed in the destination";
     if (existed) {
-      EXPECT_EQ(snapshot(dir), earlier);
+      EXPECT_EQ(directory_snapshot(dir), earlier);
     } else {
       EXPECT_FALSE(fs::exists(dir));
     }

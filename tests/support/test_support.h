@@ -1,6 +1,9 @@
 #pragma once
 // Paths and small helpers shared by the test executables.
+#include <sys/types.h>
+
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,11 @@ CommandResult run_curv(const std::string& args);
 //! A path in single quotes, for run_curv's argument string (test paths hold no quote).
 //! The whole file as bytes (empty when it cannot be read).
 std::string read_file(const std::filesystem::path& p);
+//! Every file directly in `dir`, by name, with its bytes.
+std::map<std::string, std::string> directory_snapshot(const std::filesystem::path& dir);
+//! Starts `curv args...` without waiting (stdout to /dev/null, stderr to `err`): the pid, or -1.
+pid_t spawn_curv(const std::vector<std::string>& args,
+                 const std::filesystem::path& err = "/dev/null");
 
 inline std::string shell_quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 //! The number of newline characters in s (a one-line message has exactly one).

@@ -8,6 +8,8 @@
 
 #include "curv/core/error.h"
 
+#include <nlohmann/json.hpp>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -35,7 +37,7 @@ struct BatchArgs {
   std::vector<std::string> sources;
   std::string out_dir, task, outputs;
   int jobs = 1;
-  bool force = false, dry_run = false;
+  bool force = false, dry_run = false, plan = false, rewrite_results = false;
 };
 
 struct BatchPlan {
@@ -254,6 +256,14 @@ class BatchProgress {
 
 int run_batch(const BatchArgs& a, const Globals& g) {
   const BatchPlan plan = plan_batch(a, g);
+  if (a.rewrite_results) {  // what a run does at its end, for a run another program drove
+    std::error_code ec;
+    if (!fs::is_directory(plan.out_dir, ec))
+      throw OutputError(plan.out_dir.string() + ": not a folder");
+    const TreeLock lock(plan.out_dir);
+    write_results(plan.out_dir, read_results(plan.out_dir));
+    return kOk;
+  }
   const std::vector<Item> items = list_items(a.sources, plan.defaults, plan.out_dir);
   // Every item's options checked before any runs (manifest rows may give their own), and before
   // anything is written.
@@ -277,6 +287,31 @@ int run_batch(const BatchArgs& a, const Globals& g) {
                   : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
       std::printf("%s\t%s\t%s\t%s\n", why.empty() ? "skip" : "run", it.item.c_str(),
                   it.task.c_str(), why.empty() ? "done before" : why.c_str());
+    }
+    return std::fflush(stdout) == 0 ? kOk : kBadInput;
+  }
+  if (a.plan) {  // the same decisions as JSON lines, with each item's outputs and command line
+    const std::map<Key, Record> records = read_results(plan.out_dir);
+    for (const Item& it : items) {
+      const auto r = records.find({it.item, it.task});
+      const std::string why =
+          a.force ? "--force"
+                  : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
+      const OptionFacts& f = facts.at(facts_key(it));
+      std::vector<std::string> argv = item_argv(it, plan.out_dir, 0, !f.quiet);
+      argv.erase(argv.begin());
+      nlohmann::ordered_json j;
+      j["action"] = why.empty() ? "skip" : "run";
+      j["reason"] = why.empty() ? "done before" : why;
+      j["item"] = it.item;
+      j["task"] = it.task;
+      j["input"] = it.input;
+      j["options"] = it.options;
+      j["outputs"] = output_paths(it);
+      j["argv"] = argv;
+      j["threads"] = !f.threads;
+      std::printf("%s\n",
+                  j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
     }
     return std::fflush(stdout) == 0 ? kOk : kBadInput;
   }
@@ -481,6 +516,13 @@ Job register_batch(CLI::App& sub, Globals& g) {
   sub.add_flag("--dry-run", a->dry_run,
                "Print what a run would do (run or skip, item, task, why: tab-separated on stdout) "
                "and do nothing");
+  sub.add_flag("--plan", a->plan,
+               "Print what a run would do as JSON lines on stdout (action, reason, item, task, "
+               "input, options, outputs, argv: the task's command line after 'curv', threads: "
+               "whether --threads may be added) and do nothing; for programs that drive a batch");
+  sub.add_flag("--rewrite-results", a->rewrite_results,
+               "Rewrite results.jsonl and results.csv of OUT_DIR sorted, one row per item (what a "
+               "run does at its end) and run nothing; for programs that append rows");
   Job job{[a, &g] { return run_batch(*a, g); }, [a, &g] { plan_batch(*a, g); }};
   job.commits_as_it_goes = true;
   return job;

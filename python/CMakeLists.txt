@@ -22,17 +22,18 @@ add_executable(curv_stubgen stubgen.cpp)
 target_link_libraries(curv_stubgen PRIVATE curv_frontend curv_warnings)
 
 set(_src ${CMAKE_CURRENT_SOURCE_DIR}/curv)
-add_custom_command(OUTPUT ${_pkg}/__init__.py ${_pkg}/py.typed
+add_custom_command(OUTPUT ${_pkg}/__init__.py ${_pkg}/batch.py ${_pkg}/py.typed
                    COMMAND ${CMAKE_COMMAND} -E copy ${_src}/__init__.py ${_pkg}/__init__.py
+                   COMMAND ${CMAKE_COMMAND} -E copy ${_src}/batch.py ${_pkg}/batch.py
                    COMMAND ${CMAKE_COMMAND} -E touch ${_pkg}/py.typed
-                   DEPENDS ${_src}/__init__.py
+                   DEPENDS ${_src}/__init__.py ${_src}/batch.py
                    COMMENT "curv Python package")
 add_custom_command(OUTPUT ${_pkg}/__init__.pyi
                    COMMAND curv_stubgen ${_src}/__init__.pyi.in ${_pkg}/__init__.pyi
                    DEPENDS curv_stubgen ${_src}/__init__.pyi.in
                    COMMENT "curv Python type stubs")
 add_custom_target(curv_python_package ALL
-                  DEPENDS ${_pkg}/__init__.py ${_pkg}/py.typed ${_pkg}/__init__.pyi curv_python)
+                  DEPENDS ${_pkg}/__init__.py ${_pkg}/batch.py ${_pkg}/py.typed ${_pkg}/__init__.pyi curv_python)
 
 # Installed where Debian's python3 looks for packages under the prefix (/usr/local by default).
 set(CURV_PYTHON_INSTALL_DIR
@@ -41,5 +42,5 @@ set(CURV_PYTHON_INSTALL_DIR
 file(RELATIVE_PATH _to_lib /prefix/${CURV_PYTHON_INSTALL_DIR}/curv /prefix/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(curv_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_to_lib}")
 install(TARGETS curv_python LIBRARY DESTINATION ${CURV_PYTHON_INSTALL_DIR}/curv)
-install(FILES ${_pkg}/__init__.py ${_pkg}/py.typed ${_pkg}/__init__.pyi
+install(FILES ${_pkg}/__init__.py ${_pkg}/batch.py ${_pkg}/py.typed ${_pkg}/__init__.pyi
         DESTINATION ${CURV_PYTHON_INSTALL_DIR}/curv)

@@ -175,3 +175,13 @@ d2, derivatives, derivatives_valid, interior) and regions (the true piece of eac
 
 Options (the flags of `curv generate`):
 {_curv._option_docs["generate"]}"""
+
+
+def __getattr__(name):
+    # curv.batch (the module, callable as curv.batch(...)) is imported when first used, so that
+    # `python3 -m curv.batch` runs it once and `import curv` does not import Dask.
+    if name == "batch":
+        import importlib
+
+        return importlib.import_module(".batch", __name__)
+    raise AttributeError(f"module 'curv' has no attribute {name!r}")

@@ -99,10 +99,11 @@ def _row(entry, status, exit_code, message, seconds=0.0, peak_rss_kib=0, stamp=(
     }
 
 
-def run_item(entry, out_dir):
+def run_item(entry, out_dir, host_slots=None):
     """Runs one item of a plan (a line of `curv batch --plan`) on this machine and returns its
     results row. Idempotent: the outputs are written atomically by the task, so running an item
-    twice (Dask reruns the tasks of a worker that died) leaves the same files."""
+    twice (Dask reruns the tasks of a worker that died) leaves the same files. `host_slots`: the
+    worker threads of each machine (by address host), which share its cores."""
     host = socket.gethostname()
     exe = curv_executable()
     if exe is None:
@@ -125,13 +126,16 @@ def run_item(entry, out_dir):
                         f"{folder}: cannot create the folder on worker {host}: {error.strerror}",
                         stamp=stamp)
     argv = [exe] + entry["argv"]
-    if entry.get("threads"):
+    if entry.get("threads"):  # this machine's cores shared among the worker threads on it
+        slots = 1
         try:
             from distributed import get_worker
-            slots = max(1, get_worker().state.nthreads)
+            from distributed.comm import get_address_host
+            worker = get_worker()
+            slots = (host_slots or {}).get(get_address_host(worker.address), worker.state.nthreads)
         except (ImportError, ValueError, AttributeError):
-            slots = 1
-        argv += ["--threads", str(max(1, (os.cpu_count() or 1) // slots))]
+            pass
+        argv += ["--threads", str(max(1, (os.cpu_count() or 1) // max(1, slots)))]
     with tempfile.TemporaryFile() as err:
         start = time.monotonic()
         proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
@@ -300,13 +304,16 @@ def _run(todo, out_dir, rows, scheduler, workers, timeout, quiet):
     fatal = None
     try:
         from distributed import as_completed
+        host_slots = {}
+        for worker in client.scheduler_info().get("workers", {}).values():
+            host_slots[worker["host"]] = host_slots.get(worker["host"], 0) + worker["nthreads"]
         if not quiet:
             n = len(client.scheduler_info().get("workers", {}))
             print(f"batch: {len(todo)} items to do on {n} Dask workers "
                   f"({scheduler or 'a local cluster'}) -> {out_dir}", file=sys.stderr, flush=True)
         futures = {}
         for entry in todo:
-            future = client.submit(run_item, entry, out_dir, pure=False,
+            future = client.submit(run_item, entry, out_dir, host_slots, pure=False,
                                    key=f"curv-batch-{entry['task']}-{entry['item']}-{os.getpid()}"
                                        f"-{time.time_ns()}")
             futures[future] = entry

@@ -85,9 +85,9 @@ def corpus(tmp_path_factory, curv_exe, examples):
     root = tmp_path_factory.mktemp("corpus")
     (root / "parts").mkdir()
     (root / "fandisk.off").write_bytes((examples / "fandisk.off").read_bytes())
-    for i, (surface, n) in enumerate([("sphere", 3000), ("torus", 4000), ("ellipsoid", 3000),
-                                      ("helicoid", 3000), ("gaussian-bump", 3500),
-                                      ("monkey-saddle", 3000)]):
+    for i, (surface, n) in enumerate([("sphere", 2000), ("torus", 2500), ("ellipsoid", 2000),
+                                      ("helicoid", 2000), ("gaussian-bump", 2500),
+                                      ("monkey-saddle", 2000)]):
         where = root / ("parts" if i % 2 else "") / f"{surface}.off"
         subprocess.run([str(curv_exe), "generate", "-s", surface, "-n", str(n), "-o", str(where),
                         "-q"], check=True)
@@ -177,11 +177,11 @@ def test_an_unreachable_scheduler_is_a_clear_error(corpus, tmp_path):
     with pytest.raises(curv.batch.BatchError, match="cannot reach the Dask scheduler at "
                                                     + address) as error:
         curv.batch(str(corpus / "sphere.off"), task="estimate", out=tmp_path / "out",
-                   scheduler=address, timeout=2, quiet=True)
+                   scheduler=address, timeout=1, quiet=True)
     assert error.value.exit_code == 2 and time.monotonic() - start < 15
     cli = subprocess.run([sys.executable, "-m", "curv.batch", str(corpus / "sphere.off"), "-o",
                           str(tmp_path / "out"), "--task", "estimate", "--scheduler", address,
-                          "--timeout", "2"], capture_output=True, text=True)
+                          "--timeout", "1"], capture_output=True, text=True)
     assert cli.returncode == 2 and "cannot reach the Dask scheduler" in cli.stderr
 
 

@@ -5,6 +5,7 @@ wrong. A scheduler and workers run as subprocesses on 127.0.0.1 (random free por
 import filecmp
 import json
 import os
+import re
 import resource
 import signal
 import socket
@@ -143,6 +144,9 @@ def test_a_killed_worker_leaves_every_item_done_exactly_once(cluster, corpus, se
         assert time.monotonic() < deadline, "".join(lines)
     assert run.wait(timeout=RUN_SECONDS) == 0, "".join(lines)
     assert killed and cluster.workers[0].wait(timeout=5) == -signal.SIGKILL
+    # It died with work assigned, which the other worker did again.
+    log = (tmp_path / "scheduler.log").read_text()
+    assert re.search(r"Remove worker .*name: worker0, .*processing: [1-9]", log), log
     n = len(list(corpus.rglob("*.off")))
     assert sum(line.startswith("[") for line in lines) == n, "".join(lines)
     rows = rows_of(out)

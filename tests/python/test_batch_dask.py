@@ -26,6 +26,21 @@ STARTUP_SECONDS = 20  # a scheduler or worker that is not up by then fails the t
 RUN_SECONDS = 40      # a batch that has not ended by then fails the test
 
 
+TEST_SECONDS = 60     # any test still running by then is stopped and fails
+
+
+@pytest.fixture(autouse=True)
+def hard_timeout():
+    def expired(signum, frame):
+        raise TimeoutError(f"the test ran longer than {TEST_SECONDS} s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(TEST_SECONDS)
+    yield
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, previous)
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -134,15 +149,18 @@ def test_a_killed_worker_leaves_every_item_done_exactly_once(cluster, corpus, se
                             *TASK, "--scheduler", cluster.address, "--", *OPTIONS],
                            stderr=subprocess.PIPE, text=True)
     lines = []
-    deadline = time.monotonic() + RUN_SECONDS
     killed = False
-    for line in run.stderr:  # a line per finished item
-        lines.append(line)
-        if not killed and line.startswith("[1/"):
-            cluster.workers[0].send_signal(signal.SIGKILL)
-            killed = True
-        assert time.monotonic() < deadline, "".join(lines)
-    assert run.wait(timeout=RUN_SECONDS) == 0, "".join(lines)
+    try:
+        for line in run.stderr:  # a line per finished item
+            lines.append(line)
+            if not killed and line.startswith("[1/"):
+                cluster.workers[0].send_signal(signal.SIGKILL)
+                killed = True
+        assert run.wait(timeout=RUN_SECONDS) == 0, "".join(lines)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
     assert killed and cluster.workers[0].wait(timeout=5) == -signal.SIGKILL
     # It died with work assigned, which the other worker did again.
     log = (tmp_path / "scheduler.log").read_text()

@@ -217,7 +217,8 @@ def _connect(scheduler, workers, timeout):
                              f"({type(error).__name__}: {error}); is dask-scheduler running "
                              "there and its port open?", FAILED) from error
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                           processes=True, dashboard_address=None, host="127.0.0.1")
+                           processes=True, dashboard_address=None, host="127.0.0.1",
+                           local_directory=tempfile.gettempdir())  # not the current folder
     return Client(cluster, timeout=timeout), cluster
 
 
@@ -229,7 +230,7 @@ def batch(sources, task=None, out=None, options=(), outputs=None, scheduler=None
     options, words), `outputs` (a list or a comma-separated text), `force` and `dry_run` are
     those of `curv batch`. Returns the results rows (dicts with the fields of results.jsonl) of
     the items of `sources`, sorted by item and task (with `dry_run`: the plan, nothing done).
-    \\throw BatchError with the exit code of `curv batch` (1 usage, 2 unreachable scheduler or
+    Raises BatchError with the exit code of `curv batch` (1 usage, 2 unreachable scheduler or
     unwritable output tree, 3 internal); an item that fails is a row with status "failed"."""
     if out is None:
         raise BatchError("out: the output tree is required", USAGE)

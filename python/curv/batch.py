@@ -203,12 +203,19 @@ class _Progress:
                   file=sys.stderr, flush=True)
 
 
-def _connect(scheduler, workers, timeout):
+def _require_distributed():
     try:
-        from distributed import Client, LocalCluster
+        import distributed
     except ImportError as error:
         raise BatchError(f"Dask distributed is not installed ({error}); on Debian: apt-get "
                          "install python3-distributed", USAGE) from error
+    return distributed
+
+
+def _connect(scheduler, workers, timeout):
+    _require_distributed()
+    from distributed import Client, LocalCluster
+
     if scheduler:
         try:
             return Client(scheduler, timeout=timeout), None
@@ -251,6 +258,7 @@ def batch(sources, task=None, out=None, options=(), outputs=None, scheduler=None
     plan = [json.loads(line) for line in _curv(exe, args + ["--plan"] + words).splitlines()]
     if dry_run:
         return plan
+    _require_distributed()  # before anything is written
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as error:

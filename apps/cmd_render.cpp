@@ -17,11 +17,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace curv::app {
 
@@ -85,7 +89,43 @@ struct RenderPlan {
   std::vector<std::string> methods;
   bool output_svg = false;  // -o names an SVG: the visible lines, no raster
   render::ImageFormat format = render::ImageFormat::png;  // else the raster format of -o
+  int view_count = 0;  // --views: the sweep's views; 0: one view, written as -o names it
 };
+
+//! View i of n's file: `path` with _III (zero-padded to the width of n - 1, at least 3 digits)
+//! before its extension, which `ext` replaces when not empty: out.png -> out_007.png, out_007.json.
+std::string view_path(const std::string& path, int i, int n, const std::string& ext) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  const size_t cut = dot != std::string::npos && (slash == std::string::npos || dot > slash)
+                         ? dot
+                         : path.size();
+  const int width = std::max<int>(3, static_cast<int>(std::to_string(std::max(0, n - 1)).size()));
+  std::string index = std::to_string(i);
+  index.insert(0, static_cast<size_t>(std::max<int>(0, width - static_cast<int>(index.size()))),
+               '0');
+  return path.substr(0, cut) + "_" + index + (ext.empty() ? path.substr(cut) : ext);
+}
+
+nlohmann::json matrix_json(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
+//! A camera as JSON: what a pipeline needs to project points into its image.
+nlohmann::json camera_json(const render::Camera& camera) {
+  return {{"eye", {camera.eye.x(), camera.eye.y(), camera.eye.z()}},
+          {"target", {camera.target.x(), camera.target.y(), camera.target.z()}},
+          {"up", {camera.up.x(), camera.up.y(), camera.up.z()}},
+          {"fov_y_degrees", camera.fov_y_degrees},
+          {"width", camera.width},
+          {"height", camera.height},
+          {"near", camera.near_plane},
+          {"far", camera.far_plane},
+          {"model_view", matrix_json(camera.view_matrix())},
+          {"projection", matrix_json(camera.projection_matrix())}};
+}
 
 bool ends_with_svg(const std::string& path) {
   if (path.size() < 4) return false;
@@ -141,6 +181,20 @@ RenderPlan plan_render(const RenderArgs& a) {
   if (!p.from_file)
     for (const auto& m : p.methods) frontend::check_render_method(m, p.derivs);
   output_format(a, p);
+  if (!p.request.views.empty()) {
+    p.view_count = frontend::parse_views(p.request.views).count;
+    if (!a.compare.empty()) throw UsageError("--views and --compare exclude each other");
+    if (a.output == "-")
+      throw UsageError("--views writes one file per view: -o must name a file, not -");
+    std::vector<std::pair<std::string, std::string>> outs;
+    for (int i = 0; i < p.view_count; ++i) {
+      outs.emplace_back("-o", view_path(a.output, i, p.view_count, ""));
+      outs.emplace_back("-o", view_path(a.output, i, p.view_count, ".json"));
+      if (!a.svg.empty()) outs.emplace_back("--svg", view_path(a.svg, i, p.view_count, ""));
+    }
+    if (!a.stats.empty()) outs.emplace_back("--stats", a.stats);
+    check_distinct_outputs(outs);
+  }
   return p;
 }
 
@@ -187,10 +241,72 @@ CurvatureField method_field(const RenderArgs& a, const Globals& g, const RenderP
 
 //! The drawings' statistics: one method's (`single`), or each method's and the shared feature size.
 struct Drawn {
-  nlohmann::json single, per_method = nlohmann::json::array();
+  nlohmann::json single, per_method = nlohmann::json::array(), per_view = nlohmann::json::array();
   double fs_used = 0.0;
   std::string fs_source;
 };
+
+//! --views: one estimate, then each view's drawing, written with its camera JSON (and SVG).
+Drawn draw_views(const RenderArgs& a, const Globals& g, const RenderPlan& p, const Scene& sc,
+                 render::Renderer& renderer) {
+  using clock = std::chrono::steady_clock;
+  Drawn d;
+  const std::string& m = p.methods.front();
+  const auto te = clock::now();
+  const CurvatureField field = method_field(a, g, p, sc, m);
+  const double t_est = seconds_since(te);
+  render::RenderSettings settings = p.settings;
+  // The feature size depends on the field and the sphere only: computed once for every view.
+  d.fs_used = p.fixed_fs > 0.0 ? p.fixed_fs : render::feature_size(field, sc.scene.sphere);
+  d.fs_source = p.fixed_fs > 0.0 ? "given" : "auto";
+  settings.lines.feature_size = d.fs_used;
+  const int n = static_cast<int>(sc.scene.cameras.size());
+  double t_views = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const render::Camera& camera = sc.scene.cameras[static_cast<size_t>(i)];
+    const auto tr = clock::now();
+    render::RenderOutput out =
+        render::render_lines(renderer, sc.surface, sc.scene.normals, field, camera, settings,
+                             &sc.topology);
+    nlohmann::json j = stats_json(out.stats);
+    j["feature_size_auto"] = !(p.fixed_fs > 0.0);
+    j["view"] = i;
+    j["image"] = view_path(a.output, i, n, "");
+    j["camera"] = camera_json(camera);
+    if (p.output_svg) {
+      const auto polys = render::visible_polylines(out.lines, camera, out.draw);
+      render::write_svg(j["image"].get<std::string>(), polys, p.width, p.height, settings.draw);
+      j["svg_polylines"] = polys.size();
+    } else {
+      render::write_image(j["image"].get<std::string>(), out.draw.image, p.format);
+    }
+    if (!a.svg.empty()) {
+      const auto polys = render::visible_polylines(out.lines, camera, out.draw);
+      j["svg"] = view_path(a.svg, i, n, "");
+      render::write_svg(j["svg"].get<std::string>(), polys, p.width, p.height, settings.draw);
+      j["svg_polylines"] = polys.size();
+    }
+    nlohmann::json sidecar = {{"view", i},
+                              {"views", n},
+                              {"image", j["image"]},
+                              {"input", a.input},
+                              {"method", m},
+                              {"up", p.request.up},
+                              {"camera", camera_json(camera)}};
+    write_file_atomically(view_path(a.output, i, n, ".json"), sidecar.dump(2) + "\n");
+    j["seconds"]["render"] = seconds_since(tr);
+    t_views += j["seconds"]["render"].get<double>();
+    info(g, summary(m + " view " + std::to_string(i), out.stats));
+    d.per_view.push_back(j);
+  }
+  info(g, std::to_string(n) + " views: estimate " + std::to_string(t_est) + " s once, views " +
+              std::to_string(t_views) + " s");
+  d.single = {{"method", m},
+              {"feature_size", d.fs_used},
+              {"feature_size_source", d.fs_source},
+              {"seconds", {{"estimate", t_est}, {"views", t_views}}}};
+  return d;
+}
 
 //! Draws each method's lines and writes the PNG (and SVG), or the --compare sheet.
 Drawn draw_methods(const RenderArgs& a, const Globals& g, const RenderPlan& p, const Scene& sc,
@@ -275,7 +391,10 @@ void write_stats(const RenderArgs& a, const RenderPlan& p, const Scene& sc,
   s["fade"] = p.request.fade;
   s["pixel_coverage_threshold"] = render::kPixelCoverageThreshold;
   s["renderer"] = renderer.context().renderer();
-  if (p.methods.size() == 1) {
+  if (p.view_count > 0) {
+    s.update(d.single);
+    s["views"] = d.per_view;
+  } else if (p.methods.size() == 1) {
     s.update(d.single);
   } else {
     s["feature_size"] = d.fs_used;
@@ -308,7 +427,8 @@ int run_render(const RenderArgs& a, const Globals& g) {
   const Scene scene{surface, topology, drawing};
 
   render::Renderer renderer;
-  const Drawn drawn = draw_methods(a, g, plan, scene, renderer);
+  const Drawn drawn = plan.view_count > 0 ? draw_views(a, g, plan, scene, renderer)
+                                          : draw_methods(a, g, plan, scene, renderer);
   if (!a.stats.empty()) write_stats(a, plan, scene, renderer, drawn);
   return kOk;
 }
@@ -323,9 +443,14 @@ Job register_render(CLI::App& sub, Globals& g) {
       "(Ohtake 2004), apparent (Judd et al. 2007: maxima of the view-dependent curvature q1\n"
       "along its direction, kept where q1 > AR/fs, faded; needs no curvature derivatives),\n"
       "boundaries.\n"
-      "Views: --view AZ,EL[,DIST] orbits the bounding sphere's centre about the z axis (degrees;\n"
-      "DIST in bounding-sphere radii, default: the sphere fills 90% of the smaller side). The\n"
-      "default view is AZ,EL = -90,90: from +z with +y up, as rtsc starts.\n"
+      "Views: --view AZ,EL[,DIST] orbits the bounding sphere's centre about the --up axis (z by\n"
+      "default; degrees; DIST in bounding-sphere radii, default: the sphere fills 90% of the\n"
+      "smaller side). The default view is AZ,EL = -90,90 about z: from +z with +y up, as rtsc\n"
+      "starts; about y or x it is 0,0: from +z (y up) or +y (x up).\n"
+      "--views N | ring:N[:ELEV]: one estimate, N drawings at the default distance (a Fibonacci\n"
+      "spiral on the view sphere, or a ring at ELEV degrees, 20 by default), written as\n"
+      "OUT_000.EXT ... with OUT_000.json holding each camera (eye, target, up, fov, size, near,\n"
+      "far, row-major model_view and projection: pixel x = (ndc_x + 1) W / 2, y = (1 - ndc_y) H / 2).\n"
       "--compare m1,m2,...: one sheet, same camera, normals, thresholds and ONE feature size\n"
       "(from the first method unless --feature-size is given); --stats lists each method.\n"
       "Stats JSON: feature size, thresholds, per line type: segments, length (world units),\n"

@@ -323,6 +323,25 @@ const Table<RenderRequest>& render_options() {
            throw UsageError("--lookat: expected EX,EY,EZ,CX,CY,CZ");
          t.lookat = as_text(v);
        })},
+      {"up", "", "", Kind::text,
+       "Up axis x, y or z: orbits (--view, --views) turn about it and it is the screen's up "
+       "(the default view of y or x: from the front, +z or +y)",
+       "", CURV_GET(t.up), CURV_SET({
+         if (as_text(v) != "x" && as_text(v) != "y" && as_text(v) != "z")
+           throw UsageError("--up " + as_text(v) + ": expected x, y or z");
+         t.up = as_text(v);
+       })},
+      // After --view and --lookat: the sweep is refused with either.
+      {"views", "", "", Kind::text,
+       "View sweep: N views evenly spread on the view sphere, or ring:N[:ELEV] around the up "
+       "axis (ELEV degrees, default 20); -o out.png writes out_000.png ... and a camera JSON "
+       "per view (out_000.json)",
+       "", CURV_GET(t.views), CURV_SET({
+         parse_views(as_text(v));  // throws for a bad sweep
+         if (!t.view.empty()) throw UsageError("--views and --view exclude each other");
+         if (!t.lookat.empty()) throw UsageError("--views and --lookat exclude each other");
+         t.views = as_text(v);
+       })},
       {"fov", "", "", Kind::number, "Vertical field of view (degrees)", "", CURV_GET(t.fov),
        CURV_SET(t.fov = number_in(v, "fov", 1.0, 170.0, true))},
       {"lines", "", "", Kind::text, "contours,suggestive,ridges,valleys,apparent,boundaries", "",
@@ -417,20 +436,59 @@ bool needs_derivatives(const render::RenderSettings& settings) {
          on[static_cast<int>(render::LineType::valley)];
 }
 
+render::ViewSweep parse_views(std::string_view text) {
+  const std::string t(text);
+  const std::string expected = "--views " + t + ": expected N, ring:N or ring:N:ELEV (N >= 1)";
+  render::ViewSweep sweep;
+  std::string_view count = text;
+  if (text.rfind("ring:", 0) == 0) {
+    sweep.kind = render::ViewSweep::Kind::ring;
+    count = text.substr(5);
+    const size_t colon = count.find(':');
+    if (colon != std::string_view::npos) {
+      const std::string_view elev = count.substr(colon + 1);
+      count = count.substr(0, colon);
+      double e = 0.0;
+      const auto r = std::from_chars(elev.data(), elev.data() + elev.size(), e);
+      if (elev.empty() || r.ec != std::errc() || r.ptr != elev.data() + elev.size())
+        throw UsageError(expected);
+      if (!(e >= -90.0 && e <= 90.0))
+        throw UsageError("--views " + t + ": ELEV must be in [-90, 90] degrees");
+      sweep.elevation = e;
+    }
+  }
+  int n = 0;
+  const auto r = std::from_chars(count.data(), count.data() + count.size(), n);
+  if (count.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size())
+    throw UsageError(expected);
+  if (n < 1 || n > 100000) throw UsageError("--views " + t + ": N must be in 1..100000");
+  sweep.count = n;
+  return sweep;
+}
+
 render::Camera make_camera(const RenderRequest& r, const render::BoundingSphere& sphere) {
+  const render::UpAxis up = render::parse_up_axis(r.up);
   if (!r.lookat.empty()) {
     const auto v = numbers(r.lookat, "lookat");
     return render::lookat_camera(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), sphere, r.width,
-                                 r.height, r.fov);
+                                 r.height, r.fov, up);
   }
-  double az = render::kDefaultAzimuth, el = render::kDefaultElevation, dist = 0.0;
+  const render::OrbitAngles def = render::default_view(up);
+  double az = def.azimuth, el = def.elevation, dist = 0.0;
   if (!r.view.empty()) {
     const auto v = numbers(r.view, "view");
     az = v[0];
     el = v[1];
     if (v.size() == 3) dist = v[2] * sphere.radius;
   }
-  return render::orbit_camera(sphere, az, el, dist, r.width, r.height, r.fov);
+  return render::orbit_camera(sphere, az, el, dist, r.width, r.height, r.fov, up);
+}
+
+std::vector<render::Camera> make_cameras(const RenderRequest& r,
+                                         const render::BoundingSphere& sphere) {
+  if (r.views.empty()) return {make_camera(r, sphere)};
+  return render::sweep_cameras(sphere, parse_views(r.views), 0.0, r.width, r.height, r.fov,
+                               render::parse_up_axis(r.up));
 }
 
 RenderScene make_scene(const Surface& surface, const MeshTopology& topology,
@@ -439,7 +497,8 @@ RenderScene make_scene(const Surface& surface, const MeshTopology& topology,
   s.normal_options.method = parse_normal_method(r.normals);
   s.normals = vertex_normals(surface, &topology, s.normal_options);
   s.sphere = render::bounding_sphere(surface.positions, surface.faces);
-  s.camera = make_camera(r, s.sphere);
+  s.cameras = make_cameras(r, s.sphere);
+  s.camera = s.cameras.front();
   return s;
 }
 

@@ -149,6 +149,8 @@ struct RenderRequest {
   int width = 820, height = 668;
   std::string view;    //!< "AZ,EL[,DIST]", or empty: the default orbit
   std::string lookat;  //!< "EX,EY,EZ,CX,CY,CZ", or empty
+  std::string up = "z";  //!< the orbit's up axis: x, y or z
+  std::string views;     //!< a sweep: "N", "ring:N" or "ring:N:ELEV"; empty: one view
   double fov = render::kDefaultFovY;
   std::string lines = "contours,suggestive,boundaries";
   double sc_threshold = 0.01, ar_threshold = 0.1;
@@ -162,7 +164,7 @@ struct RenderRequest {
   int threads = 0;
 };
 
-//! --size, --view, --lookat, --fov, --lines, --sc-threshold, --ar-threshold, --no-fade,
+//! --size, --view, --lookat, --up, --views, --fov, --lines, --sc-threshold, --ar-threshold, --no-fade,
 //! --feature-size, --shade, --line-width, --supersample, --colors, --normals, -j/--threads.
 const Table<RenderRequest>& render_options();
 
@@ -172,17 +174,27 @@ render::RenderSettings render_settings(const RenderRequest& r);
 //! Whether the lines asked need the curvature derivatives (suggestive contours, ridges, valleys).
 bool needs_derivatives(const render::RenderSettings& settings);
 
-//! The request's camera: --lookat, --view or the default orbit of `sphere`.
+//! The request's camera: --lookat, --view or the default orbit of `sphere` (about --up).
 //! \throw UsageError for a --view distance inside the sphere.
 render::Camera make_camera(const RenderRequest& r, const render::BoundingSphere& sphere);
 
+//! A --views value: "N" (N >= 1 views on the view sphere), "ring:N" or "ring:N:ELEV" (N azimuths
+//! at ELEV degrees, default render::kDefaultRingElevation). \throw UsageError naming --views.
+render::ViewSweep parse_views(std::string_view text);
+
+//! The request's cameras: each view of --views (render::sweep_cameras about --up), or the one
+//! camera of make_camera.
+std::vector<render::Camera> make_cameras(const RenderRequest& r,
+                                         const render::BoundingSphere& sphere);
+
 //! What every drawing of one mesh shares: the normals the lines are drawn with, the bounding
-//! sphere and the camera.
+//! sphere and the cameras.
 struct RenderScene {
   NormalOptions normal_options;
   std::vector<Vec3> normals;
   render::BoundingSphere sphere;
-  render::Camera camera;
+  render::Camera camera;               //!< the first of `cameras`
+  std::vector<render::Camera> cameras;  //!< make_cameras: one, or each view of --views
 };
 
 //! The scene of `surface` (a mesh with faces) for the request.

@@ -404,33 +404,73 @@ py::array segment_surface(const py::handle& surface_or_V, const py::handle& F,
 
 // --- drawings ------------------------------------------------------------------------------------
 
-py::array render_surface(const py::handle& surface_or_V, const py::handle& F,
-                         const std::string& method, const py::object& progress,
-                         const py::dict& options) {
+//! A camera as the dict each image of a sweep carries: eye, target, up, fov_y_degrees, width,
+//! height, near, far, and the 4x4 model_view and projection matrices (as the CLI's sidecar).
+py::dict camera_dict(const render::Camera& c) {
+  auto vec = [](const Vec3& v) {
+    std::vector<double> x{v.x(), v.y(), v.z()};
+    return owning(std::move(x), {3});
+  };
+  auto mat = [](const Eigen::Matrix4d& m) {
+    std::vector<double> x(16);
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k) x[static_cast<size_t>(4 * r + k)] = m(r, k);
+    return owning(std::move(x), {4, 4});
+  };
+  py::dict d;
+  d["eye"] = vec(c.eye);
+  d["target"] = vec(c.target);
+  d["up"] = vec(c.up);
+  d["fov_y_degrees"] = c.fov_y_degrees;
+  d["width"] = c.width;
+  d["height"] = c.height;
+  d["near"] = c.near_plane;
+  d["far"] = c.far_plane;
+  d["model_view"] = mat(c.view_matrix());
+  d["projection"] = mat(c.projection_matrix());
+  return d;
+}
+
+// One image, or with views= a list of (image, camera dict): one estimate for every view.
+py::object render_surface(const py::handle& surface_or_V, const py::handle& F,
+                          const std::string& method, const py::object& progress,
+                          const py::dict& options) {
   const auto ps = surface_of(surface_or_V, F);
   const Surface& s = ps->surface();
   if (!s.is_mesh() || s.num_faces() == 0) throw InputError("a drawing needs a mesh with faces");
   frontend::RenderRequest req;
   given_of(frontend::render_options(), options, "render").apply(req);
-  const render::RenderSettings settings = frontend::render_settings(req);
+  render::RenderSettings settings = frontend::render_settings(req);
   const bool derivs = frontend::needs_derivatives(settings);
   frontend::check_render_method(method, derivs);
   Progress pr(progress);
-  render::Image image;
+  std::vector<render::Image> images;
+  std::vector<render::Camera> cameras;
   {
     py::gil_scoped_release release;
     const MeshTopology& topology = ps->topology();
     const frontend::RenderScene scene = frontend::make_scene(s, topology, req);
     const CurvatureField field =
         frontend::drawing_curvature(s, topology, scene, req, method, derivs, pr.fn());
+    if (!req.views.empty() && !(settings.lines.feature_size > 0.0))  // once for every view
+      settings.lines.feature_size = render::feature_size(field, scene.sphere);
     render::Renderer renderer;
-    image =
-        render::render_lines(renderer, s, scene.normals, field, scene.camera, settings, &topology)
-            .draw.image;
+    cameras = scene.cameras;
+    for (const render::Camera& camera : cameras)
+      images.push_back(
+          render::render_lines(renderer, s, scene.normals, field, camera, settings, &topology)
+              .draw.image);
   }
   pr.raise_if_failed();
-  const py::ssize_t h = image.height, w = image.width;
-  return owning(std::move(image.rgba), {h, w, 4});
+  auto pixels = [](render::Image& image) {
+    const py::ssize_t h = image.height, w = image.width;
+    return owning(std::move(image.rgba), {h, w, 4});
+  };
+  if (req.views.empty()) return pixels(images.front());
+  py::list out;
+  for (size_t i = 0; i < images.size(); ++i)
+    out.append(py::make_tuple(pixels(images[i]), camera_dict(cameras[i])));
+  return out;
 }
 
 // Image.save: the format by the name's extension, as `curv render -o` chooses it (no SVG: the

@@ -150,7 +150,15 @@ class Image(_np.ndarray):
 
 def render(surface, F=None, *, method="robust", progress=None, **options):
     def call(cb):
-        return _curv._render(surface, F, method, cb, options).view(Image)
+        out = _curv._render(surface, F, method, cb, options)
+        if not isinstance(out, list):
+            return out.view(Image)
+        images = []
+        for pixels, camera in out:
+            image = pixels.view(Image)
+            image.camera = camera
+            images.append(image)
+        return images
     return _with_progress(progress, "render " + str(method), call)
 
 
@@ -158,7 +166,10 @@ render.__doc__ = f"""A line drawing (contours, suggestive contours, ...) of a me
 offscreen, as `curv render -o` draws it.
 
 surface: a curv.Surface mesh, or V, F. method: the estimator of the curvature.
-Returns a curv.Image ((H, W, 4) uint8 with save(path)).
+Returns a curv.Image ((H, W, 4) uint8 with save(path)); with views= (a sweep: one estimate for
+every view), a list of them, each with a camera dict (eye, target, up, fov_y_degrees, width,
+height, near, far, and the row-major 4x4 numpy arrays model_view and projection, as the command's
+camera JSON).
 
 Options (the flags of `curv render`):
 {_curv._option_docs["render"]}"""

@@ -2,6 +2,7 @@
 (the CLI prints every number round-trip, so np.array_equal is the right test), the same labels,
 the same pixels, and the same option names (the CLI's help is the one source of truth)."""
 
+import json
 import os
 import re
 
@@ -241,6 +242,28 @@ def test_render_equals_cli(examples, run_cli, read_png, tmp_path, mesh, flags, o
     image.save(str(tmp_path / "y.png"))
     assert np.array_equal(read_png(tmp_path / "y.png"), expected)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.png", "y.png"]
+
+
+def test_render_views_equal_cli(examples, run_cli, read_png, tmp_path):
+    """views= draws the sweep of `curv render --views`: the same pixels per view, and each
+    image's camera holds the numbers of the command's camera JSON."""
+    path = examples / "fandisk.off"
+    run_cli("render", path, "-o", tmp_path / "v.png", "-q", "-m", "rusinkiewicz", "--size",
+            "90x70", "--views", "ring:3:15", "--up", "y")
+    images = curv.render(curv.read(str(path)), method="rusinkiewicz", size="90x70",
+                         views="ring:3:15", up="y")
+    assert isinstance(images, list) and len(images) == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        f"v_00{i}.{e}" for i in range(3) for e in ("json", "png")]
+    for i, image in enumerate(images):
+        assert np.array_equal(np.asarray(image), read_png(tmp_path / f"v_00{i}.png"))
+        with open(tmp_path / f"v_00{i}.json") as f:
+            sidecar = json.load(f)["camera"]
+        for key in ("eye", "target", "up", "model_view", "projection"):
+            assert np.array_equal(image.camera[key], np.array(sidecar[key])), key
+        for key in ("fov_y_degrees", "width", "height", "near", "far"):
+            assert image.camera[key] == sidecar[key], key
+    assert not np.array_equal(np.asarray(images[0]), np.asarray(images[1]))
 
 
 def test_png_decoder_agrees_with_matplotlib(examples, run_cli, read_png, tmp_path):

@@ -7,11 +7,35 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 namespace curv::render {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+//! The world axes of the orbit frame (a, b, u) of `up`: their indices.
+struct Frame {
+  int a, b, u;
+};
+Frame frame_of(UpAxis up) {
+  switch (up) {
+    case UpAxis::x: return {1, 2, 0};
+    case UpAxis::y: return {2, 0, 1};
+    case UpAxis::z: break;
+  }
+  return {0, 1, 2};
+}
+//! The world vector of (ca, cb, cu) in the frame: each component placed, not summed, so the z frame
+//! gives exactly the numbers of the plain formula.
+Vec3 in_frame(const Frame& f, double ca, double cb, double cu) {
+  Vec3 v;
+  v[f.a] = ca;
+  v[f.b] = cb;
+  v[f.u] = cu;
+  return v;
+}
 
 void check_size(int width, int height) {
   if (width < 1 || height < 1) throw UsageError("image size must be at least 1x1");
@@ -114,8 +138,29 @@ double framing_distance(const BoundingSphere& sphere, int width, int height, dou
   return sphere.radius * std::sqrt(1.0 + 1.0 / (rho * rho));
 }
 
+std::string_view name_of(UpAxis axis) {
+  switch (axis) {
+    case UpAxis::x: return "x";
+    case UpAxis::y: return "y";
+    case UpAxis::z: break;
+  }
+  return "z";
+}
+
+UpAxis parse_up_axis(std::string_view name) {
+  if (name == "x") return UpAxis::x;
+  if (name == "y") return UpAxis::y;
+  if (name == "z") return UpAxis::z;
+  throw UsageError("up axis '" + std::string(name) + "': expected x, y or z");
+}
+
+OrbitAngles default_view(UpAxis up) {
+  if (up == UpAxis::z) return {kDefaultAzimuth, kDefaultElevation};
+  return {0.0, 0.0};
+}
+
 Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double elevation_degrees,
-                    double distance, int width, int height, double fov_y_degrees) {
+                    double distance, int width, int height, double fov_y_degrees, UpAxis up) {
   check_size(width, height);
   if (!std::isfinite(azimuth_degrees) || !std::isfinite(elevation_degrees) ||
       !std::isfinite(distance))
@@ -123,7 +168,8 @@ Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double
   if (distance <= 0.0) distance = framing_distance(sphere, width, height, fov_y_degrees);
   if (!(sphere.radius > 0.0)) throw InputError("cannot frame a surface of zero extent");
   const double az = azimuth_degrees * kDeg, el = elevation_degrees * kDeg;
-  const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const Frame fr = frame_of(up);
+  const Vec3 dir = in_frame(fr, std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   Camera cam;
   cam.fov_y_degrees = fov_y_degrees;
   cam.width = width;
@@ -131,13 +177,13 @@ Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double
   cam.target = sphere.center;
   cam.eye = sphere.center + distance * dir;
   // d(dir)/d(el): defined at every elevation.
-  cam.up = Vec3(-std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el));
+  cam.up = in_frame(fr, -std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el));
   set_planes(cam, sphere);
   return cam;
 }
 
 Camera lookat_camera(const Vec3& eye, const Vec3& center, const BoundingSphere& sphere, int width,
-                     int height, double fov_y_degrees) {
+                     int height, double fov_y_degrees, UpAxis up) {
   check_size(width, height);
   if (!eye.allFinite() || !center.allFinite()) throw UsageError("look-at points must be finite");
   if ((eye - center).norm() <= 1e-12 * std::max(1.0, sphere.radius))
@@ -149,11 +195,44 @@ Camera lookat_camera(const Vec3& eye, const Vec3& center, const BoundingSphere& 
   cam.eye = eye;
   cam.target = center;
   const Vec3 f = cam.forward();
-  cam.up = std::abs(f.z()) > 0.999 ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
+  const Frame fr = frame_of(up);
+  cam.up = std::abs(f[fr.u]) > 0.999 ? in_frame(fr, 0, 1, 0) : in_frame(fr, 0, 0, 1);
   BoundingSphere s = sphere;
   if (!(s.radius > 0.0)) s.radius = (eye - center).norm();
   set_planes(cam, s);
   return cam;
+}
+
+std::vector<OrbitAngles> sweep_angles(const ViewSweep& sweep, UpAxis up) {
+  if (sweep.count < 1) throw UsageError("a view sweep needs at least one view");
+  if (!(sweep.elevation >= -90.0 && sweep.elevation <= 90.0))
+    throw UsageError("a ring's elevation must be in [-90, 90] degrees");
+  const double a0 = default_view(up).azimuth;
+  const int n = sweep.count;
+  std::vector<OrbitAngles> out(static_cast<size_t>(n));
+  const double golden = 180.0 * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    OrbitAngles& v = out[static_cast<size_t>(i)];
+    if (sweep.kind == ViewSweep::Kind::ring) {
+      v.azimuth = a0 + 360.0 * i / n;
+      v.elevation = sweep.elevation;
+    } else {
+      const double s = 1.0 - (2.0 * i + 1.0) / n;
+      v.azimuth = a0 + std::fmod(golden * i, 360.0);
+      v.elevation = std::asin(std::clamp(s, -1.0, 1.0)) / kDeg;
+    }
+  }
+  return out;
+}
+
+std::vector<Camera> sweep_cameras(const BoundingSphere& sphere, const ViewSweep& sweep,
+                                  double distance, int width, int height, double fov_y_degrees,
+                                  UpAxis up) {
+  std::vector<Camera> cams;
+  for (const OrbitAngles& v : sweep_angles(sweep, up))
+    cams.push_back(orbit_camera(sphere, v.azimuth, v.elevation, distance, width, height,
+                                fov_y_degrees, up));
+  return cams;
 }
 
 }  // namespace curv::render

@@ -97,9 +97,8 @@ struct RenderPlan {
 std::string view_path(const std::string& path, int i, int n, const std::string& ext) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');
-  const size_t cut = dot != std::string::npos && (slash == std::string::npos || dot > slash)
-                         ? dot
-                         : path.size();
+  const size_t cut =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : path.size();
   const int width = std::max<int>(3, static_cast<int>(std::to_string(std::max(0, n - 1)).size()));
   std::string index = std::to_string(i);
   index.insert(0, static_cast<size_t>(std::max<int>(0, width - static_cast<int>(index.size()))),
@@ -265,9 +264,8 @@ Drawn draw_views(const RenderArgs& a, const Globals& g, const RenderPlan& p, con
   for (int i = 0; i < n; ++i) {
     const render::Camera& camera = sc.scene.cameras[static_cast<size_t>(i)];
     const auto tr = clock::now();
-    render::RenderOutput out =
-        render::render_lines(renderer, sc.surface, sc.scene.normals, field, camera, settings,
-                             &sc.topology);
+    render::RenderOutput out = render::render_lines(renderer, sc.surface, sc.scene.normals, field,
+                                                    camera, settings, &sc.topology);
     nlohmann::json j = stats_json(out.stats);
     j["feature_size_auto"] = !(p.fixed_fs > 0.0);
     j["view"] = i;
@@ -286,13 +284,9 @@ Drawn draw_views(const RenderArgs& a, const Globals& g, const RenderPlan& p, con
       render::write_svg(j["svg"].get<std::string>(), polys, p.width, p.height, settings.draw);
       j["svg_polylines"] = polys.size();
     }
-    nlohmann::json sidecar = {{"view", i},
-                              {"views", n},
-                              {"image", j["image"]},
-                              {"input", a.input},
-                              {"method", m},
-                              {"up", p.request.up},
-                              {"camera", camera_json(camera)}};
+    nlohmann::json sidecar = {
+        {"view", i},   {"views", n},         {"image", j["image"]},          {"input", a.input},
+        {"method", m}, {"up", p.request.up}, {"camera", camera_json(camera)}};
     write_file_atomically(view_path(a.output, i, n, ".json"), sidecar.dump(2) + "\n");
     j["seconds"]["render"] = seconds_since(tr);
     t_views += j["seconds"]["render"].get<double>();
@@ -450,7 +444,8 @@ Job register_render(CLI::App& sub, Globals& g) {
       "--views N | ring:N[:ELEV]: one estimate, N drawings at the default distance (a Fibonacci\n"
       "spiral on the view sphere, or a ring at ELEV degrees, 20 by default), written as\n"
       "OUT_000.EXT ... with OUT_000.json holding each camera (eye, target, up, fov, size, near,\n"
-      "far, row-major model_view and projection: pixel x = (ndc_x + 1) W / 2, y = (1 - ndc_y) H / 2).\n"
+      "far, row-major model_view and projection: pixel x = (ndc_x + 1) W / 2, y = (1 - ndc_y) H / "
+      "2).\n"
       "--compare m1,m2,...: one sheet, same camera, normals, thresholds and ONE feature size\n"
       "(from the first method unless --feature-size is given); --stats lists each method.\n"
       "Stats JSON: feature size, thresholds, per line type: segments, length (world units),\n"

@@ -461,7 +461,7 @@ render::ViewSweep parse_views(std::string_view text) {
   const auto r = std::from_chars(count.data(), count.data() + count.size(), n);
   if (count.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size())
     throw UsageError(expected);
-  if (n < 1 || n > 100000) throw UsageError("--views " + t + ": N must be in 1..100000");
+  if (n < 1 || n > 10000) throw UsageError("--views " + t + ": N must be in 1..10000");
   sweep.count = n;
   return sweep;
 }

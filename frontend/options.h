@@ -147,10 +147,10 @@ const Table<segment::SegmentOptions>& segment_options();
 //! the normals the lines are drawn with.
 struct RenderRequest {
   int width = 820, height = 668;
-  std::string view;    //!< "AZ,EL[,DIST]", or empty: the default orbit
-  std::string lookat;  //!< "EX,EY,EZ,CX,CY,CZ", or empty
+  std::string view;      //!< "AZ,EL[,DIST]", or empty: the default orbit
+  std::string lookat;    //!< "EX,EY,EZ,CX,CY,CZ", or empty
   std::string up = "z";  //!< the orbit's up axis: x, y or z
-  std::string views;     //!< a sweep: "N", "ring:N" or "ring:N:ELEV"; empty: one view
+  std::string views;     //!< a sweep: "N", "ring:N" or "ring:N:ELEV" (N <= 10000); empty: one view
   double fov = render::kDefaultFovY;
   std::string lines = "contours,suggestive,boundaries";
   double sc_threshold = 0.01, ar_threshold = 0.1;
@@ -164,7 +164,8 @@ struct RenderRequest {
   int threads = 0;
 };
 
-//! --size, --view, --lookat, --up, --views, --fov, --lines, --sc-threshold, --ar-threshold, --no-fade,
+//! --size, --view, --lookat, --up, --views, --fov, --lines, --sc-threshold, --ar-threshold,
+//! --no-fade,
 //! --feature-size, --shade, --line-width, --supersample, --colors, --normals, -j/--threads.
 const Table<RenderRequest>& render_options();
 
@@ -178,8 +179,9 @@ bool needs_derivatives(const render::RenderSettings& settings);
 //! \throw UsageError for a --view distance inside the sphere.
 render::Camera make_camera(const RenderRequest& r, const render::BoundingSphere& sphere);
 
-//! A --views value: "N" (N >= 1 views on the view sphere), "ring:N" or "ring:N:ELEV" (N azimuths
-//! at ELEV degrees, default render::kDefaultRingElevation). \throw UsageError naming --views.
+//! A --views value: "N" (1 <= N <= 10000 views on the view sphere), "ring:N" or "ring:N:ELEV" (N
+//! azimuths at ELEV degrees, default render::kDefaultRingElevation). \throw UsageError naming
+//! --views.
 render::ViewSweep parse_views(std::string_view text);
 
 //! The request's cameras: each view of --views (render::sweep_cameras about --up), or the one
@@ -193,7 +195,7 @@ struct RenderScene {
   NormalOptions normal_options;
   std::vector<Vec3> normals;
   render::BoundingSphere sphere;
-  render::Camera camera;               //!< the first of `cameras`
+  render::Camera camera;                //!< the first of `cameras`
   std::vector<render::Camera> cameras;  //!< make_cameras: one, or each view of --views
 };
 

@@ -183,8 +183,8 @@ TEST(ViewsCli, SweepWritesAnImageAndACameraPerView) {
   const auto dir2 = temp_dir() / "sweep8_j2";
   fs::create_directories(dir);
   fs::create_directories(dir2);
-  const std::string args = "render " + shell_quoted(torus_file()) + " --views 8 --size 96x72" +
-                           kShaded;
+  const std::string args =
+      "render " + shell_quoted(torus_file()) + " --views 8 --size 96x72" + kShaded;
   const auto r = run_curv(args + " -j 1 -o " + shell_quoted(dir / "out.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto r2 = run_curv(args + " -j 2 -o " + shell_quoted(dir2 / "out.png"));
@@ -230,9 +230,9 @@ TEST(ViewsCli, CameraMatricesProjectOntoTheSilhouette) {
   if (!fs::exists(curv_exe())) GTEST_SKIP() << "curv executable not built";
   const auto dir = temp_dir() / "sweep_projection";
   fs::create_directories(dir);
-  const auto r = run_curv("render " + shell_quoted(torus_file()) +
-                          " --views ring:3:35 --up y --size 120x90" + kShaded + " -o " +
-                          shell_quoted(dir / "v.png"));
+  const auto r =
+      run_curv("render " + shell_quoted(torus_file()) + " --views ring:3:35 --up y --size 120x90" +
+               kShaded + " -o " + shell_quoted(dir / "v.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Surface mesh = generate(AnalyticSurface::torus, 3000).mesh;
   for (int i = 0; i < 3; ++i) {
@@ -285,7 +285,8 @@ TEST(ViewsCli, UpYStandsAYAxisCylinderUpright) {
   const auto r = run_curv(in + " --up y --views ring:4:0 -o " + shell_quoted(dir / "ring.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int i = 0; i < 4; ++i) {
-    const Mask m = mask_of(render::read_png((dir / ("ring_00" + std::to_string(i) + ".png")).string()));
+    const Mask m =
+        mask_of(render::read_png((dir / ("ring_00" + std::to_string(i) + ".png")).string()));
     EXPECT_GT(m.y1 - m.y0, 3 * (m.x1 - m.x0)) << i;
   }
   // Without --up the default view is the one it always was: --up z changes no byte.
@@ -313,8 +314,8 @@ TEST(ViewsCli, BadSweepsAreUsageErrorsAndWriteNothing) {
   // A sweep that fails on writing its third view leaves none of them: a directory stands where
   // x_002.png would go.
   fs::create_directories(dir / "x_002.png");
-  const auto r = run_curv("render " + shell_quoted(torus_file()) + " --views 3 --size 40x30 -q -o " +
-                          shell_quoted(dir / "x.png"));
+  const auto r = run_curv("render " + shell_quoted(torus_file()) +
+                          " --views 3 --size 40x30 -q -o " + shell_quoted(dir / "x.png"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(names_in(dir), std::set<std::string>{"x_002.png"});
 }

@@ -7,9 +7,9 @@
 //! Conventions: world units are the mesh's; image pixel (0, 0) is the top-left corner of the
 //! top-left pixel, x to the right, y down; a pixel's centre is at (i + 0.5, j + 0.5). The orbit is
 //! defined about an up axis, the world z axis by default (the analytic test surfaces are z-up: the
-//! torus's axis, the bump's height), or x or y (the Stanford scans are y-up); the screen's up vector
-//! is the derivative of the eye position with respect to the elevation, so it is defined at every
-//! elevation, including straight above.
+//! torus's axis, the bump's height), or x or y (the Stanford scans are y-up); the screen's up
+//! vector is the derivative of the eye position with respect to the elevation, so it is defined at
+//! every elevation, including straight above.
 #include "curv/core/surface.h"
 #include "curv/export.h"
 
@@ -115,7 +115,7 @@ struct ViewSweep {
     ring     //!< evenly spaced azimuths at one elevation
   };
   Kind kind = Kind::sphere;
-  int count = 1;                                //!< views, >= 1
+  int count = 1;                             //!< views, >= 1
   double elevation = kDefaultRingElevation;  //!< ring: degrees, in [-90, 90]
 };
 

@@ -169,7 +169,8 @@ Camera orbit_camera(const BoundingSphere& sphere, double azimuth_degrees, double
   if (!(sphere.radius > 0.0)) throw InputError("cannot frame a surface of zero extent");
   const double az = azimuth_degrees * kDeg, el = elevation_degrees * kDeg;
   const Frame fr = frame_of(up);
-  const Vec3 dir = in_frame(fr, std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  const Vec3 dir =
+      in_frame(fr, std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   Camera cam;
   cam.fov_y_degrees = fov_y_degrees;
   cam.width = width;
@@ -230,8 +231,8 @@ std::vector<Camera> sweep_cameras(const BoundingSphere& sphere, const ViewSweep&
                                   UpAxis up) {
   std::vector<Camera> cams;
   for (const OrbitAngles& v : sweep_angles(sweep, up))
-    cams.push_back(orbit_camera(sphere, v.azimuth, v.elevation, distance, width, height,
-                                fov_y_degrees, up));
+    cams.push_back(
+        orbit_camera(sphere, v.azimuth, v.elevation, distance, width, height, fov_y_degrees, up));
   return cams;
 }
 

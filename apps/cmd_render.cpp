@@ -21,6 +21,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -285,8 +286,13 @@ Drawn draw_views(const RenderArgs& a, const Globals& g, const RenderPlan& p, con
       j["svg_polylines"] = polys.size();
     }
     nlohmann::json sidecar = {
-        {"view", i},   {"views", n},         {"image", j["image"]},          {"input", a.input},
-        {"method", m}, {"up", p.request.up}, {"camera", camera_json(camera)}};
+        {"view", i},
+        {"views", n},
+        {"image", std::filesystem::path(j["image"].get<std::string>()).filename().string()},
+        {"input", a.input},
+        {"method", m},
+        {"up", p.request.up},
+        {"camera", camera_json(camera)}};
     write_file_atomically(view_path(a.output, i, n, ".json"), sidecar.dump(2) + "\n");
     j["seconds"]["render"] = seconds_since(tr);
     t_views += j["seconds"]["render"].get<double>();

@@ -1,5 +1,6 @@
 // View sweeps (`curv render --views`) and the up axis (`--up`): the sweep's directions, one image
 // and one camera JSON per view, the cameras' matrices against the drawn silhouette, refusals.
+#include "curv/core/error.h"
 #include "curv/io/write.h"
 #include "curv/render/camera.h"
 #include "curv/render/image.h"

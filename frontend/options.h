@@ -165,8 +165,8 @@ struct RenderRequest {
 };
 
 //! --size, --view, --lookat, --up, --views, --fov, --lines, --sc-threshold, --ar-threshold,
-//! --no-fade,
-//! --feature-size, --shade, --line-width, --supersample, --colors, --normals, -j/--threads.
+//! --no-fade, --feature-size, --shade, --line-width, --supersample, --colors, --normals,
+//! -j/--threads.
 const Table<RenderRequest>& render_options();
 
 //! The line and drawing settings of a request (feature size left to the caller: 0 is auto).

@@ -278,13 +278,16 @@ int run_batch(const BatchArgs& a, const Globals& g) {
   for (const Item& it : items)
     if (!facts.count(facts_key(it))) facts[facts_key(it)] = check_item_options(it, plan.out_dir);
 
+  // Why an item is to be done ("" when it was done before): --dry-run and --plan say it.
+  const auto reason = [&](const Item& it, const std::map<Key, Record>& records) {
+    const auto r = records.find({it.item, it.task});
+    return a.force ? std::string("--force")
+                   : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
+  };
   if (a.dry_run) {  // what a run would do, and why; nothing written
     const std::map<Key, Record> records = read_results(plan.out_dir);
     for (const Item& it : items) {
-      const auto r = records.find({it.item, it.task});
-      const std::string why =
-          a.force ? "--force"
-                  : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
+      const std::string why = reason(it, records);
       std::printf("%s\t%s\t%s\t%s\n", why.empty() ? "skip" : "run", it.item.c_str(),
                   it.task.c_str(), why.empty() ? "done before" : why.c_str());
     }
@@ -293,10 +296,7 @@ int run_batch(const BatchArgs& a, const Globals& g) {
   if (a.plan) {  // the same decisions as JSON lines, with each item's outputs and command line
     const std::map<Key, Record> records = read_results(plan.out_dir);
     for (const Item& it : items) {
-      const auto r = records.find({it.item, it.task});
-      const std::string why =
-          a.force ? "--force"
-                  : why_to_do(it, r == records.end() ? nullptr : &r->second, plan.out_dir);
+      const std::string why = reason(it, records);
       const OptionFacts& f = facts.at(facts_key(it));
       std::vector<std::string> argv = item_argv(it, plan.out_dir, 0, !f.quiet);
       argv.erase(argv.begin());

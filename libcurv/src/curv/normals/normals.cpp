@@ -388,7 +388,9 @@ std::vector<int> morton_order(const std::vector<Vec3>& pos) {
     std::uint64_t c = 0;
     if (pos[i].allFinite())
       for (int a = 0; a < 3; ++a) {
-        const double q = std::clamp((pos[i][a] - lo[a]) * scale, 0.0, 2097151.0);
+        // NaN where the extent overflows (coordinates near +-DBL_MAX: inf x 0): cell 0.
+        const double t = (pos[i][a] - lo[a]) * scale;
+        const double q = t > 0.0 ? std::min(t, 2097151.0) : 0.0;
         c |= spread_bits(static_cast<std::uint64_t>(q)) << a;
       }
     keys[i] = {c, static_cast<int>(i)};
@@ -533,8 +535,8 @@ CloudOrientationResult orient_cloud_normals(Surface& cloud, bool fix) {
         if (unit[j].isZero(0.0) || std::abs(unit[i].dot(unit[j])) < kParallel) continue;
         const Vec3 d = pos[j] - pos[i];
         const double len = d.norm();
-        if (!(len > 0.0) || std::abs(d.dot(unit[i])) > kTangent * len ||
-            std::abs(d.dot(unit[j])) > kTangent * len)
+        if (!(len > 0.0) || !std::isfinite(len) || !(std::abs(d.dot(unit[i])) <= kTangent * len) ||
+            !(std::abs(d.dot(unit[j])) <= kTangent * len))
           continue;
         row[t] = j;
       }

@@ -100,13 +100,13 @@ double clipped_triangle_area(const Vec3& p0, const Vec3& p1, const Vec3& p2, con
 namespace {
 
 // The ball's radius: radius_abs, else radius x the mean edge length. Checks the options.
-double ball_radius(const Surface& mesh, const NormalCycleBallOptions& options) {
+double ball_radius(double mean_edge, const NormalCycleBallOptions& options) {
   if (!std::isfinite(options.radius_abs) || options.radius_abs < 0.0)
     throw UsageError("normal-cycle-ball: radius_abs must be finite and >= 0");
   if (options.radius_abs > 0.0) return options.radius_abs;
   if (!std::isfinite(options.radius) || !(options.radius > 0.0))
     throw UsageError("normal-cycle-ball: radius must be finite and > 0");
-  return options.radius * mean_edge_length(mesh);
+  return options.radius * mean_edge;
 }
 
 // Per edge: the signed dihedral angle, and whether the edge has one at all (two faces, both of
@@ -273,13 +273,12 @@ Vec3 tensor_normal(const Eigen::Matrix3d& T, const Vec3& n) {
 
 // The edges a ball may take (0: no bound): `bound` x those of the ball of the same radius on a
 // regular triangulation of the mean edge length.
-std::size_t ball_work_bound(const Surface& mesh, double radius, double bound) {
+std::size_t ball_work_bound(double mean_edge, double radius, double bound) {
   if (!std::isfinite(bound) || bound < 0.0)
     throw UsageError("normal-cycle-ball: ball_bound must be finite and >= 0");
   if (bound == 0.0) return 0;
-  const double edge = mean_edge_length(mesh);
-  if (!(edge > 0.0)) return 0;  // no edge to measure by: nothing to bound either
-  const double rho = radius / edge;
+  if (!(mean_edge > 0.0)) return 0;  // no edge to measure by: nothing to bound either
+  const double rho = radius / mean_edge;
   const double regular = 6.0 * (1.0 + 8.0 * std::numbers::pi * rho * rho / std::sqrt(3.0));
   const double work = std::ceil(bound * regular);
   constexpr double kMax = 1e15;  // a bound no ball reaches: none
@@ -395,10 +394,11 @@ CurvatureField normal_cycle_ball_curvature(const Surface& mesh, const MeshTopolo
   check_inputs(mesh, topology, normals, run);
   Region region;
   region.ball = true;
-  region.radius = ball_radius(mesh, options);
+  const double mean_edge = mean_edge_length(mesh);  // one pass over the edges for both
+  region.radius = ball_radius(mean_edge, options);
   region.ball_area = options.ball_area;
   region.tensor_normal = options.tensor_normal;
-  region.max_work = ball_work_bound(mesh, region.radius, options.ball_bound);
+  region.max_work = ball_work_bound(mean_edge, region.radius, options.ball_bound);
   return estimate_all(mesh, topology, normals, region, run);
 }
 
